@@ -1,0 +1,106 @@
+//! Semantic checks: AST -> [`Model`], collecting every problem in the file.
+//!
+//! Each pass records diagnostics and keeps going with a placeholder where
+//! something is wrong, so one mistake does not hide the next. Any error
+//! rejects the file whole; warnings ride along with an accepted model.
+
+mod lints;
+mod rules;
+mod vars;
+
+use crate::model::Model;
+use flexnav_grammar::ast::{File, VarKind};
+use flexnav_grammar::{has_errors, Diagnostic};
+use std::collections::HashMap;
+
+/// The checker's result: a model if there were no errors, and every diagnostic.
+#[derive(Debug)]
+pub struct Checked {
+    /// `Some` when the file has no errors.
+    pub model: Option<Model>,
+    /// Errors and warnings in source order.
+    pub diagnostics: Vec<Diagnostic>,
+}
+
+/// Checks a parsed file.
+pub fn check(file: &File) -> Checked {
+    let mut cx = Context::default();
+    let (inputs, outputs) = vars::check_variables(&mut cx, file);
+    let names = Names::new(file);
+    let blocks = rules::check_blocks(&mut cx, file, &names);
+    let outputs = vars::finish_outputs(&mut cx, outputs, &blocks);
+    let blocks = blocks.0;
+    lints::warn_unused(&mut cx, file, &blocks);
+    let mut diagnostics = cx.diagnostics;
+    diagnostics.sort_by_key(|d| d.span.start);
+    let model = (!has_errors(&diagnostics)).then(|| Model {
+        name: file.system.as_ref().map(|s| s.name.name.clone()).unwrap_or_default(),
+        description: file.system.as_ref().and_then(|s| s.description.clone()),
+        inputs,
+        outputs,
+        blocks,
+    });
+    Checked { model, diagnostics }
+}
+
+/// Where diagnostics collect.
+#[derive(Debug, Default)]
+pub(crate) struct Context {
+    pub(crate) diagnostics: Vec<Diagnostic>,
+}
+
+impl Context {
+    pub(crate) fn push(&mut self, d: Diagnostic) {
+        self.diagnostics.push(d);
+    }
+}
+
+/// Name lookup for variables and their terms, by the AST's first declaration.
+#[derive(Debug)]
+pub(crate) struct Names<'a> {
+    vars: HashMap<&'a str, (VarKind, usize)>,
+    terms: Vec<Vec<&'a str>>,
+    var_names: Vec<&'a str>,
+}
+
+impl<'a> Names<'a> {
+    fn new(file: &'a File) -> Self {
+        let mut vars = HashMap::new();
+        let mut terms = Vec::new();
+        let mut var_names = Vec::new();
+        let (mut n_in, mut n_out) = (0, 0);
+        for v in file.variables() {
+            let index = match v.kind {
+                VarKind::Input => &mut n_in,
+                VarKind::Output => &mut n_out,
+            };
+            vars.entry(v.name.name.as_str()).or_insert((v.kind, *index));
+            *index += 1;
+            terms.push(v.terms.iter().map(|t| t.name.name.as_str()).collect());
+            var_names.push(v.name.name.as_str());
+        }
+        Names {
+            vars,
+            terms,
+            var_names,
+        }
+    }
+
+    /// Kind and per-kind index of a variable.
+    pub(crate) fn var(&self, name: &str) -> Option<(VarKind, usize)> {
+        self.vars.get(name).copied()
+    }
+
+    /// All variable names, for suggestions.
+    pub(crate) fn var_names(&self) -> impl Iterator<Item = &'a str> + '_ {
+        self.var_names.iter().copied()
+    }
+
+    /// The term names of the variable declared `position`-th in the file.
+    pub(crate) fn terms_of(&self, file: &File, name: &str) -> Vec<&'a str> {
+        file.variables()
+            .position(|v| v.name.name == name)
+            .map(|i| self.terms[i].clone())
+            .unwrap_or_default()
+    }
+}

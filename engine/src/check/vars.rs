@@ -1,0 +1,499 @@
+//! Checks of variables: ranges, terms and their shapes, output properties.
+
+use super::Context;
+use crate::model::{
+    BlockModel, Defuzz, IntegralMethod, NoFire, OutputModel, Scheme, TermModel, VarModel,
+    WeightedKind,
+};
+use crate::ops::{SNorm, TNorm, SNORM_NAMES};
+use crate::shape::{find_spec, Shape, ShapeKind, SHAPES};
+use flexnav_grammar::ast::{
+    Fallback, File, OpArg, OpValue, Property, ShapeArg, TermDecl, VarKind, Variable,
+};
+use flexnav_grammar::{did_you_mean, format_f64, Diagnostic, Span};
+use std::collections::HashMap;
+
+/// An output whose aggregation and defuzzifier checks wait for the rule blocks.
+#[derive(Debug)]
+pub(crate) struct PendingOutput {
+    var: VarModel,
+    defuzz: Option<(Defuzz, Span)>,
+    aggregation: Option<SNorm>,
+    no_fire: NoFire,
+    clamp: bool,
+    name_span: Span,
+}
+
+pub(crate) fn check_variables(cx: &mut Context, file: &File) -> (Vec<VarModel>, Vec<PendingOutput>) {
+    let n_inputs = file.variables().filter(|v| v.kind == VarKind::Input).count();
+    let mut seen: HashMap<&str, Span> = HashMap::new();
+    let (mut inputs, mut outputs) = (Vec::new(), Vec::new());
+    for v in file.variables() {
+        if let Some(first) = seen.get(v.name.name.as_str()) {
+            cx.push(duplicate(v.name.span, "variable", &v.name.name, *first));
+        } else {
+            seen.insert(&v.name.name, v.name.span);
+        }
+        let var = check_variable(cx, v, n_inputs);
+        match v.kind {
+            VarKind::Input => {
+                reject_output_properties(cx, v);
+                inputs.push(var);
+            }
+            VarKind::Output => outputs.push(check_output_properties(cx, v, var)),
+        }
+    }
+    (inputs, outputs)
+}
+
+fn duplicate(span: Span, what: &str, name: &str, first: Span) -> Diagnostic {
+    let _ = first;
+    Diagnostic::error(span, format!("duplicate {what} `{name}`"))
+        .with_hint(format!("a {what} of this name is already declared earlier; rename one of them"))
+}
+
+fn check_variable(cx: &mut Context, v: &Variable, n_inputs: usize) -> VarModel {
+    let (min, max) = (v.min.value, v.max.value);
+    if !(min.is_finite() && max.is_finite()) {
+        cx.push(Diagnostic::error(v.range_span, format!("the range of `{}` must be finite", v.name.name)));
+    } else if min >= max {
+        cx.push(
+            Diagnostic::error(v.range_span, format!("empty range [{}, {}] for `{}`", format_f64(min), format_f64(max), v.name.name))
+                .with_hint("write the range as [min, max] with min < max"),
+        );
+    }
+    if v.terms.is_empty() {
+        cx.push(Diagnostic::error(v.name.span, format!("`{}` has no terms", v.name.name)));
+    }
+    let mut seen: HashMap<&str, Span> = HashMap::new();
+    let mut terms = Vec::new();
+    for t in &v.terms {
+        if let Some(first) = seen.get(t.name.name.as_str()) {
+            cx.push(duplicate(t.name.span, &format!("term of `{}`", v.name.name), &t.name.name, *first));
+        } else {
+            seen.insert(&t.name.name, t.name.span);
+        }
+        let shape = check_term(cx, v, t, n_inputs);
+        terms.push(TermModel {
+            name: t.name.name.clone(),
+            shape,
+        });
+    }
+    VarModel {
+        name: v.name.name.clone(),
+        description: v.description.clone(),
+        unit: v.unit.as_ref().map(|u| u.text.clone()),
+        min,
+        max,
+        terms,
+    }
+}
+
+/// Checks one term and builds its shape; on error returns a harmless placeholder.
+fn check_term(cx: &mut Context, v: &Variable, t: &TermDecl, n_inputs: usize) -> Shape {
+    let placeholder = Shape {
+        kind: ShapeKind::Constant { value: 0.0 },
+        height: 1.0,
+    };
+    let height = t.height.as_ref().map_or(1.0, |h| h.value);
+    if let Some(h) = &t.height {
+        if !(0.0..=1.0).contains(&h.value) {
+            cx.push(Diagnostic::error(h.span, format!("height {} of term `{}` is outside [0, 1]", format_f64(h.value), t.name.name)));
+        }
+    }
+    let Some(spec) = find_spec(&t.shape.name) else {
+        let mut d = Diagnostic::error(t.shape.span, format!("unknown shape `{}`", t.shape.name));
+        if let Some(s) = did_you_mean(&t.shape.name, SHAPES.iter().map(|s| s.name)) {
+            d = d.with_hint(format!("did you mean `{s}`?"));
+        }
+        cx.push(d);
+        return placeholder;
+    };
+    let takagi_sugeno = matches!(spec.name, "constant" | "linear");
+    if takagi_sugeno && v.kind == VarKind::Input {
+        cx.push(Diagnostic::error(t.shape.span, format!("`{}` terms are Takagi-Sugeno consequents and only belong to outputs", spec.name)));
+        return placeholder;
+    }
+    let Some((numbers, points)) = split_args(cx, t, spec.name) else {
+        return placeholder;
+    };
+    if !arity_ok(cx, t, spec.name, spec.params, numbers.len(), points.len(), n_inputs) {
+        return placeholder;
+    }
+    let Some(kind) = ShapeKind::build(spec.name, &numbers, &points) else {
+        cx.push(Diagnostic::error(t.args_span, format!("cannot build `{}` from these parameters", spec.name)));
+        return placeholder;
+    };
+    if let Some(problem) = parameter_problem(&kind) {
+        cx.push(Diagnostic::error(t.args_span, format!("{problem} in term `{}`", t.name.name)));
+        return placeholder;
+    }
+    let shape = Shape { kind, height };
+    if !takagi_sugeno {
+        check_in_range(cx, v, t, &shape);
+    }
+    shape
+}
+
+fn split_args(cx: &mut Context, t: &TermDecl, shape: &str) -> Option<(Vec<f64>, Vec<(f64, f64)>)> {
+    let mut numbers = Vec::new();
+    let mut points = Vec::new();
+    for arg in &t.args {
+        match arg {
+            ShapeArg::Number(n) if shape != "discrete" => numbers.push(n.value),
+            ShapeArg::Point(x, y, _) if shape == "discrete" => points.push((x.value, y.value)),
+            other => {
+                let expected = if shape == "discrete" { "points `(x, y)`" } else { "plain numbers" };
+                cx.push(Diagnostic::error(other.span(), format!("`{shape}` takes {expected}")));
+                return None;
+            }
+        }
+    }
+    let finite = numbers.iter().chain(points.iter().flat_map(|(x, y)| [x, y])).all(|v| v.is_finite());
+    if !finite && !matches!(shape, "trapezoid") {
+        cx.push(Diagnostic::error(t.args_span, format!("`{shape}` parameters must be finite")));
+        return None;
+    }
+    Some((numbers, points))
+}
+
+fn arity_ok(cx: &mut Context, t: &TermDecl, shape: &str, params: &[&str], numbers: usize, points: usize, n_inputs: usize) -> bool {
+    let (ok, expected) = match shape {
+        "discrete" => (points >= 2, "at least two points `(x, y)`".to_string()),
+        "linear" => (
+            numbers == n_inputs + 1,
+            format!("{} coefficients (one per input, in declaration order, then the constant)", n_inputs + 1),
+        ),
+        _ => (numbers == params.len(), format!("{} parameters ({})", params.len(), params.join(", "))),
+    };
+    if !ok {
+        let found = if shape == "discrete" { points } else { numbers };
+        cx.push(
+            Diagnostic::error(t.args_span, format!("`{shape}` takes {expected}, found {found}"))
+                .with_hint(format!("term `{}`", t.name.name)),
+        );
+    }
+    ok
+}
+
+/// What is wrong with a shape's parameters, if anything.
+fn parameter_problem(kind: &ShapeKind) -> Option<String> {
+    use ShapeKind as S;
+    let ordered = |v: &[f64]| v.windows(2).all(|w| w[0] <= w[1]);
+    match kind {
+        S::Triangle { a, b, c } if !(ordered(&[*a, *b, *c]) && a < c) => Some("triangle points out of order (need a <= b <= c, a < c)".into()),
+        S::Trapezoid { a, b, c, d } if !(ordered(&[*a, *b, *c, *d]) && a < d) => Some("trapezoid points out of order (need a <= b <= c <= d, a < d)".into()),
+        S::PiShape { bottom_left, top_left, top_right, bottom_right }
+            if !ordered(&[*bottom_left, *top_left, *top_right, *bottom_right]) || bottom_left >= bottom_right =>
+        {
+            Some("pi points out of order (need bottom_left <= top_left <= top_right <= bottom_right)".into())
+        }
+        S::Ramp { start, end } | S::SShape { start, end } | S::ZShape { start, end } if start == end => Some("start and end are equal".into()),
+        S::Rectangle { start, end } | S::SemiEllipse { start, end } if start >= end => Some("start must be below end".into()),
+        S::Gaussian { sd, .. } if *sd <= 0.0 => Some("standard deviation must be positive".into()),
+        S::GaussianProduct { sd_a, sd_b, .. } if *sd_a <= 0.0 || *sd_b <= 0.0 => Some("standard deviations must be positive".into()),
+        S::Bell { width, .. } if *width == 0.0 => Some("width must not be zero".into()),
+        S::Cosine { width, .. } | S::Spike { width, .. } if *width <= 0.0 => Some("width must be positive".into()),
+        S::Concave { inflection, end } if inflection == end => Some("inflection and end are equal".into()),
+        S::Binary { start, direction } if start == direction => Some("direction must differ from start".into()),
+        S::Discrete { xs, ys } if !ordered(xs) => Some("discrete points must be sorted by x".into()).filter(|_| !ys.is_empty()),
+        S::Discrete { ys, .. } if ys.iter().any(|y| !(0.0..=1.0).contains(y)) => Some("discrete memberships must be in [0, 1]".into()),
+        _ => None,
+    }
+}
+
+/// A term must reach full membership inside its variable's range, and must
+/// not be zero across the whole range: either is a misplaced breakpoint.
+fn check_in_range(cx: &mut Context, v: &Variable, t: &TermDecl, shape: &Shape) {
+    let (min, max) = (v.min.value, v.max.value);
+    if min.partial_cmp(&max) != Some(std::cmp::Ordering::Less) {
+        return;
+    }
+    let range = format!("[{}, {}]", format_f64(min), format_f64(max));
+    if let Some((lo, hi)) = shape.kind.core() {
+        if hi < min || lo > max {
+            cx.push(
+                Diagnostic::error(t.args_span, format!("term `{}` peaks outside the range {range} of `{}`", t.name.name, v.name.name))
+                    .with_hint("move its breakpoints inside the range, or widen the range"),
+            );
+            return;
+        }
+    }
+    let steps = 400;
+    let all_zero = (0..=steps).all(|i| shape.kind.membership(min + (max - min) * i as f64 / steps as f64, &[]) == 0.0);
+    if all_zero {
+        cx.push(Diagnostic::error(t.args_span, format!("term `{}` is zero over the whole range {range} of `{}`", t.name.name, v.name.name)));
+    }
+}
+
+fn reject_output_properties(cx: &mut Context, v: &Variable) {
+    for p in &v.properties {
+        let (span, what) = match p {
+            Property::Defuzzify(o) => (o.span, "defuzzify"),
+            Property::Aggregation(o) => (o.span, "aggregation"),
+            Property::NoFire { span, .. } => (*span, "no rule fired"),
+            Property::Clamp(span) => (*span, "clamp"),
+        };
+        cx.push(Diagnostic::error(span, format!("`{what}` only applies to outputs, and `{}` is an input", v.name.name)));
+    }
+}
+
+fn check_output_properties(cx: &mut Context, v: &Variable, var: VarModel) -> PendingOutput {
+    let mut out = PendingOutput {
+        var,
+        defuzz: None,
+        aggregation: None,
+        no_fire: NoFire { hold: false, value: f64::NAN },
+        clamp: false,
+        name_span: v.name.span,
+    };
+    let mut seen: HashMap<&str, ()> = HashMap::new();
+    for p in &v.properties {
+        let (key, span) = match p {
+            Property::Defuzzify(o) => ("defuzzify", o.span),
+            Property::Aggregation(o) => ("aggregation", o.span),
+            Property::NoFire { span, .. } => ("no rule fired", *span),
+            Property::Clamp(s) => ("clamp", *s),
+        };
+        if seen.insert(key, ()).is_some() {
+            cx.push(Diagnostic::error(span, format!("`{key}` is given twice for `{}`", v.name.name)));
+            continue;
+        }
+        match p {
+            Property::Defuzzify(o) => out.defuzz = check_defuzzify(cx, o).map(|d| (d, o.span)),
+            Property::Aggregation(o) => out.aggregation = snorm(cx, o, "aggregation"),
+            Property::NoFire { first, second, span } => out.no_fire = check_no_fire(cx, first, second.as_ref(), *span),
+            Property::Clamp(_) => out.clamp = true,
+        }
+    }
+    out
+}
+
+/// Resolves an s-norm name.
+pub(crate) fn snorm(cx: &mut Context, o: &OpValue, what: &str) -> Option<SNorm> {
+    let found = SNORM_NAMES.iter().find(|(n, _)| *n == o.name.name).map(|(_, s)| *s);
+    if found.is_none() {
+        let mut d = Diagnostic::error(o.name.span, format!("unknown {what} `{}`", o.name.name));
+        if let Some(s) = did_you_mean(&o.name.name, SNORM_NAMES.iter().map(|(n, _)| *n)) {
+            d = d.with_hint(format!("did you mean `{s}`?"));
+        } else {
+            let all: Vec<&str> = SNORM_NAMES.iter().map(|(n, _)| *n).collect();
+            d = d.with_hint(format!("expected one of {}", all.join(", ")));
+        }
+        cx.push(d);
+    }
+    if found.is_some() && !o.args.is_empty() {
+        cx.push(Diagnostic::error(o.span, format!("`{}` takes no arguments", o.name.name)));
+    }
+    found
+}
+
+const DEFUZZIFIERS: &[&str] = &[
+    "centroid",
+    "bisector",
+    "smallest_of_maximum",
+    "mean_of_maximum",
+    "largest_of_maximum",
+    "som",
+    "mom",
+    "lom",
+    "weighted_average",
+    "weighted_sum",
+];
+
+/// fuzzylite's default resolution, used when a file names none.
+const DEFAULT_RESOLUTION: usize = 1000;
+
+fn check_defuzzify(cx: &mut Context, o: &OpValue) -> Option<Defuzz> {
+    let method = match o.name.name.as_str() {
+        "centroid" => IntegralMethod::Centroid,
+        "bisector" => IntegralMethod::Bisector,
+        "smallest_of_maximum" | "som" => IntegralMethod::SmallestOfMaximum,
+        "mean_of_maximum" | "mom" => IntegralMethod::MeanOfMaximum,
+        "largest_of_maximum" | "lom" => IntegralMethod::LargestOfMaximum,
+        "weighted_average" | "weighted_sum" => return check_weighted(cx, o),
+        other => {
+            let mut d = Diagnostic::error(o.name.span, format!("unknown defuzzifier `{other}`"));
+            d = match did_you_mean(other, DEFUZZIFIERS.iter().copied()) {
+                Some(s) => d.with_hint(format!("did you mean `{s}`?")),
+                None => d.with_hint(format!("expected one of {}", DEFUZZIFIERS.join(", "))),
+            };
+            cx.push(d);
+            return None;
+        }
+    };
+    let scheme = check_scheme(cx, o)?;
+    Some(Defuzz::Integral { method, scheme })
+}
+
+fn check_scheme(cx: &mut Context, o: &OpValue) -> Option<Scheme> {
+    let bad = |cx: &mut Context, span: Span| {
+        cx.push(
+            Diagnostic::error(span, format!("bad settings for `{}`", o.name.name))
+                .with_hint("write `(midpoint, N)`, `(endpoint, N)`, `(exact)` or `(N)` (midpoint rule)"),
+        );
+        None
+    };
+    let resolution = |cx: &mut Context, n: &flexnav_grammar::ast::Number| {
+        let ok = n.value.fract() == 0.0 && (2.0..=1_000_000.0).contains(&n.value);
+        if !ok {
+            cx.push(Diagnostic::error(n.span, "resolution must be a whole number from 2 to 1000000"));
+        }
+        ok.then_some(n.value as usize)
+    };
+    match o.args.as_slice() {
+        [] => Some(Scheme::Midpoint(DEFAULT_RESOLUTION)),
+        [OpArg::Number(n)] => resolution(cx, n).map(Scheme::Midpoint),
+        [OpArg::Word(w)] if w.name == "exact" => Some(Scheme::Exact),
+        [OpArg::Word(w)] if w.name == "midpoint" => Some(Scheme::Midpoint(DEFAULT_RESOLUTION)),
+        [OpArg::Word(w), OpArg::Number(n)] if w.name == "midpoint" => resolution(cx, n).map(Scheme::Midpoint),
+        [OpArg::Word(w), OpArg::Number(n)] if w.name == "endpoint" => resolution(cx, n).map(Scheme::Endpoint),
+        [OpArg::Word(w), ..] if !matches!(w.name.as_str(), "midpoint" | "endpoint" | "exact") => {
+            let mut d = Diagnostic::error(w.span, format!("unknown integration scheme `{}`", w.name));
+            if let Some(s) = did_you_mean(&w.name, ["midpoint", "endpoint", "exact"]) {
+                d = d.with_hint(format!("did you mean `{s}`?"));
+            }
+            cx.push(d);
+            None
+        }
+        _ => bad(cx, o.span),
+    }
+}
+
+fn check_weighted(cx: &mut Context, o: &OpValue) -> Option<Defuzz> {
+    let kind = match o.args.as_slice() {
+        [] => WeightedKind::TakagiSugeno,
+        [OpArg::Word(w)] if w.name == "takagi_sugeno" => WeightedKind::TakagiSugeno,
+        [OpArg::Word(w)] if w.name == "tsukamoto" => WeightedKind::Tsukamoto,
+        _ => {
+            cx.push(Diagnostic::error(o.span, format!("bad settings for `{}`", o.name.name)).with_hint("write `(takagi_sugeno)` or `(tsukamoto)`, or nothing to infer it from the terms"));
+            return None;
+        }
+    };
+    Some(if o.name.name == "weighted_sum" {
+        Defuzz::WeightedSum(kind)
+    } else {
+        Defuzz::WeightedAverage(kind)
+    })
+}
+
+fn check_no_fire(cx: &mut Context, first: &Fallback, second: Option<&Fallback>, span: Span) -> NoFire {
+    let value_of = |f: &Fallback| match f {
+        Fallback::Value(n) => n.value,
+        _ => f64::NAN,
+    };
+    match (first, second) {
+        (Fallback::Hold(_), None) => NoFire { hold: true, value: f64::NAN },
+        (Fallback::Hold(_), Some(Fallback::Hold(s))) => {
+            cx.push(Diagnostic::error(*s, "`hold else hold` has nothing to fall back to"));
+            NoFire { hold: true, value: f64::NAN }
+        }
+        (Fallback::Hold(_), Some(f)) => NoFire { hold: true, value: value_of(f) },
+        (f, None) => NoFire { hold: false, value: value_of(f) },
+        (_, Some(_)) => {
+            cx.push(Diagnostic::error(span, "`else` only follows `hold`").with_hint("write `no rule fired => hold else VALUE`"));
+            NoFire { hold: false, value: value_of(first) }
+        }
+    }
+}
+
+/// Settles each output's aggregation and checks its defuzzifier against its
+/// terms and the implication of the blocks that write it.
+pub(crate) fn finish_outputs(
+    cx: &mut Context,
+    pending: Vec<PendingOutput>,
+    blocks: &super::rules::Blocks,
+) -> Vec<OutputModel> {
+    let (blocks, block_aggregation) = blocks;
+    pending
+        .into_iter()
+        .enumerate()
+        .map(|(index, p)| finish_output(cx, index, p, blocks, block_aggregation))
+        .collect()
+}
+
+fn finish_output(cx: &mut Context, index: usize, p: PendingOutput, blocks: &[BlockModel], block_aggregation: &[Option<SNorm>]) -> OutputModel {
+    let writers: Vec<usize> = blocks
+        .iter()
+        .enumerate()
+        .filter(|(_, b)| b.rules.iter().any(|r| r.conclusions.iter().any(|c| c.output == index)))
+        .map(|(i, _)| i)
+        .collect();
+    let name = &p.var.name;
+    let mut aggregation = p.aggregation;
+    if aggregation.is_none() {
+        let from_blocks: Vec<SNorm> = writers.iter().filter_map(|&b| block_aggregation[b]).collect();
+        if from_blocks.windows(2).any(|w| w[0] != w[1]) {
+            cx.push(Diagnostic::error(p.name_span, format!("the blocks writing `{name}` disagree on its aggregation")).with_hint("give the output its own `aggregation` line"));
+        }
+        aggregation = from_blocks.first().copied();
+    }
+    let defuzz = match p.defuzz {
+        Some((d, span)) => {
+            check_defuzz_fits(cx, name, &p.var, d, span, aggregation, &writers, blocks);
+            d
+        }
+        None => {
+            cx.push(Diagnostic::error(p.name_span, format!("output `{name}` has no defuzzifier")).with_hint("add a line such as `defuzzify centroid(midpoint, 100)`"));
+            Defuzz::WeightedAverage(WeightedKind::TakagiSugeno)
+        }
+    };
+    let integral = matches!(defuzz, Defuzz::Integral { .. });
+    if integral && aggregation.is_none() {
+        cx.push(Diagnostic::error(p.name_span, format!("output `{name}` has no aggregation")).with_hint("add `aggregation max` to the output, or `aggregation: max` to its rule block"));
+    }
+    OutputModel {
+        var: p.var,
+        defuzz,
+        aggregation,
+        no_fire: p.no_fire,
+        clamp: p.clamp,
+    }
+}
+
+#[allow(clippy::too_many_arguments)]
+fn check_defuzz_fits(cx: &mut Context, name: &str, var: &VarModel, d: Defuzz, span: Span, aggregation: Option<SNorm>, writers: &[usize], blocks: &[BlockModel]) {
+    let ts = var.terms.iter().filter(|t| t.shape.kind.is_takagi_sugeno()).count();
+    match d {
+        Defuzz::Integral { scheme, .. } => {
+            if ts > 0 {
+                cx.push(Diagnostic::error(span, format!("`{name}` has constant or linear terms, which need `weighted_average` or `weighted_sum`")));
+            }
+            if scheme == Scheme::Exact {
+                check_exact(cx, name, var, span, aggregation, writers, blocks);
+            }
+        }
+        Defuzz::WeightedAverage(kind) | Defuzz::WeightedSum(kind) => {
+            let fits = |t: &TermModel| match kind {
+                WeightedKind::TakagiSugeno => t.shape.kind.is_takagi_sugeno(),
+                WeightedKind::Tsukamoto => t.shape.kind.is_monotonic(),
+            };
+            let inferred_tsukamoto = kind == WeightedKind::TakagiSugeno && ts == 0 && var.terms.iter().all(|t| t.shape.kind.is_monotonic());
+            if !inferred_tsukamoto {
+                for t in var.terms.iter().filter(|t| !fits(t)) {
+                    let need = match kind {
+                        WeightedKind::TakagiSugeno => "a constant or linear term",
+                        WeightedKind::Tsukamoto => "a monotonic term (ramp, sigmoid, s, z, concave)",
+                    };
+                    cx.push(Diagnostic::error(span, format!("term `{}` of `{name}` is not {need}, as this defuzzifier needs", t.name)));
+                }
+            }
+        }
+    }
+}
+
+fn check_exact(cx: &mut Context, name: &str, var: &VarModel, span: Span, aggregation: Option<SNorm>, writers: &[usize], blocks: &[BlockModel]) {
+    if let Some(t) = var.terms.iter().find(|t| !t.shape.kind.is_piecewise_linear()) {
+        cx.push(Diagnostic::error(span, format!("exact integration needs piecewise-linear terms, and `{}` of `{name}` is not", t.name)).with_hint("use `(midpoint, N)` for smooth shapes"));
+    }
+    if !matches!(aggregation, None | Some(SNorm::Maximum) | Some(SNorm::Sum)) {
+        cx.push(Diagnostic::error(span, format!("exact integration of `{name}` needs aggregation `max` or `sum`")));
+    }
+    for &b in writers {
+        if !matches!(blocks[b].implication, TNorm::Minimum | TNorm::Product) {
+            cx.push(Diagnostic::error(span, format!("exact integration of `{name}` needs implication `min` or `product` in every block that writes it")));
+            break;
+        }
+    }
+}
+

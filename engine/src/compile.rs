@@ -1,0 +1,315 @@
+//! Checked model -> flat [`Table`].
+//!
+//! Every decision that does not depend on the inputs is taken here, once:
+//! which memberships each block needs (each computed once per evaluation),
+//! the postfix program of each antecedent, where each conclusion's degree
+//! goes, and for integral outputs the sample grid with every term's
+//! membership on it, or the knots and line pieces for exact integration.
+
+use crate::model::{Condition, Defuzz, Model, OutputModel, Scheme, VarRef, WeightedKind};
+use crate::ops::{SNorm, TNorm};
+use crate::shape::Shape;
+use crate::table::{
+    BlockEntry, ConclusionEntry, Grid, Instr, MembershipId, MembershipSlot, OutputPlan, Pieces,
+    Port, RuleEntry, Signature, SideTables, Sizes, Table, ValueId,
+};
+use std::collections::HashMap;
+
+/// Compiles a checked model.
+pub fn compile(model: &Model) -> Table {
+    let mut cx = Compiler::new(model);
+    for (b, block) in model.blocks.iter().enumerate() {
+        cx.block(b, block);
+    }
+    cx.finish()
+}
+
+struct Compiler<'a> {
+    model: &'a Model,
+    table: Table,
+    slots: HashMap<(VarRef, usize), MembershipId>,
+    depth: usize,
+    max_depth: usize,
+}
+
+impl<'a> Compiler<'a> {
+    fn new(model: &'a Model) -> Self {
+        let signature = signature(model);
+        let mut degree_offset = 0;
+        let outputs = model
+            .outputs
+            .iter()
+            .map(|o| {
+                let implication = last_writer_implication(model, o, &model.outputs);
+                let plan = output_plan(o, degree_offset, implication);
+                degree_offset += o.var.terms.len() as u32;
+                plan
+            })
+            .collect();
+        let table = Table {
+            signature,
+            memberships: Vec::new(),
+            program: Vec::new(),
+            rules: Vec::new(),
+            conclusions: Vec::new(),
+            hedges: Vec::new(),
+            blocks: Vec::new(),
+            outputs,
+            orphans: Vec::new(),
+            output_conclusions: vec![Vec::new(); model.outputs.len()],
+            sizes: Sizes::default(),
+            info: SideTables {
+                name: model.name.clone(),
+                term_names: model
+                    .outputs
+                    .iter()
+                    .map(|o| o.var.terms.iter().map(|t| t.name.clone()).collect())
+                    .collect(),
+                ..SideTables::default()
+            },
+        };
+        Compiler {
+            model,
+            table,
+            slots: HashMap::new(),
+            depth: 0,
+            max_depth: 0,
+        }
+    }
+
+    fn block(&mut self, index: usize, block: &crate::model::BlockModel) {
+        let memberships_start = self.table.memberships.len() as u32;
+        let rules_start = self.table.rules.len() as u32;
+        for rule in &block.rules {
+            let program_start = self.table.program.len() as u32;
+            self.depth = 0;
+            self.condition(&rule.antecedent);
+            let conclusions_start = self.table.conclusions.len() as u32;
+            for c in &rule.conclusions {
+                let hedges_start = self.table.hedges.len() as u32;
+                self.table.hedges.extend(c.hedges.iter().rev());
+                let plan = &self.table.outputs[c.output];
+                let id = self.table.conclusions.len() as u32;
+                self.table.output_conclusions[c.output].push(id);
+                self.table.conclusions.push(ConclusionEntry {
+                    output: c.output as u32,
+                    degree_slot: plan.degree_offset + c.term as u32,
+                    term: c.term as u32,
+                    hedges: hedges_start..self.table.hedges.len() as u32,
+                });
+            }
+            self.table.rules.push(RuleEntry {
+                program: program_start..self.table.program.len() as u32,
+                conclusions: conclusions_start..self.table.conclusions.len() as u32,
+                weight: rule.weight,
+            });
+            self.table.info.rule_labels.push(rule.label.clone());
+            self.table.info.rule_spans.push(rule.span);
+            self.table.info.rule_blocks.push(index as u32);
+        }
+        let finishes = (0..self.model.outputs.len() as u32)
+            .filter(|&o| last_writer(self.model, o as usize) == Some(index))
+            .collect();
+        self.table.blocks.push(BlockEntry {
+            and: block.and,
+            or: block.or,
+            implication: block.implication,
+            activation: block.activation,
+            rules: rules_start..self.table.rules.len() as u32,
+            memberships: memberships_start..self.table.memberships.len() as u32,
+            finishes,
+        });
+    }
+
+    fn push(&mut self, instr: Instr) {
+        match instr {
+            Instr::Load(_) | Instr::One => self.depth += 1,
+            Instr::And(n) | Instr::Or(n) => self.depth -= n as usize - 1,
+            Instr::Hedge(_) => {}
+        }
+        self.max_depth = self.max_depth.max(self.depth);
+        self.table.program.push(instr);
+    }
+
+    fn condition(&mut self, c: &Condition) {
+        match c {
+            Condition::And(ops) | Condition::Or(ops) if ops.is_empty() => self.push(Instr::One),
+            Condition::And(ops) => {
+                ops.iter().for_each(|o| self.condition(o));
+                self.push(Instr::And(ops.len() as u32));
+            }
+            Condition::Or(ops) => {
+                ops.iter().for_each(|o| self.condition(o));
+                self.push(Instr::Or(ops.len() as u32));
+            }
+            Condition::Prop { var, term, hedges } => {
+                match term {
+                    Some(t) => {
+                        let id = self.membership(*var, *t);
+                        self.push(Instr::Load(id));
+                    }
+                    None => self.push(Instr::One),
+                }
+                for h in hedges.iter().rev() {
+                    self.push(Instr::Hedge(*h));
+                }
+            }
+        }
+    }
+
+    fn membership(&mut self, var: VarRef, term: usize) -> MembershipId {
+        if let Some(id) = self.slots.get(&(var, term)) {
+            return *id;
+        }
+        let n_inputs = self.model.inputs.len();
+        let (value, shape) = match var {
+            VarRef::Input(i) => (i, self.model.inputs[i].terms[term].shape.clone()),
+            VarRef::Output(o) => (n_inputs + o, self.model.outputs[o].var.terms[term].shape.clone()),
+        };
+        let id = MembershipId(self.table.memberships.len() as u32);
+        self.table.memberships.push(MembershipSlot {
+            value: ValueId(value as u32),
+            shape,
+        });
+        self.slots.insert((var, term), id);
+        id
+    }
+
+    fn finish(mut self) -> Table {
+        let t = &mut self.table;
+        t.orphans = (0..self.model.outputs.len())
+            .filter(|&o| last_writer(self.model, o).is_none())
+            .map(|o| o as u32)
+            .collect();
+        t.sizes = Sizes {
+            stack: self.max_depth.max(1),
+            degrees: t.outputs.iter().map(|o| o.terms.len()).sum(),
+            curve: t.outputs.iter().filter_map(|o| o.grid.as_ref()).map(|g| g.xs.len()).max().unwrap_or(0),
+            breaks: t.outputs.iter().filter_map(|o| o.pieces.as_ref().map(|p| max_breaks(p, o.terms.len()))).max().unwrap_or(0),
+            segments: 0,
+        };
+        t.sizes.segments = t
+            .outputs
+            .iter()
+            .filter_map(|o| o.pieces.as_ref())
+            .map(|p| (p.knots.len() - 1) * (t.sizes.breaks + 1))
+            .max()
+            .unwrap_or(0);
+        self.table
+    }
+}
+
+fn signature(model: &Model) -> Signature {
+    let port = |v: &crate::model::VarModel, default: f64| Port {
+        name: v.name.clone(),
+        unit: v.unit.clone(),
+        min: v.min,
+        max: v.max,
+        default,
+    };
+    Signature {
+        inputs: model.inputs.iter().map(|v| port(v, f64::NAN)).collect(),
+        outputs: model.outputs.iter().map(|o| port(&o.var, o.no_fire.value)).collect(),
+    }
+}
+
+fn last_writer(model: &Model, output: usize) -> Option<usize> {
+    model
+        .blocks
+        .iter()
+        .rposition(|b| b.rules.iter().any(|r| r.conclusions.iter().any(|c| c.output == output)))
+}
+
+fn last_writer_implication(model: &Model, output: &OutputModel, outputs: &[OutputModel]) -> TNorm {
+    let index = outputs.iter().position(|o| std::ptr::eq(o, output)).unwrap_or(0);
+    last_writer(model, index).map_or(TNorm::Minimum, |b| model.blocks[b].implication)
+}
+
+fn output_plan(o: &OutputModel, degree_offset: u32, implication: TNorm) -> OutputPlan {
+    let terms: Vec<Shape> = o.var.terms.iter().map(|t| t.shape.clone()).collect();
+    let (min, max) = (o.var.min, o.var.max);
+    let (grid, pieces) = match o.defuzz {
+        Defuzz::Integral { scheme: Scheme::Exact, .. } => (None, Some(pieces(&terms, min, max))),
+        Defuzz::Integral { scheme, .. } => (Some(grid(&terms, min, max, scheme)), None),
+        _ => (None, None),
+    };
+    let combine = match o.defuzz {
+        Defuzz::Integral { .. } => o.aggregation.unwrap_or(SNorm::Maximum),
+        _ => o.aggregation.unwrap_or(SNorm::Sum),
+    };
+    OutputPlan {
+        defuzz: infer_weighted(o.defuzz, &terms),
+        combine,
+        implication,
+        terms,
+        degree_offset,
+        min,
+        max,
+        no_fire: o.no_fire,
+        clamp: o.clamp,
+        grid,
+        pieces,
+    }
+}
+
+/// A weighted defuzzifier over monotonic terms is Tsukamoto's.
+fn infer_weighted(d: Defuzz, terms: &[Shape]) -> Defuzz {
+    let tsukamoto = !terms.is_empty() && terms.iter().all(|t| t.kind.is_monotonic());
+    match d {
+        Defuzz::WeightedAverage(WeightedKind::TakagiSugeno) if tsukamoto => Defuzz::WeightedAverage(WeightedKind::Tsukamoto),
+        Defuzz::WeightedSum(WeightedKind::TakagiSugeno) if tsukamoto => Defuzz::WeightedSum(WeightedKind::Tsukamoto),
+        other => other,
+    }
+}
+
+fn grid(terms: &[Shape], min: f64, max: f64, scheme: Scheme) -> Grid {
+    let xs: Vec<f64> = match scheme {
+        Scheme::Midpoint(n) => {
+            let dx = (max - min) / n as f64;
+            (0..n).map(|i| min + (i as f64 + 0.5) * dx).collect()
+        }
+        Scheme::Endpoint(n) => {
+            let dx = (max - min) / (n - 1) as f64;
+            (0..n).map(|i| min + i as f64 * dx).collect()
+        }
+        Scheme::Exact => Vec::new(),
+    };
+    let memberships = terms
+        .iter()
+        .flat_map(|t| xs.iter().map(move |&x| t.membership(x, &[])))
+        .collect();
+    Grid { xs, memberships }
+}
+
+fn pieces(terms: &[Shape], min: f64, max: f64) -> Pieces {
+    let mut knots: Vec<f64> = vec![min, max];
+    knots.extend(terms.iter().flat_map(|t| t.kind.knots()).filter(|&k| k > min && k < max));
+    knots.sort_by(f64::total_cmp);
+    knots.dedup();
+    let mut lines = Vec::with_capacity((knots.len() - 1) * terms.len());
+    for w in knots.windows(2) {
+        let (a, b) = (w[0], w[1]);
+        for t in terms {
+            // Each term is linear inside the interval: sample two interior
+            // points and extend to the ends, which also gives the one-sided
+            // limits at a jump (rectangle, binary).
+            let v1 = t.membership(a + (b - a) / 3.0, &[]);
+            let v2 = t.membership(a + 2.0 * (b - a) / 3.0, &[]);
+            let clip = |v: f64| v.clamp(0.0, t.height);
+            lines.push((clip(2.0 * v1 - v2), clip(2.0 * v2 - v1)));
+        }
+    }
+    Pieces { knots, lines }
+}
+
+/// Most break points one interval can need: a clip crossing per active term
+/// and up to four crossings per pair of activated terms.
+fn max_breaks(p: &Pieces, terms: usize) -> usize {
+    let active = p
+        .lines
+        .chunks(terms.max(1))
+        .map(|c| c.iter().filter(|(l, r)| *l > 0.0 || *r > 0.0).count())
+        .max()
+        .unwrap_or(0);
+    active + 2 * active * active.saturating_sub(1)
+}

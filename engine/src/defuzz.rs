@@ -1,0 +1,326 @@
+//! Defuzzifiers: integral methods on a precomputed grid or exactly on
+//! piecewise-linear pieces, and the weighted methods of Takagi-Sugeno and
+//! Tsukamoto outputs. A result of NaN means "no rule fired".
+
+use crate::model::{IntegralMethod, WeightedKind};
+use crate::ops::{SNorm, TNorm};
+use crate::table::{Grid, OutputPlan, Pieces};
+
+/// Reusable buffers for the integral methods.
+#[derive(Debug, Clone)]
+pub(crate) struct Work {
+    curve: Vec<f64>,
+    breaks: Vec<f64>,
+    segments: Vec<Segment>,
+    active: Vec<Activated>,
+}
+
+impl Work {
+    pub(crate) fn new(curve: usize, breaks: usize, segments: usize, terms: usize) -> Self {
+        Work {
+            curve: vec![0.0; curve],
+            breaks: Vec::with_capacity(breaks),
+            segments: Vec::with_capacity(segments),
+            active: Vec::with_capacity(terms),
+        }
+    }
+}
+
+/// A linear stretch of the aggregated set: (x, y) at both ends.
+#[derive(Debug, Clone, Copy)]
+struct Segment {
+    xa: f64,
+    xb: f64,
+    ya: f64,
+    yb: f64,
+}
+
+/// A term's line on one interval, with its activation degree.
+#[derive(Debug, Clone, Copy)]
+struct Activated {
+    degree: f64,
+    left: f64,
+    right: f64,
+}
+
+/// Defuzzifies an integral output from its (term, degree) activations.
+pub(crate) fn integral(
+    plan: &OutputPlan,
+    method: IntegralMethod,
+    activations: impl Iterator<Item = (usize, f64)> + Clone,
+    work: &mut Work,
+) -> f64 {
+    match (&plan.grid, &plan.pieces) {
+        (Some(grid), _) => {
+            let n = grid.xs.len();
+            let curve = &mut work.curve[..n];
+            sample_curve(grid, plan.implication, plan.combine, activations, curve);
+            grid_statistic(method, &grid.xs, curve)
+        }
+        (None, Some(pieces)) => exact(plan, pieces, method, activations, work),
+        (None, None) => f64::NAN,
+    }
+}
+
+#[inline]
+fn max(a: f64, b: f64) -> f64 {
+    if a > b {
+        a
+    } else {
+        b
+    }
+}
+
+#[inline]
+fn min(a: f64, b: f64) -> f64 {
+    if a < b {
+        a
+    } else {
+        b
+    }
+}
+
+/// The aggregated set on the grid: `curve[i] = A_t I(d_t, mu_t(x_i))`.
+fn sample_curve(grid: &Grid, implication: TNorm, combine: SNorm, activations: impl Iterator<Item = (usize, f64)>, curve: &mut [f64]) {
+    let n = curve.len();
+    curve.fill(0.0);
+    for (t, d) in activations {
+        if d == 0.0 {
+            continue;
+        }
+        let m = &grid.memberships[t * n..(t + 1) * n];
+        match (implication, combine) {
+            (TNorm::Minimum, SNorm::Maximum) => curve.iter_mut().zip(m).for_each(|(y, &mu)| *y = max(*y, min(d, mu))),
+            (TNorm::Product, SNorm::Maximum) => curve.iter_mut().zip(m).for_each(|(y, &mu)| *y = max(*y, d * mu)),
+            _ => curve.iter_mut().zip(m).for_each(|(y, &mu)| *y = combine.apply(*y, implication.apply(d, mu))),
+        }
+    }
+}
+
+/// fuzzylite's statistics of a sampled set (see pyfuzzylite's defuzzifiers).
+fn grid_statistic(method: IntegralMethod, xs: &[f64], ys: &[f64]) -> f64 {
+    match method {
+        IntegralMethod::Centroid => {
+            let (mut area, mut moment) = (0.0, 0.0);
+            for (&x, &y) in xs.iter().zip(ys) {
+                area += y;
+                moment += x * y;
+            }
+            moment / area
+        }
+        IntegralMethod::Bisector => grid_bisector(xs, ys),
+        _ => grid_maximum(method, xs, ys),
+    }
+}
+
+/// The sample(s) where the cumulative area is closest to half, averaged.
+fn grid_bisector(xs: &[f64], ys: &[f64]) -> f64 {
+    let total: f64 = ys.iter().sum();
+    if !(total > 0.0) {
+        return f64::NAN;
+    }
+    let mut best = f64::INFINITY;
+    let (mut sum_x, mut count, mut cumulative) = (0.0, 0.0, 0.0);
+    for (&x, &y) in xs.iter().zip(ys) {
+        cumulative += y;
+        let gap = (cumulative / total - 0.5).abs();
+        if gap < best {
+            best = gap;
+            sum_x = x;
+            count = 1.0;
+        } else if gap == best {
+            sum_x += x;
+            count += 1.0;
+        }
+    }
+    sum_x / count
+}
+
+fn grid_maximum(method: IntegralMethod, xs: &[f64], ys: &[f64]) -> f64 {
+    let top = ys.iter().copied().fold(0.0, max);
+    if !(top > 0.0) {
+        return f64::NAN;
+    }
+    let mut at_top = xs.iter().zip(ys).filter(|(_, &y)| y == top).map(|(&x, _)| x);
+    match method {
+        IntegralMethod::SmallestOfMaximum => at_top.next().unwrap_or(f64::NAN),
+        IntegralMethod::LargestOfMaximum => at_top.last().unwrap_or(f64::NAN),
+        _ => {
+            let (sum, count) = at_top.fold((0.0, 0.0), |(s, c), x| (s + x, c + 1.0));
+            sum / count
+        }
+    }
+}
+
+/// Exact integration over the piecewise-linear aggregated set.
+fn exact(plan: &OutputPlan, pieces: &Pieces, method: IntegralMethod, activations: impl Iterator<Item = (usize, f64)> + Clone, work: &mut Work) -> f64 {
+    let terms = plan.terms.len();
+    let centroid_only = method == IntegralMethod::Centroid;
+    let (mut area, mut moment) = (0.0, 0.0);
+    work.segments.clear();
+    for (j, w) in pieces.knots.windows(2).enumerate() {
+        let (xa, xb) = (w[0], w[1]);
+        let lines = &pieces.lines[j * terms..(j + 1) * terms];
+        work.active.clear();
+        for (t, d) in activations.clone() {
+            let (left, right) = lines[t];
+            if d > 0.0 && (left > 0.0 || right > 0.0) {
+                work.active.push(Activated { degree: d, left, right });
+            }
+        }
+        if work.active.is_empty() {
+            continue;
+        }
+        interval_breaks(&work.active, plan.implication, plan.combine, &mut work.breaks);
+        let mut u0 = 0.0;
+        let mut y0 = aggregate_at(&work.active, plan.implication, plan.combine, 0.0);
+        for k in 0..=work.breaks.len() {
+            let u1 = work.breaks.get(k).copied().unwrap_or(1.0);
+            let y1 = aggregate_at(&work.active, plan.implication, plan.combine, u1);
+            let (x0, x1) = (xa + (xb - xa) * u0, xa + (xb - xa) * u1);
+            let h = x1 - x0;
+            area += 0.5 * (y0 + y1) * h;
+            moment += h * (x0 * (2.0 * y0 + y1) + x1 * (y0 + 2.0 * y1)) / 6.0;
+            if !centroid_only {
+                work.segments.push(Segment { xa: x0, xb: x1, ya: y0, yb: y1 });
+            }
+            u0 = u1;
+            y0 = y1;
+        }
+    }
+    match method {
+        IntegralMethod::Centroid => moment / area,
+        IntegralMethod::Bisector => exact_bisector(&work.segments, area),
+        _ => exact_maximum(method, &work.segments),
+    }
+}
+
+/// The activated term's value at fraction `u` of the interval.
+#[inline]
+fn activated_at(a: &Activated, implication: TNorm, u: f64) -> f64 {
+    let line = a.left + (a.right - a.left) * u;
+    match implication {
+        TNorm::Product => a.degree * line,
+        _ => min(a.degree, line),
+    }
+}
+
+#[inline]
+fn aggregate_at(active: &[Activated], implication: TNorm, combine: SNorm, u: f64) -> f64 {
+    active.iter().fold(0.0, |y, a| match combine {
+        SNorm::Sum => y + activated_at(a, implication, u),
+        _ => max(y, activated_at(a, implication, u)),
+    })
+}
+
+/// Where inside (0, 1) the aggregated set may change slope: clip crossings,
+/// and (for max) crossings between the linear pieces of any two terms.
+fn interval_breaks(active: &[Activated], implication: TNorm, combine: SNorm, breaks: &mut Vec<f64>) {
+    breaks.clear();
+    let mut add = |u: f64| {
+        if u > 0.0 && u < 1.0 {
+            breaks.push(u);
+        }
+    };
+    // Each activated term as linear pieces p + q u.
+    let pieces = |a: &Activated| -> [(f64, f64); 2] {
+        match implication {
+            TNorm::Product => [(a.degree * a.left, a.degree * (a.right - a.left)); 2],
+            _ => [(a.left, a.right - a.left), (a.degree, 0.0)],
+        }
+    };
+    for a in active {
+        if implication != TNorm::Product && a.right != a.left {
+            add((a.degree - a.left) / (a.right - a.left));
+        }
+    }
+    if combine == SNorm::Maximum {
+        for (i, a) in active.iter().enumerate() {
+            for b in &active[i + 1..] {
+                for (p1, q1) in pieces(a) {
+                    for (p2, q2) in pieces(b) {
+                        if q1 != q2 {
+                            add((p2 - p1) / (q1 - q2));
+                        }
+                    }
+                }
+            }
+        }
+    }
+    breaks.sort_unstable_by(f64::total_cmp);
+    breaks.dedup();
+}
+
+fn exact_bisector(segments: &[Segment], area: f64) -> f64 {
+    if !(area > 0.0) {
+        return f64::NAN;
+    }
+    let mut remaining = 0.5 * area;
+    for s in segments {
+        let h = s.xb - s.xa;
+        let a = 0.5 * (s.ya + s.yb) * h;
+        if a >= remaining && a > 0.0 {
+            // Solve ya s + (yb - ya) / (2h) s^2 = remaining for s in [0, h].
+            let k = (s.yb - s.ya) / (2.0 * h);
+            let root = (s.ya * s.ya + 4.0 * k * remaining).max(0.0).sqrt();
+            return s.xa + 2.0 * remaining / (s.ya + root);
+        }
+        remaining -= a;
+    }
+    segments.last().map_or(f64::NAN, |s| s.xb)
+}
+
+fn exact_maximum(method: IntegralMethod, segments: &[Segment]) -> f64 {
+    let top = segments.iter().fold(0.0, |m, s| max(m, max(s.ya, s.yb)));
+    if !(top > 0.0) {
+        return f64::NAN;
+    }
+    let tol = 1e-12 * top.max(1.0);
+    let near = |y: f64| (y - top).abs() <= tol;
+    let points = segments.iter().flat_map(|s| [(s.xa, s.ya), (s.xb, s.yb)]).filter(|&(_, y)| near(y));
+    let smallest = points.clone().map(|p| p.0).fold(f64::INFINITY, min);
+    let largest = points.map(|p| p.0).fold(f64::NEG_INFINITY, max);
+    match method {
+        IntegralMethod::SmallestOfMaximum => smallest,
+        IntegralMethod::LargestOfMaximum => largest,
+        _ => {
+            let (len, weighted) = segments
+                .iter()
+                .filter(|s| near(s.ya) && near(s.yb))
+                .fold((0.0, 0.0), |(l, w), s| (l + (s.xb - s.xa), w + (s.xb - s.xa) * 0.5 * (s.xa + s.xb)));
+            if len > 0.0 {
+                weighted / len
+            } else {
+                0.5 * (smallest + largest)
+            }
+        }
+    }
+}
+
+/// Weighted average or sum over terms with a positive degree.
+pub(crate) fn weighted(plan: &OutputPlan, kind: WeightedKind, degrees: &[f64], inputs: &[f64], average: bool) -> f64 {
+    let (mut sum_wz, mut sum_w) = (0.0, 0.0);
+    for (shape, &w) in plan.terms.iter().zip(degrees) {
+        if w <= 0.0 {
+            continue;
+        }
+        let z = match kind {
+            WeightedKind::TakagiSugeno => shape.kind.membership(w, inputs),
+            WeightedKind::Tsukamoto => shape.kind.tsukamoto(w),
+        };
+        sum_wz += w * z;
+        sum_w += w;
+    }
+    if sum_w == 0.0 {
+        f64::NAN
+    } else if average {
+        sum_wz / sum_w
+    } else {
+        sum_wz
+    }
+}
+
+/// The aggregated set's membership at one point, for traces and plots.
+pub(crate) fn aggregated_membership(plan: &OutputPlan, x: f64, activations: impl Iterator<Item = (usize, f64)>) -> f64 {
+    activations.fold(0.0, |y, (t, d)| plan.combine.apply(y, plan.implication.apply(d, plan.terms[t].membership(x, &[]))))
+}

@@ -1,0 +1,57 @@
+//! The fuzzy rule engine: checked model, flat table, allocation-free evaluator.
+//!
+//! Pipeline: [`flexnav_grammar::parse`] gives an AST; [`check()`] resolves it
+//! into a [`Model`] (collecting every diagnostic); [`compile()`] lowers the
+//! model into an immutable [`Table`]; [`Table::eval`] runs the table on one
+//! input vector with a caller-owned [`Scratch`]. [`compile_source`] does all
+//! of it for a source text. The engine does no I/O.
+#![deny(missing_docs)]
+
+mod check;
+mod compile;
+mod defuzz;
+mod eval;
+pub mod model;
+pub mod ops;
+pub mod shape;
+mod surface;
+mod table;
+mod trace;
+
+pub use check::{check, Checked};
+pub use compile::compile;
+pub use eval::{EvalError, Scratch};
+pub use model::Model;
+pub use surface::{surface, Surface, SurfaceSpec};
+pub use table::{describe_defuzz, Port, RuleId, Signature, Table};
+pub use trace::{OutputTrace, RuleTrace, Trace};
+
+use flexnav_grammar::{has_errors, Diagnostic};
+
+/// A source text compiled: the table and the warnings that came with it.
+#[derive(Debug, Clone)]
+pub struct Compiled {
+    /// The table.
+    pub table: Table,
+    /// Warnings (never errors).
+    pub warnings: Vec<Diagnostic>,
+}
+
+/// Parses, checks and compiles a `.fuzz` text. On failure, every diagnostic
+/// (errors and warnings, in source order).
+pub fn compile_source(source: &str) -> Result<Compiled, Vec<Diagnostic>> {
+    let file = flexnav_grammar::parse(source)?;
+    compile_file(&file)
+}
+
+/// Checks and compiles a parsed file.
+pub fn compile_file(file: &flexnav_grammar::ast::File) -> Result<Compiled, Vec<Diagnostic>> {
+    let checked = check(file);
+    match checked.model {
+        Some(model) if !has_errors(&checked.diagnostics) => Ok(Compiled {
+            table: compile(&model),
+            warnings: checked.diagnostics,
+        }),
+        _ => Err(checked.diagnostics),
+    }
+}

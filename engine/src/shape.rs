@@ -1,0 +1,493 @@
+//! Membership shapes: construction from checked parameters, evaluation, and
+//! the knots of the piecewise-linear ones (for exact integration).
+//!
+//! Formulas follow fuzzylite so that imported models give fuzzylite's numbers.
+
+use std::f64::consts::PI;
+
+/// A membership function with its parameters, scaled by `height`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Shape {
+    /// The function.
+    pub kind: ShapeKind,
+    /// Multiplies the membership (1 unless written otherwise).
+    pub height: f64,
+}
+
+/// The membership functions of the language.
+#[derive(Debug, Clone, PartialEq)]
+#[allow(missing_docs)]
+pub enum ShapeKind {
+    Triangle { a: f64, b: f64, c: f64 },
+    Trapezoid { a: f64, b: f64, c: f64, d: f64 },
+    /// Left or right shoulder: 0 at `start`, 1 at `end` (either order).
+    Ramp { start: f64, end: f64 },
+    Rectangle { start: f64, end: f64 },
+    Gaussian { mean: f64, sd: f64 },
+    GaussianProduct { mean_a: f64, sd_a: f64, mean_b: f64, sd_b: f64 },
+    Bell { center: f64, width: f64, slope: f64 },
+    Sigmoid { inflection: f64, slope: f64 },
+    SigmoidDifference { left: f64, rising: f64, falling: f64, right: f64 },
+    SigmoidProduct { left: f64, rising: f64, falling: f64, right: f64 },
+    PiShape { bottom_left: f64, top_left: f64, top_right: f64, bottom_right: f64 },
+    SShape { start: f64, end: f64 },
+    ZShape { start: f64, end: f64 },
+    Cosine { center: f64, width: f64 },
+    Spike { center: f64, width: f64 },
+    Concave { inflection: f64, end: f64 },
+    Binary { start: f64, direction: f64 },
+    /// Points sorted by x; linear in between, constant outside.
+    Discrete { xs: Vec<f64>, ys: Vec<f64> },
+    SemiEllipse { start: f64, end: f64 },
+    /// Takagi-Sugeno constant consequent.
+    Constant { value: f64 },
+    /// Takagi-Sugeno linear consequent: `sum(coefficients[i] * input[i]) + constant`.
+    Linear { coefficients: Vec<f64>, constant: f64 },
+}
+
+/// How a shape's parameters are written, for the checker's messages.
+#[derive(Debug, Clone, Copy)]
+pub struct ShapeSpec {
+    /// The name in `.fuzz`.
+    pub name: &'static str,
+    /// The parameter names, in order (empty for variadic shapes).
+    pub params: &'static [&'static str],
+}
+
+/// Every shape name the language accepts, with its parameters.
+pub const SHAPES: &[ShapeSpec] = &[
+    spec("triangle", &["a", "b", "c"]),
+    spec("trapezoid", &["a", "b", "c", "d"]),
+    spec("ramp", &["start", "end"]),
+    spec("rectangle", &["start", "end"]),
+    spec("gaussian", &["mean", "sd"]),
+    spec("gaussian_product", &["mean_a", "sd_a", "mean_b", "sd_b"]),
+    spec("bell", &["center", "width", "slope"]),
+    spec("sigmoid", &["inflection", "slope"]),
+    spec("sigmoid_difference", &["left", "rising", "falling", "right"]),
+    spec("sigmoid_product", &["left", "rising", "falling", "right"]),
+    spec("pi", &["bottom_left", "top_left", "top_right", "bottom_right"]),
+    spec("s", &["start", "end"]),
+    spec("z", &["start", "end"]),
+    spec("cosine", &["center", "width"]),
+    spec("spike", &["center", "width"]),
+    spec("concave", &["inflection", "end"]),
+    spec("binary", &["start", "direction"]),
+    spec("discrete", &[]),
+    spec("semi_ellipse", &["start", "end"]),
+    spec("constant", &["value"]),
+    spec("linear", &[]),
+];
+
+const fn spec(name: &'static str, params: &'static [&'static str]) -> ShapeSpec {
+    ShapeSpec { name, params }
+}
+
+/// Looks a shape up by name.
+pub fn find_spec(name: &str) -> Option<&'static ShapeSpec> {
+    SHAPES.iter().find(|s| s.name == name)
+}
+
+impl ShapeKind {
+    /// Builds a shape from a name and numeric parameters whose count the
+    /// checker has already verified against [`SHAPES`]. `points` is for `discrete`.
+    pub fn build(name: &str, p: &[f64], points: &[(f64, f64)]) -> Option<ShapeKind> {
+        use ShapeKind as S;
+        Some(match (name, p) {
+            ("triangle", &[a, b, c]) => S::Triangle { a, b, c },
+            ("trapezoid", &[a, b, c, d]) => S::Trapezoid { a, b, c, d },
+            ("ramp", &[start, end]) => S::Ramp { start, end },
+            ("rectangle", &[start, end]) => S::Rectangle { start, end },
+            ("gaussian", &[mean, sd]) => S::Gaussian { mean, sd },
+            ("gaussian_product", &[mean_a, sd_a, mean_b, sd_b]) => S::GaussianProduct {
+                mean_a,
+                sd_a,
+                mean_b,
+                sd_b,
+            },
+            ("bell", &[center, width, slope]) => S::Bell { center, width, slope },
+            ("sigmoid", &[inflection, slope]) => S::Sigmoid { inflection, slope },
+            ("sigmoid_difference", &[left, rising, falling, right]) => S::SigmoidDifference {
+                left,
+                rising,
+                falling,
+                right,
+            },
+            ("sigmoid_product", &[left, rising, falling, right]) => S::SigmoidProduct {
+                left,
+                rising,
+                falling,
+                right,
+            },
+            ("pi", &[bottom_left, top_left, top_right, bottom_right]) => S::PiShape {
+                bottom_left,
+                top_left,
+                top_right,
+                bottom_right,
+            },
+            ("s", &[start, end]) => S::SShape { start, end },
+            ("z", &[start, end]) => S::ZShape { start, end },
+            ("cosine", &[center, width]) => S::Cosine { center, width },
+            ("spike", &[center, width]) => S::Spike { center, width },
+            ("concave", &[inflection, end]) => S::Concave { inflection, end },
+            ("binary", &[start, direction]) => S::Binary { start, direction },
+            ("semi_ellipse", &[start, end]) => S::SemiEllipse { start, end },
+            ("constant", &[value]) => S::Constant { value },
+            ("discrete", []) if !points.is_empty() => S::Discrete {
+                xs: points.iter().map(|p| p.0).collect(),
+                ys: points.iter().map(|p| p.1).collect(),
+            },
+            ("linear", [coefficients @ .., constant]) => S::Linear {
+                coefficients: coefficients.to_vec(),
+                constant: *constant,
+            },
+            _ => return None,
+        })
+    }
+
+    /// Whether this is a Takagi-Sugeno consequent (its value is not a fuzzy set).
+    pub fn is_takagi_sugeno(&self) -> bool {
+        matches!(self, ShapeKind::Constant { .. } | ShapeKind::Linear { .. })
+    }
+
+    /// Whether the membership is piecewise linear, so it can be integrated exactly.
+    pub fn is_piecewise_linear(&self) -> bool {
+        use ShapeKind as S;
+        matches!(
+            self,
+            S::Triangle { .. }
+                | S::Trapezoid { .. }
+                | S::Ramp { .. }
+                | S::Rectangle { .. }
+                | S::Binary { .. }
+                | S::Discrete { .. }
+        )
+    }
+
+    /// Whether the membership is monotonic (a Tsukamoto consequent).
+    pub fn is_monotonic(&self) -> bool {
+        use ShapeKind as S;
+        matches!(
+            self,
+            S::Ramp { .. } | S::Sigmoid { .. } | S::SShape { .. } | S::ZShape { .. } | S::Concave { .. }
+        )
+    }
+
+    /// The x positions where a piecewise-linear shape changes slope or jumps.
+    pub fn knots(&self) -> Vec<f64> {
+        use ShapeKind as S;
+        match self {
+            S::Triangle { a, b, c } => vec![*a, *b, *c],
+            S::Trapezoid { a, b, c, d } => vec![*a, *b, *c, *d],
+            S::Ramp { start, end } => vec![*start, *end],
+            S::Rectangle { start, end } => vec![*start, *end],
+            S::Binary { start, .. } => vec![*start],
+            S::Discrete { xs, .. } => xs.clone(),
+            _ => Vec::new(),
+        }
+    }
+
+    /// Where the shape reaches full membership, for the checker's
+    /// "never fully true inside the range" test. `None` for shapes without one.
+    pub fn core(&self) -> Option<(f64, f64)> {
+        use ShapeKind as S;
+        match self {
+            S::Triangle { b, .. } => Some((*b, *b)),
+            S::Trapezoid { b, c, .. } => Some((*b, *c)),
+            S::Rectangle { start, end } => Some((*start, *end)),
+            S::Gaussian { mean, .. } | S::Bell { center: mean, .. } => Some((*mean, *mean)),
+            S::Cosine { center, .. } | S::Spike { center, .. } => Some((*center, *center)),
+            S::PiShape {
+                top_left, top_right, ..
+            } => Some((*top_left, *top_right)),
+            _ => None,
+        }
+    }
+
+    /// Membership of `x`, before height; `inputs` feeds `linear` terms.
+    pub fn membership(&self, x: f64, inputs: &[f64]) -> f64 {
+        use ShapeKind as S;
+        if x.is_nan() {
+            return f64::NAN;
+        }
+        match *self {
+            S::Triangle { a, b, c } => triangle(x, a, b, c),
+            S::Trapezoid { a, b, c, d } => trapezoid(x, a, b, c, d),
+            S::Ramp { start, end } => ramp(x, start, end),
+            S::Rectangle { start, end } => f64::from(u8::from(start <= x && x <= end)),
+            S::Gaussian { mean, sd } => gaussian(x, mean, sd),
+            S::GaussianProduct {
+                mean_a,
+                sd_a,
+                mean_b,
+                sd_b,
+            } => {
+                let a = if x < mean_a { gaussian(x, mean_a, sd_a) } else { 1.0 };
+                let b = if x > mean_b { gaussian(x, mean_b, sd_b) } else { 1.0 };
+                a * b
+            }
+            S::Bell {
+                center,
+                width,
+                slope,
+            } => 1.0 / (1.0 + ((x - center) / width).abs().powf(2.0 * slope)),
+            S::Sigmoid { inflection, slope } => sigmoid(x, inflection, slope),
+            S::SigmoidDifference {
+                left,
+                rising,
+                falling,
+                right,
+            } => (sigmoid(x, left, rising) - sigmoid(x, right, falling)).abs(),
+            S::SigmoidProduct {
+                left,
+                rising,
+                falling,
+                right,
+            } => sigmoid(x, left, rising) * sigmoid(x, right, falling),
+            S::PiShape {
+                bottom_left,
+                top_left,
+                top_right,
+                bottom_right,
+            } => s_shape(x, bottom_left, top_left) * (1.0 - s_shape(x, top_right, bottom_right)),
+            S::SShape { start, end } => s_shape(x, start, end),
+            S::ZShape { start, end } => 1.0 - s_shape(x, start, end),
+            S::Cosine { center, width } => cosine(x, center, width),
+            S::Spike { center, width } => (-(10.0 / width * (x - center)).abs()).exp(),
+            S::Concave { inflection, end } => concave(x, inflection, end),
+            S::Binary { start, direction } => binary(x, start, direction),
+            S::Discrete { ref xs, ref ys } => discrete(x, xs, ys),
+            S::SemiEllipse { start, end } => semi_ellipse(x, start, end),
+            S::Constant { value } => value,
+            S::Linear {
+                ref coefficients,
+                constant,
+            } => coefficients.iter().zip(inputs).map(|(c, v)| c * v).sum::<f64>() + constant,
+        }
+    }
+
+    /// The x at which a monotonic shape reaches membership `y` (Tsukamoto).
+    pub fn tsukamoto(&self, y: f64) -> f64 {
+        use ShapeKind as S;
+        match *self {
+            S::Ramp { start, end } => start + (end - start) * y,
+            S::Sigmoid { inflection, slope } => inflection + ((1.0 / y - 1.0).ln() / -slope),
+            S::SShape { start, end } => {
+                if y <= 0.5 {
+                    start + (0.5 * y).sqrt() * (end - start)
+                } else {
+                    end - (0.5 * (1.0 - y)).sqrt() * (end - start)
+                }
+            }
+            S::ZShape { start, end } => S::SShape { start, end }.tsukamoto(1.0 - y),
+            S::Concave { inflection, end } => {
+                if inflection <= end {
+                    2.0 * end - inflection - (end - inflection) / y
+                } else {
+                    (inflection - end) / y - inflection + 2.0 * end
+                }
+            }
+            _ => f64::NAN,
+        }
+    }
+}
+
+impl Shape {
+    /// Membership of `x` including height.
+    #[inline]
+    pub fn membership(&self, x: f64, inputs: &[f64]) -> f64 {
+        self.height * self.kind.membership(x, inputs)
+    }
+}
+
+fn triangle(x: f64, a: f64, b: f64, c: f64) -> f64 {
+    if x < a || x > c {
+        0.0
+    } else if x == b {
+        1.0
+    } else if x < b {
+        (x - a) / (b - a)
+    } else {
+        (c - x) / (c - b)
+    }
+}
+
+fn trapezoid(x: f64, a: f64, b: f64, c: f64, d: f64) -> f64 {
+    if x < a || x > d {
+        0.0
+    } else if x < b {
+        if a == f64::NEG_INFINITY {
+            1.0
+        } else {
+            (x - a) / (b - a)
+        }
+    } else if x <= c {
+        1.0
+    } else if x < d {
+        if d == f64::INFINITY {
+            1.0
+        } else {
+            (d - x) / (d - c)
+        }
+    } else if d < f64::INFINITY {
+        0.0
+    } else {
+        1.0
+    }
+}
+
+fn ramp(x: f64, start: f64, end: f64) -> f64 {
+    if start == end {
+        0.0
+    } else if start < end {
+        if x <= start {
+            0.0
+        } else if x >= end {
+            1.0
+        } else {
+            (x - start) / (end - start)
+        }
+    } else if x >= start {
+        0.0
+    } else if x <= end {
+        1.0
+    } else {
+        (start - x) / (start - end)
+    }
+}
+
+fn gaussian(x: f64, mean: f64, sd: f64) -> f64 {
+    (-((x - mean) * (x - mean)) / (2.0 * sd * sd)).exp()
+}
+
+fn sigmoid(x: f64, inflection: f64, slope: f64) -> f64 {
+    1.0 / (1.0 + (-slope * (x - inflection)).exp())
+}
+
+fn s_shape(x: f64, start: f64, end: f64) -> f64 {
+    if x <= start {
+        0.0
+    } else if x <= 0.5 * (start + end) {
+        let t = (x - start) / (end - start);
+        2.0 * t * t
+    } else if x < end {
+        let t = (x - end) / (end - start);
+        1.0 - 2.0 * t * t
+    } else {
+        1.0
+    }
+}
+
+fn cosine(x: f64, center: f64, width: f64) -> f64 {
+    if x < center - 0.5 * width || x > center + 0.5 * width {
+        0.0
+    } else {
+        0.5 * (1.0 + (2.0 / width * PI * (x - center)).cos())
+    }
+}
+
+fn concave(x: f64, inflection: f64, end: f64) -> f64 {
+    if inflection <= end {
+        if x < end {
+            (end - inflection) / (2.0 * end - inflection - x)
+        } else {
+            1.0
+        }
+    } else if x > end {
+        (inflection - end) / (inflection - 2.0 * end + x)
+    } else {
+        1.0
+    }
+}
+
+fn binary(x: f64, start: f64, direction: f64) -> f64 {
+    let on = if direction > start {
+        x >= start
+    } else {
+        x <= start
+    };
+    f64::from(u8::from(on))
+}
+
+fn discrete(x: f64, xs: &[f64], ys: &[f64]) -> f64 {
+    let n = xs.len();
+    if x <= xs[0] {
+        return ys[0];
+    }
+    if x >= xs[n - 1] {
+        return ys[n - 1];
+    }
+    let upper = xs.partition_point(|&xi| xi <= x);
+    let (x0, x1, y0, y1) = (xs[upper - 1], xs[upper], ys[upper - 1], ys[upper]);
+    if x == x0 {
+        return y0;
+    }
+    y0 + (y1 - y0) * (x - x0) / (x1 - x0)
+}
+
+fn semi_ellipse(x: f64, start: f64, end: f64) -> f64 {
+    if x < start || x > end {
+        return 0.0;
+    }
+    let center = 0.5 * (start + end);
+    let radius = 0.5 * (end - start);
+    let t = (x - center) / radius;
+    (1.0 - t * t).max(0.0).sqrt()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn m(kind: ShapeKind, x: f64) -> f64 {
+        kind.membership(x, &[])
+    }
+
+    #[test]
+    fn piecewise_linear_values_by_hand() {
+        let tri = ShapeKind::Triangle { a: 2.0, b: 8.0, c: 20.0 };
+        assert_eq!(m(tri.clone(), 5.0), 0.5);
+        assert_eq!(m(tri.clone(), 14.0), 0.5);
+        assert_eq!(m(tri.clone(), 8.0), 1.0);
+        assert_eq!(m(tri, 21.0), 0.0);
+        let trap = ShapeKind::Trapezoid { a: 0.0, b: 0.0, c: 2.0, d: 5.0 };
+        assert_eq!(m(trap.clone(), 0.0), 1.0);
+        assert_eq!(m(trap.clone(), 3.5), 0.5);
+        assert_eq!(m(trap, 5.0), 0.0);
+        assert_eq!(m(ShapeKind::Ramp { start: 8.0, end: 20.0 }, 11.0), 0.25);
+        assert_eq!(m(ShapeKind::Ramp { start: 20.0, end: 8.0 }, 11.0), 0.75);
+        let d = ShapeKind::Discrete { xs: vec![0.0, 1.0, 3.0], ys: vec![0.0, 1.0, 0.0] };
+        assert_eq!(m(d.clone(), 2.0), 0.5);
+        assert_eq!(m(d, -1.0), 0.0);
+    }
+
+    #[test]
+    fn smooth_shapes_by_hand() {
+        let g = ShapeKind::Gaussian { mean: 1.0, sd: 2.0 };
+        assert!((m(g, 3.0) - (-0.5f64).exp()).abs() < 1e-15);
+        let s = ShapeKind::SShape { start: 0.0, end: 4.0 };
+        assert_eq!(m(s.clone(), 1.0), 0.125);
+        assert_eq!(m(s, 3.0), 0.875);
+        assert_eq!(m(ShapeKind::Sigmoid { inflection: 1.0, slope: 3.0 }, 1.0), 0.5);
+        assert!((m(ShapeKind::Cosine { center: 0.0, width: 2.0 }, 0.5) - 0.5).abs() < 1e-15);
+        assert_eq!(m(ShapeKind::Bell { center: 0.0, width: 2.0, slope: 1.0 }, 2.0), 0.5);
+        assert!((m(ShapeKind::SemiEllipse { start: 0.0, end: 2.0 }, 1.5) - 0.75f64.sqrt()).abs() < 1e-15);
+    }
+
+    #[test]
+    fn tsukamoto_inverts_monotonic_shapes() {
+        for kind in [
+            ShapeKind::Ramp { start: 1.0, end: 3.0 },
+            ShapeKind::Sigmoid { inflection: 1.0, slope: 2.0 },
+            ShapeKind::SShape { start: 0.0, end: 4.0 },
+            ShapeKind::ZShape { start: 0.0, end: 4.0 },
+            ShapeKind::Concave { inflection: 1.0, end: 3.0 },
+            ShapeKind::Concave { inflection: 3.0, end: 1.0 },
+        ] {
+            for y in [0.1, 0.3, 0.7, 0.9] {
+                let x = kind.tsukamoto(y);
+                assert!((kind.membership(x, &[]) - y).abs() < 1e-12, "{kind:?} at {y}");
+            }
+        }
+    }
+}

@@ -1,0 +1,58 @@
+//! Output surfaces: one output over a grid of two inputs, the others fixed.
+//! Used by `flexnav surface` and by the snapshot tests that pin rule changes.
+
+use crate::eval::{EvalError, Scratch};
+use crate::table::Table;
+
+/// Which surface to compute.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SurfaceSpec {
+    /// Input index varied along x.
+    pub x: usize,
+    /// Input index varied along y.
+    pub y: usize,
+    /// Output index.
+    pub output: usize,
+    /// Grid points per axis, range ends included (at least 2).
+    pub steps: usize,
+    /// Values of every input; those of `x` and `y` are overwritten.
+    pub fixed: Vec<f64>,
+}
+
+/// A computed surface.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Surface {
+    /// x grid.
+    pub xs: Vec<f64>,
+    /// y grid.
+    pub ys: Vec<f64>,
+    /// `values[j * xs.len() + i]` is the output at `(xs[i], ys[j])`.
+    pub values: Vec<f64>,
+}
+
+fn axis(min: f64, max: f64, steps: usize) -> Vec<f64> {
+    let steps = steps.max(2);
+    (0..steps).map(|i| min + (max - min) * i as f64 / (steps - 1) as f64).collect()
+}
+
+/// Evaluates `spec` on `table`. Each point starts from a fresh state, so
+/// `hold` outputs do not leak between grid points.
+pub fn surface(table: &Table, spec: &SurfaceSpec) -> Result<Surface, EvalError> {
+    let sig = table.signature();
+    let xs = axis(sig.inputs[spec.x].min, sig.inputs[spec.x].max, spec.steps);
+    let ys = axis(sig.inputs[spec.y].min, sig.inputs[spec.y].max, spec.steps);
+    let mut scratch = Scratch::new(table);
+    let mut inputs = spec.fixed.clone();
+    let mut outputs = vec![0.0; sig.outputs.len()];
+    let mut values = Vec::with_capacity(xs.len() * ys.len());
+    for &y in &ys {
+        for &x in &xs {
+            inputs[spec.x] = x;
+            inputs[spec.y] = y;
+            scratch.reset();
+            table.eval(&inputs, &mut outputs, &mut scratch)?;
+            values.push(outputs[spec.output]);
+        }
+    }
+    Ok(Surface { xs, ys, values })
+}

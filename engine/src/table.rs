@@ -1,0 +1,283 @@
+//! The flat evaluation table: immutable arrays indexed by small ids, built once
+//! by the compiler and shared by reference across threads.
+//!
+//! What the evaluator needs per sample is laid out flat (memberships to
+//! compute, a postfix program per antecedent, conclusions, per-output grids);
+//! what only explains a result (labels, spans, names) sits in side tables.
+
+use crate::model::{Defuzz, IntegralMethod, NoFire, Scheme, WeightedKind};
+use crate::ops::{Activation, SNorm, TNorm};
+use crate::shape::Shape;
+use flexnav_grammar::ast::Hedge;
+use flexnav_grammar::Span;
+use std::ops::Range;
+
+/// Index of a variable's value in the evaluation's value vector
+/// (inputs first, then outputs).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct ValueId(pub u32);
+
+/// Index of a membership degree computed once per evaluation.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct MembershipId(pub u32);
+
+/// Index of a rule, in file order across all blocks.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct RuleId(pub u32);
+
+/// One step of an antecedent program (postfix, on a small degree stack).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Instr {
+    /// Push a membership degree.
+    Load(MembershipId),
+    /// Push 1 (`is any`).
+    One,
+    /// Replace the top of the stack with a hedge of it.
+    Hedge(Hedge),
+    /// Pop `n` degrees, push their conjunction.
+    And(u32),
+    /// Pop `n` degrees, push their disjunction.
+    Or(u32),
+}
+
+/// A membership to compute: the shape of one term at one variable's value.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MembershipSlot {
+    /// Whose value.
+    pub value: ValueId,
+    /// Which shape.
+    pub shape: Shape,
+}
+
+/// A rule, flattened.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RuleEntry {
+    /// Its antecedent program in [`Table::program`].
+    pub program: Range<u32>,
+    /// Its conclusions in [`Table::conclusions`].
+    pub conclusions: Range<u32>,
+    /// Weight multiplying the antecedent degree.
+    pub weight: f64,
+}
+
+/// `output is hedges term`, flattened.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ConclusionEntry {
+    /// Output index.
+    pub output: u32,
+    /// Slot in the scratch's per-term degree array (output offset + term).
+    pub degree_slot: u32,
+    /// Term index within the output.
+    pub term: u32,
+    /// Hedges in [`Table::hedges`], applied innermost (last) first.
+    pub hedges: Range<u32>,
+}
+
+/// A rule block, flattened.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BlockEntry {
+    /// Conjunction.
+    pub and: TNorm,
+    /// Disjunction.
+    pub or: SNorm,
+    /// Implication.
+    pub implication: TNorm,
+    /// Activation method.
+    pub activation: Activation,
+    /// Its rules.
+    pub rules: Range<u32>,
+    /// Memberships first needed by this block, computed before it runs.
+    pub memberships: Range<u32>,
+    /// Outputs whose last writer this block is, defuzzified right after it.
+    pub finishes: Vec<u32>,
+}
+
+/// How an output turns its term degrees into a value.
+#[derive(Debug, Clone, PartialEq)]
+pub struct OutputPlan {
+    /// The defuzzifier.
+    pub defuzz: Defuzz,
+    /// How degrees of the same term combine.
+    pub combine: SNorm,
+    /// Implication of the (last) block that writes the output.
+    pub implication: TNorm,
+    /// The output's terms.
+    pub terms: Vec<Shape>,
+    /// Offset of its terms in the per-term degree array.
+    pub degree_offset: u32,
+    /// Range.
+    pub min: f64,
+    /// Range.
+    pub max: f64,
+    /// Fallback when no rule fired.
+    pub no_fire: NoFire,
+    /// Clip to the range.
+    pub clamp: bool,
+    /// Precomputed sampling for grid schemes.
+    pub grid: Option<Grid>,
+    /// Precomputed pieces for the exact scheme.
+    pub pieces: Option<Pieces>,
+}
+
+/// A sampled output range: sample positions and each term's membership there.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Grid {
+    /// Sample positions.
+    pub xs: Vec<f64>,
+    /// `memberships[t * xs.len() + i]` is term `t` at `xs[i]`.
+    pub memberships: Vec<f64>,
+}
+
+/// The output range cut at every term knot, with each term linear in between.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Pieces {
+    /// Knots from range min to range max.
+    pub knots: Vec<f64>,
+    /// `lines[j * terms + t]` is term `t`'s (left, right) limit on interval `j`.
+    pub lines: Vec<(f64, f64)>,
+}
+
+/// Names, order, units and ranges of a table's inputs and outputs: what a
+/// caller binds to, and what a reload must keep.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Signature {
+    /// Inputs in order.
+    pub inputs: Vec<Port>,
+    /// Outputs in order.
+    pub outputs: Vec<Port>,
+}
+
+/// One input or output of a table.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Port {
+    /// Name.
+    pub name: String,
+    /// Unit as written.
+    pub unit: Option<String>,
+    /// Range lower bound.
+    pub min: f64,
+    /// Range upper bound.
+    pub max: f64,
+    /// Fallback value when no rule fired (NaN if none or `hold` alone).
+    pub default: f64,
+}
+
+impl Signature {
+    /// Index of the input called `name`.
+    pub fn input(&self, name: &str) -> Option<usize> {
+        self.inputs.iter().position(|p| p.name == name)
+    }
+
+    /// Index of the output called `name`.
+    pub fn output(&self, name: &str) -> Option<usize> {
+        self.outputs.iter().position(|p| p.name == name)
+    }
+}
+
+/// A compiled rule file.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Table {
+    pub(crate) signature: Signature,
+    pub(crate) memberships: Vec<MembershipSlot>,
+    pub(crate) program: Vec<Instr>,
+    pub(crate) rules: Vec<RuleEntry>,
+    pub(crate) conclusions: Vec<ConclusionEntry>,
+    pub(crate) hedges: Vec<Hedge>,
+    pub(crate) blocks: Vec<BlockEntry>,
+    pub(crate) outputs: Vec<OutputPlan>,
+    /// Outputs no block writes: they always take their fallback.
+    pub(crate) orphans: Vec<u32>,
+    /// For each output, the conclusions that write it (for non-max aggregation).
+    pub(crate) output_conclusions: Vec<Vec<u32>>,
+    pub(crate) sizes: Sizes,
+    pub(crate) info: SideTables,
+}
+
+/// Buffer sizes a [`crate::Scratch`] needs for this table.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub(crate) struct Sizes {
+    pub(crate) stack: usize,
+    pub(crate) degrees: usize,
+    pub(crate) curve: usize,
+    pub(crate) breaks: usize,
+    pub(crate) segments: usize,
+}
+
+/// What explains a table but is not needed to evaluate it.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub(crate) struct SideTables {
+    pub(crate) name: String,
+    pub(crate) rule_labels: Vec<String>,
+    pub(crate) rule_spans: Vec<Span>,
+    pub(crate) rule_blocks: Vec<u32>,
+    pub(crate) term_names: Vec<Vec<String>>,
+}
+
+impl Table {
+    /// The inputs and outputs.
+    pub fn signature(&self) -> &Signature {
+        &self.signature
+    }
+
+    /// The system name from the file (may be empty).
+    pub fn name(&self) -> &str {
+        &self.info.name
+    }
+
+    /// Number of rules across all blocks.
+    pub fn rule_count(&self) -> usize {
+        self.rules.len()
+    }
+
+    /// The label of a rule (`R1`, or `#3` when unlabeled).
+    pub fn rule_label(&self, rule: RuleId) -> &str {
+        &self.info.rule_labels[rule.0 as usize]
+    }
+
+    /// Where a rule is written in the source.
+    pub fn rule_span(&self, rule: RuleId) -> Span {
+        self.info.rule_spans[rule.0 as usize]
+    }
+
+    /// The term names of an output.
+    pub fn output_terms(&self, output: usize) -> &[String] {
+        &self.info.term_names[output]
+    }
+
+    /// Whether an output is integrated over its range (centroid family).
+    pub fn is_integral(&self, output: usize) -> bool {
+        matches!(self.outputs[output].defuzz, Defuzz::Integral { .. })
+    }
+
+    /// The defuzzifier of an output.
+    pub fn defuzzifier(&self, output: usize) -> Defuzz {
+        self.outputs[output].defuzz
+    }
+}
+
+/// Describes a defuzzifier the way `.fuzz` writes it.
+pub fn describe_defuzz(d: Defuzz) -> String {
+    let scheme = |s: Scheme| match s {
+        Scheme::Midpoint(n) => format!("midpoint, {n}"),
+        Scheme::Endpoint(n) => format!("endpoint, {n}"),
+        Scheme::Exact => "exact".to_string(),
+    };
+    let kind = |k: WeightedKind| match k {
+        WeightedKind::TakagiSugeno => "takagi_sugeno",
+        WeightedKind::Tsukamoto => "tsukamoto",
+    };
+    match d {
+        Defuzz::Integral { method, scheme: s } => {
+            let name = match method {
+                IntegralMethod::Centroid => "centroid",
+                IntegralMethod::Bisector => "bisector",
+                IntegralMethod::SmallestOfMaximum => "smallest_of_maximum",
+                IntegralMethod::MeanOfMaximum => "mean_of_maximum",
+                IntegralMethod::LargestOfMaximum => "largest_of_maximum",
+            };
+            format!("{name}({})", scheme(s))
+        }
+        Defuzz::WeightedAverage(k) => format!("weighted_average({})", kind(k)),
+        Defuzz::WeightedSum(k) => format!("weighted_sum({})", kind(k)),
+    }
+}

@@ -1,0 +1,337 @@
+//! The canonical printer: AST (plus the original text, for its comments) -> source.
+//!
+//! Canonical means: one blank line between top-level items, two-space indent,
+//! term names aligned, terms before properties, parentheses only where `or`
+//! sits inside `and`, numbers in Rust's shortest round-trip form. Comments are
+//! kept: each is re-attached before the node that follows it, or at the end of
+//! the line it trailed. Parsing the output gives an equal AST.
+
+use crate::ast::{
+    Conclusion, Expr, Fallback, File, Item, Number, OpArg, OpValue, Property, Proposition, Rule,
+    RuleBlock, ShapeArg, TermDecl, VarKind, Variable,
+};
+use crate::span::Span;
+
+/// Formats `file`, which was parsed from `source`, keeping `source`'s comments.
+pub fn format(file: &File, source: &str) -> String {
+    let mut p = Printer::new(source);
+    if let Some(system) = &file.system {
+        p.node(system.name.span, 0, system_line(system));
+    }
+    for item in &file.items {
+        p.blank_line();
+        match item {
+            Item::Variable(v) => p.variable(v),
+            Item::Rules(b) => p.block(b),
+        }
+    }
+    p.finish()
+}
+
+fn system_line(system: &crate::ast::System) -> String {
+    let mut line = format!("system {}", system.name.name);
+    if let Some(d) = &system.description {
+        line.push_str(&format!(" \"{d}\""));
+    }
+    line
+}
+
+struct Comment {
+    offset: usize,
+    text: String,
+    own_line: bool,
+}
+
+struct Printer<'a> {
+    source: &'a str,
+    comments: Vec<Comment>,
+    next_comment: usize,
+    lines: Vec<String>,
+    last_offset: usize,
+}
+
+impl<'a> Printer<'a> {
+    fn new(source: &'a str) -> Self {
+        Printer {
+            source,
+            comments: collect_comments(source),
+            next_comment: 0,
+            lines: Vec::new(),
+            last_offset: 0,
+        }
+    }
+
+    fn blank_line(&mut self) {
+        if self.lines.last().is_some_and(|l| !l.is_empty()) {
+            self.lines.push(String::new());
+        }
+    }
+
+    /// Emits the comments that stand before `offset`, then `text` indented.
+    fn node(&mut self, span: Span, indent: usize, text: String) {
+        self.flush_comments(span.start, indent);
+        if indent > 0 && self.had_blank_line(self.last_offset, span.start) {
+            self.blank_line();
+        }
+        self.lines.push(format!("{}{text}", "  ".repeat(indent)));
+        self.last_offset = span.end;
+    }
+
+    fn flush_comments(&mut self, before: usize, indent: usize) {
+        while let Some(c) = self.comments.get(self.next_comment) {
+            if c.offset >= before {
+                break;
+            }
+            let (offset, own_line) = (c.offset, c.own_line);
+            let text = c.text.clone();
+            self.next_comment += 1;
+            match self.lines.last_mut() {
+                Some(last) if !own_line && !last.is_empty() => {
+                    last.push_str("  ");
+                    last.push_str(&text);
+                }
+                _ => {
+                    if indent > 0 && self.had_blank_line(self.last_offset, offset) {
+                        self.blank_line();
+                    }
+                    self.lines.push(format!("{}{text}", "  ".repeat(indent)));
+                }
+            }
+            self.last_offset = offset + text.len();
+        }
+    }
+
+    fn had_blank_line(&self, from: usize, to: usize) -> bool {
+        if from == 0 || to <= from {
+            return false;
+        }
+        let between = self.source.get(from..to).unwrap_or("");
+        between.split('\n').skip(1).any(|l| l.trim().is_empty()) && between.matches('\n').count() >= 2
+    }
+
+    fn variable(&mut self, v: &Variable) {
+        let head_end = v.terms.first().map_or(v.span.end, |t| t.span.start);
+        let header = Span::new(v.span.start, v.range_span.end.min(head_end));
+        self.node(header, 0, variable_header(v));
+        let width = v.terms.iter().map(|t| t.name.name.len()).max().unwrap_or(0);
+        for t in &v.terms {
+            self.node(t.span, 1, term_line(t, width));
+        }
+        for prop in &v.properties {
+            let (span, text) = property_line(prop);
+            self.node(span, 1, text);
+        }
+    }
+
+    fn block(&mut self, b: &RuleBlock) {
+        self.node(b.span, 0, block_header(b));
+        for r in &b.rules {
+            self.node(r.span, 1, rule_line(r));
+        }
+    }
+
+    fn finish(mut self) -> String {
+        self.flush_comments(usize::MAX, 0);
+        let mut out = self.lines.join("\n");
+        out.push('\n');
+        out
+    }
+}
+
+/// Finds `#` comments outside quoted strings.
+fn collect_comments(source: &str) -> Vec<Comment> {
+    let mut out = Vec::new();
+    let mut offset = 0;
+    for line in source.split_inclusive('\n') {
+        let mut in_string = false;
+        for (i, ch) in line.char_indices() {
+            match ch {
+                '"' => in_string = !in_string,
+                '#' if !in_string => {
+                    out.push(Comment {
+                        offset: offset + i,
+                        text: line[i..].trim_end().to_string(),
+                        own_line: line[..i].trim().is_empty(),
+                    });
+                    break;
+                }
+                _ => {}
+            }
+        }
+        offset += line.len();
+    }
+    out
+}
+
+fn variable_header(v: &Variable) -> String {
+    let kind = match v.kind {
+        VarKind::Input => "input",
+        VarKind::Output => "output",
+    };
+    let mut line = format!("{kind} {}", v.name.name);
+    if let Some(d) = &v.description {
+        line.push_str(&format!(" \"{d}\""));
+    }
+    line.push_str(&format!(" [{}, {}]", num(&v.min), num(&v.max)));
+    if let Some(u) = &v.unit {
+        if u.quoted {
+            line.push_str(&format!(" \"{}\"", u.text));
+        } else {
+            line.push_str(&format!(" {}", u.text));
+        }
+    }
+    line
+}
+
+fn term_line(t: &TermDecl, width: usize) -> String {
+    let args: Vec<String> = t
+        .args
+        .iter()
+        .map(|a| match a {
+            ShapeArg::Number(n) => num(n),
+            ShapeArg::Point(x, y, _) => format!("({}, {})", num(x), num(y)),
+        })
+        .collect();
+    let mut line = format!(
+        "{:width$} = {}({})",
+        t.name.name,
+        t.shape.name,
+        args.join(", ")
+    );
+    if let Some(h) = &t.height {
+        line.push_str(&format!(" height {}", num(h)));
+    }
+    line
+}
+
+fn property_line(p: &Property) -> (Span, String) {
+    match p {
+        Property::Defuzzify(v) => (v.span, format!("defuzzify {}", op_value(v))),
+        Property::Aggregation(v) => (v.span, format!("aggregation {}", op_value(v))),
+        Property::NoFire {
+            first,
+            second,
+            span,
+        } => {
+            let mut line = format!("no rule fired => {}", fallback(first));
+            if let Some(s) = second {
+                line.push_str(&format!(" else {}", fallback(s)));
+            }
+            (*span, line)
+        }
+        Property::Clamp(span) => (*span, "clamp".to_string()),
+    }
+}
+
+fn fallback(f: &Fallback) -> String {
+    match f {
+        Fallback::Hold(_) => "hold".to_string(),
+        Fallback::Nan(_) => "nan".to_string(),
+        Fallback::Value(n) => num(n),
+    }
+}
+
+fn op_value(v: &OpValue) -> String {
+    if v.args.is_empty() {
+        return v.name.name.clone();
+    }
+    let args: Vec<String> = v
+        .args
+        .iter()
+        .map(|a| match a {
+            OpArg::Number(n) => num(n),
+            OpArg::Word(w) => w.name.clone(),
+            OpArg::Comparator(c, _) => c.clone(),
+        })
+        .collect();
+    format!("{}({})", v.name.name, args.join(", "))
+}
+
+fn block_header(b: &RuleBlock) -> String {
+    let mut line = "rules".to_string();
+    if let Some(n) = &b.name {
+        line.push_str(&format!(" {}", n.name));
+    }
+    if !b.ops.is_empty() {
+        let ops: Vec<String> = b
+            .ops
+            .iter()
+            .map(|o| format!("{}: {}", o.key.name, op_value(&o.value)))
+            .collect();
+        line.push_str(&format!(" ({})", ops.join(", ")));
+    }
+    line
+}
+
+fn rule_line(r: &Rule) -> String {
+    let mut line = String::new();
+    if let Some(l) = &r.label {
+        line.push_str(&format!("{}: ", l.name));
+    }
+    line.push_str("if ");
+    line.push_str(&expr(&r.antecedent, false));
+    line.push_str(" then ");
+    let conclusions: Vec<String> = r.conclusions.iter().map(conclusion).collect();
+    line.push_str(&conclusions.join(" and "));
+    if let Some(w) = &r.weight {
+        line.push_str(&format!(" with {}", num(w)));
+    }
+    line
+}
+
+/// Prints an expression; `in_and` says whether an `or` here needs parentheses.
+pub fn expr(e: &Expr, in_and: bool) -> String {
+    match e {
+        Expr::Prop(p) => proposition(p),
+        Expr::And(ops) => ops
+            .iter()
+            .map(|o| expr(o, true))
+            .collect::<Vec<_>>()
+            .join(" and "),
+        Expr::Or(ops) => {
+            let s = ops
+                .iter()
+                .map(|o| expr(o, false))
+                .collect::<Vec<_>>()
+                .join(" or ");
+            if in_and {
+                format!("({s})")
+            } else {
+                s
+            }
+        }
+    }
+}
+
+fn hedges(list: &[crate::ast::Hedge]) -> String {
+    list.iter().map(|h| format!("{} ", h.keyword())).collect()
+}
+
+fn proposition(p: &Proposition) -> String {
+    let term = p.term.as_ref().map_or("any", |t| t.name.as_str());
+    format!("{} is {}{term}", p.var.name, hedges(&p.hedges))
+}
+
+fn conclusion(c: &Conclusion) -> String {
+    format!("{} is {}{}", c.var.name, hedges(&c.hedges), c.term.name)
+}
+
+/// A number in canonical form: the shortest text that parses back to it.
+pub fn num(n: &Number) -> String {
+    format_f64(n.value)
+}
+
+/// The shortest text that parses back to `v` (`inf`, `-inf` for infinities).
+pub fn format_f64(v: f64) -> String {
+    if v.is_infinite() {
+        return if v > 0.0 { "inf" } else { "-inf" }.to_string();
+    }
+    let s = format!("{v}");
+    if s.len() > 12 {
+        let e = format!("{v:e}");
+        if e.len() < s.len() {
+            return e;
+        }
+    }
+    s
+}

@@ -1,0 +1,21 @@
+//! The `.fuzz` rule language: text -> typed AST, diagnostics, canonical formatting.
+//!
+//! This crate knows nothing about evaluation. [`parse`] turns source text into
+//! an [`ast::File`] whose every node carries a [`Span`]; the engine's checker
+//! resolves names and reports semantic problems with the same [`Diagnostic`]
+//! type, and [`render()`] prints them the way rustc does. pest is an
+//! implementation detail: no pest type appears in this crate's API.
+#![deny(missing_docs)]
+
+pub mod ast;
+mod diagnostic;
+mod format;
+mod parser;
+mod render;
+mod span;
+
+pub use diagnostic::{did_you_mean, has_errors, Diagnostic, Severity};
+pub use format::{format, format_f64};
+pub use parser::parse;
+pub use render::{render, render_short};
+pub use span::{LineIndex, Span};

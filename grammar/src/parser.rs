@@ -1,0 +1,566 @@
+//! Text -> AST. pest does the recognising; this module lowers its pairs into
+//! the typed tree of [`crate::ast`] and turns pest errors into diagnostics.
+//!
+//! Parsing never panics on any input: the lowering only relies on shapes that
+//! the grammar guarantees, and the property tests feed it arbitrary text.
+
+use crate::ast::{
+    BlockOp, Conclusion, Expr, Fallback, File, Hedge, Ident, Item, Number, OpArg, OpValue,
+    Property, Proposition, RuleBlock, ShapeArg, System, TermDecl, Unit, VarKind, Variable,
+};
+use crate::ast::Rule as Rule_;
+use crate::diagnostic::Diagnostic;
+use crate::span::Span;
+use pest::iterators::Pair;
+use pest::Parser as _;
+
+mod generated {
+    #[derive(pest_derive::Parser)]
+    #[grammar = "fuzz.pest"]
+    pub(crate) struct FuzzParser;
+}
+use generated::{FuzzParser, Rule};
+
+/// Parses a whole `.fuzz` source text.
+///
+/// On a syntax error it keeps going item by item (each `system`, `input`,
+/// `output` and `rules` that starts a line) so that every broken item is
+/// reported, not only the first.
+pub fn parse(source: &str) -> Result<File, Vec<Diagnostic>> {
+    match FuzzParser::parse(Rule::file, source) {
+        Ok(mut pairs) => match pairs.next() {
+            Some(file) => Ok(lower_file(file)),
+            None => Ok(File::default()),
+        },
+        Err(first) => {
+            let mut errors = recover_item_errors(source);
+            if errors.is_empty() {
+                errors.push(syntax_diagnostic(&first, source, 0));
+            }
+            Err(errors)
+        }
+    }
+}
+
+fn recover_item_errors(source: &str) -> Vec<Diagnostic> {
+    let starts = item_starts(source);
+    let mut errors = Vec::new();
+    for (i, &start) in starts.iter().enumerate() {
+        let end = starts.get(i + 1).copied().unwrap_or(source.len());
+        let chunk = &source[start..end];
+        if let Err(e) = FuzzParser::parse(Rule::item_only, chunk) {
+            errors.push(syntax_diagnostic(&e, chunk, start));
+        }
+    }
+    if starts.first().is_some_and(|&s| s > 0) {
+        let head = &source[..starts[0]];
+        if let Err(e) = FuzzParser::parse(Rule::file, head) {
+            errors.insert(0, syntax_diagnostic(&e, head, 0));
+        }
+    }
+    errors
+}
+
+/// Byte offsets of lines whose first word starts a top-level item.
+fn item_starts(source: &str) -> Vec<usize> {
+    let mut offset = 0;
+    let mut starts = Vec::new();
+    for line in source.split_inclusive('\n') {
+        let word: String = line
+            .trim_start()
+            .chars()
+            .take_while(|c| c.is_ascii_alphanumeric() || *c == '_')
+            .collect();
+        if matches!(word.as_str(), "system" | "input" | "output" | "rules") {
+            starts.push(offset + (line.len() - line.trim_start().len()));
+        }
+        offset += line.len();
+    }
+    starts
+}
+
+fn syntax_diagnostic(e: &pest::error::Error<Rule>, chunk: &str, offset: usize) -> Diagnostic {
+    let pos = match e.location {
+        pest::error::InputLocation::Pos(p) => p,
+        pest::error::InputLocation::Span((s, _)) => s,
+    };
+    let found = found_token(chunk, pos);
+    let span = Span::new(pos, pos + found.len().max(1)).shifted(offset);
+    let expected = match &e.variant {
+        pest::error::ErrorVariant::ParsingError { positives, .. } => describe_expected(positives),
+        pest::error::ErrorVariant::CustomError { message } => message.clone(),
+    };
+    let found_text = if found.is_empty() {
+        "end of file".to_string()
+    } else {
+        format!("`{found}`")
+    };
+    let d = Diagnostic::error(span, format!("expected {expected}, found {found_text}"));
+    match hint_for(&found) {
+        Some(h) => d.with_hint(h),
+        None => d,
+    }
+}
+
+fn found_token(chunk: &str, pos: usize) -> &str {
+    let rest = chunk.get(pos..).unwrap_or("");
+    let word_len: usize = rest
+        .chars()
+        .take_while(|c| c.is_alphanumeric() || *c == '_' || *c == '.')
+        .map(char::len_utf8)
+        .sum();
+    let len = if word_len > 0 {
+        word_len
+    } else {
+        rest.chars().next().map_or(0, char::len_utf8)
+    };
+    rest.get(..len).unwrap_or("").trim_end_matches('\n')
+}
+
+fn hint_for(found: &str) -> Option<String> {
+    let reserved = [
+        "system", "input", "output", "rules", "if", "then", "and", "or", "is", "not", "very",
+        "somewhat", "extremely", "seldom", "any", "with", "defuzzify", "aggregation", "height",
+        "clamp", "hold", "nan", "else",
+    ];
+    reserved
+        .contains(&found)
+        .then(|| format!("`{found}` is a keyword and cannot be used as a name"))
+}
+
+fn describe_expected(positives: &[Rule]) -> String {
+    let mut names: Vec<&str> = positives.iter().map(|r| rename_rule(*r)).collect();
+    names.sort_unstable();
+    names.dedup();
+    match names.as_slice() {
+        [] => "something else".to_string(),
+        [one] => (*one).to_string(),
+        [init @ .., last] => format!("{} or {last}", init.join(", ")),
+    }
+}
+
+/// Readable names for grammar rules in error messages.
+fn rename_rule(r: Rule) -> &'static str {
+    match r {
+        Rule::EOI => "end of file",
+        Rule::system | Rule::kw_system => "`system`",
+        Rule::input_decl | Rule::kw_input => "`input`",
+        Rule::output_decl | Rule::kw_output => "`output`",
+        Rule::rule_block | Rule::kw_rules => "`rules`",
+        Rule::range => "a range `[min, max]`",
+        Rule::unit | Rule::bare_unit => "a unit",
+        Rule::term_decl => "a term `NAME = shape(...)`",
+        Rule::shape => "a shape such as `triangle(a, b, c)`",
+        Rule::point => "a point `(x, y)`",
+        Rule::height | Rule::kw_height => "`height`",
+        Rule::defuzzify | Rule::kw_defuzzify => "`defuzzify`",
+        Rule::aggregation | Rule::kw_aggregation => "`aggregation`",
+        Rule::no_fire | Rule::kw_no => "`no rule fired`",
+        Rule::clamp | Rule::kw_clamp => "`clamp`",
+        Rule::fallback => "`hold`, `nan` or a number",
+        Rule::block_ops => "operator settings `(and: min, ...)`",
+        Rule::block_op | Rule::op_key => "an operator setting `key: value`",
+        Rule::op_value => "an operator name",
+        Rule::comparator => "a comparison such as `>=`",
+        Rule::rule | Rule::kw_if => "a rule `if ... then ...`",
+        Rule::label => "a rule label",
+        Rule::conclusions | Rule::conclusion => "a conclusion `OUTPUT is TERM`",
+        Rule::expr | Rule::conjunction | Rule::proposition => "a condition `VARIABLE is TERM`",
+        Rule::hedge => "a hedge",
+        Rule::kw_then => "`then`",
+        Rule::kw_and => "`and`",
+        Rule::kw_or => "`or`",
+        Rule::kw_is => "`is`",
+        Rule::kw_with => "`with`",
+        Rule::kw_any => "`any`",
+        Rule::kw_hold => "`hold`",
+        Rule::kw_nan => "`nan`",
+        Rule::kw_else => "`else`",
+        Rule::kw_rule => "`rule`",
+        Rule::kw_fired => "`fired`",
+        Rule::string | Rule::string_inner => "a quoted description",
+        Rule::number => "a number",
+        Rule::ident | Rule::keyword => "a name",
+        _ => "a token",
+    }
+}
+
+fn span_of(pair: &Pair<Rule>) -> Span {
+    let s = pair.as_span();
+    Span::new(s.start(), s.end())
+}
+
+fn ident(pair: Pair<Rule>) -> Ident {
+    Ident {
+        name: pair.as_str().to_string(),
+        span: span_of(&pair),
+    }
+}
+
+fn number(pair: Pair<Rule>) -> Number {
+    Number {
+        // The grammar only admits text that Rust's f64 parser accepts.
+        value: pair.as_str().parse().unwrap_or(f64::NAN),
+        span: span_of(&pair),
+    }
+}
+
+fn string(pair: Pair<Rule>) -> String {
+    pair.into_inner()
+        .next()
+        .map(|p| p.as_str().to_string())
+        .unwrap_or_default()
+}
+
+fn lower_file(file: Pair<Rule>) -> File {
+    let mut out = File::default();
+    for pair in file.into_inner() {
+        match pair.as_rule() {
+            Rule::system => out.system = Some(lower_system(pair)),
+            Rule::input_decl => out.items.push(Item::Variable(lower_variable(pair, VarKind::Input))),
+            Rule::output_decl => out.items.push(Item::Variable(lower_variable(pair, VarKind::Output))),
+            Rule::rule_block => out.items.push(Item::Rules(lower_block(pair))),
+            _ => {}
+        }
+    }
+    out
+}
+
+fn lower_system(pair: Pair<Rule>) -> System {
+    let mut name = None;
+    let mut description = None;
+    for p in pair.into_inner() {
+        match p.as_rule() {
+            Rule::ident => name = Some(ident(p)),
+            Rule::string => description = Some(string(p)),
+            _ => {}
+        }
+    }
+    System {
+        name: name.unwrap_or_else(|| Ident {
+            name: String::new(),
+            span: Span::default(),
+        }),
+        description,
+    }
+}
+
+fn lower_variable(pair: Pair<Rule>, kind: VarKind) -> Variable {
+    let span = span_of(&pair);
+    let mut var = Variable {
+        kind,
+        name: Ident {
+            name: String::new(),
+            span,
+        },
+        description: None,
+        min: Number { value: 0.0, span },
+        max: Number { value: 0.0, span },
+        range_span: span,
+        unit: None,
+        terms: Vec::new(),
+        properties: Vec::new(),
+        span,
+    };
+    for p in pair.into_inner() {
+        match p.as_rule() {
+            Rule::ident => var.name = ident(p),
+            Rule::string => var.description = Some(string(p)),
+            Rule::range => {
+                var.range_span = span_of(&p);
+                let mut bounds = p.into_inner().map(number);
+                if let (Some(lo), Some(hi)) = (bounds.next(), bounds.next()) {
+                    var.min = lo;
+                    var.max = hi;
+                }
+            }
+            Rule::unit => var.unit = lower_unit(p),
+            Rule::term_decl => var.terms.push(lower_term(p)),
+            Rule::defuzzify => var.properties.push(Property::Defuzzify(first_op_value(p))),
+            Rule::aggregation => var.properties.push(Property::Aggregation(first_op_value(p))),
+            Rule::no_fire => var.properties.push(lower_no_fire(p)),
+            Rule::clamp => var.properties.push(Property::Clamp(span_of(&p))),
+            _ => {}
+        }
+    }
+    var
+}
+
+fn lower_unit(pair: Pair<Rule>) -> Option<Unit> {
+    let span = span_of(&pair);
+    let inner = pair.into_inner().next()?;
+    let quoted = inner.as_rule() == Rule::string;
+    let text = if quoted {
+        string(inner)
+    } else {
+        inner.as_str().to_string()
+    };
+    Some(Unit { text, quoted, span })
+}
+
+fn lower_term(pair: Pair<Rule>) -> TermDecl {
+    let span = span_of(&pair);
+    let mut inner = pair.into_inner();
+    let name = inner.next().map(ident);
+    let mut term = TermDecl {
+        name: name.unwrap_or(Ident {
+            name: String::new(),
+            span,
+        }),
+        shape: Ident {
+            name: String::new(),
+            span,
+        },
+        args: Vec::new(),
+        args_span: span,
+        height: None,
+        span,
+    };
+    for p in inner {
+        match p.as_rule() {
+            Rule::shape => lower_shape(p, &mut term),
+            Rule::height => term.height = p.into_inner().find(|q| q.as_rule() == Rule::number).map(number),
+            _ => {}
+        }
+    }
+    term
+}
+
+fn lower_shape(pair: Pair<Rule>, term: &mut TermDecl) {
+    let whole = span_of(&pair);
+    let mut inner = pair.into_inner();
+    if let Some(name) = inner.next() {
+        term.shape = ident(name);
+    }
+    term.args_span = Span::new(term.shape.span.end, whole.end);
+    for arg in inner {
+        match arg.as_rule() {
+            Rule::number => term.args.push(ShapeArg::Number(number(arg))),
+            Rule::point => {
+                let s = span_of(&arg);
+                let mut xy = arg.into_inner().map(number);
+                if let (Some(x), Some(y)) = (xy.next(), xy.next()) {
+                    term.args.push(ShapeArg::Point(x, y, s));
+                }
+            }
+            _ => {}
+        }
+    }
+}
+
+fn first_op_value(pair: Pair<Rule>) -> OpValue {
+    let span = span_of(&pair);
+    pair.into_inner()
+        .find(|p| p.as_rule() == Rule::op_value)
+        .map(lower_op_value)
+        .unwrap_or_else(|| OpValue {
+            name: Ident {
+                name: String::new(),
+                span,
+            },
+            args: Vec::new(),
+            span,
+        })
+}
+
+fn lower_op_value(pair: Pair<Rule>) -> OpValue {
+    let span = span_of(&pair);
+    let mut inner = pair.into_inner();
+    let name = inner.next().map(ident).unwrap_or(Ident {
+        name: String::new(),
+        span,
+    });
+    let args = inner
+        .map(|a| match a.as_rule() {
+            Rule::number => OpArg::Number(number(a)),
+            Rule::comparator => OpArg::Comparator(a.as_str().to_string(), span_of(&a)),
+            _ => OpArg::Word(ident(a)),
+        })
+        .collect();
+    OpValue { name, args, span }
+}
+
+fn lower_no_fire(pair: Pair<Rule>) -> Property {
+    let span = span_of(&pair);
+    let mut fallbacks = pair
+        .into_inner()
+        .filter(|p| p.as_rule() == Rule::fallback)
+        .map(lower_fallback);
+    let first = fallbacks.next().unwrap_or(Fallback::Nan(span));
+    Property::NoFire {
+        first,
+        second: fallbacks.next(),
+        span,
+    }
+}
+
+fn lower_fallback(pair: Pair<Rule>) -> Fallback {
+    let span = span_of(&pair);
+    match pair.into_inner().next() {
+        Some(p) if p.as_rule() == Rule::number => Fallback::Value(number(p)),
+        Some(p) if p.as_rule() == Rule::kw_hold => Fallback::Hold(span),
+        _ => Fallback::Nan(span),
+    }
+}
+
+fn lower_block(pair: Pair<Rule>) -> RuleBlock {
+    let mut block = RuleBlock {
+        name: None,
+        ops: Vec::new(),
+        rules: Vec::new(),
+        span: span_of(&pair),
+    };
+    let mut header_end = block.span.start + "rules".len();
+    for p in pair.into_inner() {
+        match p.as_rule() {
+            Rule::ident => {
+                header_end = p.as_span().end();
+                block.name = Some(ident(p));
+            }
+            Rule::block_ops => {
+                header_end = p.as_span().end();
+                block.ops = p.into_inner().map(lower_block_op).collect();
+            }
+            Rule::rule => block.rules.push(lower_rule(p)),
+            _ => {}
+        }
+    }
+    block.span = Span::new(block.span.start, header_end);
+    block
+}
+
+fn lower_block_op(pair: Pair<Rule>) -> BlockOp {
+    let span = span_of(&pair);
+    let mut inner = pair.into_inner();
+    let key = inner.next().map(ident).unwrap_or(Ident {
+        name: String::new(),
+        span,
+    });
+    let value = inner.next().map(lower_op_value).unwrap_or(OpValue {
+        name: key.clone(),
+        args: Vec::new(),
+        span,
+    });
+    BlockOp { key, value }
+}
+
+fn lower_rule(pair: Pair<Rule>) -> Rule_ {
+    let span = span_of(&pair);
+    let mut rule = Rule_ {
+        label: None,
+        antecedent: Expr::And(Vec::new()),
+        conclusions: Vec::new(),
+        weight: None,
+        span,
+    };
+    for p in pair.into_inner() {
+        match p.as_rule() {
+            Rule::label => rule.label = Some(ident(p)),
+            Rule::expr => rule.antecedent = lower_expr(p),
+            Rule::conclusions => rule.conclusions = p.into_inner().filter(|c| c.as_rule() == Rule::conclusion).map(lower_conclusion).collect(),
+            Rule::number => rule.weight = Some(number(p)),
+            _ => {}
+        }
+    }
+    rule
+}
+
+fn lower_expr(pair: Pair<Rule>) -> Expr {
+    let operands: Vec<Expr> = pair
+        .into_inner()
+        .filter(|p| p.as_rule() == Rule::conjunction)
+        .map(lower_conjunction)
+        .collect();
+    collapse(operands, Expr::Or)
+}
+
+fn lower_conjunction(pair: Pair<Rule>) -> Expr {
+    let operands: Vec<Expr> = pair
+        .into_inner()
+        .filter_map(|p| match p.as_rule() {
+            Rule::expr => Some(lower_expr(p)),
+            Rule::proposition => Some(Expr::Prop(lower_proposition(p))),
+            _ => None,
+        })
+        .collect();
+    collapse(operands, Expr::And)
+}
+
+/// One operand stays itself; nested operands of the same connective are
+/// flattened so that `(a and b) and c` and `a and b and c` are one tree.
+fn collapse(operands: Vec<Expr>, make: fn(Vec<Expr>) -> Expr) -> Expr {
+    if operands.len() == 1 {
+        return operands.into_iter().next().unwrap_or(Expr::And(Vec::new()));
+    }
+    let is_and = matches!(make(Vec::new()), Expr::And(_));
+    let mut flat = Vec::with_capacity(operands.len());
+    for op in operands {
+        match op {
+            Expr::And(inner) if is_and => flat.extend(inner),
+            Expr::Or(inner) if !is_and => flat.extend(inner),
+            other => flat.push(other),
+        }
+    }
+    make(flat)
+}
+
+fn lower_hedge(pair: &Pair<Rule>) -> Hedge {
+    match pair.as_str() {
+        "not" => Hedge::Not,
+        "very" => Hedge::Very,
+        "somewhat" => Hedge::Somewhat,
+        "extremely" => Hedge::Extremely,
+        _ => Hedge::Seldom,
+    }
+}
+
+fn lower_proposition(pair: Pair<Rule>) -> Proposition {
+    let span = span_of(&pair);
+    let mut prop = Proposition {
+        var: Ident {
+            name: String::new(),
+            span,
+        },
+        hedges: Vec::new(),
+        term: None,
+        span,
+    };
+    let mut seen_var = false;
+    for p in pair.into_inner() {
+        match p.as_rule() {
+            Rule::ident if !seen_var => {
+                prop.var = ident(p);
+                seen_var = true;
+            }
+            Rule::ident => prop.term = Some(ident(p)),
+            Rule::hedge => prop.hedges.push(lower_hedge(&p)),
+            _ => {}
+        }
+    }
+    prop
+}
+
+fn lower_conclusion(pair: Pair<Rule>) -> Conclusion {
+    let span = span_of(&pair);
+    let mut idents = Vec::new();
+    let mut hedges = Vec::new();
+    for p in pair.into_inner() {
+        match p.as_rule() {
+            Rule::ident => idents.push(ident(p)),
+            Rule::hedge => hedges.push(lower_hedge(&p)),
+            _ => {}
+        }
+    }
+    let mut idents = idents.into_iter();
+    let blank = Ident {
+        name: String::new(),
+        span,
+    };
+    Conclusion {
+        var: idents.next().unwrap_or(blank.clone()),
+        hedges,
+        term: idents.next().unwrap_or(blank),
+        span,
+    }
+}
+
