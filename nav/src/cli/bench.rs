@@ -1,0 +1,58 @@
+//! `flexnav bench`: in-process evaluation speed of a rule file.
+//!
+//! Inputs are drawn uniformly from each input's range by a fixed-seed
+//! generator, so runs are comparable; the figure is the median over repeats.
+
+use super::{load, CliError};
+use flexnav_engine::{Scratch, Table};
+use std::hint::black_box;
+use std::path::Path;
+use std::time::Instant;
+
+const REPEATS: usize = 7;
+const VECTORS: usize = 1024;
+
+pub fn run(file: &Path, evals: usize) -> Result<u8, CliError> {
+    let table = load(file)?;
+    let evals = evals.max(1);
+    let vectors = input_vectors(&table);
+    let n_in = table.signature().inputs.len();
+    let mut outputs = vec![0.0; table.signature().outputs.len()];
+    let mut scratch = Scratch::new(&table);
+    let mut per_eval_ns = Vec::with_capacity(REPEATS);
+    for _ in 0..REPEATS {
+        let start = Instant::now();
+        for k in 0..evals {
+            let v = &vectors[(k % VECTORS) * n_in..(k % VECTORS + 1) * n_in];
+            table
+                .eval(black_box(v), &mut outputs, &mut scratch)
+                .map_err(|e| CliError::Usage(format!("error: {e}")))?;
+            black_box(&outputs);
+        }
+        per_eval_ns.push(start.elapsed().as_nanos() as f64 / evals as f64);
+    }
+    per_eval_ns.sort_by(f64::total_cmp);
+    let median = per_eval_ns[REPEATS / 2];
+    println!(
+        "{}: {median:.1} ns per evaluation (median of {REPEATS} runs of {evals}; min {:.1}, max {:.1})",
+        file.display(),
+        per_eval_ns[0],
+        per_eval_ns[REPEATS - 1]
+    );
+    Ok(0)
+}
+
+/// `VECTORS` input vectors spread over the ranges (xorshift, fixed seed).
+fn input_vectors(table: &Table) -> Vec<f64> {
+    let mut state: u64 = 0x9E37_79B9_7F4A_7C15;
+    let mut next = || {
+        state ^= state << 13;
+        state ^= state >> 7;
+        state ^= state << 17;
+        (state >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let ports = &table.signature().inputs;
+    (0..VECTORS)
+        .flat_map(|_| ports.iter().map(|p| p.min + (p.max - p.min) * next()).collect::<Vec<_>>())
+        .collect()
+}

@@ -1,0 +1,112 @@
+//! `flexnav eval`: one input vector from `--set`, or a CSV of them.
+
+use super::inputs::{apply_sets, number, unknown_input};
+use super::{load, CliError};
+use flexnav_engine::{Scratch, Table};
+use std::io::{Read, Write};
+use std::path::Path;
+
+pub fn run(file: &Path, sets: &[String], csv: Option<&Path>, trace: bool) -> Result<u8, CliError> {
+    let table = load(file)?;
+    match csv {
+        Some(path) => eval_csv(&table, path),
+        None => eval_set(&table, sets, trace),
+    }
+}
+
+fn eval_set(table: &Table, sets: &[String], trace: bool) -> Result<u8, CliError> {
+    let sig = table.signature();
+    let mut inputs = vec![f64::NAN; sig.inputs.len()];
+    let given = apply_sets(sig, sets, &mut inputs)?;
+    let missing: Vec<&str> = sig.inputs.iter().zip(&given).filter(|(_, g)| !**g).map(|(p, _)| p.name.as_str()).collect();
+    if !missing.is_empty() {
+        return Err(CliError::Usage(format!("error: no value for input(s) {}; pass --set NAME=VALUE for each", missing.join(", "))));
+    }
+    let mut outputs = vec![0.0; sig.outputs.len()];
+    table
+        .eval(&inputs, &mut outputs, &mut Scratch::new(table))
+        .map_err(|e| CliError::Usage(format!("error: {e}")))?;
+    for (port, v) in sig.outputs.iter().zip(&outputs) {
+        println!("{}={}", port.name, number(*v));
+    }
+    if trace {
+        print_trace(table, &inputs)?;
+    }
+    Ok(0)
+}
+
+fn print_trace(table: &Table, inputs: &[f64]) -> Result<(), CliError> {
+    let trace = table.trace(inputs).map_err(|e| CliError::Usage(format!("error: {e}")))?;
+    println!("# rules");
+    for r in &trace.rules {
+        println!("{}={}", r.label, number(r.degree));
+    }
+    for o in &trace.outputs {
+        println!("# {}", o.name);
+        for (term, degree) in &o.term_degrees {
+            println!("{}.{}={}", o.name, term, number(*degree));
+        }
+    }
+    Ok(())
+}
+
+fn eval_csv(table: &Table, path: &Path) -> Result<u8, CliError> {
+    let name = if path.as_os_str() == "-" { "<stdin>".to_string() } else { path.display().to_string() };
+    let reader: Box<dyn Read> = if path.as_os_str() == "-" {
+        Box::new(std::io::stdin())
+    } else {
+        Box::new(std::fs::File::open(path).map_err(|e| CliError::Usage(format!("{name}: error: cannot read: {e}")))?)
+    };
+    let mut csv = csv::ReaderBuilder::new().trim(csv::Trim::All).from_reader(reader);
+    let header = csv.headers().map_err(|e| CliError::Invalid(format!("{name}:1: error: {e}")))?.clone();
+    let sig = table.signature();
+    let columns = bind_columns(table, &header).map_err(|e| prefix(&name, 1, e))?;
+    let out = std::io::stdout();
+    let mut out = std::io::BufWriter::new(out.lock());
+    let write_err = |e: std::io::Error| CliError::Usage(format!("<stdout>: error: {e}"));
+    let outputs_header: Vec<&str> = sig.outputs.iter().map(|p| p.name.as_str()).collect();
+    writeln!(out, "{},{}", header.iter().collect::<Vec<_>>().join(","), outputs_header.join(",")).map_err(write_err)?;
+    let mut scratch = Scratch::new(table);
+    let mut inputs = vec![0.0; sig.inputs.len()];
+    let mut outputs = vec![0.0; sig.outputs.len()];
+    for (row, record) in csv.records().enumerate() {
+        let line = row + 2;
+        let record = record.map_err(|e| CliError::Invalid(format!("{name}:{line}: error: {e}")))?;
+        for (i, &col) in columns.iter().enumerate() {
+            let cell = record.get(col).unwrap_or("");
+            inputs[i] = cell.parse().map_err(|_| {
+                CliError::Invalid(format!("{name}:{line}: error: column `{}`: `{cell}` is not a number", sig.inputs[i].name))
+            })?;
+        }
+        table.eval(&inputs, &mut outputs, &mut scratch).map_err(|e| CliError::Usage(format!("error: {e}")))?;
+        let values: Vec<String> = outputs.iter().map(|v| number(*v)).collect();
+        writeln!(out, "{},{}", record.iter().collect::<Vec<_>>().join(","), values.join(",")).map_err(write_err)?;
+    }
+    out.flush().map_err(write_err)?;
+    Ok(0)
+}
+
+fn prefix(name: &str, line: usize, e: CliError) -> CliError {
+    match e {
+        CliError::Usage(m) | CliError::Invalid(m) => CliError::Invalid(format!("{name}:{line}: {m}")),
+    }
+}
+
+/// For each input, the CSV column holding it. Every column must be an input.
+fn bind_columns(table: &Table, header: &csv::StringRecord) -> Result<Vec<usize>, CliError> {
+    let sig = table.signature();
+    for h in header.iter() {
+        if sig.input(h).is_none() {
+            return Err(unknown_input(sig, h));
+        }
+    }
+    sig.inputs
+        .iter()
+        .map(|p| {
+            header
+                .iter()
+                .position(|h| h == p.name)
+                .ok_or_else(|| CliError::Invalid(format!("error: the header has no column for input `{}`", p.name)))
+        })
+        .collect()
+}

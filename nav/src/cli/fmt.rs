@@ -1,0 +1,48 @@
+//! `flexnav fmt`: canonical formatting, in place, to stdout (`-`), or `--check`.
+
+use super::CliError;
+use std::io::{Read, Write};
+use std::path::{Path, PathBuf};
+
+pub fn run(files: &[PathBuf], check: bool) -> Result<u8, CliError> {
+    let mut status = 0;
+    for path in files {
+        let stdin = path.as_os_str() == "-";
+        let source = read(path, stdin)?;
+        let name = if stdin { "<stdin>".to_string() } else { path.display().to_string() };
+        let file = match flexnav_grammar::parse(&source) {
+            Ok(f) => f,
+            Err(diagnostics) => {
+                eprint!("{}", flexnav_grammar::render(&diagnostics, &name, &source));
+                status = status.max(1);
+                continue;
+            }
+        };
+        let formatted = flexnav_grammar::format(&file, &source);
+        if check {
+            if formatted != source {
+                println!("{name}: not formatted");
+                status = status.max(1);
+            }
+        } else if stdin {
+            std::io::stdout()
+                .write_all(formatted.as_bytes())
+                .map_err(|e| CliError::Usage(format!("<stdout>: error: {e}")))?;
+        } else if formatted != source {
+            std::fs::write(path, formatted).map_err(|e| CliError::Usage(format!("{name}: error: cannot write: {e}")))?;
+        }
+    }
+    Ok(status)
+}
+
+fn read(path: &Path, stdin: bool) -> Result<String, CliError> {
+    if stdin {
+        let mut s = String::new();
+        std::io::stdin()
+            .read_to_string(&mut s)
+            .map_err(|e| CliError::Usage(format!("<stdin>: error: {e}")))?;
+        Ok(s)
+    } else {
+        std::fs::read_to_string(path).map_err(|e| CliError::Usage(format!("{}: error: cannot read: {e}", path.display())))
+    }
+}

@@ -1,0 +1,141 @@
+//! Command-line definitions and dispatch. Each subcommand lives in its own module.
+
+mod bench;
+mod check;
+mod eval;
+mod fmt;
+mod inputs;
+mod surface;
+
+use clap::{Parser, Subcommand};
+use flexnav_nav::rulefile::LoadError;
+use std::fmt as stdfmt;
+use std::path::PathBuf;
+
+/// FLEXnav: fuzzy expert-rule dead reckoning.
+#[derive(Debug, Parser)]
+#[command(name = "flexnav", version, about, after_help = "Exit status: 0 success, 1 invalid rule or data file, 2 usage or I/O error.")]
+pub struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Check rule files; warnings go to stderr, exit 1 on any error.
+    Check {
+        /// Rule files (.fuzz).
+        #[arg(required = true)]
+        files: Vec<PathBuf>,
+    },
+    /// Print rule files in canonical form (rewrites them in place; `-` is stdin to stdout).
+    Fmt {
+        /// Rule files (.fuzz), or `-`.
+        #[arg(required = true)]
+        files: Vec<PathBuf>,
+        /// Only report files that are not formatted; exit 1 if any.
+        #[arg(long)]
+        check: bool,
+    },
+    /// Evaluate a rule file for one input vector (--set) or a CSV of them (--csv).
+    Eval {
+        /// Rule file.
+        file: PathBuf,
+        /// An input value, NAME=VALUE; every input must be set.
+        #[arg(long = "set", value_name = "NAME=VALUE")]
+        set: Vec<String>,
+        /// CSV whose header names the inputs (`-` for stdin); writes inputs and outputs as CSV.
+        #[arg(long, value_name = "PATH", conflicts_with = "set")]
+        csv: Option<PathBuf>,
+        /// Also print each rule's firing strength and each output's term degrees.
+        #[arg(long)]
+        trace: bool,
+    },
+    /// Print one output over a grid of two inputs as CSV (x, y, value).
+    Surface {
+        /// Rule file.
+        file: PathBuf,
+        /// Input along x.
+        #[arg(long)]
+        x: String,
+        /// Input along y.
+        #[arg(long)]
+        y: String,
+        /// Output to tabulate.
+        #[arg(long)]
+        output: String,
+        /// Grid points per axis, range ends included.
+        #[arg(long, default_value_t = 21)]
+        steps: usize,
+        /// Value of another input, NAME=VALUE (default: its range minimum).
+        #[arg(long = "set", value_name = "NAME=VALUE")]
+        set: Vec<String>,
+        /// Also write the surface as an SVG heat map.
+        #[arg(long, value_name = "PATH")]
+        svg: Option<PathBuf>,
+    },
+    /// Measure in-process evaluation speed: ns per evaluation, median of repeats.
+    Bench {
+        /// Rule file.
+        file: PathBuf,
+        /// Evaluations per repeat.
+        #[arg(long, default_value_t = 200_000)]
+        evals: usize,
+    },
+}
+
+/// A failure that ends the command.
+#[derive(Debug)]
+pub enum CliError {
+    /// Bad arguments or unreadable files (exit 2).
+    Usage(String),
+    /// Invalid rule or data file (exit 1).
+    Invalid(String),
+}
+
+impl CliError {
+    /// The process exit status.
+    pub fn exit_code(&self) -> u8 {
+        match self {
+            CliError::Usage(_) => 2,
+            CliError::Invalid(_) => 1,
+        }
+    }
+}
+
+impl stdfmt::Display for CliError {
+    fn fmt(&self, f: &mut stdfmt::Formatter<'_>) -> stdfmt::Result {
+        match self {
+            CliError::Usage(m) | CliError::Invalid(m) => write!(f, "{}", m.trim_end()),
+        }
+    }
+}
+
+impl From<LoadError> for CliError {
+    fn from(e: LoadError) -> Self {
+        match e.exit_code() {
+            1 => CliError::Invalid(e.to_string()),
+            _ => CliError::Usage(e.to_string()),
+        }
+    }
+}
+
+/// Runs a parsed command line; returns the exit status.
+pub fn run(cli: Cli) -> Result<u8, CliError> {
+    match cli.command {
+        Command::Check { files } => check::run(&files),
+        Command::Fmt { files, check } => fmt::run(&files, check),
+        Command::Eval { file, set, csv, trace } => eval::run(&file, &set, csv.as_deref(), trace),
+        Command::Surface { file, x, y, output, steps, set, svg } => {
+            surface::run(&surface::Args { file, x, y, output, steps, set, svg })
+        }
+        Command::Bench { file, evals } => bench::run(&file, evals),
+    }
+}
+
+/// Loads a rule file, printing its warnings to stderr.
+fn load(path: &std::path::Path) -> Result<flexnav_engine::Table, CliError> {
+    let loaded = flexnav_nav::rulefile::load(path)?;
+    eprint!("{}", loaded.warnings);
+    Ok(loaded.table)
+}

@@ -1,0 +1,8 @@
+//! FLEXnav: the navigator and the `flexnav` command line.
+//!
+//! For now this crate holds the rule-file loader shared by every command;
+//! the navigator itself (gyro integration, tilt fusion, IR terrain
+//! correction) builds on the compiled [`flexnav_engine::Table`].
+#![deny(missing_docs)]
+
+pub mod rulefile;

@@ -1,0 +1,87 @@
+//! Reading a rule file from disk into a compiled table, with its diagnostics
+//! rendered against the file's own text. This is where rule files meet the
+//! file system; the engine itself never touches it.
+
+use flexnav_engine::Table;
+use flexnav_grammar::Diagnostic;
+use std::fmt;
+use std::path::{Path, PathBuf};
+
+/// A rule file that compiled.
+#[derive(Debug, Clone)]
+pub struct Loaded {
+    /// The table.
+    pub table: Table,
+    /// Rendered warnings (empty if none).
+    pub warnings: String,
+    /// The source text.
+    pub source: String,
+}
+
+/// Why a rule file could not be used.
+#[derive(Debug)]
+pub enum LoadError {
+    /// The file could not be read.
+    Io {
+        /// Which file.
+        path: PathBuf,
+        /// What the OS said.
+        error: std::io::Error,
+    },
+    /// The file has errors; `rendered` holds every diagnostic, rustc style.
+    Invalid {
+        /// Which file.
+        path: PathBuf,
+        /// The diagnostics.
+        diagnostics: Vec<Diagnostic>,
+        /// The diagnostics rendered against the source.
+        rendered: String,
+    },
+}
+
+impl LoadError {
+    /// Exit status for the command line: 1 for a bad file, 2 for I/O.
+    pub fn exit_code(&self) -> u8 {
+        match self {
+            LoadError::Io { .. } => 2,
+            LoadError::Invalid { .. } => 1,
+        }
+    }
+}
+
+impl fmt::Display for LoadError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            LoadError::Io { path, error } => write!(f, "{}: error: cannot read: {error}", path.display()),
+            LoadError::Invalid { rendered, .. } => write!(f, "{}", rendered.trim_end()),
+        }
+    }
+}
+
+impl std::error::Error for LoadError {}
+
+/// Reads and compiles a rule file.
+pub fn load(path: &Path) -> Result<Loaded, LoadError> {
+    let source = std::fs::read_to_string(path).map_err(|error| LoadError::Io {
+        path: path.to_path_buf(),
+        error,
+    })?;
+    compile_text(path, source)
+}
+
+/// Compiles rule text that came from `path` (used for messages).
+pub fn compile_text(path: &Path, source: String) -> Result<Loaded, LoadError> {
+    let name = path.display().to_string();
+    match flexnav_engine::compile_source(&source) {
+        Ok(compiled) => Ok(Loaded {
+            warnings: flexnav_grammar::render(&compiled.warnings, &name, &source),
+            table: compiled.table,
+            source,
+        }),
+        Err(diagnostics) => Err(LoadError::Invalid {
+            rendered: flexnav_grammar::render(&diagnostics, &name, &source),
+            path: path.to_path_buf(),
+            diagnostics,
+        }),
+    }
+}
