@@ -10,8 +10,8 @@ use crate::model::{Condition, Defuzz, Model, OutputModel, Scheme, VarRef, Weight
 use crate::ops::{SNorm, TNorm};
 use crate::shape::Shape;
 use crate::table::{
-    BlockEntry, ConclusionEntry, Grid, Instr, MembershipId, MembershipSlot, OutputPlan, Pieces,
-    Port, RuleEntry, Signature, SideTables, Sizes, Table, ValueId,
+    BlockEntry, ConclusionEntry, Grid, Instr, Literal, MembershipId, MembershipSlot, OutputPlan,
+    Pieces, Port, RuleEntry, SideTables, Signature, Sizes, Table, ValueId,
 };
 use std::collections::HashMap;
 
@@ -50,6 +50,7 @@ impl<'a> Compiler<'a> {
             signature,
             memberships: Vec::new(),
             program: Vec::new(),
+            literals: Vec::new(),
             rules: Vec::new(),
             conclusions: Vec::new(),
             hedges: Vec::new(),
@@ -84,6 +85,7 @@ impl<'a> Compiler<'a> {
             let program_start = self.table.program.len() as u32;
             self.depth = 0;
             self.condition(&rule.antecedent);
+            let literals = self.literals(&rule.antecedent);
             let conclusions_start = self.table.conclusions.len() as u32;
             for c in &rule.conclusions {
                 let hedges_start = self.table.hedges.len() as u32;
@@ -96,10 +98,12 @@ impl<'a> Compiler<'a> {
                     degree_slot: plan.degree_offset + c.term as u32,
                     term: c.term as u32,
                     hedges: hedges_start..self.table.hedges.len() as u32,
+                    combine: plan.combine,
                 });
             }
             self.table.rules.push(RuleEntry {
                 program: program_start..self.table.program.len() as u32,
+                literals,
                 conclusions: conclusions_start..self.table.conclusions.len() as u32,
                 weight: rule.weight,
             });
@@ -157,6 +161,38 @@ impl<'a> Compiler<'a> {
         }
     }
 
+    /// The antecedent as a conjunction of plain or negated memberships, if it is one.
+    fn literals(&mut self, c: &Condition) -> Option<std::ops::Range<u32>> {
+        let props: Vec<&Condition> = match c {
+            Condition::And(ops) if !ops.is_empty() => ops.iter().collect(),
+            Condition::Prop { .. } => vec![c],
+            _ => return None,
+        };
+        let mut literals = Vec::with_capacity(props.len());
+        for p in props {
+            let Condition::Prop {
+                var,
+                term: Some(term),
+                hedges,
+            } = p
+            else {
+                return None;
+            };
+            let negated = match hedges.as_slice() {
+                [] => false,
+                [flexnav_grammar::ast::Hedge::Not] => true,
+                _ => return None,
+            };
+            literals.push(Literal {
+                membership: self.membership(*var, *term),
+                negated,
+            });
+        }
+        let start = self.table.literals.len() as u32;
+        self.table.literals.extend(literals);
+        Some(start..self.table.literals.len() as u32)
+    }
+
     fn membership(&mut self, var: VarRef, term: usize) -> MembershipId {
         if let Some(id) = self.slots.get(&(var, term)) {
             return *id;
@@ -164,7 +200,10 @@ impl<'a> Compiler<'a> {
         let n_inputs = self.model.inputs.len();
         let (value, shape) = match var {
             VarRef::Input(i) => (i, self.model.inputs[i].terms[term].shape.clone()),
-            VarRef::Output(o) => (n_inputs + o, self.model.outputs[o].var.terms[term].shape.clone()),
+            VarRef::Output(o) => (
+                n_inputs + o,
+                self.model.outputs[o].var.terms[term].shape.clone(),
+            ),
         };
         let id = MembershipId(self.table.memberships.len() as u32);
         self.table.memberships.push(MembershipSlot {
@@ -184,8 +223,19 @@ impl<'a> Compiler<'a> {
         t.sizes = Sizes {
             stack: self.max_depth.max(1),
             degrees: t.outputs.iter().map(|o| o.terms.len()).sum(),
-            curve: t.outputs.iter().filter_map(|o| o.grid.as_ref()).map(|g| g.xs.len()).max().unwrap_or(0),
-            breaks: t.outputs.iter().filter_map(|o| o.pieces.as_ref().map(|p| max_breaks(p, o.terms.len()))).max().unwrap_or(0),
+            curve: t
+                .outputs
+                .iter()
+                .filter_map(|o| o.grid.as_ref())
+                .map(|g| g.xs.len())
+                .max()
+                .unwrap_or(0),
+            breaks: t
+                .outputs
+                .iter()
+                .filter_map(|o| o.pieces.as_ref().map(|p| max_breaks(p, o.terms.len())))
+                .max()
+                .unwrap_or(0),
             segments: 0,
         };
         t.sizes.segments = t
@@ -209,19 +259,27 @@ fn signature(model: &Model) -> Signature {
     };
     Signature {
         inputs: model.inputs.iter().map(|v| port(v, f64::NAN)).collect(),
-        outputs: model.outputs.iter().map(|o| port(&o.var, o.no_fire.value)).collect(),
+        outputs: model
+            .outputs
+            .iter()
+            .map(|o| port(&o.var, o.no_fire.value))
+            .collect(),
     }
 }
 
 fn last_writer(model: &Model, output: usize) -> Option<usize> {
-    model
-        .blocks
-        .iter()
-        .rposition(|b| b.rules.iter().any(|r| r.conclusions.iter().any(|c| c.output == output)))
+    model.blocks.iter().rposition(|b| {
+        b.rules
+            .iter()
+            .any(|r| r.conclusions.iter().any(|c| c.output == output))
+    })
 }
 
 fn last_writer_implication(model: &Model, output: &OutputModel, outputs: &[OutputModel]) -> TNorm {
-    let index = outputs.iter().position(|o| std::ptr::eq(o, output)).unwrap_or(0);
+    let index = outputs
+        .iter()
+        .position(|o| std::ptr::eq(o, output))
+        .unwrap_or(0);
     last_writer(model, index).map_or(TNorm::Minimum, |b| model.blocks[b].implication)
 }
 
@@ -229,7 +287,10 @@ fn output_plan(o: &OutputModel, degree_offset: u32, implication: TNorm) -> Outpu
     let terms: Vec<Shape> = o.var.terms.iter().map(|t| t.shape.clone()).collect();
     let (min, max) = (o.var.min, o.var.max);
     let (grid, pieces) = match o.defuzz {
-        Defuzz::Integral { scheme: Scheme::Exact, .. } => (None, Some(pieces(&terms, min, max))),
+        Defuzz::Integral {
+            scheme: Scheme::Exact,
+            ..
+        } => (None, Some(pieces(&terms, min, max))),
         Defuzz::Integral { scheme, .. } => (Some(grid(&terms, min, max, scheme)), None),
         _ => (None, None),
     };
@@ -256,8 +317,12 @@ fn output_plan(o: &OutputModel, degree_offset: u32, implication: TNorm) -> Outpu
 fn infer_weighted(d: Defuzz, terms: &[Shape]) -> Defuzz {
     let tsukamoto = !terms.is_empty() && terms.iter().all(|t| t.kind.is_monotonic());
     match d {
-        Defuzz::WeightedAverage(WeightedKind::TakagiSugeno) if tsukamoto => Defuzz::WeightedAverage(WeightedKind::Tsukamoto),
-        Defuzz::WeightedSum(WeightedKind::TakagiSugeno) if tsukamoto => Defuzz::WeightedSum(WeightedKind::Tsukamoto),
+        Defuzz::WeightedAverage(WeightedKind::TakagiSugeno) if tsukamoto => {
+            Defuzz::WeightedAverage(WeightedKind::Tsukamoto)
+        }
+        Defuzz::WeightedSum(WeightedKind::TakagiSugeno) if tsukamoto => {
+            Defuzz::WeightedSum(WeightedKind::Tsukamoto)
+        }
         other => other,
     }
 }
@@ -274,16 +339,34 @@ fn grid(terms: &[Shape], min: f64, max: f64, scheme: Scheme) -> Grid {
         }
         Scheme::Exact => Vec::new(),
     };
-    let memberships = terms
+    let memberships: Vec<f64> = terms
         .iter()
         .flat_map(|t| xs.iter().map(move |&x| t.membership(x, &[])))
         .collect();
-    Grid { xs, memberships }
+    let n = xs.len();
+    let support = memberships
+        .chunks(n.max(1))
+        .map(|m| {
+            let lo = m.iter().position(|&v| v != 0.0).unwrap_or(0);
+            let hi = m.iter().rposition(|&v| v != 0.0).map_or(lo, |i| i + 1);
+            (lo as u32, hi as u32)
+        })
+        .collect();
+    Grid {
+        xs,
+        memberships,
+        support,
+    }
 }
 
 fn pieces(terms: &[Shape], min: f64, max: f64) -> Pieces {
     let mut knots: Vec<f64> = vec![min, max];
-    knots.extend(terms.iter().flat_map(|t| t.kind.knots()).filter(|&k| k > min && k < max));
+    knots.extend(
+        terms
+            .iter()
+            .flat_map(|t| t.kind.knots())
+            .filter(|&k| k > min && k < max),
+    );
     knots.sort_by(f64::total_cmp);
     knots.dedup();
     let mut lines = Vec::with_capacity((knots.len() - 1) * terms.len());
@@ -299,7 +382,22 @@ fn pieces(terms: &[Shape], min: f64, max: f64) -> Pieces {
             lines.push((clip(2.0 * v1 - v2), clip(2.0 * v2 - v1)));
         }
     }
-    Pieces { knots, lines }
+    let mut nonzero = Vec::with_capacity(knots.len() - 1);
+    let mut nonzero_terms = Vec::new();
+    for chunk in lines.chunks(terms.len().max(1)) {
+        let start = nonzero_terms.len() as u32;
+        nonzero_terms.extend(
+            (0..chunk.len() as u32)
+                .filter(|&t| chunk[t as usize].0 > 0.0 || chunk[t as usize].1 > 0.0),
+        );
+        nonzero.push((start, nonzero_terms.len() as u32));
+    }
+    Pieces {
+        knots,
+        lines,
+        nonzero,
+        terms: nonzero_terms,
+    }
 }
 
 /// Most break points one interval can need: a clip crossing per active term

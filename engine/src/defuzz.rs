@@ -13,6 +13,7 @@ pub(crate) struct Work {
     breaks: Vec<f64>,
     segments: Vec<Segment>,
     active: Vec<Activated>,
+    degrees: Vec<f64>,
 }
 
 impl Work {
@@ -22,6 +23,7 @@ impl Work {
             breaks: Vec::with_capacity(breaks),
             segments: Vec::with_capacity(segments),
             active: Vec::with_capacity(terms),
+            degrees: Vec::with_capacity(terms),
         }
     }
 }
@@ -54,12 +56,22 @@ pub(crate) fn integral(
         (Some(grid), _) => {
             let n = grid.xs.len();
             let curve = &mut work.curve[..n];
-            sample_curve(grid, plan.implication, plan.combine, activations, curve);
-            grid_statistic(method, &grid.xs, curve)
+            let (lo, hi) = sample_curve(grid, plan.implication, plan.combine, activations, curve);
+            if method == IntegralMethod::Centroid {
+                // Outside the active terms' supports the curve is zero.
+                grid_statistic(method, &grid.xs[lo..hi], &curve[lo..hi])
+            } else {
+                grid_statistic(method, &grid.xs, curve)
+            }
         }
         (None, Some(pieces)) => exact(plan, pieces, method, activations, work),
         (None, None) => f64::NAN,
     }
+}
+
+/// False for zero, negatives and NaN: "is there any area (or height) at all".
+fn is_positive(v: f64) -> bool {
+    v > 0.0
 }
 
 #[inline]
@@ -81,19 +93,45 @@ fn min(a: f64, b: f64) -> f64 {
 }
 
 /// The aggregated set on the grid: `curve[i] = A_t I(d_t, mu_t(x_i))`.
-fn sample_curve(grid: &Grid, implication: TNorm, combine: SNorm, activations: impl Iterator<Item = (usize, f64)>, curve: &mut [f64]) {
+/// Returns the index range outside which it is zero.
+fn sample_curve(
+    grid: &Grid,
+    implication: TNorm,
+    combine: SNorm,
+    activations: impl Iterator<Item = (usize, f64)>,
+    curve: &mut [f64],
+) -> (usize, usize) {
     let n = curve.len();
     curve.fill(0.0);
+    let (mut lo_all, mut hi_all) = (n, 0);
     for (t, d) in activations {
         if d == 0.0 {
             continue;
         }
-        let m = &grid.memberships[t * n..(t + 1) * n];
+        let (lo, hi) = (grid.support[t].0 as usize, grid.support[t].1 as usize);
+        lo_all = lo_all.min(lo);
+        hi_all = hi_all.max(hi);
+        let m = &grid.memberships[t * n + lo..t * n + hi];
+        let curve = &mut curve[lo..hi];
         match (implication, combine) {
-            (TNorm::Minimum, SNorm::Maximum) => curve.iter_mut().zip(m).for_each(|(y, &mu)| *y = max(*y, min(d, mu))),
-            (TNorm::Product, SNorm::Maximum) => curve.iter_mut().zip(m).for_each(|(y, &mu)| *y = max(*y, d * mu)),
-            _ => curve.iter_mut().zip(m).for_each(|(y, &mu)| *y = combine.apply(*y, implication.apply(d, mu))),
+            (TNorm::Minimum, SNorm::Maximum) => curve
+                .iter_mut()
+                .zip(m)
+                .for_each(|(y, &mu)| *y = max(*y, min(d, mu))),
+            (TNorm::Product, SNorm::Maximum) => curve
+                .iter_mut()
+                .zip(m)
+                .for_each(|(y, &mu)| *y = max(*y, d * mu)),
+            _ => curve
+                .iter_mut()
+                .zip(m)
+                .for_each(|(y, &mu)| *y = combine.apply(*y, implication.apply(d, mu))),
         }
+    }
+    if lo_all >= hi_all {
+        (0, 0)
+    } else {
+        (lo_all, hi_all)
     }
 }
 
@@ -101,12 +139,24 @@ fn sample_curve(grid: &Grid, implication: TNorm, combine: SNorm, activations: im
 fn grid_statistic(method: IntegralMethod, xs: &[f64], ys: &[f64]) -> f64 {
     match method {
         IntegralMethod::Centroid => {
-            let (mut area, mut moment) = (0.0, 0.0);
-            for (&x, &y) in xs.iter().zip(ys) {
-                area += y;
-                moment += x * y;
+            // Four independent partial sums: the adds pipeline instead of
+            // waiting on each other (the order differs from fuzzylite's only
+            // by rounding).
+            let (mut area, mut moment) = ([0.0; 4], [0.0; 4]);
+            let (xc, yc) = (xs.chunks_exact(4), ys.chunks_exact(4));
+            let (xr, yr) = (xc.remainder(), yc.remainder());
+            for (x4, y4) in xc.zip(yc) {
+                for k in 0..4 {
+                    area[k] += y4[k];
+                    moment[k] += x4[k] * y4[k];
+                }
             }
-            moment / area
+            for (&x, &y) in xr.iter().zip(yr) {
+                area[0] += y;
+                moment[0] += x * y;
+            }
+            (moment[0] + moment[1] + moment[2] + moment[3])
+                / (area[0] + area[1] + area[2] + area[3])
         }
         IntegralMethod::Bisector => grid_bisector(xs, ys),
         _ => grid_maximum(method, xs, ys),
@@ -116,7 +166,7 @@ fn grid_statistic(method: IntegralMethod, xs: &[f64], ys: &[f64]) -> f64 {
 /// The sample(s) where the cumulative area is closest to half, averaged.
 fn grid_bisector(xs: &[f64], ys: &[f64]) -> f64 {
     let total: f64 = ys.iter().sum();
-    if !(total > 0.0) {
+    if !is_positive(total) {
         return f64::NAN;
     }
     let mut best = f64::INFINITY;
@@ -138,13 +188,17 @@ fn grid_bisector(xs: &[f64], ys: &[f64]) -> f64 {
 
 fn grid_maximum(method: IntegralMethod, xs: &[f64], ys: &[f64]) -> f64 {
     let top = ys.iter().copied().fold(0.0, max);
-    if !(top > 0.0) {
+    if !is_positive(top) {
         return f64::NAN;
     }
-    let mut at_top = xs.iter().zip(ys).filter(|(_, &y)| y == top).map(|(&x, _)| x);
+    let mut at_top = xs
+        .iter()
+        .zip(ys)
+        .filter(|(_, &y)| y == top)
+        .map(|(&x, _)| x);
     match method {
         IntegralMethod::SmallestOfMaximum => at_top.next().unwrap_or(f64::NAN),
-        IntegralMethod::LargestOfMaximum => at_top.last().unwrap_or(f64::NAN),
+        IntegralMethod::LargestOfMaximum => at_top.next_back().unwrap_or(f64::NAN),
         _ => {
             let (sum, count) = at_top.fold((0.0, 0.0), |(s, c), x| (s + x, c + 1.0));
             sum / count
@@ -153,25 +207,52 @@ fn grid_maximum(method: IntegralMethod, xs: &[f64], ys: &[f64]) -> f64 {
 }
 
 /// Exact integration over the piecewise-linear aggregated set.
-fn exact(plan: &OutputPlan, pieces: &Pieces, method: IntegralMethod, activations: impl Iterator<Item = (usize, f64)> + Clone, work: &mut Work) -> f64 {
+fn exact(
+    plan: &OutputPlan,
+    pieces: &Pieces,
+    method: IntegralMethod,
+    activations: impl Iterator<Item = (usize, f64)>,
+    work: &mut Work,
+) -> f64 {
     let terms = plan.terms.len();
     let centroid_only = method == IntegralMethod::Centroid;
+    // Merge repeated activations of a term (max aggregation: exact; sum: add).
+    work.degrees.clear();
+    work.degrees.resize(terms, 0.0);
+    for (t, d) in activations {
+        work.degrees[t] = match plan.combine {
+            SNorm::Sum => work.degrees[t] + d,
+            _ => max(work.degrees[t], d),
+        };
+    }
+    let degrees = &work.degrees;
     let (mut area, mut moment) = (0.0, 0.0);
     work.segments.clear();
     for (j, w) in pieces.knots.windows(2).enumerate() {
         let (xa, xb) = (w[0], w[1]);
         let lines = &pieces.lines[j * terms..(j + 1) * terms];
         work.active.clear();
-        for (t, d) in activations.clone() {
-            let (left, right) = lines[t];
-            if d > 0.0 && (left > 0.0 || right > 0.0) {
-                work.active.push(Activated { degree: d, left, right });
+        let (start, end) = pieces.nonzero[j];
+        for &t in &pieces.terms[start as usize..end as usize] {
+            let d = degrees[t as usize];
+            if d > 0.0 {
+                let (left, right) = lines[t as usize];
+                work.active.push(Activated {
+                    degree: d,
+                    left,
+                    right,
+                });
             }
         }
         if work.active.is_empty() {
             continue;
         }
-        interval_breaks(&work.active, plan.implication, plan.combine, &mut work.breaks);
+        interval_breaks(
+            &work.active,
+            plan.implication,
+            plan.combine,
+            &mut work.breaks,
+        );
         let mut u0 = 0.0;
         let mut y0 = aggregate_at(&work.active, plan.implication, plan.combine, 0.0);
         for k in 0..=work.breaks.len() {
@@ -182,7 +263,12 @@ fn exact(plan: &OutputPlan, pieces: &Pieces, method: IntegralMethod, activations
             area += 0.5 * (y0 + y1) * h;
             moment += h * (x0 * (2.0 * y0 + y1) + x1 * (y0 + 2.0 * y1)) / 6.0;
             if !centroid_only {
-                work.segments.push(Segment { xa: x0, xb: x1, ya: y0, yb: y1 });
+                work.segments.push(Segment {
+                    xa: x0,
+                    xb: x1,
+                    ya: y0,
+                    yb: y1,
+                });
             }
             u0 = u1;
             y0 = y1;
@@ -215,7 +301,12 @@ fn aggregate_at(active: &[Activated], implication: TNorm, combine: SNorm, u: f64
 
 /// Where inside (0, 1) the aggregated set may change slope: clip crossings,
 /// and (for max) crossings between the linear pieces of any two terms.
-fn interval_breaks(active: &[Activated], implication: TNorm, combine: SNorm, breaks: &mut Vec<f64>) {
+fn interval_breaks(
+    active: &[Activated],
+    implication: TNorm,
+    combine: SNorm,
+    breaks: &mut Vec<f64>,
+) {
     breaks.clear();
     let mut add = |u: f64| {
         if u > 0.0 && u < 1.0 {
@@ -247,12 +338,25 @@ fn interval_breaks(active: &[Activated], implication: TNorm, combine: SNorm, bre
             }
         }
     }
-    breaks.sort_unstable_by(f64::total_cmp);
+    insertion_sort(breaks);
     breaks.dedup();
 }
 
+/// Sorts the few break points of an interval (faster than a general sort at this size).
+fn insertion_sort(v: &mut [f64]) {
+    for i in 1..v.len() {
+        let x = v[i];
+        let mut j = i;
+        while j > 0 && v[j - 1] > x {
+            v[j] = v[j - 1];
+            j -= 1;
+        }
+        v[j] = x;
+    }
+}
+
 fn exact_bisector(segments: &[Segment], area: f64) -> f64 {
-    if !(area > 0.0) {
+    if !is_positive(area) {
         return f64::NAN;
     }
     let mut remaining = 0.5 * area;
@@ -272,12 +376,15 @@ fn exact_bisector(segments: &[Segment], area: f64) -> f64 {
 
 fn exact_maximum(method: IntegralMethod, segments: &[Segment]) -> f64 {
     let top = segments.iter().fold(0.0, |m, s| max(m, max(s.ya, s.yb)));
-    if !(top > 0.0) {
+    if !is_positive(top) {
         return f64::NAN;
     }
     let tol = 1e-12 * top.max(1.0);
     let near = |y: f64| (y - top).abs() <= tol;
-    let points = segments.iter().flat_map(|s| [(s.xa, s.ya), (s.xb, s.yb)]).filter(|&(_, y)| near(y));
+    let points = segments
+        .iter()
+        .flat_map(|s| [(s.xa, s.ya), (s.xb, s.yb)])
+        .filter(|&(_, y)| near(y));
     let smallest = points.clone().map(|p| p.0).fold(f64::INFINITY, min);
     let largest = points.map(|p| p.0).fold(f64::NEG_INFINITY, max);
     match method {
@@ -287,7 +394,9 @@ fn exact_maximum(method: IntegralMethod, segments: &[Segment]) -> f64 {
             let (len, weighted) = segments
                 .iter()
                 .filter(|s| near(s.ya) && near(s.yb))
-                .fold((0.0, 0.0), |(l, w), s| (l + (s.xb - s.xa), w + (s.xb - s.xa) * 0.5 * (s.xa + s.xb)));
+                .fold((0.0, 0.0), |(l, w), s| {
+                    (l + (s.xb - s.xa), w + (s.xb - s.xa) * 0.5 * (s.xa + s.xb))
+                });
             if len > 0.0 {
                 weighted / len
             } else {
@@ -298,7 +407,13 @@ fn exact_maximum(method: IntegralMethod, segments: &[Segment]) -> f64 {
 }
 
 /// Weighted average or sum over terms with a positive degree.
-pub(crate) fn weighted(plan: &OutputPlan, kind: WeightedKind, degrees: &[f64], inputs: &[f64], average: bool) -> f64 {
+pub(crate) fn weighted(
+    plan: &OutputPlan,
+    kind: WeightedKind,
+    degrees: &[f64],
+    inputs: &[f64],
+    average: bool,
+) -> f64 {
     let (mut sum_wz, mut sum_w) = (0.0, 0.0);
     for (shape, &w) in plan.terms.iter().zip(degrees) {
         if w <= 0.0 {
@@ -321,6 +436,15 @@ pub(crate) fn weighted(plan: &OutputPlan, kind: WeightedKind, degrees: &[f64], i
 }
 
 /// The aggregated set's membership at one point, for traces and plots.
-pub(crate) fn aggregated_membership(plan: &OutputPlan, x: f64, activations: impl Iterator<Item = (usize, f64)>) -> f64 {
-    activations.fold(0.0, |y, (t, d)| plan.combine.apply(y, plan.implication.apply(d, plan.terms[t].membership(x, &[]))))
+pub(crate) fn aggregated_membership(
+    plan: &OutputPlan,
+    x: f64,
+    activations: impl Iterator<Item = (usize, f64)>,
+) -> f64 {
+    activations.fold(0.0, |y, (t, d)| {
+        plan.combine.apply(
+            y,
+            plan.implication.apply(d, plan.terms[t].membership(x, &[])),
+        )
+    })
 }

@@ -6,8 +6,8 @@
 
 use crate::defuzz;
 use crate::model::Defuzz;
-use crate::ops::{apply_hedge, Activation, SNorm};
-use crate::table::{BlockEntry, Instr, OutputPlan, Table};
+use crate::ops::{apply_hedge, Activation, SNorm, TNorm};
+use crate::table::{BlockEntry, Instr, Literal, OutputPlan, Table};
 use std::fmt;
 
 /// Working memory for evaluating one table. Reuse it across evaluations.
@@ -55,11 +55,21 @@ impl Scratch {
 }
 
 fn max_terms(table: &Table) -> usize {
-    table.outputs.iter().map(|o| o.terms.len()).max().unwrap_or(0)
+    table
+        .outputs
+        .iter()
+        .map(|o| o.terms.len())
+        .max()
+        .unwrap_or(0)
 }
 
 fn key(table: &Table) -> (usize, usize, usize, usize) {
-    (table.memberships.len(), table.rules.len(), table.conclusions.len(), table.sizes.degrees)
+    (
+        table.memberships.len(),
+        table.rules.len(),
+        table.conclusions.len(),
+        table.sizes.degrees,
+    )
 }
 
 /// Why an evaluation could not run.
@@ -84,8 +94,12 @@ pub enum EvalError {
 impl fmt::Display for EvalError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            EvalError::InputCount { expected, found } => write!(f, "expected {expected} inputs, got {found}"),
-            EvalError::OutputCount { expected, found } => write!(f, "expected {expected} outputs, got {found}"),
+            EvalError::InputCount { expected, found } => {
+                write!(f, "expected {expected} inputs, got {found}")
+            }
+            EvalError::OutputCount { expected, found } => {
+                write!(f, "expected {expected} outputs, got {found}")
+            }
         }
     }
 }
@@ -97,13 +111,24 @@ impl Table {
     ///
     /// Allocation-free once `scratch` was made for this table; a scratch made
     /// for another table is rebuilt first (which allocates, once).
-    pub fn eval(&self, inputs: &[f64], outputs: &mut [f64], scratch: &mut Scratch) -> Result<(), EvalError> {
+    pub fn eval(
+        &self,
+        inputs: &[f64],
+        outputs: &mut [f64],
+        scratch: &mut Scratch,
+    ) -> Result<(), EvalError> {
         let (n_in, n_out) = (self.signature.inputs.len(), self.signature.outputs.len());
         if inputs.len() != n_in {
-            return Err(EvalError::InputCount { expected: n_in, found: inputs.len() });
+            return Err(EvalError::InputCount {
+                expected: n_in,
+                found: inputs.len(),
+            });
         }
         if outputs.len() != n_out {
-            return Err(EvalError::OutputCount { expected: n_out, found: outputs.len() });
+            return Err(EvalError::OutputCount {
+                expected: n_out,
+                found: outputs.len(),
+            });
         }
         if scratch.shape_key != key(self) {
             *scratch = Scratch::new(self);
@@ -128,27 +153,46 @@ impl Table {
         let n_in = self.signature.inputs.len();
         for m in block.memberships.start as usize..block.memberships.end as usize {
             let slot = &self.memberships[m];
-            s.memberships[m] = slot.shape.membership(s.values[slot.value.0 as usize], &s.values[..n_in]);
+            s.memberships[m] = slot
+                .shape
+                .membership(s.values[slot.value.0 as usize], &s.values[..n_in]);
         }
         let rules = block.rules.start as usize..block.rules.end as usize;
         for r in rules.clone() {
             let rule = &self.rules[r];
-            let program = &self.program[rule.program.start as usize..rule.program.end as usize];
-            s.rule_degrees[r] = rule.weight * run_program(program, block, &s.memberships, &mut s.stack);
+            let degree = match &rule.literals {
+                Some(l) => conjunction(
+                    &self.literals[l.start as usize..l.end as usize],
+                    block,
+                    &s.memberships,
+                ),
+                None => {
+                    let program =
+                        &self.program[rule.program.start as usize..rule.program.end as usize];
+                    run_program(program, block, &s.memberships, &mut s.stack)
+                }
+            };
+            s.rule_degrees[r] = rule.weight * degree;
         }
-        activate(block.activation, &mut s.rule_degrees[rules.clone()], &mut s.selected[rules.clone()]);
+        activate(
+            block.activation,
+            &mut s.rule_degrees[rules.clone()],
+            &mut s.selected[rules.clone()],
+        );
         for r in rules {
             let degree = s.rule_degrees[r];
             let rule = &self.rules[r];
             for c in rule.conclusions.start as usize..rule.conclusions.end as usize {
                 let entry = &self.conclusions[c];
-                let d = self.hedges[entry.hedges.start as usize..entry.hedges.end as usize]
-                    .iter()
-                    .fold(degree, |d, h| apply_hedge(*h, d));
+                let mut d = degree;
+                if !entry.hedges.is_empty() {
+                    d = self.hedges[entry.hedges.start as usize..entry.hedges.end as usize]
+                        .iter()
+                        .fold(degree, |d, h| apply_hedge(*h, d));
+                }
                 s.conclusion_degrees[c] = d;
-                let plan = &self.outputs[entry.output as usize];
                 let slot = entry.degree_slot as usize;
-                s.term_degrees[slot] = plan.combine.apply(s.term_degrees[slot], d);
+                s.term_degrees[slot] = entry.combine.apply(s.term_degrees[slot], d);
             }
         }
     }
@@ -181,18 +225,66 @@ impl Table {
             }
             Defuzz::Integral { method, .. } => {
                 let list = &self.output_conclusions[o];
-                let activations = list.iter().map(|&c| (self.conclusions[c as usize].term as usize, s.conclusion_degrees[c as usize]));
+                let activations = list.iter().map(|&c| {
+                    (
+                        self.conclusions[c as usize].term as usize,
+                        s.conclusion_degrees[c as usize],
+                    )
+                });
                 defuzz::integral(plan, method, activations, &mut s.work)
             }
-            Defuzz::WeightedAverage(kind) => defuzz::weighted(plan, kind, degrees, &s.values[..self.signature.inputs.len()], true),
-            Defuzz::WeightedSum(kind) => defuzz::weighted(plan, kind, degrees, &s.values[..self.signature.inputs.len()], false),
+            Defuzz::WeightedAverage(kind) => defuzz::weighted(
+                plan,
+                kind,
+                degrees,
+                &s.values[..self.signature.inputs.len()],
+                true,
+            ),
+            Defuzz::WeightedSum(kind) => defuzz::weighted(
+                plan,
+                kind,
+                degrees,
+                &s.values[..self.signature.inputs.len()],
+                false,
+            ),
         }
+    }
+}
+
+/// A plain conjunction of (possibly negated) memberships.
+#[inline]
+fn conjunction(literals: &[Literal], block: &BlockEntry, memberships: &[f64]) -> f64 {
+    let value = |l: &Literal| {
+        let m = memberships[l.membership.0 as usize];
+        if l.negated {
+            1.0 - m
+        } else {
+            m
+        }
+    };
+    let mut iter = literals.iter();
+    let first = iter.next().map_or(1.0, value);
+    match block.and {
+        TNorm::Minimum => iter.fold(first, |acc, l| {
+            let v = value(l);
+            if v < acc {
+                v
+            } else {
+                acc
+            }
+        }),
+        and => iter.fold(first, |acc, l| and.apply(acc, value(l))),
     }
 }
 
 /// Runs one antecedent program on the degree stack.
 #[inline]
-fn run_program(program: &[Instr], block: &BlockEntry, memberships: &[f64], stack: &mut Vec<f64>) -> f64 {
+fn run_program(
+    program: &[Instr],
+    block: &BlockEntry,
+    memberships: &[f64],
+    stack: &mut Vec<f64>,
+) -> f64 {
     stack.clear();
     for instr in program {
         match *instr {
@@ -213,7 +305,9 @@ fn run_program(program: &[Instr], block: &BlockEntry, memberships: &[f64], stack
 #[inline]
 fn fold(stack: &mut Vec<f64>, n: usize, op: impl Fn(f64, f64) -> f64) {
     let start = stack.len() - n;
-    let folded = stack[start + 1..].iter().fold(stack[start], |acc, &x| op(acc, x));
+    let folded = stack[start + 1..]
+        .iter()
+        .fold(stack[start], |acc, &x| op(acc, x));
     stack.truncate(start);
     stack.push(folded);
 }
@@ -228,7 +322,10 @@ fn activate(activation: Activation, degrees: &mut [f64], selected: &mut [bool]) 
                 degrees.iter_mut().for_each(|d| *d /= sum);
             }
         }
-        Activation::Threshold(cmp, value) => degrees.iter_mut().filter(|d| !cmp.holds(**d, value)).for_each(|d| *d = 0.0),
+        Activation::Threshold(cmp, value) => degrees
+            .iter_mut()
+            .filter(|d| !cmp.holds(**d, value))
+            .for_each(|d| *d = 0.0),
         Activation::First { count, threshold } => keep_in_order(degrees, count, threshold, false),
         Activation::Last { count, threshold } => keep_in_order(degrees, count, threshold, true),
         Activation::Highest(count) => keep_extreme(degrees, selected, count, true),
@@ -261,7 +358,13 @@ fn keep_extreme(degrees: &mut [f64], selected: &mut [bool], count: usize, highes
             if selected[i] || d <= 0.0 {
                 continue;
             }
-            let better = best.is_none_or(|b| if highest { d > degrees[b] } else { d < degrees[b] });
+            let better = best.is_none_or(|b| {
+                if highest {
+                    d > degrees[b]
+                } else {
+                    d < degrees[b]
+                }
+            });
             if better {
                 best = Some(i);
             }
@@ -271,5 +374,9 @@ fn keep_extreme(degrees: &mut [f64], selected: &mut [bool], count: usize, highes
             None => break,
         }
     }
-    degrees.iter_mut().zip(selected.iter()).filter(|(_, s)| !**s).for_each(|(d, _)| *d = 0.0);
+    degrees
+        .iter_mut()
+        .zip(selected.iter())
+        .filter(|(_, s)| !**s)
+        .for_each(|(d, _)| *d = 0.0);
 }

@@ -18,31 +18,105 @@ pub struct Shape {
 #[derive(Debug, Clone, PartialEq)]
 #[allow(missing_docs)]
 pub enum ShapeKind {
-    Triangle { a: f64, b: f64, c: f64 },
-    Trapezoid { a: f64, b: f64, c: f64, d: f64 },
+    Triangle {
+        a: f64,
+        b: f64,
+        c: f64,
+    },
+    Trapezoid {
+        a: f64,
+        b: f64,
+        c: f64,
+        d: f64,
+    },
     /// Left or right shoulder: 0 at `start`, 1 at `end` (either order).
-    Ramp { start: f64, end: f64 },
-    Rectangle { start: f64, end: f64 },
-    Gaussian { mean: f64, sd: f64 },
-    GaussianProduct { mean_a: f64, sd_a: f64, mean_b: f64, sd_b: f64 },
-    Bell { center: f64, width: f64, slope: f64 },
-    Sigmoid { inflection: f64, slope: f64 },
-    SigmoidDifference { left: f64, rising: f64, falling: f64, right: f64 },
-    SigmoidProduct { left: f64, rising: f64, falling: f64, right: f64 },
-    PiShape { bottom_left: f64, top_left: f64, top_right: f64, bottom_right: f64 },
-    SShape { start: f64, end: f64 },
-    ZShape { start: f64, end: f64 },
-    Cosine { center: f64, width: f64 },
-    Spike { center: f64, width: f64 },
-    Concave { inflection: f64, end: f64 },
-    Binary { start: f64, direction: f64 },
+    Ramp {
+        start: f64,
+        end: f64,
+    },
+    Rectangle {
+        start: f64,
+        end: f64,
+    },
+    Gaussian {
+        mean: f64,
+        sd: f64,
+    },
+    GaussianProduct {
+        mean_a: f64,
+        sd_a: f64,
+        mean_b: f64,
+        sd_b: f64,
+    },
+    Bell {
+        center: f64,
+        width: f64,
+        slope: f64,
+    },
+    Sigmoid {
+        inflection: f64,
+        slope: f64,
+    },
+    SigmoidDifference {
+        left: f64,
+        rising: f64,
+        falling: f64,
+        right: f64,
+    },
+    SigmoidProduct {
+        left: f64,
+        rising: f64,
+        falling: f64,
+        right: f64,
+    },
+    PiShape {
+        bottom_left: f64,
+        top_left: f64,
+        top_right: f64,
+        bottom_right: f64,
+    },
+    SShape {
+        start: f64,
+        end: f64,
+    },
+    ZShape {
+        start: f64,
+        end: f64,
+    },
+    Cosine {
+        center: f64,
+        width: f64,
+    },
+    Spike {
+        center: f64,
+        width: f64,
+    },
+    Concave {
+        inflection: f64,
+        end: f64,
+    },
+    Binary {
+        start: f64,
+        direction: f64,
+    },
     /// Points sorted by x; linear in between, constant outside.
-    Discrete { xs: Vec<f64>, ys: Vec<f64> },
-    SemiEllipse { start: f64, end: f64 },
+    Discrete {
+        xs: Vec<f64>,
+        ys: Vec<f64>,
+    },
+    SemiEllipse {
+        start: f64,
+        end: f64,
+    },
     /// Takagi-Sugeno constant consequent.
-    Constant { value: f64 },
+    Constant {
+        value: f64,
+    },
     /// Takagi-Sugeno linear consequent: `sum(coefficients[i] * input[i]) + constant`.
-    Linear { coefficients: Vec<f64>, constant: f64 },
+    Linear {
+        coefficients: Vec<f64>,
+        constant: f64,
+    },
 }
 
 /// How a shape's parameters are written, for the checker's messages.
@@ -64,9 +138,15 @@ pub const SHAPES: &[ShapeSpec] = &[
     spec("gaussian_product", &["mean_a", "sd_a", "mean_b", "sd_b"]),
     spec("bell", &["center", "width", "slope"]),
     spec("sigmoid", &["inflection", "slope"]),
-    spec("sigmoid_difference", &["left", "rising", "falling", "right"]),
+    spec(
+        "sigmoid_difference",
+        &["left", "rising", "falling", "right"],
+    ),
     spec("sigmoid_product", &["left", "rising", "falling", "right"]),
-    spec("pi", &["bottom_left", "top_left", "top_right", "bottom_right"]),
+    spec(
+        "pi",
+        &["bottom_left", "top_left", "top_right", "bottom_right"],
+    ),
     spec("s", &["start", "end"]),
     spec("z", &["start", "end"]),
     spec("cosine", &["center", "width"]),
@@ -105,7 +185,11 @@ impl ShapeKind {
                 mean_b,
                 sd_b,
             },
-            ("bell", &[center, width, slope]) => S::Bell { center, width, slope },
+            ("bell", &[center, width, slope]) => S::Bell {
+                center,
+                width,
+                slope,
+            },
             ("sigmoid", &[inflection, slope]) => S::Sigmoid { inflection, slope },
             ("sigmoid_difference", &[left, rising, falling, right]) => S::SigmoidDifference {
                 left,
@@ -169,7 +253,11 @@ impl ShapeKind {
         use ShapeKind as S;
         matches!(
             self,
-            S::Ramp { .. } | S::Sigmoid { .. } | S::SShape { .. } | S::ZShape { .. } | S::Concave { .. }
+            S::Ramp { .. }
+                | S::Sigmoid { .. }
+                | S::SShape { .. }
+                | S::ZShape { .. }
+                | S::Concave { .. }
         )
     }
 
@@ -198,7 +286,9 @@ impl ShapeKind {
             S::Gaussian { mean, .. } | S::Bell { center: mean, .. } => Some((*mean, *mean)),
             S::Cosine { center, .. } | S::Spike { center, .. } => Some((*center, *center)),
             S::PiShape {
-                top_left, top_right, ..
+                top_left,
+                top_right,
+                ..
             } => Some((*top_left, *top_right)),
             _ => None,
         }
@@ -222,8 +312,16 @@ impl ShapeKind {
                 mean_b,
                 sd_b,
             } => {
-                let a = if x < mean_a { gaussian(x, mean_a, sd_a) } else { 1.0 };
-                let b = if x > mean_b { gaussian(x, mean_b, sd_b) } else { 1.0 };
+                let a = if x < mean_a {
+                    gaussian(x, mean_a, sd_a)
+                } else {
+                    1.0
+                };
+                let b = if x > mean_b {
+                    gaussian(x, mean_b, sd_b)
+                } else {
+                    1.0
+                };
                 a * b
             }
             S::Bell {
@@ -262,7 +360,14 @@ impl ShapeKind {
             S::Linear {
                 ref coefficients,
                 constant,
-            } => coefficients.iter().zip(inputs).map(|(c, v)| c * v).sum::<f64>() + constant,
+            } => {
+                coefficients
+                    .iter()
+                    .zip(inputs)
+                    .map(|(c, v)| c * v)
+                    .sum::<f64>()
+                    + constant
+            }
         }
     }
 
@@ -445,18 +550,48 @@ mod tests {
 
     #[test]
     fn piecewise_linear_values_by_hand() {
-        let tri = ShapeKind::Triangle { a: 2.0, b: 8.0, c: 20.0 };
+        let tri = ShapeKind::Triangle {
+            a: 2.0,
+            b: 8.0,
+            c: 20.0,
+        };
         assert_eq!(m(tri.clone(), 5.0), 0.5);
         assert_eq!(m(tri.clone(), 14.0), 0.5);
         assert_eq!(m(tri.clone(), 8.0), 1.0);
         assert_eq!(m(tri, 21.0), 0.0);
-        let trap = ShapeKind::Trapezoid { a: 0.0, b: 0.0, c: 2.0, d: 5.0 };
+        let trap = ShapeKind::Trapezoid {
+            a: 0.0,
+            b: 0.0,
+            c: 2.0,
+            d: 5.0,
+        };
         assert_eq!(m(trap.clone(), 0.0), 1.0);
         assert_eq!(m(trap.clone(), 3.5), 0.5);
         assert_eq!(m(trap, 5.0), 0.0);
-        assert_eq!(m(ShapeKind::Ramp { start: 8.0, end: 20.0 }, 11.0), 0.25);
-        assert_eq!(m(ShapeKind::Ramp { start: 20.0, end: 8.0 }, 11.0), 0.75);
-        let d = ShapeKind::Discrete { xs: vec![0.0, 1.0, 3.0], ys: vec![0.0, 1.0, 0.0] };
+        assert_eq!(
+            m(
+                ShapeKind::Ramp {
+                    start: 8.0,
+                    end: 20.0
+                },
+                11.0
+            ),
+            0.25
+        );
+        assert_eq!(
+            m(
+                ShapeKind::Ramp {
+                    start: 20.0,
+                    end: 8.0
+                },
+                11.0
+            ),
+            0.75
+        );
+        let d = ShapeKind::Discrete {
+            xs: vec![0.0, 1.0, 3.0],
+            ys: vec![0.0, 1.0, 0.0],
+        };
         assert_eq!(m(d.clone(), 2.0), 0.5);
         assert_eq!(m(d, -1.0), 0.0);
     }
@@ -465,28 +600,91 @@ mod tests {
     fn smooth_shapes_by_hand() {
         let g = ShapeKind::Gaussian { mean: 1.0, sd: 2.0 };
         assert!((m(g, 3.0) - (-0.5f64).exp()).abs() < 1e-15);
-        let s = ShapeKind::SShape { start: 0.0, end: 4.0 };
+        let s = ShapeKind::SShape {
+            start: 0.0,
+            end: 4.0,
+        };
         assert_eq!(m(s.clone(), 1.0), 0.125);
         assert_eq!(m(s, 3.0), 0.875);
-        assert_eq!(m(ShapeKind::Sigmoid { inflection: 1.0, slope: 3.0 }, 1.0), 0.5);
-        assert!((m(ShapeKind::Cosine { center: 0.0, width: 2.0 }, 0.5) - 0.5).abs() < 1e-15);
-        assert_eq!(m(ShapeKind::Bell { center: 0.0, width: 2.0, slope: 1.0 }, 2.0), 0.5);
-        assert!((m(ShapeKind::SemiEllipse { start: 0.0, end: 2.0 }, 1.5) - 0.75f64.sqrt()).abs() < 1e-15);
+        assert_eq!(
+            m(
+                ShapeKind::Sigmoid {
+                    inflection: 1.0,
+                    slope: 3.0
+                },
+                1.0
+            ),
+            0.5
+        );
+        assert!(
+            (m(
+                ShapeKind::Cosine {
+                    center: 0.0,
+                    width: 2.0
+                },
+                0.5
+            ) - 0.5)
+                .abs()
+                < 1e-15
+        );
+        assert_eq!(
+            m(
+                ShapeKind::Bell {
+                    center: 0.0,
+                    width: 2.0,
+                    slope: 1.0
+                },
+                2.0
+            ),
+            0.5
+        );
+        assert!(
+            (m(
+                ShapeKind::SemiEllipse {
+                    start: 0.0,
+                    end: 2.0
+                },
+                1.5
+            ) - 0.75f64.sqrt())
+            .abs()
+                < 1e-15
+        );
     }
 
     #[test]
     fn tsukamoto_inverts_monotonic_shapes() {
         for kind in [
-            ShapeKind::Ramp { start: 1.0, end: 3.0 },
-            ShapeKind::Sigmoid { inflection: 1.0, slope: 2.0 },
-            ShapeKind::SShape { start: 0.0, end: 4.0 },
-            ShapeKind::ZShape { start: 0.0, end: 4.0 },
-            ShapeKind::Concave { inflection: 1.0, end: 3.0 },
-            ShapeKind::Concave { inflection: 3.0, end: 1.0 },
+            ShapeKind::Ramp {
+                start: 1.0,
+                end: 3.0,
+            },
+            ShapeKind::Sigmoid {
+                inflection: 1.0,
+                slope: 2.0,
+            },
+            ShapeKind::SShape {
+                start: 0.0,
+                end: 4.0,
+            },
+            ShapeKind::ZShape {
+                start: 0.0,
+                end: 4.0,
+            },
+            ShapeKind::Concave {
+                inflection: 1.0,
+                end: 3.0,
+            },
+            ShapeKind::Concave {
+                inflection: 3.0,
+                end: 1.0,
+            },
         ] {
             for y in [0.1, 0.3, 0.7, 0.9] {
                 let x = kind.tsukamoto(y);
-                assert!((kind.membership(x, &[]) - y).abs() < 1e-12, "{kind:?} at {y}");
+                assert!(
+                    (kind.membership(x, &[]) - y).abs() < 1e-12,
+                    "{kind:?} at {y}"
+                );
             }
         }
     }

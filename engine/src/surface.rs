@@ -32,7 +32,9 @@ pub struct Surface {
 
 fn axis(min: f64, max: f64, steps: usize) -> Vec<f64> {
     let steps = steps.max(2);
-    (0..steps).map(|i| min + (max - min) * i as f64 / (steps - 1) as f64).collect()
+    (0..steps)
+        .map(|i| min + (max - min) * i as f64 / (steps - 1) as f64)
+        .collect()
 }
 
 /// Evaluates `spec` on `table`. Each point starts from a fresh state, so

@@ -54,10 +54,23 @@ pub struct MembershipSlot {
 pub struct RuleEntry {
     /// Its antecedent program in [`Table::program`].
     pub program: Range<u32>,
+    /// The same antecedent as a plain conjunction of (possibly negated)
+    /// memberships in [`Table::literals`], when it is one: the common case,
+    /// evaluated without the stack machine.
+    pub literals: Option<Range<u32>>,
     /// Its conclusions in [`Table::conclusions`].
     pub conclusions: Range<u32>,
     /// Weight multiplying the antecedent degree.
     pub weight: f64,
+}
+
+/// A membership degree, possibly negated, in a plain conjunction.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Literal {
+    /// Which membership.
+    pub membership: MembershipId,
+    /// Whether it is read as `not`.
+    pub negated: bool,
 }
 
 /// `output is hedges term`, flattened.
@@ -71,6 +84,8 @@ pub struct ConclusionEntry {
     pub term: u32,
     /// Hedges in [`Table::hedges`], applied innermost (last) first.
     pub hedges: Range<u32>,
+    /// How the output combines degrees of the same term (copied from its plan).
+    pub combine: SNorm,
 }
 
 /// A rule block, flattened.
@@ -126,6 +141,8 @@ pub struct Grid {
     pub xs: Vec<f64>,
     /// `memberships[t * xs.len() + i]` is term `t` at `xs[i]`.
     pub memberships: Vec<f64>,
+    /// Per term, the sample indices `lo..hi` outside which it is zero.
+    pub support: Vec<(u32, u32)>,
 }
 
 /// The output range cut at every term knot, with each term linear in between.
@@ -135,6 +152,10 @@ pub struct Pieces {
     pub knots: Vec<f64>,
     /// `lines[j * terms + t]` is term `t`'s (left, right) limit on interval `j`.
     pub lines: Vec<(f64, f64)>,
+    /// `nonzero[j]` is a range of [`Pieces::terms`]: the terms not zero on interval `j`.
+    pub nonzero: Vec<(u32, u32)>,
+    /// Term indices, grouped per interval by `nonzero`.
+    pub terms: Vec<u32>,
 }
 
 /// Names, order, units and ranges of a table's inputs and outputs: what a
@@ -180,6 +201,7 @@ pub struct Table {
     pub(crate) signature: Signature,
     pub(crate) memberships: Vec<MembershipSlot>,
     pub(crate) program: Vec<Instr>,
+    pub(crate) literals: Vec<Literal>,
     pub(crate) rules: Vec<RuleEntry>,
     pub(crate) conclusions: Vec<ConclusionEntry>,
     pub(crate) hedges: Vec<Hedge>,
@@ -237,6 +259,30 @@ impl Table {
     /// Where a rule is written in the source.
     pub fn rule_span(&self, rule: RuleId) -> Span {
         self.info.rule_spans[rule.0 as usize]
+    }
+
+    /// The inputs (by index, ascending) that rules concluding about `output` read.
+    pub fn inputs_read_by(&self, output: usize) -> Vec<usize> {
+        let n_in = self.signature.inputs.len();
+        let mut read = vec![false; n_in];
+        for rule in &self.rules {
+            let writes = self.conclusions
+                [rule.conclusions.start as usize..rule.conclusions.end as usize]
+                .iter()
+                .any(|c| c.output as usize == output);
+            if !writes {
+                continue;
+            }
+            for instr in &self.program[rule.program.start as usize..rule.program.end as usize] {
+                if let Instr::Load(m) = instr {
+                    let value = self.memberships[m.0 as usize].value.0 as usize;
+                    if value < n_in {
+                        read[value] = true;
+                    }
+                }
+            }
+        }
+        (0..n_in).filter(|&i| read[i]).collect()
     }
 
     /// The term names of an output.

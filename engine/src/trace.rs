@@ -66,7 +66,11 @@ impl Table {
         let plan = &self.outputs[o];
         let offset = plan.degree_offset as usize;
         let degrees = &s.term_degrees[offset..offset + plan.terms.len()];
-        let term_degrees = self.info.term_names[o].iter().cloned().zip(degrees.iter().copied()).collect();
+        let term_degrees = self.info.term_names[o]
+            .iter()
+            .cloned()
+            .zip(degrees.iter().copied())
+            .collect();
         let set = match plan.defuzz {
             Defuzz::Integral { .. } => (0..SET_POINTS)
                 .map(|i| {
@@ -74,9 +78,12 @@ impl Table {
                     let y = if plan.combine == SNorm::Maximum {
                         aggregated_membership(plan, x, degrees.iter().copied().enumerate())
                     } else {
-                        let list = self.output_conclusions[o]
-                            .iter()
-                            .map(|&c| (self.conclusions[c as usize].term as usize, s.conclusion_degrees[c as usize]));
+                        let list = self.output_conclusions[o].iter().map(|&c| {
+                            (
+                                self.conclusions[c as usize].term as usize,
+                                s.conclusion_degrees[c as usize],
+                            )
+                        });
                         aggregated_membership(plan, x, list)
                     };
                     (x, y)

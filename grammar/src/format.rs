@@ -70,7 +70,7 @@ impl<'a> Printer<'a> {
     /// Emits the comments that stand before `offset`, then `text` indented.
     fn node(&mut self, span: Span, indent: usize, text: String) {
         self.flush_comments(span.start, indent);
-        if indent > 0 && self.had_blank_line(self.last_offset, span.start) {
+        if self.had_blank_line(self.last_offset, span.start) {
             self.blank_line();
         }
         self.lines.push(format!("{}{text}", "  ".repeat(indent)));
@@ -91,7 +91,7 @@ impl<'a> Printer<'a> {
                     last.push_str(&text);
                 }
                 _ => {
-                    if indent > 0 && self.had_blank_line(self.last_offset, offset) {
+                    if self.had_blank_line(self.last_offset, offset) {
                         self.blank_line();
                     }
                     self.lines.push(format!("{}{text}", "  ".repeat(indent)));
@@ -106,7 +106,8 @@ impl<'a> Printer<'a> {
             return false;
         }
         let between = self.source.get(from..to).unwrap_or("");
-        between.split('\n').skip(1).any(|l| l.trim().is_empty()) && between.matches('\n').count() >= 2
+        between.split('\n').skip(1).any(|l| l.trim().is_empty())
+            && between.matches('\n').count() >= 2
     }
 
     fn variable(&mut self, v: &Variable) {

@@ -4,11 +4,11 @@
 //! Parsing never panics on any input: the lowering only relies on shapes that
 //! the grammar guarantees, and the property tests feed it arbitrary text.
 
+use crate::ast::Rule as Rule_;
 use crate::ast::{
     BlockOp, Conclusion, Expr, Fallback, File, Hedge, Ident, Item, Number, OpArg, OpValue,
     Property, Proposition, RuleBlock, ShapeArg, System, TermDecl, Unit, VarKind, Variable,
 };
-use crate::ast::Rule as Rule_;
 use crate::diagnostic::Diagnostic;
 use crate::span::Span;
 use pest::iterators::Pair;
@@ -96,7 +96,7 @@ fn syntax_diagnostic(e: &pest::error::Error<Rule>, chunk: &str, offset: usize) -
         format!("`{found}`")
     };
     let d = Diagnostic::error(span, format!("expected {expected}, found {found_text}"));
-    match hint_for(&found) {
+    match hint_for(found) {
         Some(h) => d.with_hint(h),
         None => d,
     }
@@ -119,9 +119,29 @@ fn found_token(chunk: &str, pos: usize) -> &str {
 
 fn hint_for(found: &str) -> Option<String> {
     let reserved = [
-        "system", "input", "output", "rules", "if", "then", "and", "or", "is", "not", "very",
-        "somewhat", "extremely", "seldom", "any", "with", "defuzzify", "aggregation", "height",
-        "clamp", "hold", "nan", "else",
+        "system",
+        "input",
+        "output",
+        "rules",
+        "if",
+        "then",
+        "and",
+        "or",
+        "is",
+        "not",
+        "very",
+        "somewhat",
+        "extremely",
+        "seldom",
+        "any",
+        "with",
+        "defuzzify",
+        "aggregation",
+        "height",
+        "clamp",
+        "hold",
+        "nan",
+        "else",
     ];
     reserved
         .contains(&found)
@@ -217,8 +237,12 @@ fn lower_file(file: Pair<Rule>) -> File {
     for pair in file.into_inner() {
         match pair.as_rule() {
             Rule::system => out.system = Some(lower_system(pair)),
-            Rule::input_decl => out.items.push(Item::Variable(lower_variable(pair, VarKind::Input))),
-            Rule::output_decl => out.items.push(Item::Variable(lower_variable(pair, VarKind::Output))),
+            Rule::input_decl => out
+                .items
+                .push(Item::Variable(lower_variable(pair, VarKind::Input))),
+            Rule::output_decl => out
+                .items
+                .push(Item::Variable(lower_variable(pair, VarKind::Output))),
             Rule::rule_block => out.items.push(Item::Rules(lower_block(pair))),
             _ => {}
         }
@@ -277,7 +301,9 @@ fn lower_variable(pair: Pair<Rule>, kind: VarKind) -> Variable {
             Rule::unit => var.unit = lower_unit(p),
             Rule::term_decl => var.terms.push(lower_term(p)),
             Rule::defuzzify => var.properties.push(Property::Defuzzify(first_op_value(p))),
-            Rule::aggregation => var.properties.push(Property::Aggregation(first_op_value(p))),
+            Rule::aggregation => var
+                .properties
+                .push(Property::Aggregation(first_op_value(p))),
             Rule::no_fire => var.properties.push(lower_no_fire(p)),
             Rule::clamp => var.properties.push(Property::Clamp(span_of(&p))),
             _ => {}
@@ -319,7 +345,12 @@ fn lower_term(pair: Pair<Rule>) -> TermDecl {
     for p in inner {
         match p.as_rule() {
             Rule::shape => lower_shape(p, &mut term),
-            Rule::height => term.height = p.into_inner().find(|q| q.as_rule() == Rule::number).map(number),
+            Rule::height => {
+                term.height = p
+                    .into_inner()
+                    .find(|q| q.as_rule() == Rule::number)
+                    .map(number)
+            }
             _ => {}
         }
     }
@@ -457,7 +488,13 @@ fn lower_rule(pair: Pair<Rule>) -> Rule_ {
         match p.as_rule() {
             Rule::label => rule.label = Some(ident(p)),
             Rule::expr => rule.antecedent = lower_expr(p),
-            Rule::conclusions => rule.conclusions = p.into_inner().filter(|c| c.as_rule() == Rule::conclusion).map(lower_conclusion).collect(),
+            Rule::conclusions => {
+                rule.conclusions = p
+                    .into_inner()
+                    .filter(|c| c.as_rule() == Rule::conclusion)
+                    .map(lower_conclusion)
+                    .collect()
+            }
             Rule::number => rule.weight = Some(number(p)),
             _ => {}
         }
@@ -563,4 +600,3 @@ fn lower_conclusion(pair: Pair<Rule>) -> Conclusion {
         span,
     }
 }
-

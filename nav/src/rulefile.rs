@@ -52,7 +52,9 @@ impl LoadError {
 impl fmt::Display for LoadError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            LoadError::Io { path, error } => write!(f, "{}: error: cannot read: {error}", path.display()),
+            LoadError::Io { path, error } => {
+                write!(f, "{}: error: cannot read: {error}", path.display())
+            }
             LoadError::Invalid { rendered, .. } => write!(f, "{}", rendered.trim_end()),
         }
     }

@@ -22,12 +22,16 @@ pub(crate) fn warn_unused(cx: &mut Context, file: &File, blocks: &[BlockModel]) 
         };
         let is_read = read.iter().any(|&(k, i, _)| k == v.kind && i == index);
         match v.kind {
-            VarKind::Input if !is_read => cx.push(
-                Diagnostic::warning(v.name.span, format!("input `{}` is not used by any rule", v.name.name)),
-            ),
+            VarKind::Input if !is_read => cx.push(Diagnostic::warning(
+                v.name.span,
+                format!("input `{}` is not used by any rule", v.name.name),
+            )),
             VarKind::Output if !written.iter().any(|&(o, _)| o == index) => cx.push(
-                Diagnostic::warning(v.name.span, format!("no rule writes output `{}`", v.name.name))
-                    .with_hint("it will always take its `no rule fired` value"),
+                Diagnostic::warning(
+                    v.name.span,
+                    format!("no rule writes output `{}`", v.name.name),
+                )
+                .with_hint("it will always take its `no rule fired` value"),
             ),
             _ => warn_unused_terms(cx, v, index, is_read, &read, &written),
         }
@@ -51,13 +55,17 @@ fn warn_unused_terms(
         let used = match v.kind {
             VarKind::Input => read.contains(&(VarKind::Input, index, Some(t))),
             VarKind::Output => {
-                written.contains(&(index, t)) || (is_read && read.contains(&(VarKind::Output, index, Some(t))))
+                written.contains(&(index, t))
+                    || (is_read && read.contains(&(VarKind::Output, index, Some(t))))
             }
         };
         if !used {
             cx.push(Diagnostic::warning(
                 term.name.span,
-                format!("term `{}` of `{}` is not used by any rule", term.name.name, v.name.name),
+                format!(
+                    "term `{}` of `{}` is not used by any rule",
+                    term.name.name, v.name.name
+                ),
             ));
         }
     }

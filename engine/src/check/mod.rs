@@ -30,11 +30,19 @@ pub fn check(file: &File) -> Checked {
     let blocks = rules::check_blocks(&mut cx, file, &names);
     let outputs = vars::finish_outputs(&mut cx, outputs, &blocks);
     let blocks = blocks.0;
-    lints::warn_unused(&mut cx, file, &blocks);
+    // Unused-name warnings in a file with errors mostly echo the errors
+    // (a broken rule "does not use" its terms), so they wait for a clean file.
+    if !has_errors(&cx.diagnostics) {
+        lints::warn_unused(&mut cx, file, &blocks);
+    }
     let mut diagnostics = cx.diagnostics;
     diagnostics.sort_by_key(|d| d.span.start);
     let model = (!has_errors(&diagnostics)).then(|| Model {
-        name: file.system.as_ref().map(|s| s.name.name.clone()).unwrap_or_default(),
+        name: file
+            .system
+            .as_ref()
+            .map(|s| s.name.name.clone())
+            .unwrap_or_default(),
         description: file.system.as_ref().and_then(|s| s.description.clone()),
         inputs,
         outputs,

@@ -3,9 +3,11 @@
 
 use super::vars::snorm;
 use super::{Context, Names};
-use crate::model::{BlockModel, Condition, ConclusionModel, RuleModel, VarRef};
+use crate::model::{BlockModel, ConclusionModel, Condition, RuleModel, VarRef};
 use crate::ops::{Activation, Comparison, SNorm, TNorm, ACTIVATION_NAMES, TNORM_NAMES};
-use flexnav_grammar::ast::{BlockOp, Conclusion, Expr, File, OpArg, OpValue, Proposition, Rule, RuleBlock, VarKind};
+use flexnav_grammar::ast::{
+    BlockOp, Conclusion, Expr, File, OpArg, OpValue, Proposition, Rule, RuleBlock, VarKind,
+};
 use flexnav_grammar::{did_you_mean, format_f64, Diagnostic};
 use std::collections::HashMap;
 
@@ -20,10 +22,23 @@ pub(crate) fn check_blocks(cx: &mut Context, file: &File, names: &Names) -> Bloc
     let mut aggregations = Vec::new();
     for (index, block) in file.blocks().enumerate() {
         let (mut model, aggregation) = check_ops(cx, block);
+        if block.rules.is_empty() {
+            cx.push(Diagnostic::warning(
+                block.span,
+                "this rule block has no rules",
+            ));
+        }
         for rule in &block.rules {
             rule_number += 1;
-            let reader = Reader { names, file, block: index, writers: &writers };
-            model.rules.push(check_rule(cx, rule, rule_number, &reader, &mut labels));
+            let reader = Reader {
+                names,
+                file,
+                block: index,
+                writers: &writers,
+            };
+            model
+                .rules
+                .push(check_rule(cx, rule, rule_number, &reader, &mut labels));
         }
         models.push(model);
         aggregations.push(aggregation);
@@ -59,13 +74,18 @@ fn check_ops(cx: &mut Context, block: &RuleBlock) -> (BlockModel, Option<SNorm>)
     let mut seen: HashMap<&str, ()> = HashMap::new();
     for BlockOp { key, value } in &block.ops {
         if seen.insert(key.name.as_str(), ()).is_some() {
-            cx.push(Diagnostic::error(key.span, format!("`{}` is set twice in this block", key.name)));
+            cx.push(Diagnostic::error(
+                key.span,
+                format!("`{}` is set twice in this block", key.name),
+            ));
             continue;
         }
         match key.name.as_str() {
             "and" => model.and = tnorm(cx, value, "conjunction").unwrap_or(model.and),
             "or" => model.or = snorm(cx, value, "disjunction").unwrap_or(model.or),
-            "implication" => model.implication = tnorm(cx, value, "implication").unwrap_or(model.implication),
+            "implication" => {
+                model.implication = tnorm(cx, value, "implication").unwrap_or(model.implication)
+            }
             "activation" => model.activation = activation(cx, value).unwrap_or(model.activation),
             "aggregation" => aggregation = snorm(cx, value, "aggregation"),
             other => {
@@ -82,16 +102,29 @@ fn check_ops(cx: &mut Context, block: &RuleBlock) -> (BlockModel, Option<SNorm>)
 }
 
 fn tnorm(cx: &mut Context, o: &OpValue, what: &str) -> Option<TNorm> {
-    let found = TNORM_NAMES.iter().find(|(n, _)| *n == o.name.name).map(|(_, t)| *t);
+    let found = TNORM_NAMES
+        .iter()
+        .find(|(n, _)| *n == o.name.name)
+        .map(|(_, t)| *t);
     if found.is_none() {
         let mut d = Diagnostic::error(o.name.span, format!("unknown {what} `{}`", o.name.name));
         d = match did_you_mean(&o.name.name, TNORM_NAMES.iter().map(|(n, _)| *n)) {
             Some(s) => d.with_hint(format!("did you mean `{s}`?")),
-            None => d.with_hint(format!("expected one of {}", TNORM_NAMES.iter().map(|(n, _)| *n).collect::<Vec<_>>().join(", "))),
+            None => d.with_hint(format!(
+                "expected one of {}",
+                TNORM_NAMES
+                    .iter()
+                    .map(|(n, _)| *n)
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            )),
         };
         cx.push(d);
     } else if !o.args.is_empty() {
-        cx.push(Diagnostic::error(o.span, format!("`{}` takes no arguments", o.name.name)));
+        cx.push(Diagnostic::error(
+            o.span,
+            format!("`{}` takes no arguments", o.name.name),
+        ));
     }
     found
 }
@@ -99,7 +132,9 @@ fn tnorm(cx: &mut Context, o: &OpValue, what: &str) -> Option<TNorm> {
 fn activation(cx: &mut Context, o: &OpValue) -> Option<Activation> {
     let count = |a: Option<&OpArg>| match a {
         None => Some(1),
-        Some(OpArg::Number(n)) if n.value >= 1.0 && n.value.fract() == 0.0 => Some(n.value as usize),
+        Some(OpArg::Number(n)) if n.value >= 1.0 && n.value.fract() == 0.0 => {
+            Some(n.value as usize)
+        }
         _ => None,
     };
     let threshold = |a: Option<&OpArg>| match a {
@@ -111,12 +146,18 @@ fn activation(cx: &mut Context, o: &OpValue) -> Option<Activation> {
     let result = match (o.name.name.as_str(), args.len()) {
         ("general", 0) => Some(Activation::General),
         ("proportional", 0) => Some(Activation::Proportional),
-        ("first", 0..=2) => count(args.first()).zip(threshold(args.get(1))).map(|(count, threshold)| Activation::First { count, threshold }),
-        ("last", 0..=2) => count(args.first()).zip(threshold(args.get(1))).map(|(count, threshold)| Activation::Last { count, threshold }),
+        ("first", 0..=2) => count(args.first())
+            .zip(threshold(args.get(1)))
+            .map(|(count, threshold)| Activation::First { count, threshold }),
+        ("last", 0..=2) => count(args.first())
+            .zip(threshold(args.get(1)))
+            .map(|(count, threshold)| Activation::Last { count, threshold }),
         ("highest", 0..=1) => count(args.first()).map(Activation::Highest),
         ("lowest", 0..=1) => count(args.first()).map(Activation::Lowest),
         ("threshold", 2) => match (&args[0], &args[1]) {
-            (OpArg::Comparator(c, _), OpArg::Number(n)) => Comparison::parse(c).map(|c| Activation::Threshold(c, n.value)),
+            (OpArg::Comparator(c, _), OpArg::Number(n)) => {
+                Comparison::parse(c).map(|c| Activation::Threshold(c, n.value))
+            }
             _ => None,
         },
         (name, _) if !ACTIVATION_NAMES.contains(&name) => {
@@ -146,11 +187,20 @@ struct Reader<'a> {
     writers: &'a HashMap<usize, Vec<usize>>,
 }
 
-fn check_rule(cx: &mut Context, rule: &Rule, number: usize, reader: &Reader, labels: &mut HashMap<String, ()>) -> RuleModel {
+fn check_rule(
+    cx: &mut Context,
+    rule: &Rule,
+    number: usize,
+    reader: &Reader,
+    labels: &mut HashMap<String, ()>,
+) -> RuleModel {
     let label = match &rule.label {
         Some(l) => {
             if labels.insert(l.name.clone(), ()).is_some() {
-                cx.push(Diagnostic::error(l.span, format!("duplicate rule label `{}`", l.name)));
+                cx.push(Diagnostic::error(
+                    l.span,
+                    format!("duplicate rule label `{}`", l.name),
+                ));
             }
             l.name.clone()
         }
@@ -158,12 +208,19 @@ fn check_rule(cx: &mut Context, rule: &Rule, number: usize, reader: &Reader, lab
     };
     let weight = rule.weight.as_ref().map_or(1.0, |w| {
         if !(0.0..=1.0).contains(&w.value) {
-            cx.push(Diagnostic::error(w.span, format!("rule weight {} is outside [0, 1]", format_f64(w.value))));
+            cx.push(Diagnostic::error(
+                w.span,
+                format!("rule weight {} is outside [0, 1]", format_f64(w.value)),
+            ));
         }
         w.value
     });
     let antecedent = check_expr(cx, &rule.antecedent, reader);
-    let conclusions = rule.conclusions.iter().filter_map(|c| check_conclusion(cx, c, reader)).collect();
+    let conclusions = rule
+        .conclusions
+        .iter()
+        .filter_map(|c| check_conclusion(cx, c, reader))
+        .collect();
     RuleModel {
         label,
         antecedent,
@@ -228,7 +285,13 @@ fn check_output_read(cx: &mut Context, p: &Proposition, output: usize, reader: &
     }
 }
 
-fn resolve_term(cx: &mut Context, reader: &Reader, var: &str, kind: VarKind, term: &flexnav_grammar::ast::Ident) -> Option<usize> {
+fn resolve_term(
+    cx: &mut Context,
+    reader: &Reader,
+    var: &str,
+    kind: VarKind,
+    term: &flexnav_grammar::ast::Ident,
+) -> Option<usize> {
     let terms = reader.names.terms_of(reader.file, var);
     if let Some(i) = terms.iter().position(|t| *t == term.name) {
         return Some(i);
@@ -237,10 +300,20 @@ fn resolve_term(cx: &mut Context, reader: &Reader, var: &str, kind: VarKind, ter
         VarKind::Input => "input",
         VarKind::Output => "output",
     };
-    let mut d = Diagnostic::error(term.span, format!("unknown term `{}` for {kind} `{var}`", term.name));
+    let mut d = Diagnostic::error(
+        term.span,
+        format!("unknown term `{}` for {kind} `{var}`", term.name),
+    );
     d = match did_you_mean(&term.name, terms.iter().copied()) {
         Some(s) => d.with_hint(format!("did you mean `{s}`?")),
-        None => d.with_hint(format!("`{var}` has {}", terms.iter().map(|t| format!("`{t}`")).collect::<Vec<_>>().join(", "))),
+        None => d.with_hint(format!(
+            "`{var}` has {}",
+            terms
+                .iter()
+                .map(|t| format!("`{t}`"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        )),
     };
     cx.push(d);
     None
@@ -252,7 +325,13 @@ fn check_conclusion(cx: &mut Context, c: &Conclusion, reader: &Reader) -> Option
         return None;
     };
     if kind == VarKind::Input {
-        cx.push(Diagnostic::error(c.var.span, format!("`{}` is an input; a rule can only conclude about outputs", c.var.name)));
+        cx.push(Diagnostic::error(
+            c.var.span,
+            format!(
+                "`{}` is an input; a rule can only conclude about outputs",
+                c.var.name
+            ),
+        ));
         return None;
     }
     let term = resolve_term(cx, reader, &c.var.name, kind, &c.term)?;

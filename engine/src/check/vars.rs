@@ -18,19 +18,26 @@ use std::collections::HashMap;
 pub(crate) struct PendingOutput {
     var: VarModel,
     defuzz: Option<(Defuzz, Span)>,
+    defuzz_written: bool,
     aggregation: Option<SNorm>,
     no_fire: NoFire,
     clamp: bool,
     name_span: Span,
 }
 
-pub(crate) fn check_variables(cx: &mut Context, file: &File) -> (Vec<VarModel>, Vec<PendingOutput>) {
-    let n_inputs = file.variables().filter(|v| v.kind == VarKind::Input).count();
+pub(crate) fn check_variables(
+    cx: &mut Context,
+    file: &File,
+) -> (Vec<VarModel>, Vec<PendingOutput>) {
+    let n_inputs = file
+        .variables()
+        .filter(|v| v.kind == VarKind::Input)
+        .count();
     let mut seen: HashMap<&str, Span> = HashMap::new();
     let (mut inputs, mut outputs) = (Vec::new(), Vec::new());
     for v in file.variables() {
-        if let Some(first) = seen.get(v.name.name.as_str()) {
-            cx.push(duplicate(v.name.span, "variable", &v.name.name, *first));
+        if seen.contains_key(v.name.name.as_str()) {
+            cx.push(duplicate(v.name.span, "variable", &v.name.name));
         } else {
             seen.insert(&v.name.name, v.name.span);
         }
@@ -46,30 +53,47 @@ pub(crate) fn check_variables(cx: &mut Context, file: &File) -> (Vec<VarModel>, 
     (inputs, outputs)
 }
 
-fn duplicate(span: Span, what: &str, name: &str, first: Span) -> Diagnostic {
-    let _ = first;
+fn duplicate(span: Span, what: &str, name: &str) -> Diagnostic {
     Diagnostic::error(span, format!("duplicate {what} `{name}`"))
-        .with_hint(format!("a {what} of this name is already declared earlier; rename one of them"))
+        .with_hint("a declaration of this name comes earlier; rename one of them")
 }
 
 fn check_variable(cx: &mut Context, v: &Variable, n_inputs: usize) -> VarModel {
     let (min, max) = (v.min.value, v.max.value);
     if !(min.is_finite() && max.is_finite()) {
-        cx.push(Diagnostic::error(v.range_span, format!("the range of `{}` must be finite", v.name.name)));
+        cx.push(Diagnostic::error(
+            v.range_span,
+            format!("the range of `{}` must be finite", v.name.name),
+        ));
     } else if min >= max {
         cx.push(
-            Diagnostic::error(v.range_span, format!("empty range [{}, {}] for `{}`", format_f64(min), format_f64(max), v.name.name))
-                .with_hint("write the range as [min, max] with min < max"),
+            Diagnostic::error(
+                v.range_span,
+                format!(
+                    "empty range [{}, {}] for `{}`",
+                    format_f64(min),
+                    format_f64(max),
+                    v.name.name
+                ),
+            )
+            .with_hint("write the range as [min, max] with min < max"),
         );
     }
     if v.terms.is_empty() {
-        cx.push(Diagnostic::error(v.name.span, format!("`{}` has no terms", v.name.name)));
+        cx.push(Diagnostic::error(
+            v.name.span,
+            format!("`{}` has no terms", v.name.name),
+        ));
     }
     let mut seen: HashMap<&str, Span> = HashMap::new();
     let mut terms = Vec::new();
     for t in &v.terms {
-        if let Some(first) = seen.get(t.name.name.as_str()) {
-            cx.push(duplicate(t.name.span, &format!("term of `{}`", v.name.name), &t.name.name, *first));
+        if seen.contains_key(t.name.name.as_str()) {
+            cx.push(duplicate(
+                t.name.span,
+                &format!("term in `{}`", v.name.name),
+                &t.name.name,
+            ));
         } else {
             seen.insert(&t.name.name, t.name.span);
         }
@@ -91,14 +115,27 @@ fn check_variable(cx: &mut Context, v: &Variable, n_inputs: usize) -> VarModel {
 
 /// Checks one term and builds its shape; on error returns a harmless placeholder.
 fn check_term(cx: &mut Context, v: &Variable, t: &TermDecl, n_inputs: usize) -> Shape {
+    // Stands in for a broken term so that later checks do not trip over it.
+    let (lo, hi) = (v.min.value, v.max.value);
     let placeholder = Shape {
-        kind: ShapeKind::Constant { value: 0.0 },
+        kind: ShapeKind::Triangle {
+            a: lo,
+            b: 0.5 * (lo + hi),
+            c: hi,
+        },
         height: 1.0,
     };
     let height = t.height.as_ref().map_or(1.0, |h| h.value);
     if let Some(h) = &t.height {
         if !(0.0..=1.0).contains(&h.value) {
-            cx.push(Diagnostic::error(h.span, format!("height {} of term `{}` is outside [0, 1]", format_f64(h.value), t.name.name)));
+            cx.push(Diagnostic::error(
+                h.span,
+                format!(
+                    "height {} of term `{}` is outside [0, 1]",
+                    format_f64(h.value),
+                    t.name.name
+                ),
+            ));
         }
     }
     let Some(spec) = find_spec(&t.shape.name) else {
@@ -111,21 +148,41 @@ fn check_term(cx: &mut Context, v: &Variable, t: &TermDecl, n_inputs: usize) -> 
     };
     let takagi_sugeno = matches!(spec.name, "constant" | "linear");
     if takagi_sugeno && v.kind == VarKind::Input {
-        cx.push(Diagnostic::error(t.shape.span, format!("`{}` terms are Takagi-Sugeno consequents and only belong to outputs", spec.name)));
+        cx.push(Diagnostic::error(
+            t.shape.span,
+            format!(
+                "`{}` terms are Takagi-Sugeno consequents and only belong to outputs",
+                spec.name
+            ),
+        ));
         return placeholder;
     }
     let Some((numbers, points)) = split_args(cx, t, spec.name) else {
         return placeholder;
     };
-    if !arity_ok(cx, t, spec.name, spec.params, numbers.len(), points.len(), n_inputs) {
+    if !arity_ok(
+        cx,
+        t,
+        spec.name,
+        spec.params,
+        numbers.len(),
+        points.len(),
+        n_inputs,
+    ) {
         return placeholder;
     }
     let Some(kind) = ShapeKind::build(spec.name, &numbers, &points) else {
-        cx.push(Diagnostic::error(t.args_span, format!("cannot build `{}` from these parameters", spec.name)));
+        cx.push(Diagnostic::error(
+            t.args_span,
+            format!("cannot build `{}` from these parameters", spec.name),
+        ));
         return placeholder;
     };
     if let Some(problem) = parameter_problem(&kind) {
-        cx.push(Diagnostic::error(t.args_span, format!("{problem} in term `{}`", t.name.name)));
+        cx.push(Diagnostic::error(
+            t.args_span,
+            format!("{problem} in term `{}`", t.name.name),
+        ));
         return placeholder;
     }
     let shape = Shape { kind, height };
@@ -135,7 +192,10 @@ fn check_term(cx: &mut Context, v: &Variable, t: &TermDecl, n_inputs: usize) -> 
     shape
 }
 
-fn split_args(cx: &mut Context, t: &TermDecl, shape: &str) -> Option<(Vec<f64>, Vec<(f64, f64)>)> {
+/// A term's numbers and `(x, y)` points.
+type ShapeArgs = (Vec<f64>, Vec<(f64, f64)>);
+
+fn split_args(cx: &mut Context, t: &TermDecl, shape: &str) -> Option<ShapeArgs> {
     let mut numbers = Vec::new();
     let mut points = Vec::new();
     for arg in &t.args {
@@ -143,34 +203,64 @@ fn split_args(cx: &mut Context, t: &TermDecl, shape: &str) -> Option<(Vec<f64>, 
             ShapeArg::Number(n) if shape != "discrete" => numbers.push(n.value),
             ShapeArg::Point(x, y, _) if shape == "discrete" => points.push((x.value, y.value)),
             other => {
-                let expected = if shape == "discrete" { "points `(x, y)`" } else { "plain numbers" };
-                cx.push(Diagnostic::error(other.span(), format!("`{shape}` takes {expected}")));
+                let expected = if shape == "discrete" {
+                    "points `(x, y)`"
+                } else {
+                    "plain numbers"
+                };
+                cx.push(Diagnostic::error(
+                    other.span(),
+                    format!("`{shape}` takes {expected}"),
+                ));
                 return None;
             }
         }
     }
-    let finite = numbers.iter().chain(points.iter().flat_map(|(x, y)| [x, y])).all(|v| v.is_finite());
+    let finite = numbers
+        .iter()
+        .chain(points.iter().flat_map(|(x, y)| [x, y]))
+        .all(|v| v.is_finite());
     if !finite && !matches!(shape, "trapezoid") {
-        cx.push(Diagnostic::error(t.args_span, format!("`{shape}` parameters must be finite")));
+        cx.push(Diagnostic::error(
+            t.args_span,
+            format!("`{shape}` parameters must be finite"),
+        ));
         return None;
     }
     Some((numbers, points))
 }
 
-fn arity_ok(cx: &mut Context, t: &TermDecl, shape: &str, params: &[&str], numbers: usize, points: usize, n_inputs: usize) -> bool {
+fn arity_ok(
+    cx: &mut Context,
+    t: &TermDecl,
+    shape: &str,
+    params: &[&str],
+    numbers: usize,
+    points: usize,
+    n_inputs: usize,
+) -> bool {
     let (ok, expected) = match shape {
         "discrete" => (points >= 2, "at least two points `(x, y)`".to_string()),
         "linear" => (
             numbers == n_inputs + 1,
-            format!("{} coefficients (one per input, in declaration order, then the constant)", n_inputs + 1),
+            format!(
+                "{} coefficients (one per input, in declaration order, then the constant)",
+                n_inputs + 1
+            ),
         ),
-        _ => (numbers == params.len(), format!("{} parameters ({})", params.len(), params.join(", "))),
+        _ => (
+            numbers == params.len(),
+            format!("{} parameters ({})", params.len(), params.join(", ")),
+        ),
     };
     if !ok {
         let found = if shape == "discrete" { points } else { numbers };
         cx.push(
-            Diagnostic::error(t.args_span, format!("`{shape}` takes {expected}, found {found}"))
-                .with_hint(format!("term `{}`", t.name.name)),
+            Diagnostic::error(
+                t.args_span,
+                format!("`{shape}` takes {expected}, found {found}"),
+            )
+            .with_hint(format!("term `{}`", t.name.name)),
         );
     }
     ok
@@ -213,16 +303,33 @@ fn check_in_range(cx: &mut Context, v: &Variable, t: &TermDecl, shape: &Shape) {
     if let Some((lo, hi)) = shape.kind.core() {
         if hi < min || lo > max {
             cx.push(
-                Diagnostic::error(t.args_span, format!("term `{}` peaks outside the range {range} of `{}`", t.name.name, v.name.name))
-                    .with_hint("move its breakpoints inside the range, or widen the range"),
+                Diagnostic::error(
+                    t.args_span,
+                    format!(
+                        "term `{}` peaks outside the range {range} of `{}`",
+                        t.name.name, v.name.name
+                    ),
+                )
+                .with_hint("move its breakpoints inside the range, or widen the range"),
             );
             return;
         }
     }
     let steps = 400;
-    let all_zero = (0..=steps).all(|i| shape.kind.membership(min + (max - min) * i as f64 / steps as f64, &[]) == 0.0);
+    let all_zero = (0..=steps).all(|i| {
+        shape
+            .kind
+            .membership(min + (max - min) * i as f64 / steps as f64, &[])
+            == 0.0
+    });
     if all_zero {
-        cx.push(Diagnostic::error(t.args_span, format!("term `{}` is zero over the whole range {range} of `{}`", t.name.name, v.name.name)));
+        cx.push(Diagnostic::error(
+            t.args_span,
+            format!(
+                "term `{}` is zero over the whole range {range} of `{}`",
+                t.name.name, v.name.name
+            ),
+        ));
     }
 }
 
@@ -234,7 +341,13 @@ fn reject_output_properties(cx: &mut Context, v: &Variable) {
             Property::NoFire { span, .. } => (*span, "no rule fired"),
             Property::Clamp(span) => (*span, "clamp"),
         };
-        cx.push(Diagnostic::error(span, format!("`{what}` only applies to outputs, and `{}` is an input", v.name.name)));
+        cx.push(Diagnostic::error(
+            span,
+            format!(
+                "`{what}` only applies to outputs, and `{}` is an input",
+                v.name.name
+            ),
+        ));
     }
 }
 
@@ -242,8 +355,12 @@ fn check_output_properties(cx: &mut Context, v: &Variable, var: VarModel) -> Pen
     let mut out = PendingOutput {
         var,
         defuzz: None,
+        defuzz_written: false,
         aggregation: None,
-        no_fire: NoFire { hold: false, value: f64::NAN },
+        no_fire: NoFire {
+            hold: false,
+            value: f64::NAN,
+        },
         clamp: false,
         name_span: v.name.span,
     };
@@ -256,13 +373,23 @@ fn check_output_properties(cx: &mut Context, v: &Variable, var: VarModel) -> Pen
             Property::Clamp(s) => ("clamp", *s),
         };
         if seen.insert(key, ()).is_some() {
-            cx.push(Diagnostic::error(span, format!("`{key}` is given twice for `{}`", v.name.name)));
+            cx.push(Diagnostic::error(
+                span,
+                format!("`{key}` is given twice for `{}`", v.name.name),
+            ));
             continue;
         }
         match p {
-            Property::Defuzzify(o) => out.defuzz = check_defuzzify(cx, o).map(|d| (d, o.span)),
+            Property::Defuzzify(o) => {
+                out.defuzz_written = true;
+                out.defuzz = check_defuzzify(cx, o).map(|d| (d, o.span));
+            }
             Property::Aggregation(o) => out.aggregation = snorm(cx, o, "aggregation"),
-            Property::NoFire { first, second, span } => out.no_fire = check_no_fire(cx, first, second.as_ref(), *span),
+            Property::NoFire {
+                first,
+                second,
+                span,
+            } => out.no_fire = check_no_fire(cx, first, second.as_ref(), *span),
             Property::Clamp(_) => out.clamp = true,
         }
     }
@@ -271,7 +398,10 @@ fn check_output_properties(cx: &mut Context, v: &Variable, var: VarModel) -> Pen
 
 /// Resolves an s-norm name.
 pub(crate) fn snorm(cx: &mut Context, o: &OpValue, what: &str) -> Option<SNorm> {
-    let found = SNORM_NAMES.iter().find(|(n, _)| *n == o.name.name).map(|(_, s)| *s);
+    let found = SNORM_NAMES
+        .iter()
+        .find(|(n, _)| *n == o.name.name)
+        .map(|(_, s)| *s);
     if found.is_none() {
         let mut d = Diagnostic::error(o.name.span, format!("unknown {what} `{}`", o.name.name));
         if let Some(s) = did_you_mean(&o.name.name, SNORM_NAMES.iter().map(|(n, _)| *n)) {
@@ -283,7 +413,10 @@ pub(crate) fn snorm(cx: &mut Context, o: &OpValue, what: &str) -> Option<SNorm> 
         cx.push(d);
     }
     if found.is_some() && !o.args.is_empty() {
-        cx.push(Diagnostic::error(o.span, format!("`{}` takes no arguments", o.name.name)));
+        cx.push(Diagnostic::error(
+            o.span,
+            format!("`{}` takes no arguments", o.name.name),
+        ));
     }
     found
 }
@@ -329,15 +462,19 @@ fn check_defuzzify(cx: &mut Context, o: &OpValue) -> Option<Defuzz> {
 fn check_scheme(cx: &mut Context, o: &OpValue) -> Option<Scheme> {
     let bad = |cx: &mut Context, span: Span| {
         cx.push(
-            Diagnostic::error(span, format!("bad settings for `{}`", o.name.name))
-                .with_hint("write `(midpoint, N)`, `(endpoint, N)`, `(exact)` or `(N)` (midpoint rule)"),
+            Diagnostic::error(span, format!("bad settings for `{}`", o.name.name)).with_hint(
+                "write `(midpoint, N)`, `(endpoint, N)`, `(exact)` or `(N)` (midpoint rule)",
+            ),
         );
         None
     };
     let resolution = |cx: &mut Context, n: &flexnav_grammar::ast::Number| {
         let ok = n.value.fract() == 0.0 && (2.0..=1_000_000.0).contains(&n.value);
         if !ok {
-            cx.push(Diagnostic::error(n.span, "resolution must be a whole number from 2 to 1000000"));
+            cx.push(Diagnostic::error(
+                n.span,
+                "resolution must be a whole number from 2 to 1000000",
+            ));
         }
         ok.then_some(n.value as usize)
     };
@@ -346,10 +483,15 @@ fn check_scheme(cx: &mut Context, o: &OpValue) -> Option<Scheme> {
         [OpArg::Number(n)] => resolution(cx, n).map(Scheme::Midpoint),
         [OpArg::Word(w)] if w.name == "exact" => Some(Scheme::Exact),
         [OpArg::Word(w)] if w.name == "midpoint" => Some(Scheme::Midpoint(DEFAULT_RESOLUTION)),
-        [OpArg::Word(w), OpArg::Number(n)] if w.name == "midpoint" => resolution(cx, n).map(Scheme::Midpoint),
-        [OpArg::Word(w), OpArg::Number(n)] if w.name == "endpoint" => resolution(cx, n).map(Scheme::Endpoint),
+        [OpArg::Word(w), OpArg::Number(n)] if w.name == "midpoint" => {
+            resolution(cx, n).map(Scheme::Midpoint)
+        }
+        [OpArg::Word(w), OpArg::Number(n)] if w.name == "endpoint" => {
+            resolution(cx, n).map(Scheme::Endpoint)
+        }
         [OpArg::Word(w), ..] if !matches!(w.name.as_str(), "midpoint" | "endpoint" | "exact") => {
-            let mut d = Diagnostic::error(w.span, format!("unknown integration scheme `{}`", w.name));
+            let mut d =
+                Diagnostic::error(w.span, format!("unknown integration scheme `{}`", w.name));
             if let Some(s) = did_you_mean(&w.name, ["midpoint", "endpoint", "exact"]) {
                 d = d.with_hint(format!("did you mean `{s}`?"));
             }
@@ -377,22 +519,48 @@ fn check_weighted(cx: &mut Context, o: &OpValue) -> Option<Defuzz> {
     })
 }
 
-fn check_no_fire(cx: &mut Context, first: &Fallback, second: Option<&Fallback>, span: Span) -> NoFire {
+fn check_no_fire(
+    cx: &mut Context,
+    first: &Fallback,
+    second: Option<&Fallback>,
+    span: Span,
+) -> NoFire {
     let value_of = |f: &Fallback| match f {
         Fallback::Value(n) => n.value,
         _ => f64::NAN,
     };
     match (first, second) {
-        (Fallback::Hold(_), None) => NoFire { hold: true, value: f64::NAN },
+        (Fallback::Hold(_), None) => NoFire {
+            hold: true,
+            value: f64::NAN,
+        },
         (Fallback::Hold(_), Some(Fallback::Hold(s))) => {
-            cx.push(Diagnostic::error(*s, "`hold else hold` has nothing to fall back to"));
-            NoFire { hold: true, value: f64::NAN }
+            cx.push(Diagnostic::error(
+                *s,
+                "`hold else hold` has nothing to fall back to",
+            ));
+            NoFire {
+                hold: true,
+                value: f64::NAN,
+            }
         }
-        (Fallback::Hold(_), Some(f)) => NoFire { hold: true, value: value_of(f) },
-        (f, None) => NoFire { hold: false, value: value_of(f) },
+        (Fallback::Hold(_), Some(f)) => NoFire {
+            hold: true,
+            value: value_of(f),
+        },
+        (f, None) => NoFire {
+            hold: false,
+            value: value_of(f),
+        },
         (_, Some(_)) => {
-            cx.push(Diagnostic::error(span, "`else` only follows `hold`").with_hint("write `no rule fired => hold else VALUE`"));
-            NoFire { hold: false, value: value_of(first) }
+            cx.push(
+                Diagnostic::error(span, "`else` only follows `hold`")
+                    .with_hint("write `no rule fired => hold else VALUE`"),
+            );
+            NoFire {
+                hold: false,
+                value: value_of(first),
+            }
         }
     }
 }
@@ -412,19 +580,38 @@ pub(crate) fn finish_outputs(
         .collect()
 }
 
-fn finish_output(cx: &mut Context, index: usize, p: PendingOutput, blocks: &[BlockModel], block_aggregation: &[Option<SNorm>]) -> OutputModel {
+fn finish_output(
+    cx: &mut Context,
+    index: usize,
+    p: PendingOutput,
+    blocks: &[BlockModel],
+    block_aggregation: &[Option<SNorm>],
+) -> OutputModel {
     let writers: Vec<usize> = blocks
         .iter()
         .enumerate()
-        .filter(|(_, b)| b.rules.iter().any(|r| r.conclusions.iter().any(|c| c.output == index)))
+        .filter(|(_, b)| {
+            b.rules
+                .iter()
+                .any(|r| r.conclusions.iter().any(|c| c.output == index))
+        })
         .map(|(i, _)| i)
         .collect();
     let name = &p.var.name;
     let mut aggregation = p.aggregation;
     if aggregation.is_none() {
-        let from_blocks: Vec<SNorm> = writers.iter().filter_map(|&b| block_aggregation[b]).collect();
+        let from_blocks: Vec<SNorm> = writers
+            .iter()
+            .filter_map(|&b| block_aggregation[b])
+            .collect();
         if from_blocks.windows(2).any(|w| w[0] != w[1]) {
-            cx.push(Diagnostic::error(p.name_span, format!("the blocks writing `{name}` disagree on its aggregation")).with_hint("give the output its own `aggregation` line"));
+            cx.push(
+                Diagnostic::error(
+                    p.name_span,
+                    format!("the blocks writing `{name}` disagree on its aggregation"),
+                )
+                .with_hint("give the output its own `aggregation` line"),
+            );
         }
         aggregation = from_blocks.first().copied();
     }
@@ -434,13 +621,26 @@ fn finish_output(cx: &mut Context, index: usize, p: PendingOutput, blocks: &[Blo
             d
         }
         None => {
-            cx.push(Diagnostic::error(p.name_span, format!("output `{name}` has no defuzzifier")).with_hint("add a line such as `defuzzify centroid(midpoint, 100)`"));
-            Defuzz::WeightedAverage(WeightedKind::TakagiSugeno)
+            if !p.defuzz_written {
+                cx.push(
+                    Diagnostic::error(p.name_span, format!("output `{name}` has no defuzzifier"))
+                        .with_hint("add a line such as `defuzzify centroid(midpoint, 100)`"),
+                );
+            }
+            Defuzz::Integral {
+                method: IntegralMethod::Centroid,
+                scheme: Scheme::Midpoint(DEFAULT_RESOLUTION),
+            }
         }
     };
     let integral = matches!(defuzz, Defuzz::Integral { .. });
     if integral && aggregation.is_none() {
-        cx.push(Diagnostic::error(p.name_span, format!("output `{name}` has no aggregation")).with_hint("add `aggregation max` to the output, or `aggregation: max` to its rule block"));
+        cx.push(
+            Diagnostic::error(p.name_span, format!("output `{name}` has no aggregation"))
+                .with_hint(
+                    "add `aggregation max` to the output, or `aggregation: max` to its rule block",
+                ),
+        );
     }
     OutputModel {
         var: p.var,
@@ -452,8 +652,21 @@ fn finish_output(cx: &mut Context, index: usize, p: PendingOutput, blocks: &[Blo
 }
 
 #[allow(clippy::too_many_arguments)]
-fn check_defuzz_fits(cx: &mut Context, name: &str, var: &VarModel, d: Defuzz, span: Span, aggregation: Option<SNorm>, writers: &[usize], blocks: &[BlockModel]) {
-    let ts = var.terms.iter().filter(|t| t.shape.kind.is_takagi_sugeno()).count();
+fn check_defuzz_fits(
+    cx: &mut Context,
+    name: &str,
+    var: &VarModel,
+    d: Defuzz,
+    span: Span,
+    aggregation: Option<SNorm>,
+    writers: &[usize],
+    blocks: &[BlockModel],
+) {
+    let ts = var
+        .terms
+        .iter()
+        .filter(|t| t.shape.kind.is_takagi_sugeno())
+        .count();
     match d {
         Defuzz::Integral { scheme, .. } => {
             if ts > 0 {
@@ -468,26 +681,60 @@ fn check_defuzz_fits(cx: &mut Context, name: &str, var: &VarModel, d: Defuzz, sp
                 WeightedKind::TakagiSugeno => t.shape.kind.is_takagi_sugeno(),
                 WeightedKind::Tsukamoto => t.shape.kind.is_monotonic(),
             };
-            let inferred_tsukamoto = kind == WeightedKind::TakagiSugeno && ts == 0 && var.terms.iter().all(|t| t.shape.kind.is_monotonic());
+            let inferred_tsukamoto = kind == WeightedKind::TakagiSugeno
+                && ts == 0
+                && var.terms.iter().all(|t| t.shape.kind.is_monotonic());
             if !inferred_tsukamoto {
                 for t in var.terms.iter().filter(|t| !fits(t)) {
                     let need = match kind {
                         WeightedKind::TakagiSugeno => "a constant or linear term",
-                        WeightedKind::Tsukamoto => "a monotonic term (ramp, sigmoid, s, z, concave)",
+                        WeightedKind::Tsukamoto => {
+                            "a monotonic term (ramp, sigmoid, s, z, concave)"
+                        }
                     };
-                    cx.push(Diagnostic::error(span, format!("term `{}` of `{name}` is not {need}, as this defuzzifier needs", t.name)));
+                    cx.push(Diagnostic::error(
+                        span,
+                        format!(
+                            "term `{}` of `{name}` is not {need}, as this defuzzifier needs",
+                            t.name
+                        ),
+                    ));
                 }
             }
         }
     }
 }
 
-fn check_exact(cx: &mut Context, name: &str, var: &VarModel, span: Span, aggregation: Option<SNorm>, writers: &[usize], blocks: &[BlockModel]) {
-    if let Some(t) = var.terms.iter().find(|t| !t.shape.kind.is_piecewise_linear()) {
-        cx.push(Diagnostic::error(span, format!("exact integration needs piecewise-linear terms, and `{}` of `{name}` is not", t.name)).with_hint("use `(midpoint, N)` for smooth shapes"));
+fn check_exact(
+    cx: &mut Context,
+    name: &str,
+    var: &VarModel,
+    span: Span,
+    aggregation: Option<SNorm>,
+    writers: &[usize],
+    blocks: &[BlockModel],
+) {
+    if let Some(t) = var
+        .terms
+        .iter()
+        .find(|t| !t.shape.kind.is_piecewise_linear())
+    {
+        cx.push(
+            Diagnostic::error(
+                span,
+                format!(
+                    "exact integration needs piecewise-linear terms, and `{}` of `{name}` is not",
+                    t.name
+                ),
+            )
+            .with_hint("use `(midpoint, N)` for smooth shapes"),
+        );
     }
     if !matches!(aggregation, None | Some(SNorm::Maximum) | Some(SNorm::Sum)) {
-        cx.push(Diagnostic::error(span, format!("exact integration of `{name}` needs aggregation `max` or `sum`")));
+        cx.push(Diagnostic::error(
+            span,
+            format!("exact integration of `{name}` needs aggregation `max` or `sum`"),
+        ));
     }
     for &b in writers {
         if !matches!(blocks[b].implication, TNorm::Minimum | TNorm::Product) {
@@ -496,4 +743,3 @@ fn check_exact(cx: &mut Context, name: &str, var: &VarModel, span: Span, aggrega
         }
     }
 }
-

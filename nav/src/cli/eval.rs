@@ -18,9 +18,18 @@ fn eval_set(table: &Table, sets: &[String], trace: bool) -> Result<u8, CliError>
     let sig = table.signature();
     let mut inputs = vec![f64::NAN; sig.inputs.len()];
     let given = apply_sets(sig, sets, &mut inputs)?;
-    let missing: Vec<&str> = sig.inputs.iter().zip(&given).filter(|(_, g)| !**g).map(|(p, _)| p.name.as_str()).collect();
+    let missing: Vec<&str> = sig
+        .inputs
+        .iter()
+        .zip(&given)
+        .filter(|(_, g)| !**g)
+        .map(|(p, _)| p.name.as_str())
+        .collect();
     if !missing.is_empty() {
-        return Err(CliError::Usage(format!("error: no value for input(s) {}; pass --set NAME=VALUE for each", missing.join(", "))));
+        return Err(CliError::Usage(format!(
+            "error: no value for input(s) {}; pass --set NAME=VALUE for each",
+            missing.join(", ")
+        )));
     }
     let mut outputs = vec![0.0; sig.outputs.len()];
     table
@@ -36,7 +45,9 @@ fn eval_set(table: &Table, sets: &[String], trace: bool) -> Result<u8, CliError>
 }
 
 fn print_trace(table: &Table, inputs: &[f64]) -> Result<(), CliError> {
-    let trace = table.trace(inputs).map_err(|e| CliError::Usage(format!("error: {e}")))?;
+    let trace = table
+        .trace(inputs)
+        .map_err(|e| CliError::Usage(format!("error: {e}")))?;
     println!("# rules");
     for r in &trace.rules {
         println!("{}={}", r.label, number(r.degree));
@@ -51,21 +62,39 @@ fn print_trace(table: &Table, inputs: &[f64]) -> Result<(), CliError> {
 }
 
 fn eval_csv(table: &Table, path: &Path) -> Result<u8, CliError> {
-    let name = if path.as_os_str() == "-" { "<stdin>".to_string() } else { path.display().to_string() };
+    let name = if path.as_os_str() == "-" {
+        "<stdin>".to_string()
+    } else {
+        path.display().to_string()
+    };
     let reader: Box<dyn Read> = if path.as_os_str() == "-" {
         Box::new(std::io::stdin())
     } else {
-        Box::new(std::fs::File::open(path).map_err(|e| CliError::Usage(format!("{name}: error: cannot read: {e}")))?)
+        Box::new(
+            std::fs::File::open(path)
+                .map_err(|e| CliError::Usage(format!("{name}: error: cannot read: {e}")))?,
+        )
     };
-    let mut csv = csv::ReaderBuilder::new().trim(csv::Trim::All).from_reader(reader);
-    let header = csv.headers().map_err(|e| CliError::Invalid(format!("{name}:1: error: {e}")))?.clone();
+    let mut csv = csv::ReaderBuilder::new()
+        .trim(csv::Trim::All)
+        .from_reader(reader);
+    let header = csv
+        .headers()
+        .map_err(|e| CliError::Invalid(format!("{name}:1: error: {e}")))?
+        .clone();
     let sig = table.signature();
     let columns = bind_columns(table, &header).map_err(|e| prefix(&name, 1, e))?;
     let out = std::io::stdout();
     let mut out = std::io::BufWriter::new(out.lock());
     let write_err = |e: std::io::Error| CliError::Usage(format!("<stdout>: error: {e}"));
     let outputs_header: Vec<&str> = sig.outputs.iter().map(|p| p.name.as_str()).collect();
-    writeln!(out, "{},{}", header.iter().collect::<Vec<_>>().join(","), outputs_header.join(",")).map_err(write_err)?;
+    writeln!(
+        out,
+        "{},{}",
+        header.iter().collect::<Vec<_>>().join(","),
+        outputs_header.join(",")
+    )
+    .map_err(write_err)?;
     let mut scratch = Scratch::new(table);
     let mut inputs = vec![0.0; sig.inputs.len()];
     let mut outputs = vec![0.0; sig.outputs.len()];
@@ -75,12 +104,23 @@ fn eval_csv(table: &Table, path: &Path) -> Result<u8, CliError> {
         for (i, &col) in columns.iter().enumerate() {
             let cell = record.get(col).unwrap_or("");
             inputs[i] = cell.parse().map_err(|_| {
-                CliError::Invalid(format!("{name}:{line}: error: column `{}`: `{cell}` is not a number", sig.inputs[i].name))
+                CliError::Invalid(format!(
+                    "{name}:{line}: error: column `{}`: `{cell}` is not a number",
+                    sig.inputs[i].name
+                ))
             })?;
         }
-        table.eval(&inputs, &mut outputs, &mut scratch).map_err(|e| CliError::Usage(format!("error: {e}")))?;
+        table
+            .eval(&inputs, &mut outputs, &mut scratch)
+            .map_err(|e| CliError::Usage(format!("error: {e}")))?;
         let values: Vec<String> = outputs.iter().map(|v| number(*v)).collect();
-        writeln!(out, "{},{}", record.iter().collect::<Vec<_>>().join(","), values.join(",")).map_err(write_err)?;
+        writeln!(
+            out,
+            "{},{}",
+            record.iter().collect::<Vec<_>>().join(","),
+            values.join(",")
+        )
+        .map_err(write_err)?;
     }
     out.flush().map_err(write_err)?;
     Ok(0)
@@ -88,7 +128,9 @@ fn eval_csv(table: &Table, path: &Path) -> Result<u8, CliError> {
 
 fn prefix(name: &str, line: usize, e: CliError) -> CliError {
     match e {
-        CliError::Usage(m) | CliError::Invalid(m) => CliError::Invalid(format!("{name}:{line}: {m}")),
+        CliError::Usage(m) | CliError::Invalid(m) => {
+            CliError::Invalid(format!("{name}:{line}: {m}"))
+        }
     }
 }
 
@@ -103,10 +145,12 @@ fn bind_columns(table: &Table, header: &csv::StringRecord) -> Result<Vec<usize>,
     sig.inputs
         .iter()
         .map(|p| {
-            header
-                .iter()
-                .position(|h| h == p.name)
-                .ok_or_else(|| CliError::Invalid(format!("error: the header has no column for input `{}`", p.name)))
+            header.iter().position(|h| h == p.name).ok_or_else(|| {
+                CliError::Invalid(format!(
+                    "error: the header has no column for input `{}`",
+                    p.name
+                ))
+            })
         })
         .collect()
 }

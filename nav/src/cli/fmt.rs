@@ -9,7 +9,11 @@ pub fn run(files: &[PathBuf], check: bool) -> Result<u8, CliError> {
     for path in files {
         let stdin = path.as_os_str() == "-";
         let source = read(path, stdin)?;
-        let name = if stdin { "<stdin>".to_string() } else { path.display().to_string() };
+        let name = if stdin {
+            "<stdin>".to_string()
+        } else {
+            path.display().to_string()
+        };
         let file = match flexnav_grammar::parse(&source) {
             Ok(f) => f,
             Err(diagnostics) => {
@@ -29,7 +33,8 @@ pub fn run(files: &[PathBuf], check: bool) -> Result<u8, CliError> {
                 .write_all(formatted.as_bytes())
                 .map_err(|e| CliError::Usage(format!("<stdout>: error: {e}")))?;
         } else if formatted != source {
-            std::fs::write(path, formatted).map_err(|e| CliError::Usage(format!("{name}: error: cannot write: {e}")))?;
+            std::fs::write(path, formatted)
+                .map_err(|e| CliError::Usage(format!("{name}: error: cannot write: {e}")))?;
         }
     }
     Ok(status)
@@ -43,6 +48,7 @@ fn read(path: &Path, stdin: bool) -> Result<String, CliError> {
             .map_err(|e| CliError::Usage(format!("<stdin>: error: {e}")))?;
         Ok(s)
     } else {
-        std::fs::read_to_string(path).map_err(|e| CliError::Usage(format!("{}: error: cannot read: {e}", path.display())))
+        std::fs::read_to_string(path)
+            .map_err(|e| CliError::Usage(format!("{}: error: cannot read: {e}", path.display())))
     }
 }

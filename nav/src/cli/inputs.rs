@@ -6,17 +6,22 @@ use flexnav_grammar::did_you_mean;
 
 /// Applies `NAME=VALUE` settings to `values` (indexed like the inputs).
 /// Returns which inputs were set.
-pub fn apply_sets(sig: &Signature, sets: &[String], values: &mut [f64]) -> Result<Vec<bool>, CliError> {
+pub fn apply_sets(
+    sig: &Signature,
+    sets: &[String],
+    values: &mut [f64],
+) -> Result<Vec<bool>, CliError> {
     let mut given = vec![false; sig.inputs.len()];
     for s in sets {
-        let (name, value) = s
-            .split_once('=')
-            .ok_or_else(|| CliError::Usage(format!("error: --set expects NAME=VALUE, got `{s}`")))?;
-        let index = sig.input(name.trim()).ok_or_else(|| unknown_input(sig, name.trim()))?;
-        let v: f64 = value
-            .trim()
-            .parse()
-            .map_err(|_| CliError::Usage(format!("error: --set {name}: `{value}` is not a number")))?;
+        let (name, value) = s.split_once('=').ok_or_else(|| {
+            CliError::Usage(format!("error: --set expects NAME=VALUE, got `{s}`"))
+        })?;
+        let index = sig
+            .input(name.trim())
+            .ok_or_else(|| unknown_input(sig, name.trim()))?;
+        let v: f64 = value.trim().parse().map_err(|_| {
+            CliError::Usage(format!("error: --set {name}: `{value}` is not a number"))
+        })?;
         values[index] = v;
         given[index] = true;
     }

@@ -14,7 +14,12 @@ use std::path::PathBuf;
 
 /// FLEXnav: fuzzy expert-rule dead reckoning.
 #[derive(Debug, Parser)]
-#[command(name = "flexnav", version, about, after_help = "Exit status: 0 success, 1 invalid rule or data file, 2 usage or I/O error.")]
+#[command(
+    name = "flexnav",
+    version,
+    about,
+    after_help = "Exit status: 0 success, 1 invalid rule or data file, 2 usage or I/O error."
+)]
 pub struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -125,10 +130,29 @@ pub fn run(cli: Cli) -> Result<u8, CliError> {
     match cli.command {
         Command::Check { files } => check::run(&files),
         Command::Fmt { files, check } => fmt::run(&files, check),
-        Command::Eval { file, set, csv, trace } => eval::run(&file, &set, csv.as_deref(), trace),
-        Command::Surface { file, x, y, output, steps, set, svg } => {
-            surface::run(&surface::Args { file, x, y, output, steps, set, svg })
-        }
+        Command::Eval {
+            file,
+            set,
+            csv,
+            trace,
+        } => eval::run(&file, &set, csv.as_deref(), trace),
+        Command::Surface {
+            file,
+            x,
+            y,
+            output,
+            steps,
+            set,
+            svg,
+        } => surface::run(&surface::Args {
+            file,
+            x,
+            y,
+            output,
+            steps,
+            set,
+            svg,
+        }),
         Command::Bench { file, evals } => bench::run(&file, evals),
     }
 }

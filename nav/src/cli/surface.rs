@@ -20,8 +20,12 @@ pub struct Args {
 pub fn run(args: &Args) -> Result<u8, CliError> {
     let table = load(&args.file)?;
     let sig = table.signature();
-    let x = sig.input(&args.x).ok_or_else(|| super::inputs::unknown_input(sig, &args.x))?;
-    let y = sig.input(&args.y).ok_or_else(|| super::inputs::unknown_input(sig, &args.y))?;
+    let x = sig
+        .input(&args.x)
+        .ok_or_else(|| super::inputs::unknown_input(sig, &args.x))?;
+    let y = sig
+        .input(&args.y)
+        .ok_or_else(|| super::inputs::unknown_input(sig, &args.y))?;
     let output = sig
         .output(&args.output)
         .ok_or_else(|| CliError::Usage(format!("error: unknown output `{}`", args.output)))?;
@@ -30,20 +34,33 @@ pub fn run(args: &Args) -> Result<u8, CliError> {
     }
     let mut fixed: Vec<f64> = sig.inputs.iter().map(|p| p.min).collect();
     apply_sets(sig, &args.set, &mut fixed)?;
-    let spec = SurfaceSpec { x, y, output, steps: args.steps, fixed };
+    let spec = SurfaceSpec {
+        x,
+        y,
+        output,
+        steps: args.steps,
+        fixed,
+    };
     let s = surface(&table, &spec).map_err(|e| CliError::Usage(format!("error: {e}")))?;
     let mut text = format!("{},{},{}\n", args.x, args.y, args.output);
     for (j, yv) in s.ys.iter().enumerate() {
         for (i, xv) in s.xs.iter().enumerate() {
-            let _ = writeln!(text, "{},{},{}", number(*xv), number(*yv), number(s.values[j * s.xs.len() + i]));
+            let _ = writeln!(
+                text,
+                "{},{},{}",
+                number(*xv),
+                number(*yv),
+                number(s.values[j * s.xs.len() + i])
+            );
         }
     }
     std::io::stdout()
         .write_all(text.as_bytes())
         .map_err(|e| CliError::Usage(format!("<stdout>: error: {e}")))?;
     if let Some(path) = &args.svg {
-        std::fs::write(path, svg(&table, &spec, &s))
-            .map_err(|e| CliError::Usage(format!("{}: error: cannot write: {e}", path.display())))?;
+        std::fs::write(path, svg(&table, &spec, &s)).map_err(|e| {
+            CliError::Usage(format!("{}: error: cannot write: {e}", path.display()))
+        })?;
     }
     Ok(0)
 }
@@ -61,9 +78,17 @@ fn svg(table: &Table, spec: &SurfaceSpec, s: &Surface) -> String {
     for (j, _) in s.ys.iter().enumerate() {
         for (i, _) in s.xs.iter().enumerate() {
             let v = s.values[j * n + i];
-            let t = if v.is_nan() { 0.0 } else { ((v - port.min) / (port.max - port.min)).clamp(0.0, 1.0) };
+            let t = if v.is_nan() {
+                0.0
+            } else {
+                ((v - port.min) / (port.max - port.min)).clamp(0.0, 1.0)
+            };
             let shade = (40.0 + 215.0 * t) as u8;
-            let fill = if v.is_nan() { "#c00".to_string() } else { format!("rgb({shade},{shade},{})", 255 - shade / 2) };
+            let fill = if v.is_nan() {
+                "#c00".to_string()
+            } else {
+                format!("rgb({shade},{shade},{})", 255 - shade / 2)
+            };
             let _ = writeln!(
                 out,
                 "<rect x=\"{:.1}\" y=\"{:.1}\" width=\"{cell}\" height=\"{cell}\" fill=\"{fill}\"/>",
@@ -72,9 +97,28 @@ fn svg(table: &Table, spec: &SurfaceSpec, s: &Surface) -> String {
             );
         }
     }
-    let _ = writeln!(out, "<text x=\"{margin}\" y=\"{}\">{} [{} .. {}]</text>", margin + size + 20.0, sig.inputs[spec.x].name, number(s.xs[0]), number(s.xs[n - 1]));
-    let _ = writeln!(out, "<text x=\"10\" y=\"{}\" transform=\"rotate(-90 10 {})\">{}</text>", margin + size / 2.0, margin + size / 2.0, sig.inputs[spec.y].name);
-    let _ = writeln!(out, "<text x=\"{margin}\" y=\"30\">{} (dark {} .. light {}; red: NaN)</text>", port.name, number(port.min), number(port.max));
+    let _ = writeln!(
+        out,
+        "<text x=\"{margin}\" y=\"{}\">{} [{} .. {}]</text>",
+        margin + size + 20.0,
+        sig.inputs[spec.x].name,
+        number(s.xs[0]),
+        number(s.xs[n - 1])
+    );
+    let _ = writeln!(
+        out,
+        "<text x=\"10\" y=\"{}\" transform=\"rotate(-90 10 {})\">{}</text>",
+        margin + size / 2.0,
+        margin + size / 2.0,
+        sig.inputs[spec.y].name
+    );
+    let _ = writeln!(
+        out,
+        "<text x=\"{margin}\" y=\"30\">{} (dark {} .. light {}; red: NaN)</text>",
+        port.name,
+        number(port.min),
+        number(port.max)
+    );
     out.push_str("</svg>\n");
     out
 }

@@ -1,0 +1,58 @@
+//! The formatter: canonical output is snapshotted for messy inputs, shipped
+//! rulesets are already canonical, and formatting never changes meaning.
+
+mod common;
+
+use flexnav_grammar::{format, parse};
+
+fn roundtrip(source: &str, name: &str) -> String {
+    let file = parse(source).unwrap_or_else(|d| panic!("{name}: {d:?}"));
+    let formatted = format(&file, source);
+    let reparsed = parse(&formatted)
+        .unwrap_or_else(|d| panic!("{name}: formatted text does not parse: {d:?}\n{formatted}"));
+    assert_eq!(reparsed, file, "{name}: formatting changed the syntax tree");
+    assert_eq!(
+        format(&reparsed, &formatted),
+        formatted,
+        "{name}: formatting is not idempotent"
+    );
+    formatted
+}
+
+#[test]
+fn messy_files_format_canonically() {
+    insta::glob!("format/*.fuzz", |path| {
+        let source = std::fs::read_to_string(path).expect("read");
+        insta::assert_snapshot!(roundtrip(&source, &path.display().to_string()));
+    });
+}
+
+#[test]
+fn shipped_rulesets_are_canonical() {
+    for path in common::shipped_rulesets() {
+        let source = std::fs::read_to_string(&path).expect("read");
+        let formatted = roundtrip(&source, &path.display().to_string());
+        assert_eq!(
+            formatted,
+            source,
+            "{} is not formatted; run `flexnav fmt` on it",
+            path.display()
+        );
+    }
+}
+
+#[test]
+fn formatting_keeps_every_comment() {
+    let source = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/format/messy.fuzz"
+    ))
+    .expect("read");
+    let formatted = roundtrip(&source, "messy.fuzz");
+    for comment in source
+        .lines()
+        .filter_map(|l| l.find('#').map(|i| l[i..].trim_end()))
+    {
+        assert!(formatted.contains(comment), "lost comment {comment:?}");
+    }
+}
