@@ -1,0 +1,236 @@
+//! The `flexnav` command line, run as a user would: exit codes, output
+//! formats and error messages.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output, Stdio};
+
+fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
+}
+
+fn flexnav(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_flexnav"))
+        .args(args)
+        .current_dir(root())
+        .output()
+        .expect("run flexnav")
+}
+
+fn flexnav_stdin(args: &[&str], stdin: &str) -> Output {
+    use std::io::Write;
+    let mut child = Command::new(env!("CARGO_BIN_EXE_flexnav"))
+        .args(args)
+        .current_dir(root())
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("spawn flexnav");
+    child
+        .stdin
+        .take()
+        .expect("stdin")
+        .write_all(stdin.as_bytes())
+        .expect("write stdin");
+    child.wait_with_output().expect("wait")
+}
+
+fn text(bytes: &[u8]) -> String {
+    String::from_utf8_lossy(bytes).into_owned()
+}
+
+#[test]
+fn check_exit_codes() {
+    let ok = flexnav(&["check", "rulesets/flexnav.fuzz"]);
+    assert_eq!(ok.status.code(), Some(0), "{}", text(&ok.stderr));
+    let bad = flexnav(&["check", "tests/invalid/unknown_term.fuzz"]);
+    assert_eq!(bad.status.code(), Some(1));
+    let err = text(&bad.stderr);
+    assert!(
+        err.contains(
+            "tests/invalid/unknown_term.fuzz:16:37: error: unknown term `MEDIUM` for input `dax`"
+        ),
+        "{err}"
+    );
+    assert!(err.contains("did you mean `MED`?"), "{err}");
+    let missing = flexnav(&["check", "no/such/file.fuzz"]);
+    assert_eq!(missing.status.code(), Some(2));
+    assert!(text(&missing.stderr).contains("no/such/file.fuzz: error: cannot read"));
+    let warn = flexnav(&["check", "tests/invalid/warnings_only.fuzz"]);
+    assert_eq!(warn.status.code(), Some(0));
+    assert!(text(&warn.stderr).contains("warning: input `unused` is not used by any rule"));
+}
+
+#[test]
+fn eval_set_prints_one_line_per_output() {
+    let out = flexnav(&[
+        "eval",
+        "rulesets/flexnav.fuzz",
+        "--set",
+        "omega_t=0",
+        "--set",
+        "dax=0",
+        "--set",
+        "day=0",
+        "--set",
+        "ae=0",
+    ]);
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    let stdout = text(&out.stdout);
+    let lines: Vec<&str> = stdout.lines().collect();
+    assert_eq!(lines.len(), 2);
+    assert!(lines[0].starts_with("phi_tau=") && lines[1].starts_with("theta_tau="));
+    let missing = flexnav(&["eval", "rulesets/flexnav.fuzz", "--set", "omega_t=0"]);
+    assert_eq!(missing.status.code(), Some(2));
+    assert!(text(&missing.stderr).contains("dax, day, ae"));
+    let typo = flexnav(&["eval", "rulesets/flexnav.fuzz", "--set", "omega=0"]);
+    assert!(text(&typo.stderr).contains("did you mean `omega_t`?"));
+}
+
+#[test]
+fn eval_trace_lists_rules() {
+    let out = flexnav(&[
+        "eval",
+        "rulesets/flexnav.fuzz",
+        "--set",
+        "omega_t=1",
+        "--set",
+        "dax=0",
+        "--set",
+        "day=0",
+        "--set",
+        "ae=0",
+        "--trace",
+    ]);
+    let stdout = text(&out.stdout);
+    assert!(
+        stdout.contains("R5=1") && stdout.contains("R1=0") && stdout.contains("phi_tau.ACCEL=1"),
+        "{stdout}"
+    );
+}
+
+#[test]
+fn eval_csv_round_trips_numbers() {
+    let input = "dax,omega_t,day,ae\n0,0,0,0\n0.4,1,0.02,0.03\n0,3.5,0.25,0.1\n";
+    let out = flexnav_stdin(&["eval", "rulesets/flexnav.fuzz", "--csv", "-"], input);
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    let stdout = text(&out.stdout);
+    let mut lines = stdout.lines();
+    assert_eq!(lines.next(), Some("dax,omega_t,day,ae,phi_tau,theta_tau"));
+    let rows: Vec<&str> = lines.collect();
+    assert_eq!(rows.len(), 3);
+    // Every printed output parses back to exactly what --set computes.
+    for row in &rows {
+        let cells: Vec<&str> = row.split(',').collect();
+        let set = flexnav(&[
+            "eval",
+            "rulesets/flexnav.fuzz",
+            "--set",
+            &format!("dax={}", cells[0]),
+            "--set",
+            &format!("omega_t={}", cells[1]),
+            "--set",
+            &format!("day={}", cells[2]),
+            "--set",
+            &format!("ae={}", cells[3]),
+        ]);
+        let expected: Vec<f64> = text(&set.stdout)
+            .lines()
+            .map(|l| l.split('=').nth(1).expect("value").parse().expect("number"))
+            .collect();
+        let got: Vec<f64> = cells[4..]
+            .iter()
+            .map(|c| c.parse().expect("number"))
+            .collect();
+        assert_eq!(got, expected);
+    }
+}
+
+#[test]
+fn eval_csv_reports_bad_cells_with_line_and_column() {
+    let out = flexnav_stdin(
+        &["eval", "rulesets/flexnav.fuzz", "--csv", "-"],
+        "omega_t,dax,day,ae\n0,0,0,0\n1,x,0,0\n",
+    );
+    assert_eq!(out.status.code(), Some(1));
+    assert!(
+        text(&out.stderr).contains("<stdin>:3: error: column `dax`: `x` is not a number"),
+        "{}",
+        text(&out.stderr)
+    );
+    let unknown = flexnav_stdin(
+        &["eval", "rulesets/flexnav.fuzz", "--csv", "-"],
+        "omega_t,dx,day,ae\n",
+    );
+    assert!(
+        text(&unknown.stderr).contains("unknown input `dx`"),
+        "{}",
+        text(&unknown.stderr)
+    );
+}
+
+#[test]
+fn nan_outputs_print_as_nan() {
+    let out = flexnav(&[
+        "eval",
+        "rulesets/examples/chained_dimmer.fuzz",
+        "--set",
+        "ambient=0",
+    ]);
+    assert!(
+        text(&out.stdout).contains("power=nan"),
+        "{}",
+        text(&out.stdout)
+    );
+}
+
+#[test]
+fn surface_prints_a_full_grid_and_svg() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let svg = dir.path().join("s.svg");
+    let out = flexnav(&[
+        "surface",
+        "rulesets/flexnav.fuzz",
+        "--x",
+        "omega_t",
+        "--y",
+        "ae",
+        "--output",
+        "phi_tau",
+        "--steps",
+        "5",
+        "--svg",
+        svg.to_str().expect("path"),
+    ]);
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    let stdout = text(&out.stdout);
+    assert_eq!(stdout.lines().next(), Some("omega_t,ae,phi_tau"));
+    assert_eq!(stdout.lines().count(), 1 + 25);
+    assert!(std::fs::read_to_string(&svg)
+        .expect("svg")
+        .starts_with("<svg"));
+}
+
+#[test]
+fn fmt_check_and_rewrite() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let path = dir.path().join("messy.fuzz");
+    std::fs::copy(root().join("tests/format/messy.fuzz"), &path).expect("copy");
+    let p = path.to_str().expect("path");
+    assert_eq!(flexnav(&["fmt", "--check", p]).status.code(), Some(1));
+    assert_eq!(flexnav(&["fmt", p]).status.code(), Some(0));
+    assert_eq!(flexnav(&["fmt", "--check", p]).status.code(), Some(0));
+    assert_eq!(
+        flexnav(&["fmt", "--check", "rulesets/flexnav.fuzz"])
+            .status
+            .code(),
+        Some(0)
+    );
+}
+
+#[test]
+fn bench_reports_nanoseconds() {
+    let out = flexnav(&["bench", "rulesets/flexnav.fuzz", "--evals", "2000"]);
+    assert_eq!(out.status.code(), Some(0));
+    assert!(text(&out.stdout).contains("ns per evaluation"));
+}
