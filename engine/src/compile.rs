@@ -10,8 +10,8 @@ use crate::model::{Condition, Defuzz, Model, OutputModel, Scheme, VarRef, Weight
 use crate::ops::{SNorm, TNorm};
 use crate::shape::Shape;
 use crate::table::{
-    BlockEntry, ConclusionEntry, Grid, Instr, Literal, MembershipId, MembershipSlot, OutputPlan,
-    Pieces, Port, RuleEntry, SideTables, Signature, Sizes, Table, ValueId,
+    BlockEntry, ConclusionEntry, Grid, Instr, MembershipId, MembershipSlot, OutputPlan, Pieces,
+    Port, RuleEntry, SideTables, Signature, Sizes, Table, ValueId,
 };
 use std::collections::HashMap;
 
@@ -28,6 +28,7 @@ struct Compiler<'a> {
     model: &'a Model,
     table: Table,
     slots: HashMap<(VarRef, usize), MembershipId>,
+    negations: HashMap<u32, MembershipId>,
     depth: usize,
     max_depth: usize,
 }
@@ -73,6 +74,7 @@ impl<'a> Compiler<'a> {
             model,
             table,
             slots: HashMap::new(),
+            negations: HashMap::new(),
             depth: 0,
             max_depth: 0,
         }
@@ -81,6 +83,7 @@ impl<'a> Compiler<'a> {
     fn block(&mut self, index: usize, block: &crate::model::BlockModel) {
         let memberships_start = self.table.memberships.len() as u32;
         let rules_start = self.table.rules.len() as u32;
+        let conclusions_start = self.table.conclusions.len() as u32;
         for rule in &block.rules {
             let program_start = self.table.program.len() as u32;
             self.depth = 0;
@@ -94,6 +97,7 @@ impl<'a> Compiler<'a> {
                 let id = self.table.conclusions.len() as u32;
                 self.table.output_conclusions[c.output].push(id);
                 self.table.conclusions.push(ConclusionEntry {
+                    rule: self.table.rules.len() as u32,
                     output: c.output as u32,
                     degree_slot: plan.degree_offset + c.term as u32,
                     term: c.term as u32,
@@ -120,6 +124,7 @@ impl<'a> Compiler<'a> {
             implication: block.implication,
             activation: block.activation,
             rules: rules_start..self.table.rules.len() as u32,
+            conclusions: conclusions_start..self.table.conclusions.len() as u32,
             memberships: memberships_start..self.table.memberships.len() as u32,
             finishes,
         });
@@ -183,14 +188,23 @@ impl<'a> Compiler<'a> {
                 [flexnav_grammar::ast::Hedge::Not] => true,
                 _ => return None,
             };
-            literals.push(Literal {
-                membership: self.membership(*var, *term),
-                negated,
-            });
+            let id = self.membership(*var, *term);
+            literals.push(if negated { self.negation(id) } else { id });
         }
         let start = self.table.literals.len() as u32;
         self.table.literals.extend(literals);
         Some(start..self.table.literals.len() as u32)
+    }
+
+    /// A slot holding `1 - m`, shared by every literal that negates `m`.
+    fn negation(&mut self, m: MembershipId) -> MembershipId {
+        if let Some(id) = self.negations.get(&m.0) {
+            return *id;
+        }
+        let id = MembershipId(self.table.memberships.len() as u32);
+        self.table.memberships.push(MembershipSlot::Not(m));
+        self.negations.insert(m.0, id);
+        id
     }
 
     fn membership(&mut self, var: VarRef, term: usize) -> MembershipId {
@@ -206,7 +220,7 @@ impl<'a> Compiler<'a> {
             ),
         };
         let id = MembershipId(self.table.memberships.len() as u32);
-        self.table.memberships.push(MembershipSlot {
+        self.table.memberships.push(MembershipSlot::Shape {
             value: ValueId(value as u32),
             shape,
         });
@@ -382,22 +396,7 @@ fn pieces(terms: &[Shape], min: f64, max: f64) -> Pieces {
             lines.push((clip(2.0 * v1 - v2), clip(2.0 * v2 - v1)));
         }
     }
-    let mut nonzero = Vec::with_capacity(knots.len() - 1);
-    let mut nonzero_terms = Vec::new();
-    for chunk in lines.chunks(terms.len().max(1)) {
-        let start = nonzero_terms.len() as u32;
-        nonzero_terms.extend(
-            (0..chunk.len() as u32)
-                .filter(|&t| chunk[t as usize].0 > 0.0 || chunk[t as usize].1 > 0.0),
-        );
-        nonzero.push((start, nonzero_terms.len() as u32));
-    }
-    Pieces {
-        knots,
-        lines,
-        nonzero,
-        terms: nonzero_terms,
-    }
+    Pieces { knots, lines }
 }
 
 /// Most break points one interval can need: a clip crossing per active term

@@ -13,7 +13,7 @@ pub(crate) struct Work {
     breaks: Vec<f64>,
     segments: Vec<Segment>,
     active: Vec<Activated>,
-    degrees: Vec<f64>,
+    entries: Vec<(usize, f64)>,
 }
 
 impl Work {
@@ -23,7 +23,7 @@ impl Work {
             breaks: Vec::with_capacity(breaks),
             segments: Vec::with_capacity(segments),
             active: Vec::with_capacity(terms),
-            degrees: Vec::with_capacity(terms),
+            entries: Vec::with_capacity(terms),
         }
     }
 }
@@ -216,35 +216,39 @@ fn exact(
 ) -> f64 {
     let terms = plan.terms.len();
     let centroid_only = method == IntegralMethod::Centroid;
-    // Merge repeated activations of a term (max aggregation: exact; sum: add).
-    work.degrees.clear();
-    work.degrees.resize(terms, 0.0);
-    for (t, d) in activations {
-        work.degrees[t] = match plan.combine {
-            SNorm::Sum => work.degrees[t] + d,
-            _ => max(work.degrees[t], d),
-        };
+    // Activations with a positive degree. Under max aggregation each term
+    // arrives once, already merged; under sum every activation stays separate
+    // (sum of clipped sets is not the clip of the summed degree).
+    work.entries.clear();
+    work.entries.extend(activations.filter(|&(_, d)| d > 0.0));
+    if work.entries.is_empty() {
+        return f64::NAN;
     }
-    let degrees = &work.degrees;
     let (mut area, mut moment) = (0.0, 0.0);
     work.segments.clear();
     for (j, w) in pieces.knots.windows(2).enumerate() {
         let (xa, xb) = (w[0], w[1]);
         let lines = &pieces.lines[j * terms..(j + 1) * terms];
         work.active.clear();
-        let (start, end) = pieces.nonzero[j];
-        for &t in &pieces.terms[start as usize..end as usize] {
-            let d = degrees[t as usize];
-            if d > 0.0 {
-                let (left, right) = lines[t as usize];
+        for &(t, degree) in &work.entries {
+            let (left, right) = lines[t];
+            if left > 0.0 || right > 0.0 {
                 work.active.push(Activated {
-                    degree: d,
+                    degree,
                     left,
                     right,
                 });
             }
         }
         if work.active.is_empty() {
+            continue;
+        }
+        if work.active.len() == 1 && !centroid_only {
+            // (falls through to the general path, which records segments)
+        } else if work.active.len() == 1 {
+            let (a, m) = single_term_moments(&work.active[0], plan.implication, xa, xb);
+            area += a;
+            moment += m;
             continue;
         }
         interval_breaks(
@@ -278,6 +282,31 @@ fn exact(
         IntegralMethod::Centroid => moment / area,
         IntegralMethod::Bisector => exact_bisector(&work.segments, area),
         _ => exact_maximum(method, &work.segments),
+    }
+}
+
+/// Area and first moment of one activated term alone on `[xa, xb]`.
+#[inline]
+fn single_term_moments(a: &Activated, implication: TNorm, xa: f64, xb: f64) -> (f64, f64) {
+    let trapezoid = |x0: f64, x1: f64, y0: f64, y1: f64| {
+        let h = x1 - x0;
+        (
+            0.5 * (y0 + y1) * h,
+            h * (x0 * (2.0 * y0 + y1) + x1 * (y0 + 2.0 * y1)) / 6.0,
+        )
+    };
+    let (l, r, d) = (a.left, a.right, a.degree);
+    if implication == TNorm::Product {
+        return trapezoid(xa, xb, d * l, d * r);
+    }
+    if (l - d) * (r - d) < 0.0 {
+        // The line crosses the clip level inside the interval.
+        let xc = xa + (xb - xa) * (d - l) / (r - l);
+        let (a0, m0) = trapezoid(xa, xc, min(d, l), d);
+        let (a1, m1) = trapezoid(xc, xb, d, min(d, r));
+        (a0 + a1, m0 + m1)
+    } else {
+        trapezoid(xa, xb, min(d, l), min(d, r))
     }
 }
 

@@ -7,7 +7,7 @@
 use crate::defuzz;
 use crate::model::Defuzz;
 use crate::ops::{apply_hedge, Activation, SNorm, TNorm};
-use crate::table::{BlockEntry, Instr, Literal, OutputPlan, Table};
+use crate::table::{BlockEntry, Instr, MembershipId, MembershipSlot, OutputPlan, Table};
 use std::fmt;
 
 /// Working memory for evaluating one table. Reuse it across evaluations.
@@ -38,7 +38,12 @@ impl Scratch {
             conclusion_degrees: vec![0.0; table.conclusions.len()],
             term_degrees: vec![0.0; s.degrees],
             previous: vec![f64::NAN; table.signature.outputs.len()],
-            work: defuzz::Work::new(s.curve, s.breaks, s.segments, max_terms(table)),
+            work: defuzz::Work::new(
+                s.curve,
+                s.breaks,
+                s.segments,
+                max_terms(table).max(table.conclusions.len()),
+            ),
             shape_key: key(table),
         }
     }
@@ -151,50 +156,42 @@ impl Table {
 
     fn run_block(&self, block: &BlockEntry, s: &mut Scratch) {
         let n_in = self.signature.inputs.len();
-        for m in block.memberships.start as usize..block.memberships.end as usize {
-            let slot = &self.memberships[m];
-            s.memberships[m] = slot
-                .shape
-                .membership(s.values[slot.value.0 as usize], &s.values[..n_in]);
-        }
+        let (m0, m1) = (
+            block.memberships.start as usize,
+            block.memberships.end as usize,
+        );
+        compute_memberships(
+            &self.memberships,
+            m0..m1,
+            &s.values,
+            n_in,
+            &mut s.memberships,
+        );
         let rules = block.rules.start as usize..block.rules.end as usize;
-        for r in rules.clone() {
-            let rule = &self.rules[r];
-            let degree = match &rule.literals {
-                Some(l) => conjunction(
-                    &self.literals[l.start as usize..l.end as usize],
-                    block,
-                    &s.memberships,
-                ),
-                None => {
-                    let program =
-                        &self.program[rule.program.start as usize..rule.program.end as usize];
-                    run_program(program, block, &s.memberships, &mut s.stack)
-                }
-            };
-            s.rule_degrees[r] = rule.weight * degree;
-        }
+        fire_rules(
+            self,
+            block,
+            &s.memberships,
+            &mut s.stack,
+            &mut s.rule_degrees[rules.clone()],
+            rules.start,
+        );
         activate(
             block.activation,
             &mut s.rule_degrees[rules.clone()],
-            &mut s.selected[rules.clone()],
+            &mut s.selected[rules],
         );
-        for r in rules {
-            let degree = s.rule_degrees[r];
-            let rule = &self.rules[r];
-            for c in rule.conclusions.start as usize..rule.conclusions.end as usize {
-                let entry = &self.conclusions[c];
-                let mut d = degree;
-                if !entry.hedges.is_empty() {
-                    d = self.hedges[entry.hedges.start as usize..entry.hedges.end as usize]
-                        .iter()
-                        .fold(degree, |d, h| apply_hedge(*h, d));
-                }
-                s.conclusion_degrees[c] = d;
-                let slot = entry.degree_slot as usize;
-                s.term_degrees[slot] = entry.combine.apply(s.term_degrees[slot], d);
-            }
-        }
+        let (c0, c1) = (
+            block.conclusions.start as usize,
+            block.conclusions.end as usize,
+        );
+        record_conclusions(
+            &self.conclusions[c0..c1],
+            &self.hedges,
+            &s.rule_degrees,
+            &mut s.conclusion_degrees[c0..c1],
+            &mut s.term_degrees,
+        );
     }
 
     fn finish_output(&self, o: usize, s: &mut Scratch) {
@@ -251,29 +248,93 @@ impl Table {
     }
 }
 
+// The hot loops take their buffers as separate slice parameters, so the
+// compiler knows they do not alias and keeps pointers in registers.
+
+fn compute_memberships(
+    slots: &[MembershipSlot],
+    range: std::ops::Range<usize>,
+    values: &[f64],
+    n_in: usize,
+    out: &mut [f64],
+) {
+    let inputs = &values[..n_in];
+    for i in range {
+        out[i] = match &slots[i] {
+            MembershipSlot::Shape { value, shape } => {
+                shape.membership(values[value.0 as usize], inputs)
+            }
+            // The negated slot always comes after its source (possibly in an earlier block).
+            MembershipSlot::Not(m) => 1.0 - out[m.0 as usize],
+        };
+    }
+}
+
+fn fire_rules(
+    table: &Table,
+    block: &BlockEntry,
+    memberships: &[f64],
+    stack: &mut Vec<f64>,
+    degrees: &mut [f64],
+    first: usize,
+) {
+    let rules = &table.rules[first..first + degrees.len()];
+    for (rule, degree) in rules.iter().zip(degrees.iter_mut()) {
+        let d = match &rule.literals {
+            Some(l) => conjunction(
+                &table.literals[l.start as usize..l.end as usize],
+                block,
+                memberships,
+            ),
+            None => run_program(
+                &table.program[rule.program.start as usize..rule.program.end as usize],
+                block,
+                memberships,
+                stack,
+            ),
+        };
+        *degree = rule.weight * d;
+    }
+}
+
+fn record_conclusions(
+    conclusions: &[crate::table::ConclusionEntry],
+    hedges: &[flexnav_grammar::ast::Hedge],
+    rule_degrees: &[f64],
+    conclusion_degrees: &mut [f64],
+    term_degrees: &mut [f64],
+) {
+    for (entry, out) in conclusions.iter().zip(conclusion_degrees.iter_mut()) {
+        let mut d = rule_degrees[entry.rule as usize];
+        if !entry.hedges.is_empty() {
+            d = hedges[entry.hedges.start as usize..entry.hedges.end as usize]
+                .iter()
+                .fold(d, |d, h| apply_hedge(*h, d));
+        }
+        *out = d;
+        let slot = &mut term_degrees[entry.degree_slot as usize];
+        *slot = match entry.combine {
+            // Degrees are never NaN here, so a plain comparison will do.
+            SNorm::Maximum => {
+                if d > *slot {
+                    d
+                } else {
+                    *slot
+                }
+            }
+            other => other.apply(*slot, d),
+        };
+    }
+}
+
 /// A plain conjunction of (possibly negated) memberships.
 #[inline]
-fn conjunction(literals: &[Literal], block: &BlockEntry, memberships: &[f64]) -> f64 {
-    let value = |l: &Literal| {
-        let m = memberships[l.membership.0 as usize];
-        if l.negated {
-            1.0 - m
-        } else {
-            m
-        }
-    };
-    let mut iter = literals.iter();
-    let first = iter.next().map_or(1.0, value);
+fn conjunction(literals: &[MembershipId], block: &BlockEntry, memberships: &[f64]) -> f64 {
+    let mut iter = literals.iter().map(|m| memberships[m.0 as usize]);
+    let first = iter.next().unwrap_or(1.0);
     match block.and {
-        TNorm::Minimum => iter.fold(first, |acc, l| {
-            let v = value(l);
-            if v < acc {
-                v
-            } else {
-                acc
-            }
-        }),
-        and => iter.fold(first, |acc, l| and.apply(acc, value(l))),
+        TNorm::Minimum => iter.fold(first, |acc, v| if v < acc { v } else { acc }),
+        and => iter.fold(first, |acc, v| and.apply(acc, v)),
     }
 }
 

@@ -40,13 +40,18 @@ pub enum Instr {
     Or(u32),
 }
 
-/// A membership to compute: the shape of one term at one variable's value.
+/// A membership to compute once per evaluation.
 #[derive(Debug, Clone, PartialEq)]
-pub struct MembershipSlot {
-    /// Whose value.
-    pub value: ValueId,
-    /// Which shape.
-    pub shape: Shape,
+pub enum MembershipSlot {
+    /// The shape of one term at one variable's value.
+    Shape {
+        /// Whose value.
+        value: ValueId,
+        /// Which shape.
+        shape: Shape,
+    },
+    /// `1 - m` of an earlier slot: `not TERM` in a plain conjunction.
+    Not(MembershipId),
 }
 
 /// A rule, flattened.
@@ -54,9 +59,9 @@ pub struct MembershipSlot {
 pub struct RuleEntry {
     /// Its antecedent program in [`Table::program`].
     pub program: Range<u32>,
-    /// The same antecedent as a plain conjunction of (possibly negated)
-    /// memberships in [`Table::literals`], when it is one: the common case,
-    /// evaluated without the stack machine.
+    /// The same antecedent as a plain conjunction of memberships (negations
+    /// have slots of their own) in [`Table::literals`], when it is one: the
+    /// common case, evaluated without the stack machine.
     pub literals: Option<Range<u32>>,
     /// Its conclusions in [`Table::conclusions`].
     pub conclusions: Range<u32>,
@@ -64,18 +69,11 @@ pub struct RuleEntry {
     pub weight: f64,
 }
 
-/// A membership degree, possibly negated, in a plain conjunction.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Literal {
-    /// Which membership.
-    pub membership: MembershipId,
-    /// Whether it is read as `not`.
-    pub negated: bool,
-}
-
 /// `output is hedges term`, flattened.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ConclusionEntry {
+    /// The rule it belongs to.
+    pub rule: u32,
     /// Output index.
     pub output: u32,
     /// Slot in the scratch's per-term degree array (output offset + term).
@@ -101,6 +99,8 @@ pub struct BlockEntry {
     pub activation: Activation,
     /// Its rules.
     pub rules: Range<u32>,
+    /// Its rules' conclusions (contiguous, in rule order).
+    pub conclusions: Range<u32>,
     /// Memberships first needed by this block, computed before it runs.
     pub memberships: Range<u32>,
     /// Outputs whose last writer this block is, defuzzified right after it.
@@ -152,10 +152,6 @@ pub struct Pieces {
     pub knots: Vec<f64>,
     /// `lines[j * terms + t]` is term `t`'s (left, right) limit on interval `j`.
     pub lines: Vec<(f64, f64)>,
-    /// `nonzero[j]` is a range of [`Pieces::terms`]: the terms not zero on interval `j`.
-    pub nonzero: Vec<(u32, u32)>,
-    /// Term indices, grouped per interval by `nonzero`.
-    pub terms: Vec<u32>,
 }
 
 /// Names, order, units and ranges of a table's inputs and outputs: what a
@@ -201,7 +197,7 @@ pub struct Table {
     pub(crate) signature: Signature,
     pub(crate) memberships: Vec<MembershipSlot>,
     pub(crate) program: Vec<Instr>,
-    pub(crate) literals: Vec<Literal>,
+    pub(crate) literals: Vec<MembershipId>,
     pub(crate) rules: Vec<RuleEntry>,
     pub(crate) conclusions: Vec<ConclusionEntry>,
     pub(crate) hedges: Vec<Hedge>,
@@ -275,9 +271,10 @@ impl Table {
             }
             for instr in &self.program[rule.program.start as usize..rule.program.end as usize] {
                 if let Instr::Load(m) = instr {
-                    let value = self.memberships[m.0 as usize].value.0 as usize;
-                    if value < n_in {
-                        read[value] = true;
+                    if let MembershipSlot::Shape { value, .. } = &self.memberships[m.0 as usize] {
+                        if (value.0 as usize) < n_in {
+                            read[value.0 as usize] = true;
+                        }
                     }
                 }
             }
