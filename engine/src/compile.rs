@@ -10,8 +10,8 @@ use crate::model::{Condition, Defuzz, Model, OutputModel, Scheme, VarRef, Weight
 use crate::ops::{SNorm, TNorm};
 use crate::shape::Shape;
 use crate::table::{
-    BlockEntry, ConclusionEntry, Grid, Instr, MembershipId, MembershipSlot, OutputPlan, Pieces,
-    Port, RuleEntry, SideTables, Signature, Sizes, Table, ValueId,
+    BlockEntry, ConclusionEntry, Grid, Instr, LiteralRules, MembershipId, MembershipSlot,
+    OutputPlan, Pieces, Port, RuleEntry, SideTables, Signature, Sizes, Table, ValueId,
 };
 use std::collections::HashMap;
 
@@ -115,6 +115,10 @@ impl<'a> Compiler<'a> {
             self.table.info.rule_spans.push(rule.span);
             self.table.info.rule_blocks.push(index as u32);
         }
+        let literal_rules = self.literal_rules(block.and, rules_start as usize);
+        let plain_max = self.table.conclusions[conclusions_start as usize..]
+            .iter()
+            .all(|c| c.hedges.is_empty() && c.combine == SNorm::Maximum);
         let finishes = (0..self.model.outputs.len() as u32)
             .filter(|&o| last_writer(self.model, o as usize) == Some(index))
             .collect();
@@ -125,6 +129,8 @@ impl<'a> Compiler<'a> {
             activation: block.activation,
             rules: rules_start..self.table.rules.len() as u32,
             conclusions: conclusions_start..self.table.conclusions.len() as u32,
+            literal_rules,
+            plain_max,
             memberships: memberships_start..self.table.memberships.len() as u32,
             finishes,
         });
@@ -164,6 +170,25 @@ impl<'a> Compiler<'a> {
                 }
             }
         }
+    }
+
+    /// The block's rules as one literal list, if every rule is a plain `min` conjunction.
+    fn literal_rules(&self, and: TNorm, first_rule: usize) -> Option<LiteralRules> {
+        let rules = &self.table.rules[first_rule..];
+        if and != TNorm::Minimum || rules.is_empty() || rules.iter().any(|r| r.literals.is_none()) {
+            return None;
+        }
+        let start = rules[0].literals.as_ref()?.start;
+        let ends = rules
+            .iter()
+            .filter_map(|r| r.literals.as_ref().map(|l| l.end - start))
+            .collect();
+        let end = rules.last()?.literals.as_ref()?.end;
+        Some(LiteralRules {
+            literals: start..end,
+            ends,
+            weights: rules.iter().map(|r| r.weight).collect(),
+        })
     }
 
     /// The antecedent as a conjunction of plain or negated memberships, if it is one.
@@ -220,10 +245,17 @@ impl<'a> Compiler<'a> {
             ),
         };
         let id = MembershipId(self.table.memberships.len() as u32);
-        self.table.memberships.push(MembershipSlot::Shape {
-            value: ValueId(value as u32),
-            shape,
-        });
+        let value = ValueId(value as u32);
+        self.table
+            .memberships
+            .push(match shape.kind.as_trapezoid() {
+                Some(points) => MembershipSlot::Trapezoid {
+                    value,
+                    points,
+                    height: shape.height,
+                },
+                None => MembershipSlot::Shape { value, shape },
+            });
         self.slots.insert((var, term), id);
         id
     }
@@ -396,7 +428,34 @@ fn pieces(terms: &[Shape], min: f64, max: f64) -> Pieces {
             lines.push((clip(2.0 * v1 - v2), clip(2.0 * v2 - v1)));
         }
     }
-    Pieces { knots, lines }
+    let intervals = knots.len() - 1;
+    let nonzero = |j: usize, t: usize| {
+        let (l, r) = lines[j * terms.len() + t];
+        l > 0.0 || r > 0.0
+    };
+    let spans = (0..terms.len())
+        .map(|t| {
+            let j0 = (0..intervals).find(|&j| nonzero(j, t)).unwrap_or(0);
+            let j1 = (0..intervals)
+                .rev()
+                .find(|&j| nonzero(j, t))
+                .map_or(j0, |j| j + 1);
+            (j0 as u32, j1 as u32)
+        })
+        .collect();
+    let shared: Vec<bool> = (0..intervals)
+        .map(|j| (0..terms.len()).filter(|&t| nonzero(j, t)).count() > 1)
+        .collect();
+    let shared_list = (0..intervals as u32)
+        .filter(|&j| shared[j as usize])
+        .collect();
+    Pieces {
+        knots,
+        lines,
+        spans,
+        shared,
+        shared_list,
+    }
 }
 
 /// Most break points one interval can need: a clip crossing per active term

@@ -224,6 +224,9 @@ fn exact(
     if work.entries.is_empty() {
         return f64::NAN;
     }
+    if centroid_only {
+        return exact_centroid(plan, pieces, work);
+    }
     let (mut area, mut moment) = (0.0, 0.0);
     work.segments.clear();
     for (j, w) in pieces.knots.windows(2).enumerate() {
@@ -241,14 +244,6 @@ fn exact(
             }
         }
         if work.active.is_empty() {
-            continue;
-        }
-        if work.active.len() == 1 && !centroid_only {
-            // (falls through to the general path, which records segments)
-        } else if work.active.len() == 1 {
-            let (a, m) = single_term_moments(&work.active[0], plan.implication, xa, xb);
-            area += a;
-            moment += m;
             continue;
         }
         interval_breaks(
@@ -283,6 +278,86 @@ fn exact(
         IntegralMethod::Bisector => exact_bisector(&work.segments, area),
         _ => exact_maximum(method, &work.segments),
     }
+}
+
+/// Exact centroid, visiting each activated term's own intervals: where a term
+/// is alone its clipped pieces integrate in closed form; only the intervals
+/// that several terms share go through the general break-point routine.
+fn exact_centroid(plan: &OutputPlan, pieces: &Pieces, work: &mut Work) -> f64 {
+    let terms = plan.terms.len();
+    let (mut area, mut moment) = (0.0, 0.0);
+    for &(t, degree) in &work.entries {
+        let (j0, j1) = pieces.spans[t];
+        for j in j0 as usize..j1 as usize {
+            if pieces.shared[j] {
+                continue;
+            }
+            let (left, right) = pieces.lines[j * terms + t];
+            let a = Activated {
+                degree,
+                left,
+                right,
+            };
+            let (da, dm) =
+                single_term_moments(&a, plan.implication, pieces.knots[j], pieces.knots[j + 1]);
+            area += da;
+            moment += dm;
+        }
+    }
+    for &j in &pieces.shared_list {
+        let j = j as usize;
+        let (xa, xb) = (pieces.knots[j], pieces.knots[j + 1]);
+        let lines = &pieces.lines[j * terms..(j + 1) * terms];
+        work.active.clear();
+        for &(t, degree) in &work.entries {
+            let (left, right) = lines[t];
+            if left > 0.0 || right > 0.0 {
+                work.active.push(Activated {
+                    degree,
+                    left,
+                    right,
+                });
+            }
+        }
+        let (da, dm) = match work.active.as_slice() {
+            [] => (0.0, 0.0),
+            [one] => single_term_moments(one, plan.implication, xa, xb),
+            _ => {
+                interval_breaks(
+                    &work.active,
+                    plan.implication,
+                    plan.combine,
+                    &mut work.breaks,
+                );
+                let mut acc = (0.0, 0.0);
+                let mut u0 = 0.0;
+                let mut y0 = aggregate_at(&work.active, plan.implication, plan.combine, 0.0);
+                for k in 0..=work.breaks.len() {
+                    let u1 = work.breaks.get(k).copied().unwrap_or(1.0);
+                    let y1 = aggregate_at(&work.active, plan.implication, plan.combine, u1);
+                    let (x0, x1) = (xa + (xb - xa) * u0, xa + (xb - xa) * u1);
+                    let (da, dm) = trapezoid_moments(x0, x1, y0, y1);
+                    acc = (acc.0 + da, acc.1 + dm);
+                    u0 = u1;
+                    y0 = y1;
+                }
+                acc
+            }
+        };
+        area += da;
+        moment += dm;
+    }
+    moment / area
+}
+
+/// Area and first moment under the line from `(x0, y0)` to `(x1, y1)`.
+#[inline]
+fn trapezoid_moments(x0: f64, x1: f64, y0: f64, y1: f64) -> (f64, f64) {
+    let h = x1 - x0;
+    (
+        0.5 * (y0 + y1) * h,
+        h * (x0 * (2.0 * y0 + y1) + x1 * (y0 + 2.0 * y1)) / 6.0,
+    )
 }
 
 /// Area and first moment of one activated term alone on `[xa, xb]`.

@@ -168,14 +168,22 @@ impl Table {
             &mut s.memberships,
         );
         let rules = block.rules.start as usize..block.rules.end as usize;
-        fire_rules(
-            self,
-            block,
-            &s.memberships,
-            &mut s.stack,
-            &mut s.rule_degrees[rules.clone()],
-            rules.start,
-        );
+        match &block.literal_rules {
+            Some(lr) => fire_literal_rules(
+                &self.literals[lr.literals.start as usize..lr.literals.end as usize],
+                lr,
+                &s.memberships,
+                &mut s.rule_degrees[rules.clone()],
+            ),
+            None => fire_rules(
+                self,
+                block,
+                &s.memberships,
+                &mut s.stack,
+                &mut s.rule_degrees[rules.clone()],
+                rules.start,
+            ),
+        }
         activate(
             block.activation,
             &mut s.rule_degrees[rules.clone()],
@@ -185,6 +193,14 @@ impl Table {
             block.conclusions.start as usize,
             block.conclusions.end as usize,
         );
+        if block.plain_max {
+            record_plain_max(
+                &self.conclusions[c0..c1],
+                &s.rule_degrees,
+                &mut s.term_degrees,
+            );
+            return;
+        }
         record_conclusions(
             &self.conclusions[c0..c1],
             &self.hedges,
@@ -261,12 +277,36 @@ fn compute_memberships(
     let inputs = &values[..n_in];
     for i in range {
         out[i] = match &slots[i] {
+            MembershipSlot::Trapezoid {
+                value,
+                points: [a, b, c, d],
+                height,
+            } => height * crate::shape::trapezoid(values[value.0 as usize], *a, *b, *c, *d),
             MembershipSlot::Shape { value, shape } => {
                 shape.membership(values[value.0 as usize], inputs)
             }
             // The negated slot always comes after its source (possibly in an earlier block).
             MembershipSlot::Not(m) => 1.0 - out[m.0 as usize],
         };
+    }
+}
+
+/// Rules that are all plain `min` conjunctions, in one pass over their literals.
+fn fire_literal_rules(
+    literals: &[MembershipId],
+    rules: &crate::table::LiteralRules,
+    memberships: &[f64],
+    degrees: &mut [f64],
+) {
+    let mut start = 0;
+    for ((degree, &end), &weight) in degrees.iter_mut().zip(&rules.ends).zip(&rules.weights) {
+        let mut acc = 1.0;
+        for m in &literals[start..end as usize] {
+            let v = memberships[m.0 as usize];
+            acc = if v < acc { v } else { acc };
+        }
+        *degree = weight * acc;
+        start = end as usize;
     }
 }
 
@@ -294,6 +334,20 @@ fn fire_rules(
             ),
         };
         *degree = rule.weight * d;
+    }
+}
+
+fn record_plain_max(
+    conclusions: &[crate::table::ConclusionEntry],
+    rule_degrees: &[f64],
+    term_degrees: &mut [f64],
+) {
+    for entry in conclusions {
+        let d = rule_degrees[entry.rule as usize];
+        let slot = &mut term_degrees[entry.degree_slot as usize];
+        if d > *slot {
+            *slot = d;
+        }
     }
 }
 
@@ -330,12 +384,22 @@ fn record_conclusions(
 /// A plain conjunction of (possibly negated) memberships.
 #[inline]
 fn conjunction(literals: &[MembershipId], block: &BlockEntry, memberships: &[f64]) -> f64 {
-    let mut iter = literals.iter().map(|m| memberships[m.0 as usize]);
-    let first = iter.next().unwrap_or(1.0);
+    // 1 is the identity of every t-norm, so it can start the fold.
+    let mut acc = 1.0;
     match block.and {
-        TNorm::Minimum => iter.fold(first, |acc, v| if v < acc { v } else { acc }),
-        and => iter.fold(first, |acc, v| and.apply(acc, v)),
+        TNorm::Minimum => {
+            for m in literals {
+                let v = memberships[m.0 as usize];
+                acc = if v < acc { v } else { acc };
+            }
+        }
+        and => {
+            for m in literals {
+                acc = and.apply(acc, memberships[m.0 as usize]);
+            }
+        }
     }
+    acc
 }
 
 /// Runs one antecedent program on the degree stack.

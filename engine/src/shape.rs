@@ -261,6 +261,24 @@ impl ShapeKind {
         )
     }
 
+    /// Triangles, trapezoids and ramps as the four points of one trapezoid
+    /// (ramps reach to an infinite shoulder), which evaluates identically and
+    /// lets the evaluator use one branch-light routine for all three.
+    pub fn as_trapezoid(&self) -> Option<[f64; 4]> {
+        use ShapeKind as S;
+        match *self {
+            S::Triangle { a, b, c } => Some([a, b, b, c]),
+            S::Trapezoid { a, b, c, d } => Some([a, b, c, d]),
+            S::Ramp { start, end } if start < end => {
+                Some([start, end, f64::INFINITY, f64::INFINITY])
+            }
+            S::Ramp { start, end } if start > end => {
+                Some([f64::NEG_INFINITY, f64::NEG_INFINITY, end, start])
+            }
+            _ => None,
+        }
+    }
+
     /// The x positions where a piecewise-linear shape changes slope or jumps.
     pub fn knots(&self) -> Vec<f64> {
         use ShapeKind as S;
@@ -417,7 +435,8 @@ fn triangle(x: f64, a: f64, b: f64, c: f64) -> f64 {
     }
 }
 
-fn trapezoid(x: f64, a: f64, b: f64, c: f64, d: f64) -> f64 {
+#[inline]
+pub(crate) fn trapezoid(x: f64, a: f64, b: f64, c: f64, d: f64) -> f64 {
     if x < a || x > d {
         0.0
     } else if x < b {
@@ -649,6 +668,52 @@ mod tests {
             .abs()
                 < 1e-15
         );
+    }
+
+    #[test]
+    fn trapezoid_form_matches_every_shape_it_replaces() {
+        let shapes = [
+            ShapeKind::Triangle {
+                a: 2.0,
+                b: 8.0,
+                c: 20.0,
+            },
+            ShapeKind::Triangle {
+                a: 0.0,
+                b: 0.0,
+                c: 1.0,
+            },
+            ShapeKind::Triangle {
+                a: 0.0,
+                b: 1.0,
+                c: 1.0,
+            },
+            ShapeKind::Trapezoid {
+                a: 0.0,
+                b: 0.0,
+                c: 2.0,
+                d: 5.0,
+            },
+            ShapeKind::Ramp {
+                start: 8.0,
+                end: 20.0,
+            },
+            ShapeKind::Ramp {
+                start: 20.0,
+                end: 8.0,
+            },
+        ];
+        for kind in shapes {
+            let [a, b, c, d] = kind.as_trapezoid().expect("piecewise linear");
+            for i in -10..=250 {
+                let x = i as f64 * 0.1;
+                assert_eq!(
+                    trapezoid(x, a, b, c, d),
+                    m(kind.clone(), x),
+                    "{kind:?} at {x}"
+                );
+            }
+        }
     }
 
     #[test]

@@ -50,6 +50,16 @@ pub enum MembershipSlot {
         /// Which shape.
         shape: Shape,
     },
+    /// A triangle, trapezoid or ramp in trapezoid form (see
+    /// [`crate::shape::ShapeKind::as_trapezoid`]).
+    Trapezoid {
+        /// Whose value.
+        value: ValueId,
+        /// The four points.
+        points: [f64; 4],
+        /// Height.
+        height: f64,
+    },
     /// `1 - m` of an earlier slot: `not TERM` in a plain conjunction.
     Not(MembershipId),
 }
@@ -101,10 +111,27 @@ pub struct BlockEntry {
     pub rules: Range<u32>,
     /// Its rules' conclusions (contiguous, in rule order).
     pub conclusions: Range<u32>,
+    /// Every rule is a plain `min` conjunction: the block's literals are then
+    /// `literals` and rule `r` ends at `literal_ends[r]` (relative to its start).
+    pub literal_rules: Option<LiteralRules>,
+    /// Every conclusion is hedge-free and combines by max, so recording one is
+    /// a single comparison (the per-conclusion degrees are then not kept).
+    pub plain_max: bool,
     /// Memberships first needed by this block, computed before it runs.
     pub memberships: Range<u32>,
     /// Outputs whose last writer this block is, defuzzified right after it.
     pub finishes: Vec<u32>,
+}
+
+/// A block whose rules are all plain `min` conjunctions, laid out for one tight loop.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LiteralRules {
+    /// The block's literals in [`Table::literals`].
+    pub literals: Range<u32>,
+    /// Per rule, where its literals end, relative to `literals.start`.
+    pub ends: Vec<u32>,
+    /// Per rule, its weight.
+    pub weights: Vec<f64>,
 }
 
 /// How an output turns its term degrees into a value.
@@ -152,6 +179,12 @@ pub struct Pieces {
     pub knots: Vec<f64>,
     /// `lines[j * terms + t]` is term `t`'s (left, right) limit on interval `j`.
     pub lines: Vec<(f64, f64)>,
+    /// Per term, the intervals `j0..j1` outside which it is zero.
+    pub spans: Vec<(u32, u32)>,
+    /// Per interval, whether more than one term is nonzero on it.
+    pub shared: Vec<bool>,
+    /// The shared intervals, ascending.
+    pub shared_list: Vec<u32>,
 }
 
 /// Names, order, units and ranges of a table's inputs and outputs: what a
@@ -271,10 +304,13 @@ impl Table {
             }
             for instr in &self.program[rule.program.start as usize..rule.program.end as usize] {
                 if let Instr::Load(m) = instr {
-                    if let MembershipSlot::Shape { value, .. } = &self.memberships[m.0 as usize] {
-                        if (value.0 as usize) < n_in {
-                            read[value.0 as usize] = true;
-                        }
+                    let value = match &self.memberships[m.0 as usize] {
+                        MembershipSlot::Shape { value, .. }
+                        | MembershipSlot::Trapezoid { value, .. } => value.0 as usize,
+                        MembershipSlot::Not(_) => continue,
+                    };
+                    if value < n_in {
+                        read[value] = true;
                     }
                 }
             }
