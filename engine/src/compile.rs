@@ -57,7 +57,6 @@ impl<'a> Compiler<'a> {
             hedges: Vec::new(),
             blocks: Vec::new(),
             outputs,
-            orphans: Vec::new(),
             output_conclusions: vec![Vec::new(); model.outputs.len()],
             sizes: Sizes::default(),
             info: SideTables {
@@ -119,9 +118,12 @@ impl<'a> Compiler<'a> {
         let plain_max = self.table.conclusions[conclusions_start as usize..]
             .iter()
             .all(|c| c.hedges.is_empty() && c.combine == SNorm::Maximum);
-        let finishes = (0..self.model.outputs.len() as u32)
-            .filter(|&o| last_writer(self.model, o as usize) == Some(index))
-            .collect();
+        let sequential = block.activation == crate::ops::Activation::General
+            && self.table.program[self.table.rules[rules_start as usize..]
+                .first()
+                .map_or(0, |r| r.program.start as usize)..]
+                .iter()
+                .any(|i| matches!(i, Instr::LoadDegree(_)));
         self.table.blocks.push(BlockEntry {
             and: block.and,
             or: block.or,
@@ -132,13 +134,13 @@ impl<'a> Compiler<'a> {
             literal_rules,
             plain_max,
             memberships: memberships_start..self.table.memberships.len() as u32,
-            finishes,
+            sequential,
         });
     }
 
     fn push(&mut self, instr: Instr) {
         match instr {
-            Instr::Load(_) | Instr::One => self.depth += 1,
+            Instr::Load(_) | Instr::LoadDegree(_) | Instr::One => self.depth += 1,
             Instr::And(n) | Instr::Or(n) => self.depth -= n as usize - 1,
             Instr::Hedge(_) => {}
         }
@@ -158,12 +160,16 @@ impl<'a> Compiler<'a> {
                 self.push(Instr::Or(ops.len() as u32));
             }
             Condition::Prop { var, term, hedges } => {
-                match term {
-                    Some(t) => {
+                match (var, term) {
+                    (VarRef::Output(o), Some(t)) => {
+                        let slot = self.table.outputs[*o].degree_offset + *t as u32;
+                        self.push(Instr::LoadDegree(slot));
+                    }
+                    (VarRef::Input(_), Some(t)) => {
                         let id = self.membership(*var, *t);
                         self.push(Instr::Load(id));
                     }
-                    None => self.push(Instr::One),
+                    (_, None) => self.push(Instr::One),
                 }
                 for h in hedges.iter().rev() {
                     self.push(Instr::Hedge(*h));
@@ -262,10 +268,7 @@ impl<'a> Compiler<'a> {
 
     fn finish(mut self) -> Table {
         let t = &mut self.table;
-        t.orphans = (0..self.model.outputs.len())
-            .filter(|&o| last_writer(self.model, o).is_none())
-            .map(|o| o as u32)
-            .collect();
+
         t.sizes = Sizes {
             stack: self.max_depth.max(1),
             degrees: t.outputs.iter().map(|o| o.terms.len()).sum(),

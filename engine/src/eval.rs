@@ -139,16 +139,20 @@ impl Table {
             *scratch = Scratch::new(self);
         }
         scratch.values[..n_in].copy_from_slice(inputs);
-        scratch.values[n_in..].fill(f64::NAN);
+        // Until an output is defuzzified below, formulas that read it see its
+        // previous value (as fuzzylite's do).
+        let (values, previous) = (&mut scratch.values, &scratch.previous);
+        values[n_in..].copy_from_slice(previous);
         scratch.term_degrees.fill(0.0);
         for block in &self.blocks {
-            self.run_block(block, scratch);
-            for &o in &block.finishes {
-                self.finish_output(o as usize, scratch);
+            if block.sequential {
+                self.run_block_sequentially(block, scratch);
+            } else {
+                self.run_block(block, scratch);
             }
         }
-        for &o in &self.orphans {
-            self.finish_output(o as usize, scratch);
+        for o in 0..n_out {
+            self.finish_output(o, scratch);
         }
         outputs.copy_from_slice(&scratch.values[n_in..]);
         Ok(())
@@ -179,6 +183,7 @@ impl Table {
                 self,
                 block,
                 &s.memberships,
+                &s.term_degrees,
                 &mut s.stack,
                 &mut s.rule_degrees[rules.clone()],
                 rules.start,
@@ -208,6 +213,46 @@ impl Table {
             &mut s.conclusion_degrees[c0..c1],
             &mut s.term_degrees,
         );
+    }
+
+    /// Fires a general block's rules one by one, recording each rule's
+    /// conclusions before the next rule reads output terms.
+    fn run_block_sequentially(&self, block: &BlockEntry, s: &mut Scratch) {
+        let n_in = self.signature.inputs.len();
+        let (m0, m1) = (
+            block.memberships.start as usize,
+            block.memberships.end as usize,
+        );
+        compute_memberships(
+            &self.memberships,
+            m0..m1,
+            &s.values,
+            n_in,
+            &mut s.memberships,
+        );
+        for r in block.rules.start as usize..block.rules.end as usize {
+            let rule = &self.rules[r];
+            let program = &self.program[rule.program.start as usize..rule.program.end as usize];
+            s.rule_degrees[r] = rule.weight
+                * run_program(
+                    program,
+                    block,
+                    &s.memberships,
+                    &s.term_degrees,
+                    &mut s.stack,
+                );
+            let (c0, c1) = (
+                rule.conclusions.start as usize,
+                rule.conclusions.end as usize,
+            );
+            record_conclusions(
+                &self.conclusions[c0..c1],
+                &self.hedges,
+                &s.rule_degrees,
+                &mut s.conclusion_degrees[c0..c1],
+                &mut s.term_degrees,
+            );
+        }
     }
 
     fn finish_output(&self, o: usize, s: &mut Scratch) {
@@ -314,6 +359,7 @@ fn fire_rules(
     table: &Table,
     block: &BlockEntry,
     memberships: &[f64],
+    term_degrees: &[f64],
     stack: &mut Vec<f64>,
     degrees: &mut [f64],
     first: usize,
@@ -330,6 +376,7 @@ fn fire_rules(
                 &table.program[rule.program.start as usize..rule.program.end as usize],
                 block,
                 memberships,
+                term_degrees,
                 stack,
             ),
         };
@@ -408,12 +455,14 @@ fn run_program(
     program: &[Instr],
     block: &BlockEntry,
     memberships: &[f64],
+    term_degrees: &[f64],
     stack: &mut Vec<f64>,
 ) -> f64 {
     stack.clear();
     for instr in program {
         match *instr {
             Instr::Load(m) => stack.push(memberships[m.0 as usize]),
+            Instr::LoadDegree(slot) => stack.push(term_degrees[slot as usize]),
             Instr::One => stack.push(1.0),
             Instr::Hedge(h) => {
                 if let Some(top) = stack.last_mut() {

@@ -30,6 +30,9 @@ pub struct RuleId(pub u32);
 pub enum Instr {
     /// Push a membership degree.
     Load(MembershipId),
+    /// Push how strongly earlier rules have concluded an output term so far
+    /// (a slot of the per-term degree array).
+    LoadDegree(u32),
     /// Push 1 (`is any`).
     One,
     /// Replace the top of the stack with a hedge of it.
@@ -119,8 +122,9 @@ pub struct BlockEntry {
     pub plain_max: bool,
     /// Memberships first needed by this block, computed before it runs.
     pub memberships: Range<u32>,
-    /// Outputs whose last writer this block is, defuzzified right after it.
-    pub finishes: Vec<u32>,
+    /// Some rule reads an output term and activation is general: rules then
+    /// fire one at a time, each seeing the conclusions of the rules before it.
+    pub sequential: bool,
 }
 
 /// A block whose rules are all plain `min` conjunctions, laid out for one tight loop.
@@ -236,8 +240,6 @@ pub struct Table {
     pub(crate) hedges: Vec<Hedge>,
     pub(crate) blocks: Vec<BlockEntry>,
     pub(crate) outputs: Vec<OutputPlan>,
-    /// Outputs no block writes: they always take their fallback.
-    pub(crate) orphans: Vec<u32>,
     /// For each output, the conclusions that write it (for non-max aggregation).
     pub(crate) output_conclusions: Vec<Vec<u32>>,
     pub(crate) sizes: Sizes,

@@ -9,18 +9,19 @@ use flexnav_grammar::ast::{
     BlockOp, Conclusion, Expr, File, OpArg, OpValue, Proposition, Rule, RuleBlock, VarKind,
 };
 use flexnav_grammar::{did_you_mean, format_f64, Diagnostic};
-use std::collections::HashMap;
+use std::collections::{HashMap, HashSet};
 
 /// Blocks in order, and each block's `aggregation:` setting for its outputs.
 pub(crate) type Blocks = (Vec<BlockModel>, Vec<Option<SNorm>>);
 
 pub(crate) fn check_blocks(cx: &mut Context, file: &File, names: &Names) -> Blocks {
-    let writers = output_writers(file, names);
+    // Output terms that earlier rules conclude: what a condition on an output may read.
+    let mut concluded: HashSet<(usize, usize)> = HashSet::new();
     let mut labels: HashMap<String, ()> = HashMap::new();
     let mut rule_number = 0;
     let mut models = Vec::new();
     let mut aggregations = Vec::new();
-    for (index, block) in file.blocks().enumerate() {
+    for block in file.blocks() {
         let (mut model, aggregation) = check_ops(cx, block);
         if block.rules.is_empty() {
             cx.push(Diagnostic::warning(
@@ -28,35 +29,30 @@ pub(crate) fn check_blocks(cx: &mut Context, file: &File, names: &Names) -> Bloc
                 "this rule block has no rules",
             ));
         }
+        let general = model.activation == Activation::General;
+        let mut this_block = Vec::new();
         for rule in &block.rules {
             rule_number += 1;
             let reader = Reader {
                 names,
                 file,
-                block: index,
-                writers: &writers,
+                concluded: &concluded,
+                general,
             };
-            model
-                .rules
-                .push(check_rule(cx, rule, rule_number, &reader, &mut labels));
+            let checked = check_rule(cx, rule, rule_number, &reader, &mut labels);
+            let pairs = checked.conclusions.iter().map(|c| (c.output, c.term));
+            if general {
+                concluded.extend(pairs);
+            } else {
+                this_block.extend(pairs);
+            }
+            model.rules.push(checked);
         }
+        concluded.extend(this_block);
         models.push(model);
         aggregations.push(aggregation);
     }
     (models, aggregations)
-}
-
-/// For each output (by index), the blocks whose rules conclude about it.
-fn output_writers(file: &File, names: &Names) -> HashMap<usize, Vec<usize>> {
-    let mut writers: HashMap<usize, Vec<usize>> = HashMap::new();
-    for (b, block) in file.blocks().enumerate() {
-        for c in block.rules.iter().flat_map(|r| &r.conclusions) {
-            if let Some((VarKind::Output, o)) = names.var(&c.var.name) {
-                writers.entry(o).or_default().push(b);
-            }
-        }
-    }
-    writers
 }
 
 const BLOCK_KEYS: &[&str] = &["and", "or", "implication", "activation", "aggregation"];
@@ -179,12 +175,12 @@ fn activation(cx: &mut Context, o: &OpValue) -> Option<Activation> {
     result
 }
 
-/// What a rule may read: inputs, and outputs finished by earlier blocks.
+/// What a rule may read: inputs, and output terms that earlier rules conclude.
 struct Reader<'a> {
     names: &'a Names<'a>,
     file: &'a File,
-    block: usize,
-    writers: &'a HashMap<usize, Vec<usize>>,
+    concluded: &'a HashSet<(usize, usize)>,
+    general: bool,
 }
 
 fn check_rule(
@@ -252,19 +248,21 @@ fn check_proposition(cx: &mut Context, p: &Proposition, reader: &Reader) -> Cond
         unknown_variable(cx, reader.names, &p.var);
         return placeholder;
     };
-    let var = match kind {
-        VarKind::Input => VarRef::Input(index),
-        VarKind::Output => {
-            check_output_read(cx, p, index, reader);
-            VarRef::Output(index)
-        }
-    };
     let term = match &p.term {
         None => None,
         Some(t) => match resolve_term(cx, reader, &p.var.name, kind, t) {
             Some(i) => Some(i),
             None => return placeholder,
         },
+    };
+    let var = match kind {
+        VarKind::Input => VarRef::Input(index),
+        VarKind::Output => {
+            if let Some(t) = term {
+                check_output_read(cx, p, index, t, reader);
+            }
+            VarRef::Output(index)
+        }
     };
     Condition::Prop {
         var,
@@ -273,16 +271,33 @@ fn check_proposition(cx: &mut Context, p: &Proposition, reader: &Reader) -> Cond
     }
 }
 
-fn check_output_read(cx: &mut Context, p: &Proposition, output: usize, reader: &Reader) {
-    let name = &p.var.name;
-    match reader.writers.get(&output) {
-        None => cx.push(Diagnostic::error(p.var.span, format!("output `{name}` is read here but no rule computes it"))),
-        Some(blocks) if blocks.iter().any(|&b| b >= reader.block) => cx.push(
-            Diagnostic::error(p.var.span, format!("output `{name}` is read before it is computed"))
-                .with_hint(format!("a rule block reads an output only after every block that writes it; move the rules that write `{name}` into an earlier block")),
-        ),
-        Some(_) => {}
+/// A condition on an output reads how strongly the rules before it have
+/// concluded that term (fuzzylite's semantics); with nothing before it, it
+/// would always read 0.
+fn check_output_read(
+    cx: &mut Context,
+    p: &Proposition,
+    output: usize,
+    term: usize,
+    reader: &Reader,
+) {
+    if reader.concluded.contains(&(output, term)) {
+        return;
     }
+    let name = &p.var.name;
+    let term_name = p.term.as_ref().map_or("", |t| t.name.as_str());
+    let hint = if reader.general {
+        format!("a condition on an output reads how strongly earlier rules concluded that term; put a rule that concludes `{name} is {term_name}` before this one")
+    } else {
+        format!("this block's activation evaluates every condition before any conclusion, so only earlier blocks count; conclude `{name} is {term_name}` in an earlier block")
+    };
+    cx.push(
+        Diagnostic::error(
+            p.var.span,
+            format!("`{name} is {term_name}` is read before any rule concludes it"),
+        )
+        .with_hint(hint),
+    );
 }
 
 fn resolve_term(
