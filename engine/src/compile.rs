@@ -299,19 +299,24 @@ impl<'a> Compiler<'a> {
 }
 
 fn signature(model: &Model) -> Signature {
-    let port = |v: &crate::model::VarModel, default: f64| Port {
+    let port = |v: &crate::model::VarModel, default: f64, clamp: bool| Port {
         name: v.name.clone(),
         unit: v.unit.clone(),
         min: v.min,
         max: v.max,
         default,
+        clamp,
     };
     Signature {
-        inputs: model.inputs.iter().map(|v| port(v, f64::NAN)).collect(),
+        inputs: model
+            .inputs
+            .iter()
+            .map(|v| port(v, f64::NAN, v.clamp))
+            .collect(),
         outputs: model
             .outputs
             .iter()
-            .map(|o| port(&o.var, o.no_fire.value))
+            .map(|o| port(&o.var, o.no_fire.value, o.clamp))
             .collect(),
     }
 }

@@ -139,6 +139,14 @@ impl Table {
             *scratch = Scratch::new(self);
         }
         scratch.values[..n_in].copy_from_slice(inputs);
+        for (v, port) in scratch.values[..n_in]
+            .iter_mut()
+            .zip(&self.signature.inputs)
+        {
+            if port.clamp {
+                *v = v.clamp(port.min, port.max);
+            }
+        }
         // Until an output is defuzzified below, formulas that read it see its
         // previous value (as fuzzylite's do).
         let (values, previous) = (&mut scratch.values, &scratch.previous);
@@ -291,20 +299,8 @@ impl Table {
                 });
                 defuzz::integral(plan, method, activations, &mut s.work)
             }
-            Defuzz::WeightedAverage(kind) => defuzz::weighted(
-                plan,
-                kind,
-                degrees,
-                &s.values[..self.signature.inputs.len()],
-                true,
-            ),
-            Defuzz::WeightedSum(kind) => defuzz::weighted(
-                plan,
-                kind,
-                degrees,
-                &s.values[..self.signature.inputs.len()],
-                false,
-            ),
+            Defuzz::WeightedAverage(kind) => defuzz::weighted(plan, kind, degrees, &s.values, true),
+            Defuzz::WeightedSum(kind) => defuzz::weighted(plan, kind, degrees, &s.values, false),
         }
     }
 }

@@ -38,6 +38,8 @@ pub struct VarModel {
     pub max: f64,
     /// Terms in declaration order.
     pub terms: Vec<TermModel>,
+    /// Inputs only: clip the value to the range before evaluating (`clamp`).
+    pub clamp: bool,
 }
 
 /// A named membership shape.

@@ -108,6 +108,16 @@ pub enum ShapeKind {
         start: f64,
         end: f64,
     },
+    /// A quarter circle from 0 at `start` to 1 at `end` (either direction).
+    Arc {
+        start: f64,
+        end: f64,
+    },
+    /// A formula in `x` and the values of other variables.
+    Function {
+        code: Vec<crate::formula::FormulaOp>,
+        source: String,
+    },
     /// Takagi-Sugeno constant consequent.
     Constant {
         value: f64,
@@ -155,6 +165,8 @@ pub const SHAPES: &[ShapeSpec] = &[
     spec("binary", &["start", "direction"]),
     spec("discrete", &[]),
     spec("semi_ellipse", &["start", "end"]),
+    spec("arc", &["start", "end"]),
+    spec("function", &[]),
     spec("constant", &["value"]),
     spec("linear", &[]),
 ];
@@ -216,6 +228,7 @@ impl ShapeKind {
             ("concave", &[inflection, end]) => S::Concave { inflection, end },
             ("binary", &[start, direction]) => S::Binary { start, direction },
             ("semi_ellipse", &[start, end]) => S::SemiEllipse { start, end },
+            ("arc", &[start, end]) => S::Arc { start, end },
             ("constant", &[value]) => S::Constant { value },
             ("discrete", []) if !points.is_empty() => S::Discrete {
                 xs: points.iter().map(|p| p.0).collect(),
@@ -299,6 +312,7 @@ impl ShapeKind {
         use ShapeKind as S;
         match self {
             S::Triangle { b, .. } => Some((*b, *b)),
+            S::Arc { end, .. } => Some((*end, *end)),
             S::Trapezoid { b, c, .. } => Some((*b, *c)),
             S::Rectangle { start, end } => Some((*start, *end)),
             S::Gaussian { mean, .. } | S::Bell { center: mean, .. } => Some((*mean, *mean)),
@@ -312,8 +326,9 @@ impl ShapeKind {
         }
     }
 
-    /// Membership of `x`, before height; `inputs` feeds `linear` terms.
-    pub fn membership(&self, x: f64, inputs: &[f64]) -> f64 {
+    /// Membership of `x`, before height. `values` are the current variable
+    /// values (inputs, then outputs): `linear` and `function` terms read them.
+    pub fn membership(&self, x: f64, values: &[f64]) -> f64 {
         use ShapeKind as S;
         if x.is_nan() {
             return f64::NAN;
@@ -374,6 +389,8 @@ impl ShapeKind {
             S::Binary { start, direction } => binary(x, start, direction),
             S::Discrete { ref xs, ref ys } => discrete(x, xs, ys),
             S::SemiEllipse { start, end } => semi_ellipse(x, start, end),
+            S::Arc { start, end } => arc(x, start, end),
+            S::Function { ref code, .. } => crate::formula::eval(code, x, values),
             S::Constant { value } => value,
             S::Linear {
                 ref coefficients,
@@ -381,7 +398,7 @@ impl ShapeKind {
             } => {
                 coefficients
                     .iter()
-                    .zip(inputs)
+                    .zip(values)
                     .map(|(c, v)| c * v)
                     .sum::<f64>()
                     + constant
@@ -418,8 +435,8 @@ impl ShapeKind {
 impl Shape {
     /// Membership of `x` including height.
     #[inline]
-    pub fn membership(&self, x: f64, inputs: &[f64]) -> f64 {
-        self.height * self.kind.membership(x, inputs)
+    pub fn membership(&self, x: f64, values: &[f64]) -> f64 {
+        self.height * self.kind.membership(x, values)
     }
 }
 
@@ -547,6 +564,22 @@ fn discrete(x: f64, xs: &[f64], ys: &[f64]) -> f64 {
         return y0;
     }
     y0 + (y1 - y0) * (x - x0) / (x1 - x0)
+}
+
+/// pyfuzzylite's Arc: centred on `end`, radius `end - start`.
+fn arc(x: f64, start: f64, end: f64) -> f64 {
+    let r = end - start;
+    let on_arc = if start < end {
+        start <= x && x <= end
+    } else {
+        end <= x && x <= start
+    };
+    if on_arc {
+        (r * r - (x - end) * (x - end)).max(0.0).sqrt() / r.abs()
+    } else {
+        let beyond = if start < end { x > end } else { x < end };
+        f64::from(u8::from(beyond))
+    }
 }
 
 fn semi_ellipse(x: f64, start: f64, end: f64) -> f64 {

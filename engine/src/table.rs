@@ -214,6 +214,9 @@ pub struct Port {
     pub max: f64,
     /// Fallback value when no rule fired (NaN if none or `hold` alone).
     pub default: f64,
+    /// Whether values are clipped to the range (inputs before evaluation,
+    /// outputs after defuzzification).
+    pub clamp: bool,
 }
 
 impl Signature {

@@ -108,10 +108,76 @@ pub struct TermDecl {
     pub args: Vec<ShapeArg>,
     /// Span of the argument list including parentheses.
     pub args_span: Span,
+    /// For `function(...)` terms, the formula (then `shape` is `function`
+    /// and `args` is empty).
+    pub formula: Option<Formula>,
     /// Optional height scaling the membership.
     pub height: Option<Number>,
     /// The whole declaration.
     pub span: Span,
+}
+
+/// An arithmetic formula, as written.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Formula {
+    /// A number.
+    Number(f64, Span),
+    /// A variable name (`x` is the variable's own value).
+    Var(Ident),
+    /// `-a`.
+    Neg(Box<Formula>, Span),
+    /// `a OP b`.
+    Binary(BinaryOp, Box<Formula>, Box<Formula>, Span),
+    /// `name(args)`.
+    Call(Ident, Vec<Formula>, Span),
+}
+
+/// A binary arithmetic operator.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[allow(missing_docs)]
+pub enum BinaryOp {
+    Add,
+    Sub,
+    Mul,
+    Div,
+    Mod,
+    Pow,
+}
+
+impl BinaryOp {
+    /// The operator's symbol.
+    pub fn symbol(self) -> &'static str {
+        match self {
+            BinaryOp::Add => "+",
+            BinaryOp::Sub => "-",
+            BinaryOp::Mul => "*",
+            BinaryOp::Div => "/",
+            BinaryOp::Mod => "%",
+            BinaryOp::Pow => "^",
+        }
+    }
+
+    /// Binding strength: higher binds tighter.
+    pub fn precedence(self) -> u8 {
+        match self {
+            BinaryOp::Add | BinaryOp::Sub => 1,
+            BinaryOp::Mul | BinaryOp::Div | BinaryOp::Mod => 2,
+            BinaryOp::Pow => 4,
+        }
+    }
+}
+
+impl Formula {
+    /// Where the formula stands.
+    pub fn span(&self) -> Span {
+        match self {
+            Formula::Number(_, s)
+            | Formula::Neg(_, s)
+            | Formula::Binary(_, _, _, s)
+            | Formula::Call(_, _, s) => *s,
+            Formula::Var(v) => v.span,
+        }
+    }
 }
 
 /// A shape argument.

@@ -7,8 +7,8 @@
 //! the line it trailed. Parsing the output gives an equal AST.
 
 use crate::ast::{
-    Conclusion, Expr, Fallback, File, Item, Number, OpArg, OpValue, Property, Proposition, Rule,
-    RuleBlock, ShapeArg, TermDecl, VarKind, Variable,
+    BinaryOp, Conclusion, Expr, Fallback, File, Formula, Item, Number, OpArg, OpValue, Property,
+    Proposition, Rule, RuleBlock, ShapeArg, TermDecl, VarKind, Variable,
 };
 use crate::span::Span;
 
@@ -185,6 +185,13 @@ fn variable_header(v: &Variable) -> String {
 }
 
 fn term_line(t: &TermDecl, width: usize) -> String {
+    if let Some(f) = &t.formula {
+        let mut line = format!("{:width$} = function({})", t.name.name, formula(f));
+        if let Some(h) = &t.height {
+            line.push_str(&format!(" height {}", num(h)));
+        }
+        return line;
+    }
     let args: Vec<String> = t
         .args
         .iter()
@@ -203,6 +210,50 @@ fn term_line(t: &TermDecl, width: usize) -> String {
         line.push_str(&format!(" height {}", num(h)));
     }
     line
+}
+
+/// Prints a formula with the parentheses its precedence needs.
+pub fn formula(f: &Formula) -> String {
+    formula_in(f, 0)
+}
+
+fn formula_in(f: &Formula, outer: u8) -> String {
+    match f {
+        Formula::Number(v, _) => format_f64(*v),
+        Formula::Var(v) => v.name.clone(),
+        Formula::Neg(inner, _) => {
+            let s = format!("-{}", formula_in(inner, 3));
+            if outer > 3 {
+                format!("({s})")
+            } else {
+                s
+            }
+        }
+        Formula::Call(name, args, _) => {
+            let args: Vec<String> = args.iter().map(|a| formula_in(a, 0)).collect();
+            format!("{}({})", name.name, args.join(", "))
+        }
+        Formula::Binary(op, a, b, _) => {
+            let p = op.precedence();
+            // Left-associative except `^`: the tighter side needs no parentheses.
+            let (lp, rp) = if *op == BinaryOp::Pow {
+                (p + 1, p)
+            } else {
+                (p, p + 1)
+            };
+            let s = format!(
+                "{} {} {}",
+                formula_in(a, lp),
+                op.symbol(),
+                formula_in(b, rp)
+            );
+            if p < outer {
+                format!("({s})")
+            } else {
+                s
+            }
+        }
+    }
 }
 
 fn property_line(p: &Property) -> (Span, String) {

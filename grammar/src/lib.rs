@@ -9,13 +9,18 @@
 
 pub mod ast;
 mod diagnostic;
+mod fcl;
+mod fll;
 mod format;
 mod parser;
 mod render;
+mod shift;
 mod span;
 
 pub use diagnostic::{did_you_mean, has_errors, Diagnostic, Severity};
-pub use format::{format, format_f64};
+pub use fcl::import_fcl;
+pub use fll::import_fll;
+pub use format::{format, format_f64, formula as format_formula};
 pub use parser::parse;
 pub use render::{render, render_short};
 pub use span::{LineIndex, Span};

@@ -6,8 +6,9 @@
 
 use crate::ast::Rule as Rule_;
 use crate::ast::{
-    BlockOp, Conclusion, Expr, Fallback, File, Hedge, Ident, Item, Number, OpArg, OpValue,
-    Property, Proposition, RuleBlock, ShapeArg, System, TermDecl, Unit, VarKind, Variable,
+    BinaryOp, BlockOp, Conclusion, Expr, Fallback, File, Formula, Hedge, Ident, Item, Number,
+    OpArg, OpValue, Property, Proposition, RuleBlock, ShapeArg, System, TermDecl, Unit, VarKind,
+    Variable,
 };
 use crate::diagnostic::Diagnostic;
 use crate::span::Span;
@@ -40,6 +41,39 @@ pub fn parse(source: &str) -> Result<File, Vec<Diagnostic>> {
             Err(errors)
         }
     }
+}
+
+/// Parses one rule written in `.fuzz`/FLL syntax that starts at byte `offset`
+/// of its file, so spans point into that file.
+pub(crate) fn parse_rule_at(text: &str, offset: usize) -> Result<Rule_, Diagnostic> {
+    let mut pairs = FuzzParser::parse(Rule::rule_only, text)
+        .map_err(|e| syntax_diagnostic(&e, text, offset))?;
+    let rule = pairs
+        .next()
+        .and_then(|p| p.into_inner().find(|p| p.as_rule() == Rule::rule));
+    let mut rule = rule
+        .map(lower_rule)
+        .ok_or_else(|| Diagnostic::error(Span::new(0, text.len()), "expected a rule"))?;
+    shift_rule(&mut rule, offset);
+    Ok(rule)
+}
+
+/// Parses one formula (the inside of `function(...)`) at byte `offset`.
+pub(crate) fn parse_formula_at(text: &str, offset: usize) -> Result<Formula, Diagnostic> {
+    let mut pairs = FuzzParser::parse(Rule::formula_only, text)
+        .map_err(|e| syntax_diagnostic(&e, text, offset))?;
+    let f = pairs
+        .next()
+        .and_then(|p| p.into_inner().find(|p| p.as_rule() == Rule::fexpr));
+    let mut f = f
+        .map(lower_fexpr)
+        .ok_or_else(|| Diagnostic::error(Span::new(0, text.len()), "expected a formula"))?;
+    crate::shift::formula(&mut f, offset);
+    Ok(f)
+}
+
+fn shift_rule(rule: &mut Rule_, offset: usize) {
+    crate::shift::rule(rule, offset);
 }
 
 fn recover_item_errors(source: &str) -> Vec<Diagnostic> {
@@ -199,7 +233,12 @@ fn rename_rule(r: Rule) -> &'static str {
         Rule::kw_rule => "`rule`",
         Rule::kw_fired => "`fired`",
         Rule::string | Rule::string_inner => "a quoted description",
-        Rule::number => "a number",
+        Rule::number | Rule::fnumber => "a number",
+        Rule::formula => "a formula `function(...)`",
+        Rule::fexpr | Rule::fproduct | Rule::funary | Rule::fpower | Rule::fcall | Rule::fvar => {
+            "an expression"
+        }
+        Rule::fadd_op | Rule::fmul_op => "an operator",
         Rule::ident | Rule::keyword => "a name",
         _ => "a token",
     }
@@ -339,12 +378,22 @@ fn lower_term(pair: Pair<Rule>) -> TermDecl {
         },
         args: Vec::new(),
         args_span: span,
+        formula: None,
         height: None,
         span,
     };
     for p in inner {
         match p.as_rule() {
             Rule::shape => lower_shape(p, &mut term),
+            Rule::formula => {
+                let s = span_of(&p);
+                term.shape = Ident {
+                    name: "function".to_string(),
+                    span: Span::new(s.start, s.start + "function".len()),
+                };
+                term.args_span = s;
+                term.formula = p.into_inner().next().map(lower_fexpr);
+            }
             Rule::height => {
                 term.height = p
                     .into_inner()
@@ -376,6 +425,74 @@ fn lower_shape(pair: Pair<Rule>, term: &mut TermDecl) {
             }
             _ => {}
         }
+    }
+}
+
+fn lower_fexpr(pair: Pair<Rule>) -> Formula {
+    let span = span_of(&pair);
+    match pair.as_rule() {
+        Rule::fexpr | Rule::fproduct => {
+            let mut inner = pair.into_inner();
+            let mut acc = inner
+                .next()
+                .map(lower_fexpr)
+                .unwrap_or(Formula::Number(f64::NAN, span));
+            while let (Some(op), Some(rhs)) = (inner.next(), inner.next()) {
+                let op = match op.as_str() {
+                    "+" => BinaryOp::Add,
+                    "-" => BinaryOp::Sub,
+                    "*" => BinaryOp::Mul,
+                    "/" => BinaryOp::Div,
+                    _ => BinaryOp::Mod,
+                };
+                let rhs = lower_fexpr(rhs);
+                let s = Span::new(acc.span().start, rhs.span().end);
+                acc = Formula::Binary(op, Box::new(acc), Box::new(rhs), s);
+            }
+            acc
+        }
+        Rule::funary => {
+            let parts: Vec<Pair<Rule>> = pair.into_inner().collect();
+            let negations = parts.iter().filter(|p| p.as_rule() == Rule::fneg).count();
+            let mut value = parts
+                .into_iter()
+                .find(|p| p.as_rule() == Rule::fpower)
+                .map(lower_fexpr)
+                .unwrap_or(Formula::Number(f64::NAN, span));
+            for _ in 0..negations {
+                value = Formula::Neg(Box::new(value), span);
+            }
+            value
+        }
+        Rule::fpower => {
+            let mut inner = pair.into_inner();
+            let base = inner
+                .next()
+                .map(lower_fexpr)
+                .unwrap_or(Formula::Number(f64::NAN, span));
+            match inner.next() {
+                Some(exp) => Formula::Binary(
+                    BinaryOp::Pow,
+                    Box::new(base),
+                    Box::new(lower_fexpr(exp)),
+                    span,
+                ),
+                None => base,
+            }
+        }
+        Rule::fcall => {
+            let mut inner = pair.into_inner();
+            let name = inner.next().map(ident).unwrap_or(Ident {
+                name: String::new(),
+                span,
+            });
+            Formula::Call(name, inner.map(lower_fexpr).collect(), span)
+        }
+        Rule::fvar => Formula::Var(pair.into_inner().next().map(ident).unwrap_or(Ident {
+            name: String::new(),
+            span,
+        })),
+        _ => Formula::Number(pair.as_str().parse().unwrap_or(f64::NAN), span),
     }
 }
 

@@ -71,10 +71,48 @@ pub fn load(path: &Path) -> Result<Loaded, LoadError> {
     compile_text(path, source)
 }
 
-/// Compiles rule text that came from `path` (used for messages).
+/// The rule-file formats, chosen by extension.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Format {
+    /// `.fuzz`, this project's language.
+    Fuzz,
+    /// `.fll`, fuzzylite's language.
+    Fll,
+    /// `.fcl`, IEC 61131-7 Fuzzy Control Language.
+    Fcl,
+}
+
+impl Format {
+    /// The format of a path, by extension (anything else is `.fuzz`).
+    pub fn of(path: &Path) -> Format {
+        match path
+            .extension()
+            .and_then(|e| e.to_str())
+            .map(str::to_ascii_lowercase)
+            .as_deref()
+        {
+            Some("fll") => Format::Fll,
+            Some("fcl") => Format::Fcl,
+            _ => Format::Fuzz,
+        }
+    }
+}
+
+/// Parses rule text in the given format into the `.fuzz` syntax tree.
+pub fn parse(format: Format, source: &str) -> Result<flexnav_grammar::ast::File, Vec<Diagnostic>> {
+    match format {
+        Format::Fuzz => flexnav_grammar::parse(source),
+        Format::Fll => flexnav_grammar::import_fll(source),
+        Format::Fcl => flexnav_grammar::import_fcl(source),
+    }
+}
+
+/// Compiles rule text that came from `path` (its extension picks the format).
 pub fn compile_text(path: &Path, source: String) -> Result<Loaded, LoadError> {
     let name = path.display().to_string();
-    match flexnav_engine::compile_source(&source) {
+    let compiled =
+        parse(Format::of(path), &source).and_then(|file| flexnav_engine::compile_file(&file));
+    match compiled {
         Ok(compiled) => Ok(Loaded {
             warnings: flexnav_grammar::render(&compiled.warnings, &name, &source),
             table: compiled.table,

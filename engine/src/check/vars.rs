@@ -33,6 +33,24 @@ pub(crate) fn check_variables(
         .variables()
         .filter(|v| v.kind == VarKind::Input)
         .count();
+    // Where each variable's value sits while evaluating: inputs, then outputs.
+    let mut values: HashMap<&str, u32> = HashMap::new();
+    for (i, v) in file
+        .variables()
+        .filter(|v| v.kind == VarKind::Input)
+        .enumerate()
+    {
+        values.entry(v.name.name.as_str()).or_insert(i as u32);
+    }
+    for (i, v) in file
+        .variables()
+        .filter(|v| v.kind == VarKind::Output)
+        .enumerate()
+    {
+        values
+            .entry(v.name.name.as_str())
+            .or_insert((n_inputs + i) as u32);
+    }
     let mut seen: HashMap<&str, Span> = HashMap::new();
     let (mut inputs, mut outputs) = (Vec::new(), Vec::new());
     for v in file.variables() {
@@ -41,7 +59,7 @@ pub(crate) fn check_variables(
         } else {
             seen.insert(&v.name.name, v.name.span);
         }
-        let var = check_variable(cx, v, n_inputs);
+        let var = check_variable(cx, v, n_inputs, &values);
         match v.kind {
             VarKind::Input => {
                 reject_output_properties(cx, v);
@@ -58,7 +76,12 @@ fn duplicate(span: Span, what: &str, name: &str) -> Diagnostic {
         .with_hint("a declaration of this name comes earlier; rename one of them")
 }
 
-fn check_variable(cx: &mut Context, v: &Variable, n_inputs: usize) -> VarModel {
+fn check_variable(
+    cx: &mut Context,
+    v: &Variable,
+    n_inputs: usize,
+    values: &HashMap<&str, u32>,
+) -> VarModel {
     let (min, max) = (v.min.value, v.max.value);
     if !(min.is_finite() && max.is_finite()) {
         cx.push(Diagnostic::error(
@@ -97,7 +120,7 @@ fn check_variable(cx: &mut Context, v: &Variable, n_inputs: usize) -> VarModel {
         } else {
             seen.insert(&t.name.name, t.name.span);
         }
-        let shape = check_term(cx, v, t, n_inputs);
+        let shape = check_term(cx, v, t, n_inputs, values);
         terms.push(TermModel {
             name: t.name.name.clone(),
             shape,
@@ -110,11 +133,19 @@ fn check_variable(cx: &mut Context, v: &Variable, n_inputs: usize) -> VarModel {
         min,
         max,
         terms,
+        clamp: v.kind == VarKind::Input
+            && v.properties.iter().any(|p| matches!(p, Property::Clamp(_))),
     }
 }
 
 /// Checks one term and builds its shape; on error returns a harmless placeholder.
-fn check_term(cx: &mut Context, v: &Variable, t: &TermDecl, n_inputs: usize) -> Shape {
+fn check_term(
+    cx: &mut Context,
+    v: &Variable,
+    t: &TermDecl,
+    n_inputs: usize,
+    values: &HashMap<&str, u32>,
+) -> Shape {
     // Stands in for a broken term so that later checks do not trip over it.
     let (lo, hi) = (v.min.value, v.max.value);
     let placeholder = Shape {
@@ -137,6 +168,9 @@ fn check_term(cx: &mut Context, v: &Variable, t: &TermDecl, n_inputs: usize) -> 
                 ),
             ));
         }
+    }
+    if let Some(f) = &t.formula {
+        return check_formula(cx, t, f, values, height).unwrap_or(placeholder);
     }
     let Some(spec) = find_spec(&t.shape.name) else {
         let mut d = Diagnostic::error(t.shape.span, format!("unknown shape `{}`", t.shape.name));
@@ -195,6 +229,41 @@ fn check_term(cx: &mut Context, v: &Variable, t: &TermDecl, n_inputs: usize) -> 
 /// A term's numbers and `(x, y)` points.
 type ShapeArgs = (Vec<f64>, Vec<(f64, f64)>);
 
+/// Compiles a `function(...)` term against the file's variable names.
+fn check_formula(
+    cx: &mut Context,
+    t: &TermDecl,
+    f: &flexnav_grammar::ast::Formula,
+    values: &HashMap<&str, u32>,
+    height: f64,
+) -> Option<Shape> {
+    let mut code = Vec::new();
+    let mut errors = Vec::new();
+    let depth =
+        crate::formula::compile(f, &|name| values.get(name).copied(), &mut code, &mut errors);
+    let failed = !errors.is_empty();
+    cx.diagnostics.extend(errors);
+    if depth > crate::formula::MAX_DEPTH {
+        cx.push(Diagnostic::error(
+            t.args_span,
+            format!(
+                "formula of term `{}` nests too deeply (more than {} levels)",
+                t.name.name,
+                crate::formula::MAX_DEPTH
+            ),
+        ));
+        return None;
+    }
+    if failed {
+        return None;
+    }
+    let source = flexnav_grammar::format_formula(f);
+    Some(Shape {
+        kind: ShapeKind::Function { code, source },
+        height,
+    })
+}
+
 fn split_args(cx: &mut Context, t: &TermDecl, shape: &str) -> Option<ShapeArgs> {
     let mut numbers = Vec::new();
     let mut points = Vec::new();
@@ -216,11 +285,15 @@ fn split_args(cx: &mut Context, t: &TermDecl, shape: &str) -> Option<ShapeArgs> 
             }
         }
     }
-    let finite = numbers
-        .iter()
-        .chain(points.iter().flat_map(|(x, y)| [x, y]))
-        .all(|v| v.is_finite());
-    if !finite && !matches!(shape, "trapezoid") {
+    let all = || {
+        numbers
+            .iter()
+            .chain(points.iter().flat_map(|(x, y)| [x, y]))
+    };
+    // Shoulders may reach infinity (fuzzylite allows it for these three).
+    let infinity_ok = matches!(shape, "trapezoid" | "triangle" | "binary");
+    let finite = all().all(|v| v.is_finite() || (infinity_ok && !v.is_nan()));
+    if !finite {
         cx.push(Diagnostic::error(
             t.args_span,
             format!("`{shape}` parameters must be finite"),
@@ -339,7 +412,8 @@ fn reject_output_properties(cx: &mut Context, v: &Variable) {
             Property::Defuzzify(o) => (o.span, "defuzzify"),
             Property::Aggregation(o) => (o.span, "aggregation"),
             Property::NoFire { span, .. } => (*span, "no rule fired"),
-            Property::Clamp(span) => (*span, "clamp"),
+            // An input may be clamped to its range (fuzzylite's lock-range).
+            Property::Clamp(_) => continue,
         };
         cx.push(Diagnostic::error(
             span,
@@ -675,10 +749,20 @@ fn check_defuzz_fits(
             if scheme == Scheme::Exact {
                 check_exact(cx, name, var, span, aggregation, writers, blocks);
             }
+            for t in &var.terms {
+                if let ShapeKind::Function { code, .. } = &t.shape.kind {
+                    if crate::formula::reads_variables(code) {
+                        cx.push(Diagnostic::error(span, format!("term `{}` of `{name}` reads other variables, but an integrated output is sampled once, when the rules are compiled", t.name)).with_hint("let the formula read only `x`, or use a weighted defuzzifier"));
+                    }
+                }
+            }
         }
         Defuzz::WeightedAverage(kind) | Defuzz::WeightedSum(kind) => {
             let fits = |t: &TermModel| match kind {
-                WeightedKind::TakagiSugeno => t.shape.kind.is_takagi_sugeno(),
+                WeightedKind::TakagiSugeno => {
+                    t.shape.kind.is_takagi_sugeno()
+                        || matches!(t.shape.kind, ShapeKind::Function { .. })
+                }
                 WeightedKind::Tsukamoto => t.shape.kind.is_monotonic(),
             };
             let inferred_tsukamoto = kind == WeightedKind::TakagiSugeno

@@ -2,6 +2,7 @@
 
 mod bench;
 mod check;
+mod conformance;
 mod eval;
 mod fmt;
 mod inputs;
@@ -79,6 +80,12 @@ enum Command {
         #[arg(long, value_name = "PATH")]
         svg: Option<PathBuf>,
     },
+    /// Compare against fuzzylite: evaluate every X.fll under DIR on the inputs of
+    /// X.fld and check every output to 1e-6 relative to max(1, |expected|).
+    Conformance {
+        /// Directory searched recursively for X.fll / X.fld pairs.
+        dir: PathBuf,
+    },
     /// Measure in-process evaluation speed: ns per evaluation, median of repeats.
     Bench {
         /// Rule file.
@@ -154,6 +161,7 @@ pub fn run(cli: Cli) -> Result<u8, CliError> {
             svg,
         }),
         Command::Bench { file, evals } => bench::run(&file, evals),
+        Command::Conformance { dir } => conformance::run(&dir),
     }
 }
 
