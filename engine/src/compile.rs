@@ -92,6 +92,7 @@ impl<'a> Compiler<'a> {
             for c in &rule.conclusions {
                 let hedges_start = self.table.hedges.len() as u32;
                 self.table.hedges.extend(c.hedges.iter().rev());
+                self.table.outputs[c.output].concluded[c.term] = true;
                 let plan = &self.table.outputs[c.output];
                 let id = self.table.conclusions.len() as u32;
                 self.table.output_conclusions[c.output].push(id);
@@ -353,6 +354,7 @@ fn output_plan(o: &OutputModel, degree_offset: u32, implication: TNorm) -> Outpu
         _ => o.aggregation.unwrap_or(SNorm::Sum),
     };
     OutputPlan {
+        concluded: vec![false; terms.len()],
         defuzz: infer_weighted(o.defuzz, &terms),
         combine,
         implication,

@@ -519,14 +519,23 @@ pub(crate) fn weighted(
     average: bool,
 ) -> f64 {
     let (mut sum_wz, mut sum_w) = (0.0, 0.0);
-    for (shape, &w) in plan.terms.iter().zip(degrees) {
-        if w <= 0.0 {
+    for ((shape, &w), &concluded) in plan.terms.iter().zip(degrees).zip(&plan.concluded) {
+        // A term some rule concludes takes part even at degree 0, as in
+        // fuzzylite: 0 * z adds nothing, unless z is not finite (a Tsukamoto
+        // term read at 0), which then makes the sum NaN just as there.
+        if w <= 0.0 && !concluded {
             continue;
         }
         let z = match kind {
             WeightedKind::TakagiSugeno => shape.kind.membership(w, inputs),
             WeightedKind::Tsukamoto => shape.kind.tsukamoto(w),
         };
+        if w <= 0.0 {
+            if !z.is_finite() {
+                sum_wz = f64::NAN;
+            }
+            continue;
+        }
         sum_wz += w * z;
         sum_w += w;
     }

@@ -11,6 +11,7 @@ mod check;
 mod compile;
 mod defuzz;
 mod eval;
+pub mod export;
 pub mod formula;
 pub mod model;
 pub mod ops;

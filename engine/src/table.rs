@@ -149,6 +149,8 @@ pub struct OutputPlan {
     pub implication: TNorm,
     /// The output's terms.
     pub terms: Vec<Shape>,
+    /// Per term, whether any rule concludes it.
+    pub concluded: Vec<bool>,
     /// Offset of its terms in the per-term degree array.
     pub degree_offset: u32,
     /// Range.

@@ -101,13 +101,17 @@ impl<'a> Printer<'a> {
         }
     }
 
+    /// Whether a whole empty line stands between two offsets.
     fn had_blank_line(&self, from: usize, to: usize) -> bool {
         if from == 0 || to <= from {
             return false;
         }
         let between = self.source.get(from..to).unwrap_or("");
-        between.split('\n').skip(1).any(|l| l.trim().is_empty())
-            && between.matches('\n').count() >= 2
+        let lines: Vec<&str> = between.split('\n').collect();
+        lines.len() >= 3
+            && lines[1..lines.len() - 1]
+                .iter()
+                .any(|l| l.trim().is_empty())
     }
 
     fn variable(&mut self, v: &Variable) {

@@ -5,4 +5,5 @@
 //! correction) builds on the compiled [`flexnav_engine::Table`].
 #![deny(missing_docs)]
 
+pub mod conformance;
 pub mod rulefile;

@@ -234,3 +234,36 @@ fn bench_reports_nanoseconds() {
     assert_eq!(out.status.code(), Some(0));
     assert!(text(&out.stdout).contains("ns per evaluation"));
 }
+
+#[test]
+fn fll_and_fcl_files_work_everywhere() {
+    let out = flexnav_stdin(
+        &["eval", "tests/fixtures/fll/sugeno.fll", "--csv", "-"],
+        "a,b\n0.5,0.25\n1,-1\n",
+    );
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    assert_eq!(text(&out.stdout).lines().next(), Some("a,b,avg,sum"));
+    assert_eq!(
+        flexnav(&["check", "tests/fixtures/fcl/tipper.fcl"])
+            .status
+            .code(),
+        Some(0)
+    );
+    let import = flexnav(&["import", "tests/fixtures/fcl/tipper.fcl"]);
+    assert!(text(&import.stdout)
+        .contains("rules No1 (and: min, or: max, implication: min, aggregation: max)"));
+    let export = flexnav(&["export", "rulesets/examples/tipper.fuzz", "--to", "fll"]);
+    assert_eq!(export.status.code(), Some(0), "{}", text(&export.stderr));
+    assert!(text(&export.stdout).contains("defuzzifier: Centroid 200"));
+    let refused = flexnav(&["export", "rulesets/flexnav.fuzz", "--to", "fll"]);
+    assert_eq!(refused.status.code(), Some(1));
+    assert!(text(&refused.stderr).contains("--resolution"));
+    let conformance = flexnav(&["conformance", "tests/fixtures"]);
+    assert_eq!(
+        conformance.status.code(),
+        Some(0),
+        "{}",
+        text(&conformance.stdout)
+    );
+    assert!(text(&conformance.stdout).ends_with("5/5 engines match\n"));
+}

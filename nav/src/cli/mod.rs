@@ -6,6 +6,7 @@ mod conformance;
 mod eval;
 mod fmt;
 mod inputs;
+mod interchange;
 mod surface;
 
 use clap::{Parser, Subcommand};
@@ -79,6 +80,28 @@ enum Command {
         /// Also write the surface as an SVG heat map.
         #[arg(long, value_name = "PATH")]
         svg: Option<PathBuf>,
+    },
+    /// Convert an FLL or FCL file to .fuzz (checked, canonically formatted).
+    Import {
+        /// The .fll or .fcl file.
+        file: PathBuf,
+        /// Where to write the .fuzz (default: stdout).
+        #[arg(short, long, value_name = "OUT.fuzz")]
+        output: Option<PathBuf>,
+    },
+    /// Write a rule file (.fuzz, .fll or .fcl) as FLL or FCL.
+    Export {
+        /// The rule file.
+        file: PathBuf,
+        /// Target language.
+        #[arg(long, value_parser = ["fll", "fcl"])]
+        to: String,
+        /// Where to write (default: stdout).
+        #[arg(short, long, value_name = "OUT")]
+        output: Option<PathBuf>,
+        /// Write exact or endpoint integration as midpoint sampling at N (FLL knows only that).
+        #[arg(long, value_name = "N")]
+        resolution: Option<usize>,
     },
     /// Compare against fuzzylite: evaluate every X.fll under DIR on the inputs of
     /// X.fld and check every output to 1e-6 relative to max(1, |expected|).
@@ -162,6 +185,13 @@ pub fn run(cli: Cli) -> Result<u8, CliError> {
         }),
         Command::Bench { file, evals } => bench::run(&file, evals),
         Command::Conformance { dir } => conformance::run(&dir),
+        Command::Import { file, output } => interchange::import(&file, output.as_deref()),
+        Command::Export {
+            file,
+            to,
+            output,
+            resolution,
+        } => interchange::export(&file, &to, output.as_deref(), resolution),
     }
 }
 

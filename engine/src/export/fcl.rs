@@ -1,0 +1,270 @@
+//! Model -> IEC 61131-7 FCL, with jFuzzyLogic's shape keywords where the
+//! standard has none.
+
+use super::{condition, unsupported, ExportError, ExportOptions, Words};
+use crate::model::{BlockModel, Defuzz, IntegralMethod, Model, OutputModel, VarModel};
+use crate::ops::{Activation, SNorm, TNorm};
+use crate::shape::{Shape, ShapeKind};
+use flexnav_grammar::ast::Hedge;
+use flexnav_grammar::format_f64;
+use std::fmt::Write;
+
+fn fcl_hedge(h: Hedge) -> &'static str {
+    match h {
+        Hedge::Not => "NOT",
+        // Refused before a rule is written; see `check_hedges`.
+        _ => "",
+    }
+}
+
+const WORDS: Words = Words {
+    is: "IS",
+    and: "AND",
+    or: "OR",
+    any: "",
+    hedge: fcl_hedge,
+};
+
+fn n(v: f64) -> String {
+    format_f64(v)
+}
+
+/// Writes a model as FCL.
+pub fn to_fcl(model: &Model, _options: ExportOptions) -> Result<String, ExportError> {
+    let mut out = String::new();
+    let name = if model.name.is_empty() {
+        "engine"
+    } else {
+        &model.name
+    };
+    let _ = writeln!(out, "FUNCTION_BLOCK {name}");
+    let _ = writeln!(out, "VAR_INPUT");
+    for v in &model.inputs {
+        let _ = writeln!(out, "  {} : REAL;", v.name);
+    }
+    let _ = writeln!(out, "END_VAR\nVAR_OUTPUT");
+    for o in &model.outputs {
+        let _ = writeln!(out, "  {} : REAL;", o.var.name);
+    }
+    let _ = writeln!(out, "END_VAR");
+    for v in &model.inputs {
+        if v.clamp {
+            return Err(unsupported(format!(
+                "input `{}` is clamped, which FCL cannot say",
+                v.name
+            )));
+        }
+        fuzzify(&mut out, v)?;
+    }
+    for o in &model.outputs {
+        defuzzify(&mut out, o)?;
+    }
+    for (i, b) in model.blocks.iter().enumerate() {
+        block(&mut out, model, b, i)?;
+    }
+    let _ = writeln!(out, "END_FUNCTION_BLOCK");
+    Ok(out)
+}
+
+fn terms(out: &mut String, v: &VarModel) -> Result<(), ExportError> {
+    let _ = writeln!(out, "  RANGE := ({} .. {});", n(v.min), n(v.max));
+    for t in &v.terms {
+        let _ = writeln!(
+            out,
+            "  TERM {} := {};",
+            t.name,
+            term(&t.shape, &v.name, &t.name)?
+        );
+    }
+    Ok(())
+}
+
+fn fuzzify(out: &mut String, v: &VarModel) -> Result<(), ExportError> {
+    let _ = writeln!(out, "FUZZIFY {}", v.name);
+    terms(out, v)?;
+    let _ = writeln!(out, "END_FUZZIFY");
+    Ok(())
+}
+
+fn defuzzify(out: &mut String, o: &OutputModel) -> Result<(), ExportError> {
+    let _ = writeln!(out, "DEFUZZIFY {}", o.var.name);
+    terms(out, &o.var)?;
+    let method = match o.defuzz {
+        Defuzz::WeightedAverage(_) => "COGS",
+        Defuzz::WeightedSum(_) => {
+            return Err(unsupported(format!(
+                "output `{}`: FCL has no weighted sum",
+                o.var.name
+            )))
+        }
+        // FCL names no integration scheme or resolution: COG means the true
+        // centre of gravity (the importer reads it back as exact integration
+        // when the terms are piecewise linear).
+        Defuzz::Integral { method, .. } => match method {
+            IntegralMethod::Centroid => "COG",
+            IntegralMethod::Bisector => "COA",
+            IntegralMethod::SmallestOfMaximum => "LM",
+            IntegralMethod::LargestOfMaximum => "RM",
+            IntegralMethod::MeanOfMaximum => "MM",
+        },
+    };
+    let _ = writeln!(out, "  METHOD : {method};");
+    if o.no_fire.hold {
+        let _ = writeln!(out, "  DEFAULT := NC;");
+    } else if !o.no_fire.value.is_nan() {
+        let _ = writeln!(out, "  DEFAULT := {};", n(o.no_fire.value));
+    }
+    if let Some(a) = o.aggregation {
+        let _ = writeln!(out, "  ACCU : {};", accu(a, &o.var.name)?);
+    }
+    let _ = writeln!(out, "END_DEFUZZIFY");
+    Ok(())
+}
+
+fn term(s: &Shape, var: &str, name: &str) -> Result<String, ExportError> {
+    use ShapeKind as S;
+    if s.height != 1.0 {
+        return Err(unsupported(format!(
+            "term `{name}` of `{var}` has a height, which FCL cannot say"
+        )));
+    }
+    let points = |p: &[(f64, f64)]| {
+        p.iter()
+            .map(|(x, y)| format!("({}, {})", n(*x), n(*y)))
+            .collect::<Vec<_>>()
+            .join(" ")
+    };
+    Ok(match &s.kind {
+        S::Triangle { a, b, c } => format!("TRIAN {} {} {}", n(*a), n(*b), n(*c)),
+        S::Trapezoid { a, b, c, d } => format!("TRAPE {} {} {} {}", n(*a), n(*b), n(*c), n(*d)),
+        S::Ramp { start, end } => points(&[(*start, 0.0), (*end, 1.0)]),
+        S::Discrete { xs, ys } => points(
+            &xs.iter()
+                .copied()
+                .zip(ys.iter().copied())
+                .collect::<Vec<_>>(),
+        ),
+        S::Gaussian { mean, sd } => format!("GAUSS {} {}", n(*mean), n(*sd)),
+        S::Bell {
+            center,
+            width,
+            slope,
+        } => format!("GBELL {} {} {}", n(*width), n(*slope), n(*center)),
+        S::Sigmoid { inflection, slope } => format!("SIGM {} {}", n(*slope), n(*inflection)),
+        S::Cosine { center, width } => format!("COSINE {} {}", n(*width), n(*center)),
+        S::Constant { value } => n(*value),
+        other => {
+            return Err(unsupported(format!(
+                "term `{name}` of `{var}` is a {} shape, which FCL cannot say",
+                shape_word(other)
+            )))
+        }
+    })
+}
+
+fn shape_word(k: &ShapeKind) -> String {
+    let debug = format!("{k:?}");
+    debug
+        .split([' ', '{', '('])
+        .next()
+        .unwrap_or("")
+        .to_lowercase()
+}
+
+fn accu(s: SNorm, var: &str) -> Result<&'static str, ExportError> {
+    Ok(match s {
+        SNorm::Maximum => "MAX",
+        SNorm::BoundedSum => "BSUM",
+        SNorm::NormalizedSum => "NSUM",
+        SNorm::Probabilistic => "PROBOR",
+        SNorm::Sum => "SUM",
+        other => {
+            return Err(unsupported(format!(
+                "output `{var}`: FCL has no `{}` accumulation",
+                other.name()
+            )))
+        }
+    })
+}
+
+fn tnorm(t: TNorm, what: &str) -> Result<&'static str, ExportError> {
+    Ok(match t {
+        TNorm::Minimum => "MIN",
+        TNorm::Product => "PROD",
+        TNorm::BoundedDifference => "BDIF",
+        other => return Err(unsupported(format!("FCL has no `{}` {what}", other.name()))),
+    })
+}
+
+fn block(out: &mut String, model: &Model, b: &BlockModel, index: usize) -> Result<(), ExportError> {
+    if b.activation != Activation::General {
+        return Err(unsupported(
+            "FCL rule blocks have no activation method other than general",
+        ));
+    }
+    let name = b
+        .name
+        .clone()
+        .unwrap_or_else(|| format!("block{}", index + 1));
+    let or = match b.or {
+        SNorm::Maximum => "MAX",
+        SNorm::Probabilistic => "ASUM",
+        SNorm::BoundedSum => "BSUM",
+        other => {
+            return Err(unsupported(format!(
+                "FCL has no `{}` disjunction",
+                other.name()
+            )))
+        }
+    };
+    let _ = writeln!(out, "RULEBLOCK {name}");
+    let _ = writeln!(out, "  AND : {};", tnorm(b.and, "conjunction")?);
+    let _ = writeln!(out, "  OR : {or};");
+    let _ = writeln!(out, "  ACT : {};", tnorm(b.implication, "implication")?);
+    for (k, r) in b.rules.iter().enumerate() {
+        check_hedges(model, r)?;
+        let mut cond = String::new();
+        condition(model, &r.antecedent, &WORDS, false, &mut cond);
+        let conclusions: Vec<String> = r
+            .conclusions
+            .iter()
+            .map(|c| {
+                let o = &model.outputs[c.output].var;
+                format!("{} IS {}", o.name, o.terms[c.term].name)
+            })
+            .collect();
+        let with = if r.weight == 1.0 {
+            String::new()
+        } else {
+            format!(" WITH {}", n(r.weight))
+        };
+        let _ = writeln!(
+            out,
+            "  RULE {} : IF {cond} THEN {}{with};",
+            k + 1,
+            conclusions.join(", ")
+        );
+    }
+    let _ = writeln!(out, "END_RULEBLOCK");
+    Ok(())
+}
+
+/// FCL knows `IS NOT` only: no other hedge, no `any`, no conclusion hedges.
+fn check_hedges(model: &Model, r: &crate::model::RuleModel) -> Result<(), ExportError> {
+    fn walk(c: &crate::model::Condition) -> bool {
+        match c {
+            crate::model::Condition::And(o) | crate::model::Condition::Or(o) => o.iter().all(walk),
+            crate::model::Condition::Prop { term, hedges, .. } => {
+                term.is_some() && hedges.iter().all(|h| *h == Hedge::Not) && hedges.len() <= 1
+            }
+        }
+    }
+    let _ = model;
+    if !walk(&r.antecedent) || r.conclusions.iter().any(|c| !c.hedges.is_empty()) {
+        return Err(unsupported(format!(
+            "rule `{}` uses hedges or `any`, which FCL cannot say (it has `IS NOT` only)",
+            r.label
+        )));
+    }
+    Ok(())
+}

@@ -1,0 +1,85 @@
+//! `flexnav import` and `flexnav export`: FLL and FCL to and from `.fuzz`.
+
+use super::CliError;
+use flexnav_engine::export::{to_fcl, to_fll, ExportOptions};
+use flexnav_nav::rulefile::{parse, Format};
+use std::path::Path;
+
+fn read(path: &Path) -> Result<String, CliError> {
+    std::fs::read_to_string(path)
+        .map_err(|e| CliError::Usage(format!("{}: error: cannot read: {e}", path.display())))
+}
+
+fn write(output: Option<&Path>, text: &str) -> Result<(), CliError> {
+    match output {
+        Some(p) => std::fs::write(p, text)
+            .map_err(|e| CliError::Usage(format!("{}: error: cannot write: {e}", p.display()))),
+        None => {
+            print!("{text}");
+            Ok(())
+        }
+    }
+}
+
+/// Parses and checks a rule file in any format; errors are rendered against it.
+fn checked(
+    path: &Path,
+) -> Result<(flexnav_grammar::ast::File, flexnav_engine::Model, String), CliError> {
+    let source = read(path)?;
+    let name = path.display().to_string();
+    let file = parse(Format::of(path), &source)
+        .map_err(|d| CliError::Invalid(flexnav_grammar::render(&d, &name, &source)))?;
+    let checked = flexnav_engine::check(&file);
+    let warnings: Vec<_> = checked
+        .diagnostics
+        .iter()
+        .filter(|d| !d.is_error())
+        .cloned()
+        .collect();
+    match checked.model {
+        Some(model) => {
+            eprint!("{}", flexnav_grammar::render(&warnings, &name, &source));
+            Ok((file, model, source))
+        }
+        None => Err(CliError::Invalid(flexnav_grammar::render(
+            &checked.diagnostics,
+            &name,
+            &source,
+        ))),
+    }
+}
+
+pub fn import(path: &Path, output: Option<&Path>) -> Result<u8, CliError> {
+    if Format::of(path) == Format::Fuzz {
+        return Err(CliError::Usage(format!(
+            "{}: error: import reads .fll or .fcl files",
+            path.display()
+        )));
+    }
+    let (file, _, source) = checked(path)?;
+    // Comments in the source (`#` in FLL) are carried over by position.
+    let text = if Format::of(path) == Format::Fll {
+        flexnav_grammar::format(&file, &source)
+    } else {
+        flexnav_grammar::format(&file, "")
+    };
+    write(output, &text)?;
+    Ok(0)
+}
+
+pub fn export(
+    path: &Path,
+    to: &str,
+    output: Option<&Path>,
+    resolution: Option<usize>,
+) -> Result<u8, CliError> {
+    let (_, model, _) = checked(path)?;
+    let options = ExportOptions { resolution };
+    let text = match to {
+        "fll" => to_fll(&model, options),
+        _ => to_fcl(&model, options),
+    }
+    .map_err(|e| CliError::Invalid(format!("{}: error: {e}", path.display())))?;
+    write(output, &text)?;
+    Ok(0)
+}
