@@ -695,8 +695,15 @@ fn reorder(word: &str, n: Vec<Number>) -> Vec<ShapeArg> {
         "SIGM" => pick(&[1, 0]),
         // DSIGM gain1 center1 gain2 center2 -> sigmoid_difference(left, rising, falling, right)
         "DSIGM" => pick(&[1, 0, 2, 3]),
-        // COSINE width center -> cosine(center, width)
-        "COSINE" => pick(&[1, 0]),
+        // COSINE net_max offset: (cos(pi (x - offset) / net_max) + 1) / 2 within
+        // offset +- net_max, i.e. cosine(center = offset, width = 2 net_max).
+        "COSINE" => {
+            let width = Number {
+                value: 2.0 * n[0].value,
+                span: n[0].span,
+            };
+            vec![ShapeArg::Number(n[1].clone()), ShapeArg::Number(width)]
+        }
         _ => n.into_iter().map(ShapeArg::Number).collect(),
     }
 }

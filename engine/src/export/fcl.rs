@@ -151,7 +151,8 @@ fn term(s: &Shape, var: &str, name: &str) -> Result<String, ExportError> {
             slope,
         } => format!("GBELL {} {} {}", n(*width), n(*slope), n(*center)),
         S::Sigmoid { inflection, slope } => format!("SIGM {} {}", n(*slope), n(*inflection)),
-        S::Cosine { center, width } => format!("COSINE {} {}", n(*width), n(*center)),
+        // jFuzzyLogic's COSINE takes the half width and the centre.
+        S::Cosine { center, width } => format!("COSINE {} {}", n(0.5 * *width), n(*center)),
         S::Constant { value } => n(*value),
         other => {
             return Err(unsupported(format!(

@@ -33,7 +33,7 @@ pub fn run(file: &Path, evals: usize) -> Result<u8, CliError> {
     }
     per_eval_ns.sort_by(f64::total_cmp);
     let median = per_eval_ns[REPEATS / 2];
-    println!(
+    outln!(
         "{}: {median:.1} ns per evaluation (median of {REPEATS} runs of {evals}; min {:.1}, max {:.1})",
         file.display(),
         per_eval_ns[0],

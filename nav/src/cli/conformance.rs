@@ -23,7 +23,7 @@ pub fn run(dir: &Path) -> Result<u8, CliError> {
             Ok(r) => {
                 let ok = r.matched == r.rows;
                 passed += usize::from(ok);
-                println!(
+                outln!(
                     "{} {}: {}/{} rows match, largest error {:.3e}{}",
                     if ok { "ok  " } else { "FAIL" },
                     name.display(),
@@ -35,14 +35,14 @@ pub fn run(dir: &Path) -> Result<u8, CliError> {
                         .unwrap_or_default()
                 );
             }
-            Err(e) => println!(
+            Err(e) => outln!(
                 "FAIL {}: {}",
                 name.display(),
                 e.lines().next().unwrap_or("")
             ),
         }
     }
-    println!("{passed}/{} engines match", models.len());
+    outln!("{passed}/{} engines match", models.len());
     Ok(if passed == models.len() { 0 } else { 1 })
 }
 

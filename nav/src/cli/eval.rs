@@ -36,7 +36,7 @@ fn eval_set(table: &Table, sets: &[String], trace: bool) -> Result<u8, CliError>
         .eval(&inputs, &mut outputs, &mut Scratch::new(table))
         .map_err(|e| CliError::Usage(format!("error: {e}")))?;
     for (port, v) in sig.outputs.iter().zip(&outputs) {
-        println!("{}={}", port.name, number(*v));
+        outln!("{}={}", port.name, number(*v));
     }
     if trace {
         print_trace(table, &inputs)?;
@@ -48,14 +48,14 @@ fn print_trace(table: &Table, inputs: &[f64]) -> Result<(), CliError> {
     let trace = table
         .trace(inputs)
         .map_err(|e| CliError::Usage(format!("error: {e}")))?;
-    println!("# rules");
+    outln!("# rules");
     for r in &trace.rules {
-        println!("{}={}", r.label, number(r.degree));
+        outln!("{}={}", r.label, number(r.degree));
     }
     for o in &trace.outputs {
-        println!("# {}", o.name);
+        outln!("# {}", o.name);
         for (term, degree) in &o.term_degrees {
-            println!("{}.{}={}", o.name, term, number(*degree));
+            outln!("{}.{}={}", o.name, term, number(*degree));
         }
     }
     Ok(())
@@ -86,7 +86,12 @@ fn eval_csv(table: &Table, path: &Path) -> Result<u8, CliError> {
     let columns = bind_columns(table, &header).map_err(|e| prefix(&name, 1, e))?;
     let out = std::io::stdout();
     let mut out = std::io::BufWriter::new(out.lock());
-    let write_err = |e: std::io::Error| CliError::Usage(format!("<stdout>: error: {e}"));
+    let write_err = |e: std::io::Error| {
+        if e.kind() == std::io::ErrorKind::BrokenPipe {
+            std::process::exit(0);
+        }
+        CliError::Usage(format!("<stdout>: error: {e}"))
+    };
     let outputs_header: Vec<&str> = sig.outputs.iter().map(|p| p.name.as_str()).collect();
     writeln!(
         out,

@@ -25,7 +25,7 @@ pub fn run(files: &[PathBuf], check: bool) -> Result<u8, CliError> {
         let formatted = flexnav_grammar::format(&file, &source);
         if check {
             if formatted != source {
-                println!("{name}: not formatted");
+                outln!("{name}: not formatted");
                 status = status.max(1);
             }
         } else if stdin {

@@ -15,7 +15,7 @@ fn write(output: Option<&Path>, text: &str) -> Result<(), CliError> {
         Some(p) => std::fs::write(p, text)
             .map_err(|e| CliError::Usage(format!("{}: error: cannot write: {e}", p.display()))),
         None => {
-            print!("{text}");
+            out!("{text}");
             Ok(())
         }
     }

@@ -1,5 +1,20 @@
 //! Command-line definitions and dispatch. Each subcommand lives in its own module.
 
+/// `print!` to stdout that ends the process quietly when the reader has gone
+/// away (`flexnav ... | head`), as a Unix tool should, instead of panicking.
+macro_rules! out {
+    ($($arg:tt)*) => {
+        $crate::cli::write_stdout(&format!($($arg)*))
+    };
+}
+
+/// `println!` counterpart of [`out!`].
+macro_rules! outln {
+    ($($arg:tt)*) => {
+        $crate::cli::write_stdout(&format!("{}\n", format!($($arg)*)))
+    };
+}
+
 mod bench;
 mod check;
 mod conformance;
@@ -192,6 +207,19 @@ pub fn run(cli: Cli) -> Result<u8, CliError> {
             output,
             resolution,
         } => interchange::export(&file, &to, output.as_deref(), resolution),
+    }
+}
+
+/// Writes to stdout; a closed pipe ends the process with status 0.
+pub(crate) fn write_stdout(text: &str) {
+    use std::io::Write;
+    let mut out = std::io::stdout().lock();
+    if let Err(e) = out.write_all(text.as_bytes()).and_then(|()| out.flush()) {
+        if e.kind() == std::io::ErrorKind::BrokenPipe {
+            std::process::exit(0);
+        }
+        eprintln!("<stdout>: error: {e}");
+        std::process::exit(2);
     }
 }
 
