@@ -265,5 +265,8 @@ fn fll_and_fcl_files_work_everywhere() {
         "{}",
         text(&conformance.stdout)
     );
-    assert!(text(&conformance.stdout).ends_with("5/5 engines match\n"));
+    let summary = text(&conformance.stdout).lines().last().unwrap_or("").to_string();
+    let (passed, total) = summary.trim_end_matches(" engines match").split_once('/').expect("n/m");
+    assert_eq!(passed, total, "{summary}");
+    assert!(total.parse::<usize>().expect("count") >= 6);
 }
