@@ -265,8 +265,15 @@ fn fll_and_fcl_files_work_everywhere() {
         "{}",
         text(&conformance.stdout)
     );
-    let summary = text(&conformance.stdout).lines().last().unwrap_or("").to_string();
-    let (passed, total) = summary.trim_end_matches(" engines match").split_once('/').expect("n/m");
+    let summary = text(&conformance.stdout)
+        .lines()
+        .last()
+        .unwrap_or("")
+        .to_string();
+    let (passed, total) = summary
+        .trim_end_matches(" engines match")
+        .split_once('/')
+        .expect("n/m");
     assert_eq!(passed, total, "{summary}");
     assert!(total.parse::<usize>().expect("count") >= 6);
 }
