@@ -242,6 +242,36 @@ impl ShapeKind {
         })
     }
 
+    /// The shape's name in `.fuzz`.
+    pub fn name(&self) -> &'static str {
+        use ShapeKind as S;
+        match self {
+            S::Triangle { .. } => "triangle",
+            S::Trapezoid { .. } => "trapezoid",
+            S::Ramp { .. } => "ramp",
+            S::Rectangle { .. } => "rectangle",
+            S::Gaussian { .. } => "gaussian",
+            S::GaussianProduct { .. } => "gaussian_product",
+            S::Bell { .. } => "bell",
+            S::Sigmoid { .. } => "sigmoid",
+            S::SigmoidDifference { .. } => "sigmoid_difference",
+            S::SigmoidProduct { .. } => "sigmoid_product",
+            S::PiShape { .. } => "pi",
+            S::SShape { .. } => "s",
+            S::ZShape { .. } => "z",
+            S::Cosine { .. } => "cosine",
+            S::Spike { .. } => "spike",
+            S::Concave { .. } => "concave",
+            S::Binary { .. } => "binary",
+            S::Discrete { .. } => "discrete",
+            S::SemiEllipse { .. } => "semi_ellipse",
+            S::Arc { .. } => "arc",
+            S::Function { .. } => "function",
+            S::Constant { .. } => "constant",
+            S::Linear { .. } => "linear",
+        }
+    }
+
     /// Whether this is a Takagi-Sugeno consequent (its value is not a fuzzy set).
     pub fn is_takagi_sugeno(&self) -> bool {
         matches!(self, ShapeKind::Constant { .. } | ShapeKind::Linear { .. })

@@ -145,6 +145,30 @@ fn term(s: &Shape, var: &str, name: &str) -> Result<String, ExportError> {
                 .collect::<Vec<_>>(),
         ),
         S::Gaussian { mean, sd } => format!("GAUSS {} {}", n(*mean), n(*sd)),
+        S::GaussianProduct {
+            mean_a,
+            sd_a,
+            mean_b,
+            sd_b,
+        } => format!(
+            "GAUSS2 {} {} {} {}",
+            n(*mean_a),
+            n(*sd_a),
+            n(*mean_b),
+            n(*sd_b)
+        ),
+        S::SigmoidDifference {
+            left,
+            rising,
+            falling,
+            right,
+        } => format!(
+            "DSIGM {} {} {} {}",
+            n(*rising),
+            n(*left),
+            n(*falling),
+            n(*right)
+        ),
         S::Bell {
             center,
             width,
@@ -156,20 +180,11 @@ fn term(s: &Shape, var: &str, name: &str) -> Result<String, ExportError> {
         S::Constant { value } => n(*value),
         other => {
             return Err(unsupported(format!(
-                "term `{name}` of `{var}` is a {} shape, which FCL cannot say",
-                shape_word(other)
+                "term `{name}` of `{var}` is `{}`, which FCL cannot say",
+                other.name()
             )))
         }
     })
-}
-
-fn shape_word(k: &ShapeKind) -> String {
-    let debug = format!("{k:?}");
-    debug
-        .split([' ', '{', '('])
-        .next()
-        .unwrap_or("")
-        .to_lowercase()
 }
 
 fn accu(s: SNorm, var: &str) -> Result<&'static str, ExportError> {
