@@ -187,15 +187,24 @@ impl Importer {
                 });
             }
             (_, "description") => self.description(l),
-            (_, "enabled") => {
-                if l.value != "true" {
-                    self.error(
-                        l.value_span,
-                        format!("`enabled: {}` cannot be represented in .fuzz", l.value),
-                    );
-                }
-            }
+            (_, "enabled") => self.enabled(l),
             _ => self.section_line(l),
+        }
+    }
+
+    /// A disabled rule block becomes `enabled: false`; a disabled variable has
+    /// no `.fuzz` counterpart.
+    fn enabled(&mut self, l: &Line) {
+        match (&mut self.section, l.value) {
+            (_, "true") => {}
+            (Section::Block(b), "false") => b.ops.push(BlockOp {
+                key: ident("enabled", l.key_span),
+                value: op_value("false", l.value_span, Vec::new()),
+            }),
+            _ => self.error(
+                l.value_span,
+                format!("`enabled: {}` cannot be represented in .fuzz here", l.value),
+            ),
         }
     }
 

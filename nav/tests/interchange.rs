@@ -216,6 +216,21 @@ fn fcl_dialect_features() {
     );
 }
 
+/// A disabled rule block is kept in the text and never runs.
+#[test]
+fn disabled_rule_blocks_do_not_run() {
+    let fll = "Engine: e\nInputVariable: a\n  range: 0 1\n  term: on Ramp 0 1\nOutputVariable: y\n  range: 0 1\n  aggregation: Maximum\n  defuzzifier: WeightedAverage TakagiSugeno\n  default: -1\n  term: one Constant 1\n  term: two Constant 2\n\
+               RuleBlock: live\n  rule: if a is on then y is one\nRuleBlock: off\n  enabled: false\n  rule: if a is on then y is two\n";
+    let file = parse(Format::Fll, fll).expect("parses");
+    let text = flexnav_grammar::format(&file, "");
+    assert!(text.contains("rules off (enabled: false)"), "{text}");
+    let t = table_of(Format::Fuzz, &text);
+    let mut out = [0.0];
+    t.eval(&[0.5], &mut out, &mut Scratch::new(&t))
+        .expect("eval");
+    assert_eq!(out[0], 1.0);
+}
+
 #[test]
 fn import_errors_name_line_and_column() {
     let fll = "Engine: e\nInputVariable: a\n  range: 0 1\n  term: x Trianglee 0 0.5 1\n";
@@ -225,8 +240,8 @@ fn import_errors_name_line_and_column() {
         rendered.starts_with("bad.fll:4:11: error: unknown FLL term type `Trianglee`"),
         "{rendered}"
     );
-    let disabled = "Engine: e\nRuleBlock: r\n  enabled: false\n";
-    let d = parse(Format::Fll, disabled).expect_err("disabled block");
+    let disabled = "Engine: e\nInputVariable: a\n  enabled: false\n";
+    let d = parse(Format::Fll, disabled).expect_err("disabled variable");
     assert!(flexnav_grammar::render(&d, "d.fll", disabled)
         .contains("d.fll:3:12: error: `enabled: false` cannot be represented"));
     let fcl = "FUNCTION_BLOCK f\nVAR_INPUT a : REAL; END_VAR\nFUZZIFY a\n  TERM t := SQUIGGLE 1 2;\nEND_FUZZIFY\nEND_FUNCTION_BLOCK\n";

@@ -22,7 +22,7 @@ pub(crate) fn check_blocks(cx: &mut Context, file: &File, names: &Names) -> Bloc
     let mut models = Vec::new();
     let mut aggregations = Vec::new();
     for block in file.blocks() {
-        let (mut model, aggregation) = check_ops(cx, block);
+        let (mut model, aggregation, enabled) = check_ops(cx, block);
         if block.rules.is_empty() {
             cx.push(Diagnostic::warning(
                 block.span,
@@ -41,6 +41,9 @@ pub(crate) fn check_blocks(cx: &mut Context, file: &File, names: &Names) -> Bloc
             };
             let checked = check_rule(cx, rule, rule_number, &reader, &mut labels);
             let pairs = checked.conclusions.iter().map(|c| (c.output, c.term));
+            if !enabled {
+                continue;
+            }
             if general {
                 concluded.extend(pairs);
             } else {
@@ -49,15 +52,26 @@ pub(crate) fn check_blocks(cx: &mut Context, file: &File, names: &Names) -> Bloc
             model.rules.push(checked);
         }
         concluded.extend(this_block);
-        models.push(model);
-        aggregations.push(aggregation);
+        // A disabled block is checked like any other, then left out of the
+        // model: it never runs (fuzzylite's `enabled: false`).
+        if enabled {
+            models.push(model);
+            aggregations.push(aggregation);
+        }
     }
     (models, aggregations)
 }
 
-const BLOCK_KEYS: &[&str] = &["and", "or", "implication", "activation", "aggregation"];
+const BLOCK_KEYS: &[&str] = &[
+    "and",
+    "or",
+    "implication",
+    "activation",
+    "aggregation",
+    "enabled",
+];
 
-fn check_ops(cx: &mut Context, block: &RuleBlock) -> (BlockModel, Option<SNorm>) {
+fn check_ops(cx: &mut Context, block: &RuleBlock) -> (BlockModel, Option<SNorm>, bool) {
     let mut model = BlockModel {
         name: block.name.as_ref().map(|n| n.name.clone()),
         and: TNorm::Minimum,
@@ -67,6 +81,7 @@ fn check_ops(cx: &mut Context, block: &RuleBlock) -> (BlockModel, Option<SNorm>)
         rules: Vec::new(),
     };
     let mut aggregation = None;
+    let mut enabled = true;
     let mut seen: HashMap<&str, ()> = HashMap::new();
     for BlockOp { key, value } in &block.ops {
         if seen.insert(key.name.as_str(), ()).is_some() {
@@ -84,6 +99,14 @@ fn check_ops(cx: &mut Context, block: &RuleBlock) -> (BlockModel, Option<SNorm>)
             }
             "activation" => model.activation = activation(cx, value).unwrap_or(model.activation),
             "aggregation" => aggregation = snorm(cx, value, "aggregation"),
+            "enabled" => match value.name.name.as_str() {
+                "true" => {}
+                "false" => enabled = false,
+                other => cx.push(Diagnostic::error(
+                    value.span,
+                    format!("`enabled` is `true` or `false`, found `{other}`"),
+                )),
+            },
             other => {
                 let mut d = Diagnostic::error(key.span, format!("unknown block setting `{other}`"));
                 d = match did_you_mean(other, BLOCK_KEYS.iter().copied()) {
@@ -94,7 +117,7 @@ fn check_ops(cx: &mut Context, block: &RuleBlock) -> (BlockModel, Option<SNorm>)
             }
         }
     }
-    (model, aggregation)
+    (model, aggregation, enabled)
 }
 
 fn tnorm(cx: &mut Context, o: &OpValue, what: &str) -> Option<TNorm> {
