@@ -5,5 +5,11 @@
 //! correction) builds on the compiled [`flexnav_engine::Table`].
 #![deny(missing_docs)]
 
+pub mod attitude;
 pub mod conformance;
+pub mod log;
+pub mod navigator;
+pub mod robot;
 pub mod rulefile;
+pub mod sim;
+pub mod trajectory;

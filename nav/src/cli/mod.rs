@@ -22,6 +22,8 @@ mod eval;
 mod fmt;
 mod inputs;
 mod interchange;
+mod run;
+mod simulate;
 mod surface;
 
 use clap::{Parser, Subcommand};
@@ -118,6 +120,50 @@ enum Command {
         #[arg(long, value_name = "N")]
         resolution: Option<usize>,
     },
+    /// Write a simulated sensor log with ground truth (CSV).
+    Simulate {
+        /// carpet, asphalt, grass, ramp-3, ramp-6, ramp-9, ramp-laps, pitch-in-place.
+        #[arg(long)]
+        scenario: String,
+        /// Loop direction.
+        #[arg(long, default_value = "ccw", value_parser = ["cw", "ccw"])]
+        direction: String,
+        /// Platform.
+        #[arg(long, default_value = "segway", value_parser = ["segway", "rigid"])]
+        platform: String,
+        /// Random seed.
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// Perfect sensors (truth in every column), for consistency checks.
+        #[arg(long)]
+        ideal: bool,
+        /// Output file (default: stdout).
+        #[arg(short, long, value_name = "LOG.csv")]
+        output: Option<PathBuf>,
+    },
+    /// Replay a sensor log (file or `-` for stdin) through the navigator.
+    Run {
+        /// The sensor log.
+        log: PathBuf,
+        /// Ruleset (default: the robot's, else rulesets/flexnav.fuzz).
+        #[arg(long)]
+        rules: Option<PathBuf>,
+        /// Robot configuration (TOML).
+        #[arg(long)]
+        robot: Option<PathBuf>,
+        /// Estimator.
+        #[arg(long, default_value = "flexnav", value_parser = ["flexnav", "flat2d", "gyro3d", "accel", "complementary", "wheel"])]
+        mode: String,
+        /// Trajectory CSV (`-` for stdout).
+        #[arg(short, long, value_name = "TRAJ.csv")]
+        output: Option<PathBuf>,
+        /// Summary format.
+        #[arg(long, default_value = "text", value_parser = ["text", "json"])]
+        summary: String,
+        /// Stop at the first bad row instead of skipping it.
+        #[arg(long)]
+        strict: bool,
+    },
     /// Compare against fuzzylite: evaluate every X.fll under DIR on the inputs of
     /// X.fld and check every output to 1e-6 relative to max(1, |expected|).
     Conformance {
@@ -200,6 +246,38 @@ pub fn run(cli: Cli) -> Result<u8, CliError> {
         }),
         Command::Bench { file, evals } => bench::run(&file, evals),
         Command::Conformance { dir } => conformance::run(&dir),
+        Command::Simulate {
+            scenario,
+            direction,
+            platform,
+            seed,
+            ideal,
+            output,
+        } => simulate::run(
+            &scenario,
+            &direction,
+            &platform,
+            seed,
+            ideal,
+            output.as_deref(),
+        ),
+        Command::Run {
+            log,
+            rules,
+            robot,
+            mode,
+            output,
+            summary,
+            strict,
+        } => run::run(&run::Args {
+            log,
+            rules,
+            robot,
+            mode,
+            output,
+            summary,
+            strict,
+        }),
         Command::Import { file, output } => interchange::import(&file, output.as_deref()),
         Command::Export {
             file,

@@ -1,0 +1,181 @@
+//! The attitude equations of the paper, in the conventions of DESIGN.md
+//! section 4: nav x east, y north, z up; body x right, y forward, z up;
+//! roll φ about body y, pitch θ about body x, yaw ψ about z, and
+//! body -> nav rotation R = Rz(ψ)·Rx(θ)·Ry(φ).
+
+use nalgebra::{Matrix3, Vector3};
+
+/// Earth's rotation rate, rad/s.
+pub const EARTH_RATE_RAD_S: f64 = 7.292_115e-5;
+
+/// Roll, pitch, yaw in rad.
+pub type Euler = [f64; 3];
+
+/// R = Rz(ψ)·Rx(θ)·Ry(φ), body -> nav.
+pub fn rotation([roll, pitch, yaw]: Euler) -> Matrix3<f64> {
+    let (sr, cr) = roll.sin_cos();
+    let (sp, cp) = pitch.sin_cos();
+    let (sy, cy) = yaw.sin_cos();
+    let rz = Matrix3::new(cy, -sy, 0.0, sy, cy, 0.0, 0.0, 0.0, 1.0);
+    let rx = Matrix3::new(1.0, 0.0, 0.0, 0.0, cp, -sp, 0.0, sp, cp);
+    let ry = Matrix3::new(cr, 0.0, sr, 0.0, 1.0, 0.0, -sr, 0.0, cr);
+    rz * rx * ry
+}
+
+/// Eq. 1: Euler rates (φ̇, θ̇, ψ̇) from body rates (ωx, ωy, ωz).
+pub fn euler_rates([roll, pitch, _]: Euler, [wx, wy, wz]: [f64; 3]) -> [f64; 3] {
+    let (sr, cr) = roll.sin_cos();
+    let (tp, cp) = (pitch.tan(), pitch.cos());
+    let pitch_rate = cr * wx + sr * wz;
+    let roll_rate = tp * sr * wx + wy - tp * cr * wz;
+    let yaw_rate = (-sr * wx + cr * wz) / cp;
+    [roll_rate, pitch_rate, yaw_rate]
+}
+
+/// The inverse of Eq. 1: body rates from Euler rates (used by the simulator).
+pub fn body_rates(
+    [roll, pitch, _]: Euler,
+    [roll_rate, pitch_rate, yaw_rate]: [f64; 3],
+) -> [f64; 3] {
+    let (sr, cr) = roll.sin_cos();
+    let (sp, cp) = pitch.sin_cos();
+    [
+        pitch_rate * cr - yaw_rate * cp * sr,
+        roll_rate + yaw_rate * sp,
+        pitch_rate * sr + yaw_rate * cp * cr,
+    ]
+}
+
+/// The specific force a still accelerometer reads: R^T (0, 0, g).
+pub fn specific_force_at_rest(att: Euler, g: f64) -> [f64; 3] {
+    let f = rotation(att).transpose() * Vector3::new(0.0, 0.0, g);
+    [f.x, f.y, f.z]
+}
+
+/// Eq. 16-17 (Eq. 4-5 with the signs of DESIGN.md): tilt from specific force.
+/// `pitch_prev` is θ[k-1], as Eq. 17 uses; the arguments are clamped so a
+/// jolt beyond 1 g never yields NaN.
+pub fn accel_tilt(f_x: f64, f_y: f64, g: f64, pitch_prev: f64) -> (f64, f64) {
+    let pitch = (f_y / g).clamp(-1.0, 1.0).asin();
+    let roll = (-f_x / (g * pitch_prev.cos())).clamp(-1.0, 1.0).asin();
+    (roll, pitch)
+}
+
+/// Eq. 12-13: blend gyro and accelerometer angles with gain `tau` (0 = gyro).
+pub fn blend(gyro: f64, accel: f64, tau: f64) -> f64 {
+    gyro + (accel - gyro) * tau
+}
+
+/// The robot's forward direction in nav for heading ψ and terrain pitch Θ.
+pub fn forward(yaw: f64, terrain_pitch: f64) -> [f64; 3] {
+    let (sy, cy) = yaw.sin_cos();
+    let (st, ct) = terrain_pitch.sin_cos();
+    [-sy * ct, cy * ct, st]
+}
+
+/// Earth's rotation as body rates, for attitude `att` at `latitude` (rad).
+pub fn earth_rate_body(att: Euler, latitude: f64) -> [f64; 3] {
+    let nav = Vector3::new(
+        0.0,
+        EARTH_RATE_RAD_S * latitude.cos(),
+        EARTH_RATE_RAD_S * latitude.sin(),
+    );
+    let b = rotation(att).transpose() * nav;
+    [b.x, b.y, b.z]
+}
+
+/// Angle between the estimated and the true gravity directions (inclination error), rad.
+pub fn inclination_error(estimate: Euler, truth: Euler) -> f64 {
+    let up = |a: Euler| rotation(a).transpose() * Vector3::z();
+    up(estimate).dot(&up(truth)).clamp(-1.0, 1.0).acos()
+}
+
+/// `a - b` wrapped into (-π, π].
+pub fn angle_difference(a: f64, b: f64) -> f64 {
+    let d = (a - b).rem_euclid(std::f64::consts::TAU);
+    if d > std::f64::consts::PI {
+        d - std::f64::consts::TAU
+    } else {
+        d
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const ATT: Euler = [0.1, -0.2, 0.7];
+
+    #[test]
+    fn forward_vector_is_the_rotated_body_y_axis() {
+        let f = rotation(ATT) * Vector3::y();
+        let mine = forward(ATT[2], ATT[1]);
+        for k in 0..3 {
+            assert!((f[k] - mine[k]).abs() < 1e-15);
+        }
+    }
+
+    #[test]
+    fn specific_force_matches_the_design_formula() {
+        let g = 9.81;
+        let [r, p, _] = ATT;
+        let f = specific_force_at_rest(ATT, g);
+        let expected = [-g * r.sin() * p.cos(), g * p.sin(), g * r.cos() * p.cos()];
+        for k in 0..3 {
+            assert!((f[k] - expected[k]).abs() < 1e-12, "{f:?} {expected:?}");
+        }
+        let (roll, pitch) = accel_tilt(f[0], f[1], g, p);
+        assert!((roll - r).abs() < 1e-12 && (pitch - p).abs() < 1e-12);
+    }
+
+    #[test]
+    fn eq1_inverts_body_rates() {
+        let rates = [0.03, -0.02, 0.5];
+        let w = body_rates(ATT, rates);
+        let back = euler_rates(ATT, w);
+        for k in 0..3 {
+            assert!((back[k] - rates[k]).abs() < 1e-14);
+        }
+    }
+
+    /// Eq. 1 is the kinematics of R = Rz Rx Ry: the skew matrix R^T Ṙ holds
+    /// the body rates.
+    #[test]
+    fn eq1_is_the_kinematics_of_the_rotation_sequence() {
+        let rates = [0.03, -0.02, 0.5];
+        let h = 1e-6;
+        let ahead = [
+            ATT[0] + rates[0] * h,
+            ATT[1] + rates[1] * h,
+            ATT[2] + rates[2] * h,
+        ];
+        let behind = [
+            ATT[0] - rates[0] * h,
+            ATT[1] - rates[1] * h,
+            ATT[2] - rates[2] * h,
+        ];
+        let rdot = (rotation(ahead) - rotation(behind)) / (2.0 * h);
+        let skew = rotation(ATT).transpose() * rdot;
+        let w = [skew[(2, 1)], skew[(0, 2)], skew[(1, 0)]];
+        let expected = body_rates(ATT, rates);
+        for k in 0..3 {
+            assert!((w[k] - expected[k]).abs() < 1e-8, "{w:?} {expected:?}");
+        }
+    }
+
+    #[test]
+    fn hand_values() {
+        // Level and still: pure yaw rate passes straight through (Eq. 3).
+        assert_eq!(
+            euler_rates([0.0, 0.0, 1.0], [0.0, 0.0, 0.2]),
+            [0.0, 0.0, 0.2]
+        );
+        // Pitched 30 deg, a body z rate splits into yaw (1/cos) and roll (-tan).
+        let r = euler_rates([0.0, std::f64::consts::FRAC_PI_6, 0.0], [0.0, 0.0, 1.0]);
+        assert!((r[2] - 1.0 / (3f64.sqrt() / 2.0)).abs() < 1e-12);
+        assert!((r[0] + (1.0 / 3f64.sqrt())).abs() < 1e-12);
+        assert_eq!(blend(1.0, 3.0, 0.25), 1.5);
+        assert!((inclination_error([0.0, 0.1, 0.0], [0.0, 0.0, 2.0]) - 0.1).abs() < 1e-12);
+        assert!((angle_difference(3.1, -3.1) - (6.2 - std::f64::consts::TAU)).abs() < 1e-12);
+    }
+}

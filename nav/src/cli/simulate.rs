@@ -1,0 +1,49 @@
+//! `flexnav simulate`: a seeded sensor log with ground truth.
+
+use super::CliError;
+use flexnav_nav::robot::{Platform, Site};
+use flexnav_nav::sim::{simulate, Noise, Spec};
+use std::io::Write;
+use std::path::Path;
+
+pub fn run(
+    scenario: &str,
+    direction: &str,
+    platform: &str,
+    seed: u64,
+    ideal: bool,
+    output: Option<&Path>,
+) -> Result<u8, CliError> {
+    let spec = Spec {
+        scenario: scenario.to_string(),
+        ccw: direction == "ccw",
+        platform: if platform == "rigid" {
+            Platform::Rigid
+        } else {
+            Platform::Segway
+        },
+        seed,
+        noise: if ideal { Noise::None } else { Noise::Realistic },
+        latitude_deg: Site::default().latitude_deg,
+        gravity_m_s2: Site::default().gravity_m_s2,
+    };
+    let result = match output {
+        Some(p) => {
+            let file = std::fs::File::create(p).map_err(|e| {
+                CliError::Usage(format!("{}: error: cannot write: {e}", p.display()))
+            })?;
+            let mut w = std::io::BufWriter::new(file);
+            simulate(&spec, &mut w).and_then(|n| w.flush().map(|()| n).map_err(|e| e.to_string()))
+        }
+        None => {
+            let mut w = std::io::BufWriter::new(std::io::stdout().lock());
+            simulate(&spec, &mut w).and_then(|n| w.flush().map(|()| n).map_err(|e| e.to_string()))
+        }
+    };
+    match result {
+        Ok(_) => Ok(0),
+        Err(e) if e.contains("Broken pipe") => Ok(0),
+        Err(e) if e.starts_with("unknown scenario") => Err(CliError::Usage(format!("error: {e}"))),
+        Err(e) => Err(CliError::Usage(format!("<output>: error: {e}"))),
+    }
+}

@@ -1,0 +1,94 @@
+//! Binding a ruleset to the navigator by name: which table slot holds each
+//! fuzzy input and output. A ruleset whose signature or units do not fit is
+//! refused with a message saying what is missing.
+
+use flexnav_engine::Signature;
+
+/// How the rules learn about linear acceleration.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum AccelInput {
+    /// `ae`: the encoder acceleration of Eq. 11 (needs `odo_dist`).
+    Encoder(usize),
+    /// `af`: |‖f‖ − g|, for IMU-only logs (needs `acc_z`).
+    SpecificForce(usize),
+}
+
+/// Slots of the FLEXnav inputs and outputs in a table.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Binding {
+    /// `omega_t`, deg/s.
+    pub omega_t: usize,
+    /// `dax`, m/s².
+    pub dax: usize,
+    /// `day`, m/s².
+    pub day: usize,
+    /// `ae` or `af`, m/s².
+    pub accel: AccelInput,
+    /// `phi_tau`.
+    pub phi_tau: usize,
+    /// `theta_tau`.
+    pub theta_tau: usize,
+}
+
+const ACCEL_UNIT: &str = "m/s^2";
+
+impl Binding {
+    /// Binds a signature, or says everything that does not fit.
+    pub fn new(sig: &Signature) -> Result<Binding, String> {
+        let mut problems = Vec::new();
+        let mut input = |name: &str, unit: &str| -> usize {
+            match sig.input(name) {
+                None => {
+                    problems.push(format!("no input `{name}` [{unit}]"));
+                    0
+                }
+                Some(i) => {
+                    let found = sig.inputs[i].unit.as_deref().unwrap_or("");
+                    if found != unit {
+                        problems.push(format!(
+                            "input `{name}` is in `{found}`, the navigator feeds `{unit}`"
+                        ));
+                    }
+                    i
+                }
+            }
+        };
+        let omega_t = input("omega_t", "deg/s");
+        let dax = input("dax", ACCEL_UNIT);
+        let day = input("day", ACCEL_UNIT);
+        let accel = match (sig.input("ae"), sig.input("af")) {
+            (Some(_), _) => AccelInput::Encoder(input("ae", ACCEL_UNIT)),
+            (None, Some(_)) => AccelInput::SpecificForce(input("af", ACCEL_UNIT)),
+            (None, None) => {
+                problems.push(
+                    "no acceleration input: `ae` (encoder acceleration) or `af` (|‖f‖ - g|)"
+                        .to_string(),
+                );
+                AccelInput::Encoder(0)
+            }
+        };
+        let mut output = |name: &str| match sig.output(name) {
+            Some(o) => o,
+            None => {
+                problems.push(format!("no output `{name}`"));
+                0
+            }
+        };
+        let (phi_tau, theta_tau) = (output("phi_tau"), output("theta_tau"));
+        if problems.is_empty() {
+            Ok(Binding {
+                omega_t,
+                dax,
+                day,
+                accel,
+                phi_tau,
+                theta_tau,
+            })
+        } else {
+            Err(format!(
+                "the ruleset does not fit the navigator: {}",
+                problems.join("; ")
+            ))
+        }
+    }
+}

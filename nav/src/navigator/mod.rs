@@ -1,0 +1,418 @@
+//! The FLEXnav navigator: one call per sensor sample.
+//!
+//! Per sample: static calibration while the mission has not started, gyro
+//! bias and Earth-rate compensation, Euler-rate integration (Eq. 1-2, or
+//! Eq. 3 in `flat2d`), accelerometer tilt (Eq. 16-17), the fuzzy inputs
+//! (Eq. 8-11) evaluated by the compiled table, fusion (Eq. 12-15), Rule 2
+//! after several still seconds, and the encoder distance projected with
+//! heading and terrain pitch into a 3-D position. The table is passed in on
+//! every call, so a caller may swap it between samples (hot reload) while
+//! every bit of integrator state carries on.
+
+mod binding;
+mod still;
+
+pub use binding::{AccelInput, Binding};
+
+use crate::attitude::{self, Euler};
+use crate::log::Sample;
+use crate::robot::{Robot, Terrain};
+use flexnav_engine::{Scratch, Table};
+use still::{is_still, StillRun};
+
+/// Which estimator runs (all on the same code path).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Mode {
+    /// Eq. 3: heading from ωz alone, tilt assumed zero.
+    Flat2d,
+    /// Eq. 1-2 with gyros only.
+    Gyro3d,
+    /// Tilt from the accelerometers alone, heading by Eq. 1 with that tilt.
+    Accel,
+    /// One fixed blending gain.
+    Complementary,
+    /// The fuzzy expert rules choose the gains.
+    Flexnav,
+    /// Wheel odometry alone: heading from the `wheel_yaw_rate` column, flat.
+    Wheel,
+}
+
+impl Mode {
+    /// Parses a `--mode` value.
+    pub fn parse(s: &str) -> Option<Mode> {
+        Some(match s {
+            "flat2d" => Mode::Flat2d,
+            "gyro3d" => Mode::Gyro3d,
+            "accel" => Mode::Accel,
+            "complementary" => Mode::Complementary,
+            "flexnav" => Mode::Flexnav,
+            "wheel" => Mode::Wheel,
+            _ => return None,
+        })
+    }
+
+    /// The `--mode` name.
+    pub fn name(self) -> &'static str {
+        match self {
+            Mode::Flat2d => "flat2d",
+            Mode::Gyro3d => "gyro3d",
+            Mode::Accel => "accel",
+            Mode::Complementary => "complementary",
+            Mode::Flexnav => "flexnav",
+            Mode::Wheel => "wheel",
+        }
+    }
+}
+
+/// The navigator's estimate after one sample.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Estimate {
+    /// Time, s.
+    pub t: f64,
+    /// Position, nav frame, m.
+    pub position: [f64; 3],
+    /// Roll, pitch, yaw, rad.
+    pub attitude: Euler,
+    /// Terrain pitch used for the position, rad.
+    pub terrain_pitch: f64,
+    /// Roll gain applied this sample.
+    pub phi_tau: f64,
+    /// Pitch gain applied this sample.
+    pub theta_tau: f64,
+    /// Encoder distance so far, m (absolute increments).
+    pub distance: f64,
+}
+
+/// What happened to the static calibration before the mission.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Calibrated {
+    /// Still collecting.
+    Pending,
+    /// Done over this many seconds.
+    Done(f64),
+    /// The robot moved before the window was full; the bias starts at zero
+    /// and waits for Rule 2's first still stretch.
+    SkippedMoving,
+}
+
+/// The navigator's state between samples.
+#[derive(Debug, Clone)]
+pub struct Navigator {
+    robot: Robot,
+    mode: Mode,
+    binding: Option<Binding>,
+    est: Estimate,
+    bias: [f64; 3],
+    calibration: Calibrated,
+    calib_run: StillRun,
+    rule2: StillRun,
+    prev: Option<Sample>,
+    velocity_filtered: f64,
+    prev_velocity: f64,
+    inputs: [f64; 6],
+    outputs: [f64; 2],
+    start_t: Option<f64>,
+    /// How many times Rule 2 re-estimated the bias.
+    pub bias_updates: usize,
+}
+
+/// Time constant of the low-pass on encoder speed before Eq. 11 differentiates
+/// it: quantized counts at 100 Hz would otherwise make `ae` pure noise.
+const VELOCITY_FILTER_S: f64 = 0.1;
+
+impl Navigator {
+    /// A navigator for `robot` in `mode`. `signature` is the ruleset's, needed
+    /// (and checked) in `flexnav` mode only.
+    pub fn new(
+        robot: Robot,
+        mode: Mode,
+        signature: Option<&flexnav_engine::Signature>,
+    ) -> Result<Navigator, String> {
+        let binding = match (mode, signature) {
+            (Mode::Flexnav, Some(sig)) => Some(Binding::new(sig)?),
+            (Mode::Flexnav, None) => return Err("flexnav mode needs a ruleset".to_string()),
+            _ => None,
+        };
+        let heading = robot.site.initial_heading_deg.to_radians();
+        Ok(Navigator {
+            robot,
+            mode,
+            binding,
+            est: Estimate {
+                attitude: [0.0, 0.0, heading],
+                ..Estimate::default()
+            },
+            bias: [0.0; 3],
+            calibration: Calibrated::Pending,
+            calib_run: StillRun::default(),
+            rule2: StillRun::default(),
+            prev: None,
+            velocity_filtered: 0.0,
+            prev_velocity: 0.0,
+            inputs: [0.0; 6],
+            outputs: [0.0; 2],
+            start_t: None,
+            bias_updates: 0,
+        })
+    }
+
+    /// Checks that a (new) ruleset fits this navigator, e.g. before a hot reload.
+    pub fn rebind(&mut self, signature: &flexnav_engine::Signature) -> Result<(), String> {
+        if self.mode == Mode::Flexnav {
+            self.binding = Some(Binding::new(signature)?);
+        }
+        Ok(())
+    }
+
+    /// The static calibration's outcome so far.
+    pub fn calibration(&self) -> Calibrated {
+        self.calibration
+    }
+
+    /// The current gyro bias estimate, rad/s.
+    pub fn bias(&self) -> [f64; 3] {
+        self.bias
+    }
+
+    /// Whether an IMU-only ruleset is bound (its acceleration input is `af`).
+    pub fn needs_encoders(&self) -> bool {
+        matches!(self.binding.map(|b| b.accel), Some(AccelInput::Encoder(_)))
+    }
+
+    /// Processes one sample. `rules` (the table and its scratch) is used in flexnav mode.
+    pub fn step(&mut self, s: &Sample, rules: Option<(&Table, &mut Scratch)>) -> Estimate {
+        let g = self.robot.site.gravity_m_s2;
+        let acc = [
+            s.acc[0].unwrap_or(0.0),
+            s.acc[1].unwrap_or(0.0),
+            s.acc[2].unwrap_or(g),
+        ];
+        let f_norm = s.acc[2].map(|_| (acc[0] * acc[0] + acc[1] * acc[1] + acc[2] * acc[2]).sqrt());
+        let Some(prev) = self.prev else {
+            self.start(s, acc);
+            return self.est;
+        };
+        let dt = s.t - prev.t;
+        let speed = self.encoder_speed(s, &prev, dt);
+        let still = is_still(&self.robot.calibration, s.gyro, f_norm, g, speed);
+        if self.calibration == Calibrated::Pending {
+            self.calibrate(s, acc, still);
+        }
+        let w = self.corrected_rates(s.gyro);
+        let (tau_roll, tau_pitch) = self.gains(&prev, acc, f_norm, w, dt, rules);
+        let before = self.est.attitude;
+        self.integrate_attitude(s, w, acc, dt, tau_roll, tau_pitch);
+        self.rule2(s, acc, still);
+        self.integrate_position(s, &prev, before);
+        self.est.t = s.t;
+        self.prev = Some(*s);
+        self.est
+    }
+
+    fn start(&mut self, s: &Sample, acc: [f64; 3]) {
+        self.start_t = Some(s.t);
+        self.est.t = s.t;
+        if self.mode != Mode::Flat2d && self.mode != Mode::Wheel {
+            let (_, pitch) =
+                attitude::accel_tilt(acc[0], acc[1], self.robot.site.gravity_m_s2, 0.0);
+            let (roll, _) =
+                attitude::accel_tilt(acc[0], acc[1], self.robot.site.gravity_m_s2, pitch);
+            self.est.attitude[0] = roll;
+            self.est.attitude[1] = pitch;
+        }
+        self.calib_run.update(s.t, true, s.gyro, acc);
+        self.prev = Some(*s);
+    }
+
+    fn encoder_speed(&mut self, s: &Sample, prev: &Sample, dt: f64) -> Option<f64> {
+        let (Some(d), Some(d0)) = (s.odo_dist, prev.odo_dist) else {
+            return None;
+        };
+        let v = (d - d0) / dt;
+        let a = (dt / VELOCITY_FILTER_S).min(1.0);
+        self.prev_velocity = self.velocity_filtered;
+        self.velocity_filtered += a * (v - self.velocity_filtered);
+        Some(v)
+    }
+
+    /// Section 2.3: average the gyros while still before the mission.
+    fn calibrate(&mut self, s: &Sample, acc: [f64; 3], still: bool) {
+        let window = self.robot.calibration.still_window_s;
+        if !self.calib_run.update(s.t, still, s.gyro, acc) {
+            self.calibration = Calibrated::SkippedMoving;
+            return;
+        }
+        let elapsed = self.calib_run.duration(s.t);
+        if elapsed >= window {
+            self.settle_on(self.calib_run);
+            self.calibration = Calibrated::Done(elapsed);
+        }
+    }
+
+    /// Takes the bias (and, outside the flat modes, the tilt) from a still
+    /// stretch: the static calibration, and Rule 2's reset.
+    fn settle_on(&mut self, run: StillRun) {
+        let g = self.robot.site.gravity_m_s2;
+        let f = run.mean_acc();
+        if !matches!(self.mode, Mode::Flat2d | Mode::Wheel) {
+            let (_, pitch) = attitude::accel_tilt(f[0], f[1], g, 0.0);
+            let (roll, _) = attitude::accel_tilt(f[0], f[1], g, pitch);
+            self.est.attitude[0] = roll;
+            self.est.attitude[1] = pitch;
+        }
+        let earth =
+            attitude::earth_rate_body(self.est.attitude, self.robot.site.latitude_deg.to_radians());
+        let mean = run.mean_gyro();
+        self.bias = [mean[0] - earth[0], mean[1] - earth[1], mean[2] - earth[2]];
+    }
+
+    fn corrected_rates(&self, raw: [f64; 3]) -> [f64; 3] {
+        let earth =
+            attitude::earth_rate_body(self.est.attitude, self.robot.site.latitude_deg.to_radians());
+        [
+            raw[0] - self.bias[0] - earth[0],
+            raw[1] - self.bias[1] - earth[1],
+            raw[2] - self.bias[2] - earth[2],
+        ]
+    }
+
+    /// The blending gains for this sample, per mode.
+    #[allow(clippy::too_many_arguments)]
+    fn gains(
+        &mut self,
+        prev: &Sample,
+        acc: [f64; 3],
+        f_norm: Option<f64>,
+        w: [f64; 3],
+        dt: f64,
+        rules: Option<(&Table, &mut Scratch)>,
+    ) -> (f64, f64) {
+        let rescale = |tau: f64| {
+            // A per-sample gain tuned at `gain_rate_hz` keeps its time constant at this rate.
+            let steps = self.robot.site.gain_rate_hz * dt;
+            1.0 - (1.0 - tau.clamp(0.0, 1.0)).powf(steps)
+        };
+        match self.mode {
+            Mode::Flat2d | Mode::Gyro3d | Mode::Wheel => (0.0, 0.0),
+            Mode::Accel => (1.0, 1.0),
+            Mode::Complementary => {
+                let k = rescale(self.robot.site.complementary_gain);
+                (k, k)
+            }
+            Mode::Flexnav => {
+                let (Some(b), Some((table, scratch))) = (self.binding, rules) else {
+                    return (0.0, 0.0);
+                };
+                let prev_acc = [prev.acc[0].unwrap_or(acc[0]), prev.acc[1].unwrap_or(acc[1])];
+                let n = table.signature().inputs.len();
+                let inputs = &mut self.inputs[..n.min(6)];
+                inputs[b.omega_t] = (w[0].abs() + w[1].abs() + w[2].abs()).to_degrees();
+                inputs[b.dax] = (acc[0] - prev_acc[0]).abs();
+                inputs[b.day] = (acc[1] - prev_acc[1]).abs();
+                match b.accel {
+                    AccelInput::Encoder(i) => {
+                        inputs[i] = ((self.velocity_filtered - self.prev_velocity) / dt).abs()
+                    }
+                    AccelInput::SpecificForce(i) => {
+                        inputs[i] = f_norm.map_or(0.0, |f| (f - self.robot.site.gravity_m_s2).abs())
+                    }
+                }
+                let outputs = &mut self.outputs[..table.signature().outputs.len().min(2)];
+                if table.eval(inputs, outputs, scratch).is_err() {
+                    return (0.0, 0.0);
+                }
+                let clean = |v: f64| if v.is_finite() { rescale(v) } else { 0.0 };
+                self.est.phi_tau = outputs[b.phi_tau];
+                self.est.theta_tau = outputs[b.theta_tau];
+                (clean(outputs[b.phi_tau]), clean(outputs[b.theta_tau]))
+            }
+        }
+    }
+
+    fn integrate_attitude(
+        &mut self,
+        s: &Sample,
+        w: [f64; 3],
+        acc: [f64; 3],
+        dt: f64,
+        tau_roll: f64,
+        tau_pitch: f64,
+    ) {
+        let att = self.est.attitude;
+        match self.mode {
+            Mode::Flat2d => {
+                self.est.attitude = [0.0, 0.0, att[2] + w[2] * dt];
+                return;
+            }
+            Mode::Wheel => {
+                let yaw_rate = s.wheel_yaw_rate.unwrap_or(0.0);
+                self.est.attitude = [0.0, 0.0, att[2] + yaw_rate * dt];
+                return;
+            }
+            _ => {}
+        }
+        // Eq. 14-15: gyro angles from the previous fused attitude.
+        let rates = attitude::euler_rates(att, w);
+        let gyro = [
+            att[0] + rates[0] * dt,
+            att[1] + rates[1] * dt,
+            att[2] + rates[2] * dt,
+        ];
+        // Eq. 16-17 with θ[k-1].
+        let (roll_a, pitch_a) =
+            attitude::accel_tilt(acc[0], acc[1], self.robot.site.gravity_m_s2, att[1]);
+        self.est.attitude = [
+            attitude::blend(gyro[0], roll_a, tau_roll),
+            attitude::blend(gyro[1], pitch_a, tau_pitch),
+            gyro[2],
+        ];
+        if self.mode != Mode::Flexnav {
+            self.est.phi_tau = tau_roll;
+            self.est.theta_tau = tau_pitch;
+        }
+    }
+
+    /// Rule 2: after several still seconds, re-estimate the bias and reset
+    /// the tilt toward the accelerometers.
+    fn rule2(&mut self, s: &Sample, acc: [f64; 3], still: bool) {
+        if self.calibration == Calibrated::Pending {
+            return;
+        }
+        let still = self.rule2.update(s.t, still, s.gyro, acc);
+        let uses_rule2 = matches!(self.mode, Mode::Flexnav | Mode::Complementary);
+        let skipped_needs_bias =
+            self.calibration == Calibrated::SkippedMoving && self.mode != Mode::Wheel;
+        if still
+            && (uses_rule2 || skipped_needs_bias)
+            && self.rule2.duration(s.t) >= self.robot.calibration.rule2_window_s
+        {
+            self.settle_on(self.rule2);
+            if self.calibration == Calibrated::SkippedMoving {
+                self.calibration = Calibrated::Done(self.rule2.duration(s.t));
+            }
+            self.bias_updates += 1;
+            self.rule2 = StillRun::default();
+        }
+    }
+
+    /// Projects the encoder increment with the heading and terrain pitch at
+    /// the middle of the sample interval.
+    fn integrate_position(&mut self, s: &Sample, prev: &Sample, before: Euler) {
+        let (Some(d), Some(d0)) = (s.odo_dist, prev.odo_dist) else {
+            return;
+        };
+        let step = d - d0;
+        let now = self.est.attitude;
+        let terrain = |a: Euler| match self.robot.terrain() {
+            Terrain::Flat => 0.0,
+            Terrain::Platform => a[1],
+        };
+        self.est.terrain_pitch = terrain(now);
+        let yaw = before[2] + 0.5 * attitude::angle_difference(now[2], before[2]);
+        let f = attitude::forward(yaw, 0.5 * (terrain(before) + terrain(now)));
+        for (p, fk) in self.est.position.iter_mut().zip(f) {
+            *p += step * fk;
+        }
+        self.est.distance += step.abs();
+    }
+}

@@ -1,0 +1,189 @@
+//! Robot configuration (TOML, read with serde; an unknown key is an error
+//! naming it): platform, sensor geometry, calibration and stillness settings,
+//! latitude and gravity, and the ruleset.
+
+use serde::Deserialize;
+use std::path::{Path, PathBuf};
+
+/// How the platform's pitch relates to the terrain's.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Platform {
+    /// A balancing Segway: platform pitch is not terrain pitch.
+    Segway,
+    /// A rigid four-wheeled robot: terrain pitch equals platform pitch.
+    Rigid,
+}
+
+/// Where the terrain pitch for position integration comes from (Segway).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Terrain {
+    /// Assume flat terrain (until the IR correction is used).
+    Flat,
+    /// Use the platform pitch (right for rigid robots).
+    Platform,
+}
+
+/// The robot.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Robot {
+    /// Free-text name.
+    #[serde(default)]
+    pub name: String,
+    /// Platform type.
+    pub platform: Platform,
+    /// Terrain pitch source; default: flat for a Segway, platform for rigid.
+    pub terrain: Option<Terrain>,
+    /// Ruleset path, relative to the TOML file.
+    pub rules: Option<PathBuf>,
+    /// IR sensor geometry (Section 3), m.
+    #[serde(default)]
+    pub geometry: Geometry,
+    /// Calibration and stillness settings.
+    #[serde(default)]
+    pub calibration: Calibration,
+    /// Site and fusion settings.
+    #[serde(default)]
+    pub site: Site,
+}
+
+/// Downward IR sensor geometry (Eq. 18-24).
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+#[allow(non_snake_case)]
+pub struct Geometry {
+    /// Centre of rotation (the axle) to the sensor plane, m.
+    pub H_CR: f64,
+    /// Height of the sensor plane, m.
+    pub H_S: f64,
+    /// Horizontal distance from the axle to the rear sensor, m.
+    pub R_D: f64,
+    /// Horizontal distance from the axle to the front sensor, m.
+    pub F_D: f64,
+}
+
+impl Default for Geometry {
+    fn default() -> Self {
+        Geometry {
+            H_CR: 0.25,
+            H_S: 0.30,
+            R_D: 0.35,
+            F_D: 0.35,
+        }
+    }
+}
+
+/// Static calibration and Rule 2 stillness.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Calibration {
+    /// Seconds of stillness averaged for the gyro bias before the mission.
+    pub still_window_s: f64,
+    /// Seconds of uninterrupted stillness before Rule 2 re-estimates the bias.
+    pub rule2_window_s: f64,
+    /// Stillness: largest body rate, deg/s.
+    pub still_rate_deg_s: f64,
+    /// Stillness: largest |‖f‖ - g|, m/s².
+    pub still_accel_m_s2: f64,
+    /// Stillness: largest encoder speed, m/s.
+    pub still_speed_m_s: f64,
+}
+
+impl Default for Calibration {
+    fn default() -> Self {
+        Calibration {
+            still_window_s: 5.0,
+            rule2_window_s: 3.0,
+            still_rate_deg_s: 0.5,
+            still_accel_m_s2: 0.08,
+            still_speed_m_s: 0.005,
+        }
+    }
+}
+
+/// Site constants and fusion settings.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Site {
+    /// Latitude for the Earth-rate compensation, deg (north positive).
+    pub latitude_deg: f64,
+    /// Local gravity, m/s².
+    pub gravity_m_s2: f64,
+    /// Heading at the start (nav frame: 0 = facing north), deg.
+    pub initial_heading_deg: f64,
+    /// The sample rate the ruleset's per-sample gains were tuned for, Hz;
+    /// gains are rescaled to keep their time constants at other rates.
+    pub gain_rate_hz: f64,
+    /// The fixed gain of the `complementary` baseline, per sample at `gain_rate_hz`.
+    pub complementary_gain: f64,
+}
+
+impl Default for Site {
+    fn default() -> Self {
+        // Ann Arbor, where the paper's Segway ran; the simulator uses the same.
+        Site {
+            latitude_deg: 42.29,
+            gravity_m_s2: 9.80338,
+            initial_heading_deg: 0.0,
+            gain_rate_hz: 100.0,
+            complementary_gain: 0.01,
+        }
+    }
+}
+
+impl Robot {
+    /// Parses TOML text; errors name the file, line and key.
+    pub fn from_toml(text: &str, path: &Path) -> Result<Robot, String> {
+        toml::from_str(text).map_err(|e| {
+            let (line, col) = e.span().map_or((0, 0), |s| line_col(text, s.start));
+            format!("{}:{line}:{col}: error: {}", path.display(), e.message())
+        })
+    }
+
+    /// Reads a robot file.
+    pub fn load(path: &Path) -> Result<Robot, String> {
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| format!("{}: error: cannot read: {e}", path.display()))?;
+        let mut robot = Robot::from_toml(&text, path)?;
+        if let (Some(rules), Some(dir)) = (&robot.rules, path.parent()) {
+            robot.rules = Some(dir.join(rules));
+        }
+        Ok(robot)
+    }
+
+    /// A default robot of the given platform.
+    pub fn default_for(platform: Platform) -> Robot {
+        let mut calibration = Calibration::default();
+        if platform == Platform::Segway {
+            // A balancing Segway sways (about 2 deg/s at 1.2 Hz) even when
+            // parked; averaging over the window cancels the sway.
+            calibration.still_rate_deg_s = 3.0;
+        }
+        Robot {
+            name: String::new(),
+            platform,
+            terrain: None,
+            rules: None,
+            geometry: Geometry::default(),
+            calibration,
+            site: Site::default(),
+        }
+    }
+
+    /// The terrain pitch source in effect.
+    pub fn terrain(&self) -> Terrain {
+        self.terrain.unwrap_or(match self.platform {
+            Platform::Segway => Terrain::Flat,
+            Platform::Rigid => Terrain::Platform,
+        })
+    }
+}
+
+fn line_col(text: &str, offset: usize) -> (usize, usize) {
+    let before = &text[..offset.min(text.len())];
+    let line = before.matches('\n').count() + 1;
+    let col = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+    (line, col)
+}

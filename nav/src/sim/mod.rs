@@ -1,0 +1,397 @@
+//! The simulator: seeded sensor logs with ground truth for the paper's
+//! experiments (DESIGN.md section 6), in the sensor-log schema.
+//!
+//! Truth is generated sample by sample: the plan gives along-path distance,
+//! heading and terrain pitch; the platform adds its balancing pitch; body
+//! rates are the Eq. 1 inverse of the attitude change over each sample (a
+//! gyro reports the mean rate over its sample), plus Earth's rotation; the
+//! specific force is R^T (a + g). Positions integrate the distance with the
+//! mid-sample heading and terrain pitch, as the navigator does, so a
+//! noise-free log replays onto its truth.
+
+mod path;
+mod rng;
+mod sensors;
+
+pub use path::{Segment, Slope};
+pub use sensors::Noise;
+
+use crate::attitude::{self, Euler};
+use crate::robot::Platform;
+use nalgebra::Vector3;
+use rng::Rng;
+use sensors::{Accelerometer, Encoder, Gyro};
+use std::io::Write;
+
+/// Sample rate of simulated logs, Hz (the paper's).
+pub const RATE_HZ: f64 = 100.0;
+
+/// What to simulate.
+#[derive(Debug, Clone)]
+pub struct Spec {
+    /// Scenario name.
+    pub scenario: String,
+    /// Counter-clockwise loops (left turns) or clockwise.
+    pub ccw: bool,
+    /// Platform.
+    pub platform: Platform,
+    /// Seed.
+    pub seed: u64,
+    /// Sensor errors.
+    pub noise: Noise,
+    /// Latitude, deg.
+    pub latitude_deg: f64,
+    /// Gravity, m/s².
+    pub gravity_m_s2: f64,
+}
+
+/// Terrain roughness and wheel slip of a surface.
+#[derive(Debug, Clone, Copy)]
+struct Surface {
+    bump_rad: f64,
+    vibration_m_s2: f64,
+    slip: f64,
+}
+
+const CARPET: Surface = Surface {
+    bump_rad: 0.0,
+    vibration_m_s2: 0.01,
+    slip: 0.0005,
+};
+const ASPHALT: Surface = Surface {
+    bump_rad: 0.0015,
+    vibration_m_s2: 0.03,
+    slip: 0.001,
+};
+const GRASS: Surface = Surface {
+    bump_rad: 0.01,
+    vibration_m_s2: 0.08,
+    slip: 0.01,
+};
+
+/// The scenario names.
+pub const SCENARIOS: &[&str] = &[
+    "carpet",
+    "asphalt",
+    "grass",
+    "ramp-3",
+    "ramp-6",
+    "ramp-9",
+    "ramp-laps",
+    "pitch-in-place",
+];
+
+fn loop_plan(
+    width: f64,
+    height: f64,
+    laps: usize,
+    speed: f64,
+    ccw: bool,
+    ramp_leg: Option<Vec<Slope>>,
+) -> Vec<Segment> {
+    let turn = if ccw {
+        std::f64::consts::FRAC_PI_2
+    } else {
+        -std::f64::consts::FRAC_PI_2
+    };
+    let rate = 30f64.to_radians();
+    let mut plan = vec![Segment::Pause(10.0)];
+    for _ in 0..laps {
+        // First leg north (the ramp leg), then around the rectangle.
+        for (k, length) in [height, width, height, width].into_iter().enumerate() {
+            let slopes = if k == 0 {
+                ramp_leg.clone().unwrap_or_default()
+            } else {
+                Vec::new()
+            };
+            plan.push(Segment::Straight {
+                distance: length,
+                speed,
+                slopes,
+            });
+            plan.push(Segment::Pause(0.5));
+            plan.push(Segment::Turn { angle: turn, rate });
+            plan.push(Segment::Pause(0.5));
+        }
+    }
+    plan.push(Segment::Pause(3.0));
+    plan
+}
+
+fn ramp_plan(degrees: f64) -> Vec<Segment> {
+    let angle = degrees.to_radians();
+    let slopes = vec![Slope {
+        from: 1.5,
+        to: 4.5,
+        angle,
+    }];
+    vec![
+        Segment::Pause(10.0),
+        Segment::Straight {
+            distance: 5.5,
+            speed: 0.3,
+            slopes: slopes.clone(),
+        },
+        Segment::Pause(2.0),
+        Segment::Straight {
+            distance: -5.5,
+            speed: 0.3,
+            slopes: slopes
+                .iter()
+                .map(|s| Slope {
+                    from: s.from - 5.5,
+                    to: s.to - 5.5,
+                    angle: s.angle,
+                })
+                .collect(),
+        },
+        Segment::Pause(3.0),
+    ]
+}
+
+/// The plan and surface of a scenario, or `None` for an unknown name.
+fn scenario(name: &str, ccw: bool) -> Option<(Vec<Segment>, Surface)> {
+    Some(match name {
+        // The paper's speeds and distances: 0.4 m/s, ~85 m; 0.6 m/s, ~250 m; 0.5 m/s, ~55 m.
+        "carpet" => (loop_plan(12.0, 9.25, 2, 0.4, ccw, None), CARPET),
+        "asphalt" => (loop_plan(40.0, 22.5, 2, 0.6, ccw, None), ASPHALT),
+        "grass" => (loop_plan(8.0, 5.75, 2, 0.5, ccw, None), GRASS),
+        "ramp-3" => (ramp_plan(3.0), CARPET),
+        "ramp-6" => (ramp_plan(6.0), CARPET),
+        "ramp-9" => (ramp_plan(9.0), CARPET),
+        // Four laps with a double-sided 9 deg ramp on the north leg.
+        "ramp-laps" => {
+            let a = 9f64.to_radians();
+            let ramp = vec![
+                Slope {
+                    from: 2.0,
+                    to: 3.5,
+                    angle: a,
+                },
+                Slope {
+                    from: 4.3,
+                    to: 5.8,
+                    angle: -a,
+                },
+            ];
+            (loop_plan(10.0, 8.0, 4, 0.4, ccw, Some(ramp)), CARPET)
+        }
+        "pitch-in-place" => (
+            vec![
+                Segment::Pause(10.0),
+                Segment::Rock {
+                    seconds: 60.0,
+                    amplitude: 8f64.to_radians(),
+                    frequency: 0.2,
+                },
+                Segment::Pause(3.0),
+            ],
+            CARPET,
+        ),
+        _ => return None,
+    })
+}
+
+/// Header of simulated logs.
+pub const HEADER: &str = "t,gyro_x,gyro_y,gyro_z,acc_x,acc_y,acc_z,odo_dist,true_x,true_y,true_z,true_roll,true_pitch,true_yaw,true_terrain_pitch";
+
+/// Truth at one sample.
+#[derive(Debug, Clone, Copy, Default)]
+struct Truth {
+    t: f64,
+    distance: f64,
+    speed: f64,
+    accel: f64,
+    attitude: Euler,
+    terrain_pitch: f64,
+    position: [f64; 3],
+}
+
+/// Balancing pitch of a Segway: it leans into acceleration and sways.
+fn segway_lean(t: f64, accel: f64, phase: f64) -> f64 {
+    0.02 * accel + 0.3f64.to_radians() * (std::f64::consts::TAU * 1.2 * t + phase).sin()
+}
+
+/// Writes a simulated log; returns the number of rows.
+pub fn simulate(spec: &Spec, out: &mut impl Write) -> Result<usize, String> {
+    let (plan, surface) = scenario(&spec.scenario, spec.ccw).ok_or_else(|| {
+        format!(
+            "unknown scenario `{}`; scenarios are {}",
+            spec.scenario,
+            SCENARIOS.join(", ")
+        )
+    })?;
+    let mut rng = Rng::new(spec.seed);
+    let mut sensors = Sensors::new(&mut rng, surface);
+    let io = |e: std::io::Error| e.to_string();
+    writeln!(out, "{HEADER}").map_err(io)?;
+    let dt = 1.0 / RATE_HZ;
+    let lat = spec.latitude_deg.to_radians();
+    let phase = rng.uniform() * std::f64::consts::TAU;
+    let mut prev = Truth::default();
+    let mut bump = [0.0f64; 2];
+    let (mut yaw0, mut dist0) = (0.0, 0.0);
+    let mut k = 0usize;
+    for seg in &plan {
+        let steps = (seg.duration() * RATE_HZ).round().max(1.0) as usize;
+        for i in 1..=steps {
+            let m = seg.at(i as f64 * dt);
+            let t = k as f64 * dt + dt;
+            let moving = m.accel != 0.0 || !matches!(seg, Segment::Pause(_));
+            if surface.bump_rad > 0.0
+                && moving
+                && matches!(seg, Segment::Straight { .. })
+                && spec.noise == Noise::Realistic
+            {
+                // Band-limited roughness: a first-order filtered random walk in roll and pitch.
+                for b in &mut bump {
+                    *b += 0.05 * (surface.bump_rad * rng.normal() - *b);
+                }
+            }
+            let distance = dist0 + m.distance;
+            let speed = (distance - prev.distance) / dt;
+            let terrain_pitch = m.terrain_pitch + bump[1];
+            let lean = match spec.platform {
+                Platform::Segway => segway_lean(t, m.accel, phase),
+                Platform::Rigid => 0.0,
+            };
+            let attitude = [bump[0], terrain_pitch + lean + m.rock, yaw0 + m.yaw];
+            let truth = step_truth(&prev, t, distance, speed, m.accel, attitude, terrain_pitch);
+            let row = sensors.read(&mut rng, spec, &prev, &truth, lat, surface, dt);
+            write_row(out, &row, &truth).map_err(io)?;
+            prev = truth;
+            k += 1;
+        }
+        let end = seg.at(seg.duration());
+        yaw0 += end.yaw;
+        dist0 += end.distance;
+    }
+    Ok(k)
+}
+
+fn step_truth(
+    prev: &Truth,
+    t: f64,
+    distance: f64,
+    speed: f64,
+    accel: f64,
+    attitude: Euler,
+    terrain_pitch: f64,
+) -> Truth {
+    let step = distance - prev.distance;
+    let yaw = prev.attitude[2] + 0.5 * attitude::angle_difference(attitude[2], prev.attitude[2]);
+    let f = attitude::forward(yaw, 0.5 * (prev.terrain_pitch + terrain_pitch));
+    let mut position = prev.position;
+    for k in 0..3 {
+        position[k] += step * f[k];
+    }
+    Truth {
+        t,
+        distance,
+        speed,
+        accel,
+        attitude,
+        terrain_pitch,
+        position,
+    }
+}
+
+/// One row of readings.
+struct Row {
+    gyro: [f64; 3],
+    acc: [f64; 3],
+    odo: f64,
+}
+
+struct Sensors {
+    gyro: [Gyro; 3],
+    acc: [Accelerometer; 3],
+    encoder: Encoder,
+}
+
+impl Sensors {
+    fn new(rng: &mut Rng, surface: Surface) -> Sensors {
+        Sensors {
+            gyro: [
+                Gyro::new(rng, false, RATE_HZ),
+                Gyro::new(rng, false, RATE_HZ),
+                Gyro::new(rng, true, RATE_HZ),
+            ],
+            acc: [
+                Accelerometer::new(rng, 50.0),
+                Accelerometer::new(rng, 50.0),
+                Accelerometer::new(rng, 50.0),
+            ],
+            encoder: Encoder::new(rng, 0.0002, surface.slip),
+        }
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn read(
+        &mut self,
+        rng: &mut Rng,
+        spec: &Spec,
+        prev: &Truth,
+        truth: &Truth,
+        lat: f64,
+        surface: Surface,
+        dt: f64,
+    ) -> Row {
+        // Mean body rate over the sample: the Eq. 1 inverse of the attitude change.
+        let rates = [
+            attitude::angle_difference(truth.attitude[0], prev.attitude[0]) / dt,
+            attitude::angle_difference(truth.attitude[1], prev.attitude[1]) / dt,
+            attitude::angle_difference(truth.attitude[2], prev.attitude[2]) / dt,
+        ];
+        let body = attitude::body_rates(prev.attitude, rates);
+        let earth = attitude::earth_rate_body(prev.attitude, lat);
+        let w = [body[0] + earth[0], body[1] + earth[1], body[2] + earth[2]];
+        // Specific force: R^T (a + g), a along the path direction.
+        let fwd = attitude::forward(truth.attitude[2], truth.terrain_pitch);
+        let a_nav = Vector3::new(fwd[0], fwd[1], fwd[2]) * truth.accel
+            + Vector3::new(0.0, 0.0, spec.gravity_m_s2);
+        let f = attitude::rotation(truth.attitude).transpose() * a_nav;
+        let f = [f.x, f.y, f.z];
+        match spec.noise {
+            Noise::None => Row {
+                gyro: w,
+                acc: f,
+                odo: truth.distance,
+            },
+            Noise::Realistic => {
+                let moving = truth.speed.abs() > 1e-6;
+                let vib = |rng: &mut Rng| {
+                    if moving {
+                        surface.vibration_m_s2 * rng.normal()
+                    } else {
+                        0.0
+                    }
+                };
+                let gyro = [
+                    self.gyro[0].read(rng, w[0]),
+                    self.gyro[1].read(rng, w[1]),
+                    self.gyro[2].read(rng, w[2]),
+                ];
+                let acc = [0, 1, 2].map(|k| {
+                    let v = vib(rng);
+                    self.acc[k].read(rng, f[k], v)
+                });
+                Row {
+                    gyro,
+                    acc,
+                    odo: self.encoder.read(rng, truth.distance),
+                }
+            }
+        }
+    }
+}
+
+fn write_row(out: &mut impl Write, r: &Row, t: &Truth) -> std::io::Result<()> {
+    let [x, y, z] = t.position;
+    let [roll, pitch, yaw] = t.attitude;
+    writeln!(
+        out,
+        "{:.6},{},{},{},{},{},{},{},{x},{y},{z},{roll},{pitch},{yaw},{}",
+        t.t, r.gyro[0], r.gyro[1], r.gyro[2], r.acc[0], r.acc[1], r.acc[2], r.odo, t.terrain_pitch
+    )
+}

@@ -1,0 +1,205 @@
+//! The trajectory CSV and the run summary (DESIGN.md sections 5 and 8).
+
+use crate::attitude::{angle_difference, inclination_error};
+use crate::log::Sample;
+use crate::navigator::Estimate;
+use serde::Serialize;
+use std::io::Write;
+
+/// The trajectory CSV header.
+pub const HEADER: &str = "t,x,y,z,roll,pitch,yaw,terrain_pitch,phi_tau,theta_tau,dist,generation";
+
+/// Writes one trajectory row.
+pub fn write_row(out: &mut impl Write, e: &Estimate, generation: u64) -> std::io::Result<()> {
+    let [x, y, z] = e.position;
+    let [r, p, yaw] = e.attitude;
+    writeln!(
+        out,
+        "{},{x},{y},{z},{r},{p},{yaw},{},{},{},{},{generation}",
+        e.t, e.terrain_pitch, e.phi_tau, e.theta_tau, e.distance
+    )
+}
+
+/// Accumulates the summary while a run goes.
+#[derive(Debug, Clone, Default)]
+pub struct Summary {
+    samples: usize,
+    first_t: Option<f64>,
+    last: Estimate,
+    last_truth: Option<[f64; 3]>,
+    tilt_sq: f64,
+    tilt_n: usize,
+    heading_sq: f64,
+    heading_n: usize,
+    heading_offset: Option<f64>,
+    track: Vec<([f64; 2], [f64; 2])>,
+    /// Rows the reader rejected.
+    pub rows_rejected: usize,
+    /// Successful reloads.
+    pub reloads: usize,
+}
+
+/// The summary as printed.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Report {
+    /// Samples processed.
+    pub samples: usize,
+    /// Time span, s.
+    pub duration_s: f64,
+    /// Encoder distance, m.
+    pub distance_m: f64,
+    /// Final position estimate.
+    #[serde(rename = "final")]
+    pub final_position: Xyz,
+    /// Rows the reader rejected.
+    pub rows_rejected: usize,
+    /// Successful reloads.
+    pub reloads: usize,
+    /// Final estimate minus final truth, when the log has truth positions.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub return_error: Option<Xy>,
+    /// hypot(return error) / distance, %.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub error_pct_of_distance: Option<f64>,
+    /// RMS inclination error over rows with truth attitude, deg.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub tilt_rmse_deg: Option<f64>,
+    /// RMS heading error (truth's offset at its first row removed), deg.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub heading_rmse_deg: Option<f64>,
+    /// RMS horizontal track error after the best 2-D rigid alignment, m.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub track_rmse_m: Option<f64>,
+}
+
+/// A point.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Xyz {
+    /// East, m.
+    pub x: f64,
+    /// North, m.
+    pub y: f64,
+    /// Up, m.
+    pub z: f64,
+}
+
+/// A horizontal difference.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Xy {
+    /// East, m.
+    pub x: f64,
+    /// North, m.
+    pub y: f64,
+}
+
+impl Summary {
+    /// Adds one sample and its estimate.
+    pub fn add(&mut self, s: &Sample, e: &Estimate) {
+        self.samples += 1;
+        self.first_t.get_or_insert(s.t);
+        self.last = *e;
+        let scored = s.movement.unwrap_or(true);
+        if let Some(p) = s.true_pos {
+            self.last_truth = Some(p);
+            self.track
+                .push(([e.position[0], e.position[1]], [p[0], p[1]]));
+        }
+        if let (Some(a), true) = (s.true_att, scored) {
+            let err = inclination_error(e.attitude, a);
+            self.tilt_sq += err * err;
+            self.tilt_n += 1;
+            let offset = *self
+                .heading_offset
+                .get_or_insert(angle_difference(a[2], e.attitude[2]));
+            let h = angle_difference(e.attitude[2] + offset, a[2]);
+            self.heading_sq += h * h;
+            self.heading_n += 1;
+        }
+    }
+
+    /// The report.
+    pub fn report(&self) -> Report {
+        let e = &self.last;
+        let rms = |sq: f64, n: usize| (n > 0).then(|| (sq / n as f64).sqrt().to_degrees());
+        let return_error = self.last_truth.map(|t| Xy {
+            x: e.position[0] - t[0],
+            y: e.position[1] - t[1],
+        });
+        Report {
+            samples: self.samples,
+            duration_s: self.first_t.map_or(0.0, |t0| e.t - t0),
+            distance_m: e.distance,
+            final_position: Xyz {
+                x: e.position[0],
+                y: e.position[1],
+                z: e.position[2],
+            },
+            rows_rejected: self.rows_rejected,
+            reloads: self.reloads,
+            error_pct_of_distance: return_error
+                .filter(|_| e.distance > 0.0)
+                .map(|r| 100.0 * r.x.hypot(r.y) / e.distance),
+            return_error,
+            tilt_rmse_deg: rms(self.tilt_sq, self.tilt_n),
+            heading_rmse_deg: rms(self.heading_sq, self.heading_n),
+            track_rmse_m: aligned_track_rmse(&self.track),
+        }
+    }
+}
+
+/// RMS distance between estimated and true tracks after the best 2-D rigid
+/// alignment (rotation and translation, Kabsch/Umeyama in the plane).
+pub fn aligned_track_rmse(pairs: &[([f64; 2], [f64; 2])]) -> Option<f64> {
+    if pairs.len() < 3 {
+        return None;
+    }
+    let n = pairs.len() as f64;
+    let (mut ex, mut ey, mut tx, mut ty) = (0.0, 0.0, 0.0, 0.0);
+    for (e, t) in pairs {
+        (ex, ey, tx, ty) = (ex + e[0] / n, ey + e[1] / n, tx + t[0] / n, ty + t[1] / n);
+    }
+    let (mut sxx, mut sxy) = (0.0, 0.0);
+    for (e, t) in pairs {
+        let (ax, ay, bx, by) = (e[0] - ex, e[1] - ey, t[0] - tx, t[1] - ty);
+        sxx += ax * bx + ay * by;
+        sxy += ax * by - ay * bx;
+    }
+    let angle = sxy.atan2(sxx);
+    let (s, c) = angle.sin_cos();
+    let sq: f64 = pairs
+        .iter()
+        .map(|(e, t)| {
+            let (ax, ay) = (e[0] - ex, e[1] - ey);
+            let (rx, ry) = (c * ax - s * ay + tx, s * ax + c * ay + ty);
+            (rx - t[0]).powi(2) + (ry - t[1]).powi(2)
+        })
+        .sum();
+    Some((sq / n).sqrt())
+}
+
+impl Report {
+    /// Human-readable lines.
+    pub fn text(&self) -> String {
+        let mut out = format!(
+            "samples {}  duration {:.2} s  distance {:.3} m  rejected rows {}  reloads {}\nfinal position x {:.4} m  y {:.4} m  z {:.4} m\n",
+            self.samples, self.duration_s, self.distance_m, self.rows_rejected, self.reloads, self.final_position.x, self.final_position.y, self.final_position.z
+        );
+        if let (Some(r), Some(p)) = (self.return_error, self.error_pct_of_distance) {
+            out.push_str(&format!(
+                "return error x {:.1} mm  y {:.1} mm  ({p:.3} % of distance)\n",
+                r.x * 1e3,
+                r.y * 1e3
+            ));
+        }
+        if let Some(t) = self.tilt_rmse_deg {
+            out.push_str(&format!("tilt RMS error {t:.3} deg\n"));
+        }
+        if let Some(h) = self.heading_rmse_deg {
+            out.push_str(&format!("heading RMS error {h:.3} deg\n"));
+        }
+        if let Some(a) = self.track_rmse_m {
+            out.push_str(&format!("track error after 2-D alignment {a:.3} m RMS\n"));
+        }
+        out
+    }
+}
