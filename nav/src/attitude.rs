@@ -61,9 +61,37 @@ pub fn accel_tilt(f_x: f64, f_y: f64, g: f64, pitch_prev: f64) -> (f64, f64) {
     (roll, pitch)
 }
 
+/// Tilt from a three-axis specific force, over the full range: roll in
+/// (-π, π], pitch in [-π/2, π/2]. It equals Eq. 16-17 when ‖f‖ = g, but
+/// needs no g (an accelerometer's scale error would push Eq. 16's asin past
+/// 1) and does not fold a roll beyond 90° back into ±90°.
+pub fn accel_tilt_3d([f_x, f_y, f_z]: [f64; 3]) -> (f64, f64) {
+    let roll = (-f_x).atan2(f_z);
+    let pitch = f_y.atan2(f_x.hypot(f_z));
+    (roll, pitch)
+}
+
+/// One step of the body-rate kinematics on the rotation matrix,
+/// R[k] = R[k-1]·exp([ω]× dt), read back into Euler angles. Eq. 1 divides by
+/// cos θ; near θ = ±90° the navigator steps this way instead.
+pub fn integrate_rotation(att: Euler, w: [f64; 3], dt: f64) -> Euler {
+    let step = nalgebra::Rotation3::new(Vector3::new(w[0], w[1], w[2]) * dt);
+    euler_of(&(rotation(att) * step.matrix()))
+}
+
+/// Euler angles of a body -> nav rotation R = Rz(ψ)·Rx(θ)·Ry(φ).
+pub fn euler_of(r: &Matrix3<f64>) -> Euler {
+    let pitch = r[(2, 1)].atan2(r[(2, 0)].hypot(r[(2, 2)]));
+    let roll = (-r[(2, 0)]).atan2(r[(2, 2)]);
+    let yaw = (-r[(0, 1)]).atan2(r[(1, 1)]);
+    [roll, pitch, yaw]
+}
+
 /// Eq. 12-13: blend gyro and accelerometer angles with gain `tau` (0 = gyro).
+/// The difference is taken on the circle, so a roll near ±180° blends the
+/// short way round.
 pub fn blend(gyro: f64, accel: f64, tau: f64) -> f64 {
-    gyro + (accel - gyro) * tau
+    angle_difference(gyro + angle_difference(accel, gyro) * tau, 0.0)
 }
 
 /// The robot's forward direction in nav for heading ψ and terrain pitch Θ.
@@ -75,13 +103,19 @@ pub fn forward(yaw: f64, terrain_pitch: f64) -> [f64; 3] {
 
 /// Earth's rotation as body rates, for attitude `att` at `latitude` (rad).
 pub fn earth_rate_body(att: Euler, latitude: f64) -> [f64; 3] {
-    let nav = Vector3::new(
-        0.0,
-        EARTH_RATE_RAD_S * latitude.cos(),
-        EARTH_RATE_RAD_S * latitude.sin(),
-    );
-    let b = rotation(att).transpose() * nav;
-    [b.x, b.y, b.z]
+    let (s, c) = latitude.sin_cos();
+    nav_to_body(att, [0.0, EARTH_RATE_RAD_S * c, EARTH_RATE_RAD_S * s])
+}
+
+/// R^T v, one elementary rotation at a time: the navigator needs it every
+/// sample, and three scalar rotations cost far less than building R.
+pub fn nav_to_body([roll, pitch, yaw]: Euler, v: [f64; 3]) -> [f64; 3] {
+    let (sr, cr) = roll.sin_cos();
+    let (sp, cp) = pitch.sin_cos();
+    let (sy, cy) = yaw.sin_cos();
+    let a = [cy * v[0] + sy * v[1], -sy * v[0] + cy * v[1], v[2]];
+    let b = [a[0], cp * a[1] + sp * a[2], -sp * a[1] + cp * a[2]];
+    [cr * b[0] - sr * b[2], b[1], sr * b[0] + cr * b[2]]
 }
 
 /// Angle between the estimated and the true gravity directions (inclination error), rad.
@@ -105,6 +139,61 @@ mod tests {
     use super::*;
 
     const ATT: Euler = [0.1, -0.2, 0.7];
+
+    #[test]
+    fn nav_to_body_is_the_transposed_rotation() {
+        let v = [0.3, -1.2, 2.0];
+        let by_matrix = rotation(ATT).transpose() * Vector3::from(v);
+        let mine = nav_to_body(ATT, v);
+        for k in 0..3 {
+            assert!((by_matrix[k] - mine[k]).abs() < 1e-15);
+        }
+    }
+
+    #[test]
+    fn euler_angles_read_back_from_the_rotation() {
+        for att in [ATT, [3.0, 1.2, -2.5], [-2.9, -0.4, 0.1]] {
+            let back = euler_of(&rotation(att));
+            for k in 0..3 {
+                assert!(
+                    angle_difference(back[k], att[k]).abs() < 1e-12,
+                    "{att:?} -> {back:?}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn full_range_accel_tilt_inverts_the_specific_force() {
+        for att in [ATT, [2.5, 0.3, 0.0], [-3.0, -1.3, 1.0]] {
+            let f = specific_force_at_rest(att, 9.93);
+            let (roll, pitch) = accel_tilt_3d(f);
+            assert!(angle_difference(roll, att[0]).abs() < 1e-12);
+            assert!((pitch - att[1]).abs() < 1e-12);
+        }
+    }
+
+    #[test]
+    fn rotation_step_agrees_with_eq1_away_from_the_singularity() {
+        let w = [0.3, -0.2, 0.5];
+        let dt = 1e-4;
+        let by_matrix = integrate_rotation(ATT, w, dt);
+        let rates = euler_rates(ATT, w);
+        for k in 0..3 {
+            let by_eq1 = ATT[k] + rates[k] * dt;
+            assert!((by_matrix[k] - by_eq1).abs() < 1e-8, "{k}");
+        }
+    }
+
+    #[test]
+    fn blending_takes_the_short_way_round() {
+        let b = blend(3.1, -3.1, 0.5);
+        assert!(
+            angle_difference(b, std::f64::consts::PI).abs() < 1e-12,
+            "{b}"
+        );
+        assert!((blend(0.1, 0.3, 0.5) - 0.2).abs() < 1e-15);
+    }
 
     #[test]
     fn forward_vector_is_the_rotated_body_y_axis() {

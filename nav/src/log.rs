@@ -96,10 +96,7 @@ impl<R: Read> fmt::Debug for LogReader<R> {
 impl<R: Read> LogReader<R> {
     /// Reads the header; a missing required column is an error naming it.
     pub fn new(input: R) -> Result<Self, LogError> {
-        let mut csv = csv::ReaderBuilder::new()
-            .flexible(true)
-            .trim(csv::Trim::All)
-            .from_reader(input);
+        let mut csv = csv::ReaderBuilder::new().flexible(true).from_reader(input);
         let header = csv
             .headers()
             .map_err(|e| LogError {
@@ -108,7 +105,7 @@ impl<R: Read> LogReader<R> {
                 message: e.to_string(),
             })?
             .clone();
-        let names: Vec<String> = header.iter().map(str::to_string).collect();
+        let names: Vec<String> = header.iter().map(|h| h.trim().to_string()).collect();
         let find = |n: &str| names.iter().position(|h| h == n);
         let missing: Vec<&str> = REQUIRED
             .iter()
@@ -140,7 +137,8 @@ impl<R: Read> LogReader<R> {
             csv,
             columns,
             names,
-            record: csv::StringRecord::new(),
+            // Room for any sane row up front, so reading never grows it per sample.
+            record: csv::StringRecord::with_capacity(1024, header.len()),
             last_t: None,
             rejected: 0,
             rejections: Vec::new(),
@@ -242,7 +240,8 @@ impl<R: Read> LogReader<R> {
     }
 
     fn cell(&self, col: usize) -> &str {
-        self.record.get(col).unwrap_or("")
+        // Trimmed here, not by the csv reader: its trimming copies every record.
+        self.record.get(col).unwrap_or("").trim()
     }
 
     fn required(&self, line: usize, col: usize) -> Result<f64, LogError> {

@@ -37,6 +37,10 @@ pub struct Summary {
     pub rows_rejected: usize,
     /// Successful reloads.
     pub reloads: usize,
+    /// How the gyro bias was calibrated (the navigator's account).
+    pub calibration: String,
+    /// Rule 2 bias re-estimations.
+    pub bias_updates: usize,
 }
 
 /// The summary as printed.
@@ -55,6 +59,10 @@ pub struct Report {
     pub rows_rejected: usize,
     /// Successful reloads.
     pub reloads: usize,
+    /// How the gyro bias was calibrated.
+    pub calibration: String,
+    /// Rule 2 bias re-estimations.
+    pub bias_updates: usize,
     /// Final estimate minus final truth, when the log has truth positions.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub return_error: Option<Xy>,
@@ -136,6 +144,8 @@ impl Summary {
             },
             rows_rejected: self.rows_rejected,
             reloads: self.reloads,
+            calibration: self.calibration.clone(),
+            bias_updates: self.bias_updates,
             error_pct_of_distance: return_error
                 .filter(|_| e.distance > 0.0)
                 .map(|r| 100.0 * r.x.hypot(r.y) / e.distance),
@@ -184,6 +194,10 @@ impl Report {
             "samples {}  duration {:.2} s  distance {:.3} m  rejected rows {}  reloads {}\nfinal position x {:.4} m  y {:.4} m  z {:.4} m\n",
             self.samples, self.duration_s, self.distance_m, self.rows_rejected, self.reloads, self.final_position.x, self.final_position.y, self.final_position.z
         );
+        out.push_str(&format!(
+            "gyro bias: {}; Rule 2 updates {}\n",
+            self.calibration, self.bias_updates
+        ));
         if let (Some(r), Some(p)) = (self.return_error, self.error_pct_of_distance) {
             out.push_str(&format!(
                 "return error x {:.1} mm  y {:.1} mm  ({p:.3} % of distance)\n",

@@ -26,13 +26,17 @@ fn flexnav_stdin(args: &[&str], stdin: &str) -> Output {
         .stderr(Stdio::piped())
         .spawn()
         .expect("spawn flexnav");
-    child
-        .stdin
-        .take()
-        .expect("stdin")
-        .write_all(stdin.as_bytes())
-        .expect("write stdin");
-    child.wait_with_output().expect("wait")
+    // Written from a thread: a child that streams its output while it reads
+    // would otherwise fill the stdout pipe and wait on us forever.
+    let mut pipe = child.stdin.take().expect("stdin");
+    let input = stdin.to_string();
+    let writer = std::thread::spawn(move || {
+        // The child may stop reading early (an error): that is its answer, not ours.
+        let _ = pipe.write_all(input.as_bytes());
+    });
+    let out = child.wait_with_output().expect("wait");
+    writer.join().expect("writer thread");
+    out
 }
 
 fn text(bytes: &[u8]) -> String {
@@ -276,4 +280,149 @@ fn fll_and_fcl_files_work_everywhere() {
         .expect("n/m");
     assert_eq!(passed, total, "{summary}");
     assert!(total.parse::<usize>().expect("count") >= 6);
+}
+
+fn simulated(args: &[&str]) -> String {
+    let mut all = vec!["simulate"];
+    all.extend_from_slice(args);
+    let out = flexnav(&all);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    text(&out.stdout)
+}
+
+#[test]
+fn simulate_piped_into_run_prints_the_json_summary() {
+    let log = simulated(&["--scenario", "ramp-3", "--seed", "9", "--platform", "rigid"]);
+    assert!(
+        log.starts_with("t,gyro_x,gyro_y,gyro_z,acc_x,acc_y,acc_z,odo_dist"),
+        "{}",
+        &log[..80]
+    );
+    let out = flexnav_stdin(
+        &[
+            "run",
+            "-",
+            "--robot",
+            "robots/rigid-4wd.toml",
+            "--summary",
+            "json",
+        ],
+        &log,
+    );
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    let json: serde_json::Value = serde_json::from_slice(&out.stdout).expect("one JSON object");
+    for key in [
+        "samples",
+        "duration_s",
+        "distance_m",
+        "final",
+        "rows_rejected",
+        "reloads",
+    ] {
+        assert!(json.get(key).is_some(), "{key} missing: {json}");
+    }
+    for key in [
+        "return_error",
+        "error_pct_of_distance",
+        "tilt_rmse_deg",
+        "heading_rmse_deg",
+    ] {
+        assert!(json[key].is_object() || json[key].is_f64(), "{key}: {json}");
+    }
+    assert_eq!(
+        json["samples"].as_u64(),
+        Some(log.lines().count() as u64 - 1)
+    );
+    assert_eq!(json["rows_rejected"].as_u64(), Some(0));
+}
+
+#[test]
+fn run_writes_the_trajectory_csv() {
+    let log = simulated(&["--scenario", "pitch-in-place", "--seed", "2"]);
+    let out = flexnav_stdin(&["run", "-", "-o", "-", "--mode", "complementary"], &log);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let traj = text(&out.stdout);
+    let mut lines = traj.lines();
+    assert_eq!(
+        lines.next(),
+        Some("t,x,y,z,roll,pitch,yaw,terrain_pitch,phi_tau,theta_tau,dist,generation")
+    );
+    let rows: Vec<&str> = lines.take_while(|l| !l.starts_with("samples")).collect();
+    assert_eq!(rows.len(), log.lines().count() - 1);
+    assert!(rows
+        .iter()
+        .all(|r| r.split(',').count() == 12 && r.ends_with(",1")));
+}
+
+#[test]
+fn run_reports_bad_rows_on_stderr_and_counts_them() {
+    let log = simulated(&["--scenario", "ramp-3", "--seed", "1"]);
+    let mut lines: Vec<String> = log.lines().map(str::to_string).collect();
+    lines[2] = lines[2].replacen(',', ",oops", 1);
+    lines.insert(10, lines[9].clone());
+    let out = flexnav_stdin(
+        &["run", "-", "--summary", "json"],
+        &(lines.join("\n") + "\n"),
+    );
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let err = text(&out.stderr);
+    assert!(err.contains("<stdin>:line 3: column `gyro_x`"), "{err}");
+    assert!(err.contains("<stdin>:line 11: column `t`: time"), "{err}");
+    let json: serde_json::Value = serde_json::from_slice(&out.stdout).expect("json");
+    assert_eq!(json["rows_rejected"].as_u64(), Some(2));
+    let strict = flexnav_stdin(&["run", "-", "--strict"], &(lines.join("\n") + "\n"));
+    assert_eq!(strict.status.code(), Some(1), "{}", text(&strict.stderr));
+}
+
+#[test]
+fn an_imu_only_log_needs_the_imu_ruleset() {
+    let log = simulated(&["--scenario", "pitch-in-place", "--seed", "4"]);
+    let imu_only: String = log
+        .lines()
+        .map(|l| l.split(',').take(7).collect::<Vec<_>>().join(",") + "\n")
+        .collect();
+    let refused = flexnav_stdin(&["run", "-", "--rules", "rulesets/flexnav.fuzz"], &imu_only);
+    assert_eq!(refused.status.code(), Some(1));
+    assert!(
+        text(&refused.stderr).contains("rulesets/flexnav-imu.fuzz"),
+        "{}",
+        text(&refused.stderr)
+    );
+    let ok = flexnav_stdin(
+        &[
+            "run",
+            "-",
+            "--rules",
+            "rulesets/flexnav-imu.fuzz",
+            "--summary",
+            "json",
+        ],
+        &imu_only,
+    );
+    assert!(ok.status.success(), "{}", text(&ok.stderr));
+}
+
+#[test]
+fn a_ruleset_that_does_not_fit_says_what_is_missing() {
+    let out = flexnav_stdin(
+        &["run", "-", "--rules", "rulesets/examples/tipper.fuzz"],
+        "t,gyro_x,gyro_y,gyro_z,acc_x,acc_y\n0,0,0,0,0,0\n",
+    );
+    assert_eq!(out.status.code(), Some(1));
+    let err = text(&out.stderr);
+    assert!(
+        err.contains("no input `omega_t` [deg/s]") && err.contains("no output `phi_tau`"),
+        "{err}"
+    );
+}
+
+#[test]
+fn simulate_refuses_an_unknown_scenario() {
+    let out = flexnav(&["simulate", "--scenario", "moon"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(
+        text(&out.stderr).contains("scenarios are carpet, asphalt"),
+        "{}",
+        text(&out.stderr)
+    );
 }

@@ -82,6 +82,8 @@ pub fn run(args: &Args) -> Result<u8, CliError> {
         eprintln!("{name}:{r}: row skipped");
     }
     summary.rows_rejected = reader.rejected;
+    summary.calibration = nav.calibration().to_string();
+    summary.bias_updates = nav.bias_updates;
     let report = summary.report();
     if args.summary == "json" {
         let json =

@@ -93,6 +93,30 @@ pub enum Calibrated {
     /// The robot moved before the window was full; the bias starts at zero
     /// and waits for Rule 2's first still stretch.
     SkippedMoving,
+    /// Skipped at the start, then taken from the first still stretch, which
+    /// ended at `at_s` after lasting `over_s` seconds.
+    Late {
+        /// Log time of the calibration, s.
+        at_s: f64,
+        /// Length of the still stretch, s.
+        over_s: f64,
+    },
+}
+
+impl std::fmt::Display for Calibrated {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Calibrated::Pending => write!(f, "still collecting (the log ended first)"),
+            Calibrated::Done(s) => write!(f, "static, over {s:.2} s before the mission"),
+            Calibrated::SkippedMoving => {
+                write!(f, "none: moving at the start and never still long enough")
+            }
+            Calibrated::Late { at_s, over_s } => write!(
+                f,
+                "moving at the start; bias from the first still stretch ({over_s:.2} s, at t = {at_s:.2} s)"
+            ),
+        }
+    }
 }
 
 /// The navigator's state between samples.
@@ -112,6 +136,14 @@ pub struct Navigator {
     inputs: [f64; 6],
     outputs: [f64; 2],
     start_t: Option<f64>,
+    /// Time and value of the last encoder reading.
+    last_odo: Option<(f64, f64)>,
+    /// ‖f‖ when still, m/s²: an accelerometer's own gravity (its scale error
+    /// included), measured at each calibration; the robot's `gravity_m_s2` until then.
+    g_ref_m_s2: f64,
+    /// ‖f‖ low-passed fast and slow (`F_NORM_FAST_S`, `F_NORM_SLOW_S`):
+    /// stillness is a steady ‖f‖, i.e. the two agree.
+    f_norm_lp: Option<(f64, f64)>,
     /// How many times Rule 2 re-estimated the bias.
     pub bias_updates: usize,
 }
@@ -119,6 +151,16 @@ pub struct Navigator {
 /// Time constant of the low-pass on encoder speed before Eq. 11 differentiates
 /// it: quantized counts at 100 Hz would otherwise make `ae` pure noise.
 const VELOCITY_FILTER_S: f64 = 0.1;
+
+/// Time constants of the ‖f‖ low-passes that stillness compares: the fast
+/// one averages sensor noise away (a single noisy sample must not end a
+/// still stretch), the slow one is the level it should stay at.
+const F_NORM_FAST_S: f64 = 0.1;
+const F_NORM_SLOW_S: f64 = 1.0;
+
+/// Below this cos θ (|θ| above about 84°) Eq. 1's 1/cos θ is steep and the
+/// attitude steps on the rotation matrix instead.
+const MIN_COS_PITCH_EQ1: f64 = 0.1;
 
 impl Navigator {
     /// A navigator for `robot` in `mode`. `signature` is the ruleset's, needed
@@ -134,6 +176,7 @@ impl Navigator {
             _ => None,
         };
         let heading = robot.site.initial_heading_deg.to_radians();
+        let robot_g = robot.site.gravity_m_s2;
         Ok(Navigator {
             robot,
             mode,
@@ -152,6 +195,9 @@ impl Navigator {
             inputs: [0.0; 6],
             outputs: [0.0; 2],
             start_t: None,
+            last_odo: None,
+            g_ref_m_s2: robot_g,
+            f_norm_lp: None,
             bias_updates: 0,
         })
     }
@@ -181,7 +227,7 @@ impl Navigator {
 
     /// Processes one sample. `rules` (the table and its scratch) is used in flexnav mode.
     pub fn step(&mut self, s: &Sample, rules: Option<(&Table, &mut Scratch)>) -> Estimate {
-        let g = self.robot.site.gravity_m_s2;
+        let g = self.g_ref_m_s2;
         let acc = [
             s.acc[0].unwrap_or(0.0),
             s.acc[1].unwrap_or(0.0),
@@ -193,8 +239,18 @@ impl Navigator {
             return self.est;
         };
         let dt = s.t - prev.t;
-        let speed = self.encoder_speed(s, &prev, dt);
-        let still = is_still(&self.robot.calibration, s.gyro, f_norm, g, speed);
+        // The encoder increment since its last reading: an empty cell is no
+        // reading, and the distance it covered arrives with the next one.
+        let odo_step = s
+            .odo_dist
+            .zip(self.last_odo)
+            .map(|(d, (t0, d0))| (d - d0, s.t - t0));
+        if let Some(d) = s.odo_dist {
+            self.last_odo = Some((s.t, d));
+        }
+        let speed = self.encoder_speed(odo_step);
+        let f_lp = self.f_norm_filtered(f_norm, dt);
+        let still = is_still(&self.robot.calibration, s.gyro, f_lp, speed);
         if self.calibration == Calibrated::Pending {
             self.calibrate(s, acc, still);
         }
@@ -203,7 +259,7 @@ impl Navigator {
         let before = self.est.attitude;
         self.integrate_attitude(s, w, acc, dt, tau_roll, tau_pitch);
         self.rule2(s, acc, still);
-        self.integrate_position(s, &prev, before);
+        self.integrate_position(odo_step.map(|(step, _)| step), before);
         self.est.t = s.t;
         self.prev = Some(*s);
         self.est
@@ -212,11 +268,9 @@ impl Navigator {
     fn start(&mut self, s: &Sample, acc: [f64; 3]) {
         self.start_t = Some(s.t);
         self.est.t = s.t;
+        self.last_odo = s.odo_dist.map(|d| (s.t, d));
         if self.mode != Mode::Flat2d && self.mode != Mode::Wheel {
-            let (_, pitch) =
-                attitude::accel_tilt(acc[0], acc[1], self.robot.site.gravity_m_s2, 0.0);
-            let (roll, _) =
-                attitude::accel_tilt(acc[0], acc[1], self.robot.site.gravity_m_s2, pitch);
+            let (roll, pitch) = self.level_tilt(acc, s.acc[2].is_some());
             self.est.attitude[0] = roll;
             self.est.attitude[1] = pitch;
         }
@@ -224,11 +278,33 @@ impl Navigator {
         self.prev = Some(*s);
     }
 
-    fn encoder_speed(&mut self, s: &Sample, prev: &Sample, dt: f64) -> Option<f64> {
-        let (Some(d), Some(d0)) = (s.odo_dist, prev.odo_dist) else {
-            return None;
-        };
-        let v = (d - d0) / dt;
+    /// Tilt of a still accelerometer, with no previous pitch to lean on.
+    fn level_tilt(&self, f: [f64; 3], has_z: bool) -> (f64, f64) {
+        let (_, pitch) = self.accel_angles(f, has_z, 0.0);
+        self.accel_angles(f, has_z, pitch)
+    }
+
+    /// Accelerometer roll and pitch: full range from three axes, Eq. 16-17
+    /// (with θ[k-1]) from the paper's two.
+    fn accel_angles(&self, f: [f64; 3], has_z: bool, pitch_prev: f64) -> (f64, f64) {
+        if has_z {
+            attitude::accel_tilt_3d(f)
+        } else {
+            attitude::accel_tilt(f[0], f[1], self.g_ref_m_s2, pitch_prev)
+        }
+    }
+
+    fn f_norm_filtered(&mut self, f_norm: Option<f64>, dt: f64) -> Option<(f64, f64)> {
+        let f = f_norm?;
+        let (fast, slow) = self.f_norm_lp.get_or_insert((f, f));
+        *fast += (dt / F_NORM_FAST_S).min(1.0) * (f - *fast);
+        *slow += (dt / F_NORM_SLOW_S).min(1.0) * (f - *slow);
+        Some((*fast, *slow))
+    }
+
+    fn encoder_speed(&mut self, odo_step: Option<(f64, f64)>) -> Option<f64> {
+        let (step, dt) = odo_step?;
+        let v = step / dt;
         let a = (dt / VELOCITY_FILTER_S).min(1.0);
         self.prev_velocity = self.velocity_filtered;
         self.velocity_filtered += a * (v - self.velocity_filtered);
@@ -252,11 +328,13 @@ impl Navigator {
     /// Takes the bias (and, outside the flat modes, the tilt) from a still
     /// stretch: the static calibration, and Rule 2's reset.
     fn settle_on(&mut self, run: StillRun) {
-        let g = self.robot.site.gravity_m_s2;
         let f = run.mean_acc();
+        let has_z = self.prev.is_some_and(|p| p.acc[2].is_some());
+        if has_z {
+            self.g_ref_m_s2 = (f[0] * f[0] + f[1] * f[1] + f[2] * f[2]).sqrt();
+        }
         if !matches!(self.mode, Mode::Flat2d | Mode::Wheel) {
-            let (_, pitch) = attitude::accel_tilt(f[0], f[1], g, 0.0);
-            let (roll, _) = attitude::accel_tilt(f[0], f[1], g, pitch);
+            let (roll, pitch) = self.level_tilt(f, has_z);
             self.est.attitude[0] = roll;
             self.est.attitude[1] = pitch;
         }
@@ -287,10 +365,15 @@ impl Navigator {
         dt: f64,
         rules: Option<(&Table, &mut Scratch)>,
     ) -> (f64, f64) {
+        let steps = self.robot.site.gain_rate_hz * dt;
         let rescale = |tau: f64| {
             // A per-sample gain tuned at `gain_rate_hz` keeps its time constant at this rate.
-            let steps = self.robot.site.gain_rate_hz * dt;
-            1.0 - (1.0 - tau.clamp(0.0, 1.0)).powf(steps)
+            let tau = tau.clamp(0.0, 1.0);
+            if (steps - 1.0).abs() < 1e-6 {
+                tau
+            } else {
+                1.0 - (1.0 - tau).powf(steps)
+            }
         };
         match self.mode {
             Mode::Flat2d | Mode::Gyro3d | Mode::Wheel => (0.0, 0.0),
@@ -314,7 +397,7 @@ impl Navigator {
                         inputs[i] = ((self.velocity_filtered - self.prev_velocity) / dt).abs()
                     }
                     AccelInput::SpecificForce(i) => {
-                        inputs[i] = f_norm.map_or(0.0, |f| (f - self.robot.site.gravity_m_s2).abs())
+                        inputs[i] = f_norm.map_or(0.0, |f| (f - self.g_ref_m_s2).abs())
                     }
                 }
                 let outputs = &mut self.outputs[..table.signature().outputs.len().min(2)];
@@ -352,15 +435,18 @@ impl Navigator {
             _ => {}
         }
         // Eq. 14-15: gyro angles from the previous fused attitude.
-        let rates = attitude::euler_rates(att, w);
-        let gyro = [
-            att[0] + rates[0] * dt,
-            att[1] + rates[1] * dt,
-            att[2] + rates[2] * dt,
-        ];
+        let gyro = if att[1].cos() >= MIN_COS_PITCH_EQ1 {
+            let rates = attitude::euler_rates(att, w);
+            [
+                att[0] + rates[0] * dt,
+                att[1] + rates[1] * dt,
+                attitude::angle_difference(att[2] + rates[2] * dt, 0.0),
+            ]
+        } else {
+            attitude::integrate_rotation(att, w, dt)
+        };
         // Eq. 16-17 with θ[k-1].
-        let (roll_a, pitch_a) =
-            attitude::accel_tilt(acc[0], acc[1], self.robot.site.gravity_m_s2, att[1]);
+        let (roll_a, pitch_a) = self.accel_angles(acc, s.acc[2].is_some(), att[1]);
         self.est.attitude = [
             attitude::blend(gyro[0], roll_a, tau_roll),
             attitude::blend(gyro[1], pitch_a, tau_pitch),
@@ -388,7 +474,10 @@ impl Navigator {
         {
             self.settle_on(self.rule2);
             if self.calibration == Calibrated::SkippedMoving {
-                self.calibration = Calibrated::Done(self.rule2.duration(s.t));
+                self.calibration = Calibrated::Late {
+                    at_s: s.t,
+                    over_s: self.rule2.duration(s.t),
+                };
             }
             self.bias_updates += 1;
             self.rule2 = StillRun::default();
@@ -397,11 +486,10 @@ impl Navigator {
 
     /// Projects the encoder increment with the heading and terrain pitch at
     /// the middle of the sample interval.
-    fn integrate_position(&mut self, s: &Sample, prev: &Sample, before: Euler) {
-        let (Some(d), Some(d0)) = (s.odo_dist, prev.odo_dist) else {
+    fn integrate_position(&mut self, odo_step: Option<f64>, before: Euler) {
+        let Some(step) = odo_step else {
             return;
         };
-        let step = d - d0;
         let now = self.est.attitude;
         let terrain = |a: Euler| match self.robot.terrain() {
             Terrain::Flat => 0.0,

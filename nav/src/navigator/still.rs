@@ -47,18 +47,22 @@ impl StillRun {
     }
 }
 
-/// Whether a sample looks still: small rates, specific force close to g, no wheel motion.
+/// Whether a sample looks still: small rates, a steady specific-force
+/// magnitude, no wheel motion. ‖f‖ (low-passed fast, against low-passed
+/// slow) is compared with its own recent level, not with g: a real
+/// accelerometer's scale error (the BROAD IMU reads 9.87 m/s² at rest) is
+/// larger than any sensible threshold.
 pub fn is_still(
     c: &Calibration,
     rate_rad_s: [f64; 3],
-    f_norm: Option<f64>,
-    g: f64,
+    f_norm_fast_slow: Option<(f64, f64)>,
     speed_m_s: Option<f64>,
 ) -> bool {
     let rate_ok = rate_rad_s
         .iter()
         .all(|w| w.abs().to_degrees() <= c.still_rate_deg_s);
-    let accel_ok = f_norm.is_none_or(|f| (f - g).abs() <= c.still_accel_m_s2);
+    let accel_ok =
+        f_norm_fast_slow.is_none_or(|(fast, slow)| (fast - slow).abs() <= c.still_accel_m_s2);
     let speed_ok = speed_m_s.is_none_or(|v| v.abs() <= c.still_speed_m_s);
     rate_ok && accel_ok && speed_ok
 }

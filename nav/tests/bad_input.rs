@@ -1,0 +1,203 @@
+//! Every way a sensor log or robot file can be wrong is reported with its
+//! line (and column or key), and never reaches the estimate.
+
+use flexnav_nav::log::{LogError, LogReader};
+use flexnav_nav::navigator::{Mode, Navigator};
+use flexnav_nav::robot::{Platform, Robot};
+use std::path::Path;
+
+const HEADER: &str = "t,gyro_x,gyro_y,gyro_z,acc_x,acc_y,acc_z,odo_dist";
+const GOOD: [&str; 3] = [
+    "0.00,0.001,0.002,0.003,0.01,0.02,9.8,0.0",
+    "0.01,0.001,0.002,0.003,0.01,0.02,9.8,0.01",
+    "0.02,0.001,0.002,0.003,0.01,0.02,9.8,0.02",
+];
+
+/// Reads a log whose line 3 is `bad` among good rows; returns the samples
+/// kept and the refusals.
+fn read_with(bad: &str) -> (Vec<f64>, Vec<LogError>) {
+    let text = format!("{HEADER}\n{}\n{bad}\n{}\n{}\n", GOOD[0], GOOD[1], GOOD[2]);
+    let mut reader = LogReader::new(text.as_bytes()).expect("header");
+    let mut times = Vec::new();
+    while let Some(s) = reader.next_sample(false) {
+        times.push(s.expect("lenient mode skips bad rows").t);
+    }
+    assert_eq!(reader.rejected, reader.rejections.len());
+    (times, reader.rejections)
+}
+
+fn assert_rejected(bad: &str, column: Option<&str>, words: &str) {
+    let (times, errors) = read_with(bad);
+    assert_eq!(times, [0.0, 0.01, 0.02], "good rows kept for {bad:?}");
+    assert_eq!(errors.len(), 1, "{bad:?}: {errors:?}");
+    let e = &errors[0];
+    assert_eq!(e.line, 3, "{bad:?}");
+    assert_eq!(e.column.as_deref(), column, "{bad:?}");
+    assert!(e.message.contains(words), "{bad:?}: {}", e.message);
+}
+
+#[test]
+fn unparsable_numbers_are_rejected_with_line_and_column() {
+    assert_rejected(
+        "0.005,0.001,abc,0.003,0.01,0.02,9.8,0.0",
+        Some("gyro_y"),
+        "`abc` is not a number",
+    );
+}
+
+#[test]
+fn nan_and_infinity_are_rejected() {
+    assert_rejected(
+        "0.005,0.001,0.002,NaN,0.01,0.02,9.8,0.0",
+        Some("gyro_z"),
+        "not finite",
+    );
+    assert_rejected(
+        "0.005,0.001,0.002,0.003,inf,0.02,9.8,0.0",
+        Some("acc_x"),
+        "not finite",
+    );
+}
+
+#[test]
+fn time_that_does_not_increase_is_rejected() {
+    assert_rejected(
+        "0.0,0.001,0.002,0.003,0.01,0.02,9.8,0.0",
+        Some("t"),
+        "does not increase",
+    );
+    assert_rejected(
+        "-1,0.001,0.002,0.003,0.01,0.02,9.8,0.0",
+        Some("t"),
+        "does not increase",
+    );
+}
+
+#[test]
+fn a_missing_required_cell_is_rejected_but_an_optional_one_is_no_reading() {
+    assert_rejected(
+        "0.005,,0.002,0.003,0.01,0.02,9.8,0.0",
+        Some("gyro_x"),
+        "required",
+    );
+    let (times, errors) = read_with("0.005,0.001,0.002,0.003,0.01,0.02,,");
+    assert!(errors.is_empty(), "{errors:?}");
+    assert_eq!(times, [0.0, 0.005, 0.01, 0.02]);
+}
+
+#[test]
+fn a_truncated_line_is_rejected() {
+    let text = format!("{HEADER}\n{}\n{}\n0.02,0.001,0.0", GOOD[0], GOOD[1]);
+    let mut reader = LogReader::new(text.as_bytes()).expect("header");
+    let mut n = 0;
+    while let Some(s) = reader.next_sample(false) {
+        s.expect("lenient");
+        n += 1;
+    }
+    assert_eq!(n, 2);
+    assert_eq!(reader.rejections[0].line, 4);
+    assert!(
+        reader.rejections[0].message.contains("truncated"),
+        "{:?}",
+        reader.rejections
+    );
+}
+
+#[test]
+fn missing_required_columns_are_named() {
+    let err = LogReader::new("t,gyro_x,gyro_z,acc_x\n0,0,0,0\n".as_bytes()).expect_err("refused");
+    assert_eq!(err.line, 1);
+    assert!(err.message.contains("gyro_y, acc_y"), "{}", err.message);
+}
+
+#[test]
+fn strict_mode_stops_at_the_first_bad_row() {
+    let text = format!(
+        "{HEADER}\n{}\n0.005,x,0,0,0,0,9.8,0\n{}\n",
+        GOOD[0], GOOD[1]
+    );
+    let mut reader = LogReader::new(text.as_bytes()).expect("header");
+    assert!(reader.next_sample(true).expect("row").is_ok());
+    let err = reader.next_sample(true).expect("row").expect_err("strict");
+    assert_eq!((err.line, err.column.as_deref()), (3, Some("gyro_x")));
+}
+
+#[test]
+fn bad_rows_never_reach_the_estimate() {
+    let mut text = format!("{HEADER}\n");
+    for k in 0..200 {
+        let t = k as f64 * 0.01;
+        text.push_str(&format!(
+            "{t},0.001,0.002,0.003,0.01,0.02,9.8,{}\n",
+            t * 0.5
+        ));
+        if k % 17 == 5 {
+            text.push_str(&format!("{t},nan,1e400,zz,,,,\n"));
+        }
+    }
+    let mut reader = LogReader::new(text.as_bytes()).expect("header");
+    let mut nav = Navigator::new(Robot::default_for(Platform::Rigid), Mode::Gyro3d, None).unwrap();
+    while let Some(s) = reader.next_sample(false) {
+        let e = nav.step(&s.expect("lenient"), None);
+        assert!(
+            e.position.iter().chain(&e.attitude).all(|v| v.is_finite()),
+            "{e:?}"
+        );
+    }
+    assert_eq!(reader.rejected, 12);
+}
+
+#[test]
+fn an_unknown_robot_key_is_an_error_naming_it_and_its_line() {
+    let text = "platform = \"rigid\"\n\n[calibration]\nstill_windw_s = 5.0\n";
+    let err = Robot::from_toml(text, Path::new("bot.toml")).expect_err("refused");
+    assert!(err.starts_with("bot.toml:4:"), "{err}");
+    assert!(err.contains("still_windw_s"), "{err}");
+    let err = Robot::from_toml("platform = \"hovercraft\"\n", Path::new("b.toml")).unwrap_err();
+    assert!(
+        err.contains("hovercraft") && err.starts_with("b.toml:1:"),
+        "{err}"
+    );
+}
+
+#[test]
+fn the_shipped_robots_load() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../robots");
+    for name in ["segway-rmp.toml", "rigid-4wd.toml", "husky.toml"] {
+        let robot = Robot::load(&dir.join(name)).unwrap_or_else(|e| panic!("{e}"));
+        assert!(robot.rules.is_some_and(|r| r.exists()), "{name}");
+    }
+}
+
+#[test]
+fn empty_encoder_cells_lose_no_distance() {
+    let run = |gaps: bool| {
+        let mut text = format!("{HEADER}\n");
+        for k in 0..300 {
+            let t = k as f64 * 0.01;
+            let odo = if gaps && k % 3 != 0 && k != 299 {
+                String::new()
+            } else {
+                format!("{}", t * 0.4)
+            };
+            text.push_str(&format!("{t},0,0,0.01,0,0,9.8,{odo}\n"));
+        }
+        let mut reader = LogReader::new(text.as_bytes()).expect("header");
+        let mut nav =
+            Navigator::new(Robot::default_for(Platform::Rigid), Mode::Flat2d, None).unwrap();
+        let mut last = None;
+        while let Some(s) = reader.next_sample(true) {
+            last = Some(nav.step(&s.expect("valid"), None));
+        }
+        last.expect("samples")
+    };
+    let (full, gappy) = (run(false), run(true));
+    assert!(
+        (full.distance - gappy.distance).abs() < 1e-12,
+        "{} vs {}",
+        full.distance,
+        gappy.distance
+    );
+    let moved = full.position[0].hypot(full.position[1]);
+    assert!((moved - 0.4 * 2.99).abs() < 0.05, "{moved}");
+}
