@@ -6,9 +6,13 @@
 #![deny(missing_docs)]
 
 pub mod attitude;
+pub mod calibrate_ir;
 pub mod conformance;
+pub mod experiments;
+pub mod ir;
 pub mod log;
 pub mod navigator;
+pub mod replay;
 pub mod robot;
 pub mod rulefile;
 pub mod sim;

@@ -23,6 +23,8 @@ pub enum Terrain {
     Flat,
     /// Use the platform pitch (right for rigid robots).
     Platform,
+    /// Platform pitch minus the IR platform/terrain pitch (Section 3, Segway).
+    Ir,
 }
 
 /// The robot.
@@ -34,7 +36,7 @@ pub struct Robot {
     pub name: String,
     /// Platform type.
     pub platform: Platform,
-    /// Terrain pitch source; default: flat for a Segway, platform for rigid.
+    /// Terrain pitch source; default: IR for a Segway, platform for rigid.
     pub terrain: Option<Terrain>,
     /// Ruleset path, relative to the TOML file.
     pub rules: Option<PathBuf>,
@@ -54,9 +56,9 @@ pub struct Robot {
 #[serde(default, deny_unknown_fields)]
 #[allow(non_snake_case)]
 pub struct Geometry {
-    /// Centre of rotation (the axle) to the sensor plane, m.
+    /// Height of the centre of rotation (the axle) above the ground, m.
     pub H_CR: f64,
-    /// Height of the sensor plane, m.
+    /// Height of the sensor plane above the ground with the platform level, m.
     pub H_S: f64,
     /// Horizontal distance from the axle to the rear sensor, m.
     pub R_D: f64,
@@ -175,7 +177,7 @@ impl Robot {
     /// The terrain pitch source in effect.
     pub fn terrain(&self) -> Terrain {
         self.terrain.unwrap_or(match self.platform {
-            Platform::Segway => Terrain::Flat,
+            Platform::Segway => Terrain::Ir,
             Platform::Rigid => Terrain::Platform,
         })
     }

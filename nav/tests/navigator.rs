@@ -6,7 +6,7 @@ use flexnav_nav::attitude::angle_difference;
 use flexnav_nav::log::{LogReader, Sample};
 use flexnav_nav::navigator::{Estimate, Mode, Navigator};
 use flexnav_nav::robot::{Platform, Robot, Site};
-use flexnav_nav::sim::{simulate, Noise, Spec};
+use flexnav_nav::sim::{simulate, Noise, Spec, SIM_GEOMETRY};
 use flexnav_nav::trajectory::{Report, Summary};
 use std::path::Path;
 
@@ -60,10 +60,17 @@ fn max_attitude_error(rows: &[(Sample, Estimate)]) -> f64 {
         .fold(0.0, f64::max)
 }
 
+/// The robot with the simulator's true IR geometry, as `calibrate-ir` finds it.
+fn calibrated(platform: Platform) -> Robot {
+    let mut robot = Robot::default_for(platform);
+    robot.geometry = SIM_GEOMETRY;
+    robot
+}
+
 /// A robot that never judges itself still: with noise-free gyros the bias is
 /// exactly zero, and averaging a balancing Segway's sway would only add one.
 fn never_still(platform: Platform) -> Robot {
-    let mut robot = Robot::default_for(platform);
+    let mut robot = calibrated(platform);
     robot.calibration.still_rate_deg_s = 0.0;
     robot
 }
@@ -171,7 +178,7 @@ fn scenario_summaries_at_fixed_seeds() {
     for (scenario, ccw) in [("carpet", true), ("grass", false)] {
         let log = log(scenario, ccw, Platform::Segway, 11, Noise::Realistic);
         for mode in modes {
-            let (_, r) = replay(&log, Robot::default_for(Platform::Segway), mode);
+            let (_, r) = replay(&log, calibrated(Platform::Segway), mode);
             out.push_str(&format!(
                 "{scenario:7} {:13} {}\n",
                 mode.name(),

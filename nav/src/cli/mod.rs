@@ -16,9 +16,11 @@ macro_rules! outln {
 }
 
 mod bench;
+mod calibrate_ir;
 mod check;
 mod conformance;
 mod eval;
+mod experiments;
 mod fmt;
 mod inputs;
 mod interchange;
@@ -163,6 +165,36 @@ enum Command {
         /// Stop at the first bad row instead of skipping it.
         #[arg(long)]
         strict: bool,
+        /// Terrain pitch for the position (default: the robot file's; Segway `ir`, rigid `platform`).
+        #[arg(long, value_parser = ["flat", "platform", "ir"])]
+        terrain: Option<String>,
+    },
+    /// Rerun the paper's Section 4 on simulated replicas, beside its figures.
+    Experiments {
+        /// Runs per experiment and direction.
+        #[arg(long, default_value_t = 5)]
+        runs: usize,
+        /// Seed of the first run (run i uses seed + i).
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// One JSON array of rows instead of the table.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Solve the IR sensor geometry (H_CR, H_S, R_D, F_D) from a pitch-in-place
+    /// log on flat ground (Section 3.2, least squares).
+    CalibrateIr {
+        /// The sensor log, with `ir_rear` and/or `ir_front`.
+        log: PathBuf,
+        /// Robot configuration (TOML); its geometry is the starting guess.
+        #[arg(long)]
+        robot: PathBuf,
+        /// Ruleset for the navigator's pitch (default: the robot's).
+        #[arg(long)]
+        rules: Option<PathBuf>,
+        /// Write the solved values into the robot file's [geometry], keeping its comments.
+        #[arg(long)]
+        write: bool,
     },
     /// Compare against fuzzylite: evaluate every X.fll under DIR on the inputs of
     /// X.fld and check every output to 1e-6 relative to max(1, |expected|).
@@ -269,6 +301,7 @@ pub fn run(cli: Cli) -> Result<u8, CliError> {
             output,
             summary,
             strict,
+            terrain,
         } => run::run(&run::Args {
             log,
             rules,
@@ -277,6 +310,19 @@ pub fn run(cli: Cli) -> Result<u8, CliError> {
             output,
             summary,
             strict,
+            terrain,
+        }),
+        Command::Experiments { runs, seed, json } => experiments::run(runs, seed, json),
+        Command::CalibrateIr {
+            log,
+            robot,
+            rules,
+            write,
+        } => calibrate_ir::run(&calibrate_ir::Args {
+            log,
+            robot,
+            rules,
+            write,
         }),
         Command::Import { file, output } => interchange::import(&file, output.as_deref()),
         Command::Export {

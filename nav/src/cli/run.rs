@@ -4,7 +4,7 @@ use super::CliError;
 use flexnav_engine::Scratch;
 use flexnav_nav::log::LogReader;
 use flexnav_nav::navigator::{Mode, Navigator};
-use flexnav_nav::robot::{Platform, Robot};
+use flexnav_nav::robot::{Platform, Robot, Terrain};
 use flexnav_nav::trajectory::{write_row, Summary, HEADER};
 use std::io::{BufWriter, Read, Write};
 use std::path::{Path, PathBuf};
@@ -17,15 +17,23 @@ pub struct Args {
     pub output: Option<PathBuf>,
     pub summary: String,
     pub strict: bool,
+    pub terrain: Option<String>,
 }
 
-const DEFAULT_RULES: &str = "rulesets/flexnav.fuzz";
+pub const DEFAULT_RULES: &str = "rulesets/flexnav.fuzz";
 
 pub fn run(args: &Args) -> Result<u8, CliError> {
-    let robot = match &args.robot {
+    let mut robot = match &args.robot {
         Some(p) => Robot::load(p).map_err(CliError::Usage)?,
         None => Robot::default_for(Platform::Segway),
     };
+    if let Some(t) = &args.terrain {
+        robot.terrain = Some(match t.as_str() {
+            "flat" => Terrain::Flat,
+            "platform" => Terrain::Platform,
+            _ => Terrain::Ir,
+        });
+    }
     let mode = Mode::parse(&args.mode)
         .ok_or_else(|| CliError::Usage(format!("error: unknown mode `{}`", args.mode)))?;
     let table = if mode == Mode::Flexnav {

@@ -15,6 +15,7 @@ mod still;
 pub use binding::{AccelInput, Binding};
 
 use crate::attitude::{self, Euler};
+use crate::ir::IrPitch;
 use crate::log::Sample;
 use crate::robot::{Robot, Terrain};
 use flexnav_engine::{Scratch, Table};
@@ -81,6 +82,8 @@ pub struct Estimate {
     pub theta_tau: f64,
     /// Encoder distance so far, m (absolute increments).
     pub distance: f64,
+    /// This sample's IR platform/terrain pitch estimates (Section 3).
+    pub ir: IrPitch,
 }
 
 /// What happened to the static calibration before the mission.
@@ -136,6 +139,8 @@ pub struct Navigator {
     inputs: [f64; 6],
     outputs: [f64; 2],
     start_t: Option<f64>,
+    /// β_IR as last chosen; `None` until an IR sensor first reads.
+    ir_beta: Option<f64>,
     /// Time and value of the last encoder reading.
     last_odo: Option<(f64, f64)>,
     /// ‖f‖ when still, m/s²: an accelerometer's own gravity (its scale error
@@ -196,6 +201,7 @@ impl Navigator {
             outputs: [0.0; 2],
             start_t: None,
             last_odo: None,
+            ir_beta: None,
             g_ref_m_s2: robot_g,
             f_norm_lp: None,
             bias_updates: 0,
@@ -259,6 +265,7 @@ impl Navigator {
         let before = self.est.attitude;
         self.integrate_attitude(s, w, acc, dt, tau_roll, tau_pitch);
         self.rule2(s, acc, still);
+        self.update_ir(s);
         self.integrate_position(odo_step.map(|(step, _)| step), before);
         self.est.t = s.t;
         self.prev = Some(*s);
@@ -484,6 +491,19 @@ impl Navigator {
         }
     }
 
+    /// β_R, β_F, β_RF of this sample and the chosen β_IR (held when neither
+    /// sensor is in range).
+    fn update_ir(&mut self, s: &Sample) {
+        if s.ir_rear.is_none() && s.ir_front.is_none() {
+            self.est.ir = IrPitch::default();
+            return;
+        }
+        self.est.ir = IrPitch::new(&self.robot.geometry, s.ir_rear, s.ir_front);
+        if let Some(b) = self.est.ir.choose(self.ir_beta.unwrap_or(0.0)) {
+            self.ir_beta = Some(b);
+        }
+    }
+
     /// Projects the encoder increment with the heading and terrain pitch at
     /// the middle of the sample interval.
     fn integrate_position(&mut self, odo_step: Option<f64>, before: Euler) {
@@ -491,9 +511,12 @@ impl Navigator {
             return;
         };
         let now = self.est.attitude;
+        let beta = self.ir_beta;
         let terrain = |a: Euler| match self.robot.terrain() {
             Terrain::Flat => 0.0,
             Terrain::Platform => a[1],
+            // Eq. 24 in our signs; flat until the IR sensors have read once.
+            Terrain::Ir => beta.map_or(0.0, |b| a[1] - b),
         };
         self.est.terrain_pitch = terrain(now);
         let yaw = before[2] + 0.5 * attitude::angle_difference(now[2], before[2]);

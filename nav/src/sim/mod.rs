@@ -9,10 +9,12 @@
 //! mid-sample heading and terrain pitch, as the navigator does, so a
 //! noise-free log replays onto its truth.
 
+mod ir;
 mod path;
 mod rng;
 mod sensors;
 
+pub use ir::SIM_GEOMETRY;
 pub use path::{Segment, Slope};
 pub use sensors::Noise;
 
@@ -51,22 +53,28 @@ struct Surface {
     bump_rad: f64,
     vibration_m_s2: f64,
     slip: f64,
+    /// What the surface takes off an IR range (the beam stops at the pile or
+    /// the grass tips, the wheels at the floor), m.
+    ir_offset_m: f64,
 }
 
 const CARPET: Surface = Surface {
     bump_rad: 0.0,
     vibration_m_s2: 0.01,
     slip: 0.0005,
+    ir_offset_m: 0.003,
 };
 const ASPHALT: Surface = Surface {
     bump_rad: 0.0015,
     vibration_m_s2: 0.03,
     slip: 0.001,
+    ir_offset_m: 0.0,
 };
 const GRASS: Surface = Surface {
     bump_rad: 0.01,
     vibration_m_s2: 0.08,
     slip: 0.01,
+    ir_offset_m: 0.03,
 };
 
 /// The scenario names.
@@ -193,7 +201,7 @@ fn scenario(name: &str, ccw: bool) -> Option<(Vec<Segment>, Surface)> {
 }
 
 /// Header of simulated logs.
-pub const HEADER: &str = "t,gyro_x,gyro_y,gyro_z,acc_x,acc_y,acc_z,odo_dist,true_x,true_y,true_z,true_roll,true_pitch,true_yaw,true_terrain_pitch";
+pub const HEADER: &str = "t,gyro_x,gyro_y,gyro_z,acc_x,acc_y,acc_z,odo_dist,ir_front,ir_rear,true_x,true_y,true_z,true_roll,true_pitch,true_yaw,true_terrain_pitch";
 
 /// Truth at one sample.
 #[derive(Debug, Clone, Copy, Default)]
@@ -257,7 +265,22 @@ pub fn simulate(spec: &Spec, out: &mut impl Write) -> Result<usize, String> {
             };
             let attitude = [bump[0], terrain_pitch + lean + m.rock, yaw0 + m.yaw];
             let truth = step_truth(&prev, t, distance, speed, m.accel, attitude, terrain_pitch);
-            let row = sensors.read(&mut rng, spec, &prev, &truth, lat, surface, dt);
+            let mut row = sensors.read(&mut rng, spec, &prev, &truth, lat, surface, dt);
+            let slopes = match seg {
+                Segment::Straight { slopes, .. } => slopes.as_slice(),
+                _ => &[],
+            };
+            let (rear, front) = ir::true_ranges(
+                &SIM_GEOMETRY,
+                slopes,
+                bump[1],
+                m.distance,
+                attitude[1],
+                surface.ir_offset_m,
+            );
+            let ideal = spec.noise == Noise::None;
+            row.ir_rear = sensors.ir[0].read(&mut rng, rear, dt, ideal);
+            row.ir_front = sensors.ir[1].read(&mut rng, front, dt, ideal);
             write_row(out, &row, &truth).map_err(io)?;
             prev = truth;
             k += 1;
@@ -301,12 +324,16 @@ struct Row {
     gyro: [f64; 3],
     acc: [f64; 3],
     odo: f64,
+    ir_rear: Option<f64>,
+    ir_front: Option<f64>,
 }
 
 struct Sensors {
     gyro: [Gyro; 3],
     acc: [Accelerometer; 3],
     encoder: Encoder,
+    /// Rear, front.
+    ir: [ir::IrSensor; 2],
 }
 
 impl Sensors {
@@ -323,6 +350,7 @@ impl Sensors {
                 Accelerometer::new(rng, 50.0),
             ],
             encoder: Encoder::new(rng, 0.0002, surface.slip),
+            ir: [ir::IrSensor::new(rng), ir::IrSensor::new(rng)],
         }
     }
 
@@ -357,6 +385,8 @@ impl Sensors {
                 gyro: w,
                 acc: f,
                 odo: truth.distance,
+                ir_rear: None,
+                ir_front: None,
             },
             Noise::Realistic => {
                 let moving = truth.speed.abs() > 1e-6;
@@ -380,6 +410,8 @@ impl Sensors {
                     gyro,
                     acc,
                     odo: self.encoder.read(rng, truth.distance),
+                    ir_rear: None,
+                    ir_front: None,
                 }
             }
         }
@@ -389,9 +421,16 @@ impl Sensors {
 fn write_row(out: &mut impl Write, r: &Row, t: &Truth) -> std::io::Result<()> {
     let [x, y, z] = t.position;
     let [roll, pitch, yaw] = t.attitude;
-    writeln!(
+    write!(
         out,
-        "{:.6},{},{},{},{},{},{},{},{x},{y},{z},{roll},{pitch},{yaw},{}",
-        t.t, r.gyro[0], r.gyro[1], r.gyro[2], r.acc[0], r.acc[1], r.acc[2], r.odo, t.terrain_pitch
-    )
+        "{:.6},{},{},{},{},{},{},{},",
+        t.t, r.gyro[0], r.gyro[1], r.gyro[2], r.acc[0], r.acc[1], r.acc[2], r.odo
+    )?;
+    for range in [r.ir_front, r.ir_rear] {
+        if let Some(v) = range {
+            write!(out, "{v}")?;
+        }
+        out.write_all(b",")?;
+    }
+    writeln!(out, "{x},{y},{z},{roll},{pitch},{yaw},{}", t.terrain_pitch)
 }

@@ -1,0 +1,206 @@
+//! Section 3.2: self-calibration of the IR geometry from a pitch-in-place
+//! run on flat ground, where the platform pitch θ seen by the navigator and
+//! the platform/terrain pitch β coincide.
+//!
+//! With β = θ, Eq. 18/20 and Eq. 23 are linear in the unknowns (our signs,
+//! see `ir.rs`):
+//!
+//! - rear (Eq. 25): H_CR (1 − cos θ) + H_S cos θ − R_D sin θ = R_IR cos θ
+//! - front:         H_CR (1 − cos θ) + H_S cos θ + F_D sin θ = F_IR cos θ
+//!
+//! Stacking every sample of both sensors gives one over-determined system
+//! A x = b in x = (H_CR, H_S, R_D, F_D) (Eq. 26-29), solved by least squares
+//! through the SVD (Eq. 30 for n ≫ 3). H_CR is seen only through 1 − cos θ,
+//! which is tiny for small pitch, so the excitation decides whether the
+//! problem is solvable; the standard errors say how well.
+
+use crate::robot::Geometry;
+use nalgebra::{DMatrix, DVector};
+
+/// One sample of a calibration run.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Observation {
+    /// Platform pitch from the navigator, rad.
+    pub pitch_rad: f64,
+    /// Rear range, m, if in span.
+    pub rear_m: Option<f64>,
+    /// Front range, m, if in span.
+    pub front_m: Option<f64>,
+}
+
+/// The solved geometry and how much to trust it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct IrCalibration {
+    /// The geometry: solved values, and the prior's where a sensor never read.
+    pub geometry: Geometry,
+    /// Standard errors of (H_CR, H_S, R_D, F_D), m; `None` where not solved.
+    pub std_error_m: [Option<f64>; 4],
+    /// Rows used from the rear and front sensors.
+    pub rows: [usize; 2],
+    /// RMS residual of the rear and front equations, m.
+    pub residual_rms_m: [Option<f64>; 2],
+    /// Ratio of the largest to the smallest singular value of A.
+    pub condition: f64,
+    /// Pitch span of the rows used, deg.
+    pub pitch_span_deg: f64,
+}
+
+/// Below this pitch span the run cannot separate H_CR from H_S.
+pub const MIN_PITCH_SPAN_DEG: f64 = 6.0;
+/// A standard error above this means the solution is noise, m.
+pub const MAX_STD_ERROR_M: f64 = 0.01;
+
+/// Solves the geometry, or says why the run cannot.
+pub fn solve(observations: &[Observation], prior: &Geometry) -> Result<IrCalibration, String> {
+    let rear: Vec<(f64, f64)> = pick(observations, |o| o.rear_m);
+    let front: Vec<(f64, f64)> = pick(observations, |o| o.front_m);
+    if rear.len() + front.len() < 10 {
+        return Err(format!(
+            "only {} IR readings in range: the log needs a pitch-in-place run with `ir_rear`/`ir_front`",
+            rear.len() + front.len()
+        ));
+    }
+    let span = pitch_span_deg(rear.iter().chain(&front));
+    if span < MIN_PITCH_SPAN_DEG {
+        return Err(format!(
+            "not enough pitch excitation: the platform pitched over {span:.1} deg, the calibration needs at least {MIN_PITCH_SPAN_DEG} deg (rock the robot back and forth in place)"
+        ));
+    }
+    // Columns: H_CR, H_S, then R_D and F_D where that sensor has rows.
+    let (has_r, has_f) = (!rear.is_empty(), !front.is_empty());
+    let cols = 2 + has_r as usize + has_f as usize;
+    let n = rear.len() + front.len();
+    let mut a = DMatrix::zeros(n, cols);
+    let mut b = DVector::zeros(n);
+    for (i, (theta, range, is_front)) in rows(&rear, &front).enumerate() {
+        let (s, c) = theta.sin_cos();
+        a[(i, 0)] = 1.0 - c;
+        a[(i, 1)] = c;
+        let col = if is_front { 2 + has_r as usize } else { 2 };
+        a[(i, col)] = if is_front { s } else { -s };
+        b[i] = range * c;
+    }
+    let svd = a.clone().svd(true, true);
+    let x = svd
+        .solve(&b, 1e-12)
+        .map_err(|e| format!("least squares failed: {e}"))?;
+    let sv = &svd.singular_values;
+    let condition = sv.max() / sv.min();
+    let residual = &b - &a * &x;
+    let dof = (n as f64 - cols as f64).max(1.0);
+    let sigma2 = residual.norm_squared() / dof;
+    let cov = (a.transpose() * &a)
+        .try_inverse()
+        .ok_or("the calibration equations are singular (no pitch variation?)")?;
+    let se = |k: usize| (sigma2 * cov[(k, k)]).sqrt();
+    let mut geometry = *prior;
+    geometry.H_CR = x[0];
+    geometry.H_S = x[1];
+    let mut std_error_m = [Some(se(0)), Some(se(1)), None, None];
+    if has_r {
+        geometry.R_D = x[2];
+        std_error_m[2] = Some(se(2));
+    }
+    if has_f {
+        let k = 2 + has_r as usize;
+        geometry.F_D = x[k];
+        std_error_m[3] = Some(se(k));
+    }
+    let rms = |from: usize, len: usize| {
+        (len > 0).then(|| (residual.rows(from, len).norm_squared() / len as f64).sqrt())
+    };
+    let worst = std_error_m.iter().flatten().fold(0.0f64, |m, &e| m.max(e));
+    if worst > MAX_STD_ERROR_M {
+        return Err(format!(
+            "the run does not determine the geometry: a standard error of {:.1} mm (condition {condition:.0}); rock the robot further or longer",
+            worst * 1e3
+        ));
+    }
+    Ok(IrCalibration {
+        geometry,
+        std_error_m,
+        rows: [rear.len(), front.len()],
+        residual_rms_m: [rms(0, rear.len()), rms(rear.len(), front.len())],
+        condition,
+        pitch_span_deg: span,
+    })
+}
+
+fn pick(obs: &[Observation], range: impl Fn(&Observation) -> Option<f64>) -> Vec<(f64, f64)> {
+    obs.iter()
+        .filter_map(|o| range(o).map(|r| (o.pitch_rad, r)))
+        .collect()
+}
+
+fn rows<'a>(
+    rear: &'a [(f64, f64)],
+    front: &'a [(f64, f64)],
+) -> impl Iterator<Item = (f64, f64, bool)> + 'a {
+    let r = rear.iter().map(|&(t, v)| (t, v, false));
+    r.chain(front.iter().map(|&(t, v)| (t, v, true)))
+}
+
+fn pitch_span_deg<'a>(rows: impl Iterator<Item = &'a (f64, f64)>) -> f64 {
+    let (lo, hi) = rows.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &(t, _)| {
+        (lo.min(t), hi.max(t))
+    });
+    (hi - lo).to_degrees()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::ir::ranges_on_flat;
+
+    const TRUE: Geometry = Geometry {
+        H_CR: 0.24,
+        H_S: 0.20,
+        R_D: 0.32,
+        F_D: 0.30,
+    };
+
+    fn run(amplitude_deg: f64) -> Vec<Observation> {
+        (0..2000)
+            .map(|k| {
+                let theta = amplitude_deg.to_radians() * (k as f64 * 0.01).sin();
+                let (r, f) = ranges_on_flat(&TRUE, theta);
+                Observation {
+                    pitch_rad: theta,
+                    rear_m: Some(r),
+                    front_m: Some(f),
+                }
+            })
+            .collect()
+    }
+
+    #[test]
+    fn exact_data_gives_the_exact_geometry() {
+        let c = solve(&run(8.0), &Geometry::default()).unwrap();
+        let g = c.geometry;
+        for (got, want) in [(g.H_CR, 0.24), (g.H_S, 0.20), (g.R_D, 0.32), (g.F_D, 0.30)] {
+            assert!((got - want).abs() < 1e-9, "{g:?}");
+        }
+        assert!(c.residual_rms_m[0].unwrap() < 1e-12);
+        assert_eq!(c.rows, [2000, 2000]);
+    }
+
+    #[test]
+    fn a_still_robot_is_refused_with_the_reason() {
+        let err = solve(&run(1.0), &Geometry::default()).unwrap_err();
+        assert!(err.contains("not enough pitch excitation"), "{err}");
+        let err = solve(&[], &Geometry::default()).unwrap_err();
+        assert!(err.contains("pitch-in-place"), "{err}");
+    }
+
+    #[test]
+    fn one_sensor_alone_keeps_the_other_distance() {
+        let obs: Vec<Observation> = run(8.0)
+            .into_iter()
+            .map(|o| Observation { front_m: None, ..o })
+            .collect();
+        let c = solve(&obs, &Geometry::default()).unwrap();
+        assert!((c.geometry.R_D - 0.32).abs() < 1e-9);
+        assert_eq!(c.geometry.F_D, Geometry::default().F_D);
+        assert_eq!(c.std_error_m[3], None);
+    }
+}

@@ -1,0 +1,123 @@
+//! `flexnav calibrate-ir`: solve the IR geometry from a pitch-in-place log.
+
+use super::CliError;
+use flexnav_engine::Scratch;
+use flexnav_nav::calibrate_ir::{solve, IrCalibration, Observation};
+use flexnav_nav::log::LogReader;
+use flexnav_nav::navigator::{Calibrated, Mode, Navigator};
+use flexnav_nav::robot::Robot;
+use std::path::{Path, PathBuf};
+
+pub struct Args {
+    pub log: PathBuf,
+    pub robot: PathBuf,
+    pub rules: Option<PathBuf>,
+    pub write: bool,
+}
+
+pub fn run(args: &Args) -> Result<u8, CliError> {
+    let robot = Robot::load(&args.robot).map_err(CliError::Usage)?;
+    let rules = args
+        .rules
+        .clone()
+        .or_else(|| robot.rules.clone())
+        .unwrap_or_else(|| PathBuf::from(super::run::DEFAULT_RULES));
+    let table = super::load(&rules)?;
+    let name = args.log.display().to_string();
+    let file = std::fs::File::open(&args.log)
+        .map_err(|e| CliError::Usage(format!("{name}: error: cannot read: {e}")))?;
+    let mut reader = LogReader::new(std::io::BufReader::new(file))
+        .map_err(|e| CliError::Invalid(format!("{name}:{e}")))?;
+    let prior = robot.geometry;
+    let mut nav = Navigator::new(robot, Mode::Flexnav, Some(table.signature()))
+        .map_err(|e| CliError::Invalid(format!("{}: error: {e}", rules.display())))?;
+    let mut scratch = Scratch::new(&table);
+    let mut observations = Vec::new();
+    while let Some(s) = reader.next_sample(false) {
+        let s = s.map_err(|e| CliError::Invalid(format!("{name}:{e}")))?;
+        let e = nav.step(&s, Some((&table, &mut scratch)));
+        // Only once the bias is known: before, the pitch is the raw start.
+        if matches!(nav.calibration(), Calibrated::Pending) {
+            continue;
+        }
+        if s.ir_rear.is_some() || s.ir_front.is_some() {
+            observations.push(Observation {
+                pitch_rad: e.attitude[1],
+                rear_m: s.ir_rear,
+                front_m: s.ir_front,
+            });
+        }
+    }
+    for r in &reader.rejections {
+        eprintln!("{name}:{r}: row skipped");
+    }
+    let c = solve(&observations, &prior)
+        .map_err(|e| CliError::Invalid(format!("{name}: error: {e}")))?;
+    out!("{}", report(&c, &prior));
+    if args.write {
+        write_back(&args.robot, &c)?;
+        eprintln!("wrote [geometry] to {}", args.robot.display());
+    }
+    Ok(0)
+}
+
+fn report(c: &IrCalibration, prior: &flexnav_nav::robot::Geometry) -> String {
+    let g = &c.geometry;
+    let mut out = format!(
+        "rows: rear {}, front {}; pitch span {:.1} deg; condition {:.0}\n",
+        c.rows[0], c.rows[1], c.pitch_span_deg, c.condition
+    );
+    let lines = [
+        ("H_CR", g.H_CR, prior.H_CR, c.std_error_m[0]),
+        ("H_S", g.H_S, prior.H_S, c.std_error_m[1]),
+        ("R_D", g.R_D, prior.R_D, c.std_error_m[2]),
+        ("F_D", g.F_D, prior.F_D, c.std_error_m[3]),
+    ];
+    for (key, value, was, se) in lines {
+        match se {
+            Some(se) => out.push_str(&format!(
+                "{key:5} = {value:.4} m  (+- {:.2} mm; was {was:.4})\n",
+                se * 1e3
+            )),
+            None => out.push_str(&format!(
+                "{key:5} = {value:.4} m  (not solved: that sensor never read)\n"
+            )),
+        }
+    }
+    for (side, rms) in ["rear", "front"].iter().zip(c.residual_rms_m) {
+        if let Some(rms) = rms {
+            out.push_str(&format!("residual {side}: {:.2} mm RMS\n", rms * 1e3));
+        }
+    }
+    out
+}
+
+/// Rewrites the `[geometry]` values in place, keeping every comment.
+fn write_back(path: &Path, c: &IrCalibration) -> Result<(), CliError> {
+    let io = |e: std::io::Error| CliError::Usage(format!("{}: error: {e}", path.display()));
+    let text = std::fs::read_to_string(path).map_err(io)?;
+    let mut doc: toml_edit::DocumentMut = text
+        .parse()
+        .map_err(|e| CliError::Invalid(format!("{}: error: {e}", path.display())))?;
+    if !doc.contains_table("geometry") {
+        doc["geometry"] = toml_edit::table();
+    }
+    let g = &c.geometry;
+    for (key, value) in [
+        ("H_CR", g.H_CR),
+        ("H_S", g.H_S),
+        ("R_D", g.R_D),
+        ("F_D", g.F_D),
+    ] {
+        let rounded = (value * 1e4).round() / 1e4;
+        let decor = doc["geometry"]
+            .get(key)
+            .and_then(|i| i.as_value())
+            .map(|v| v.decor().clone());
+        doc["geometry"][key] = toml_edit::value(rounded);
+        if let (Some(d), Some(v)) = (decor, doc["geometry"][key].as_value_mut()) {
+            *v.decor_mut() = d;
+        }
+    }
+    std::fs::write(path, doc.to_string()).map_err(io)
+}
