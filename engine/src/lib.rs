@@ -13,6 +13,7 @@ mod defuzz;
 mod eval;
 pub mod export;
 pub mod formula;
+pub mod live;
 pub mod model;
 pub mod ops;
 pub mod shape;

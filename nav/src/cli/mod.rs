@@ -168,6 +168,12 @@ enum Command {
         /// Terrain pitch for the position (default: the robot file's; Segway `ir`, rigid `platform`).
         #[arg(long, value_parser = ["flat", "platform", "ir"])]
         terrain: Option<String>,
+        /// Reload the ruleset whenever its file changes; a bad edit keeps the last good table.
+        #[arg(long)]
+        watch: bool,
+        /// Pace the log at its own timestamps (tuning at a desk on a recorded drive).
+        #[arg(long)]
+        realtime: bool,
     },
     /// Rerun the paper's Section 4 on simulated replicas, beside its figures.
     Experiments {
@@ -302,6 +308,8 @@ pub fn run(cli: Cli) -> Result<u8, CliError> {
             summary,
             strict,
             terrain,
+            watch,
+            realtime,
         } => run::run(&run::Args {
             log,
             rules,
@@ -311,6 +319,8 @@ pub fn run(cli: Cli) -> Result<u8, CliError> {
             summary,
             strict,
             terrain,
+            watch,
+            realtime,
         }),
         Command::Experiments { runs, seed, json } => experiments::run(runs, seed, json),
         Command::CalibrateIr {

@@ -1,13 +1,17 @@
-//! `flexnav run`: replay a sensor log through the navigator.
+//! `flexnav run`: replay a sensor log through the navigator; with `--watch`
+//! the ruleset is reloaded while it runs.
 
 use super::CliError;
-use flexnav_engine::Scratch;
-use flexnav_nav::log::LogReader;
-use flexnav_nav::navigator::{Mode, Navigator};
+use flexnav_engine::live::{self, LiveTable, Policy, Reload};
+use flexnav_engine::{Scratch, Table};
+use flexnav_nav::log::{LogReader, Sample};
+use flexnav_nav::navigator::{Binding, Mode, Navigator};
 use flexnav_nav::robot::{Platform, Robot, Terrain};
 use flexnav_nav::trajectory::{write_row, Summary, HEADER};
 use std::io::{BufWriter, Read, Write};
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
+use std::time::{Duration, Instant};
 
 pub struct Args {
     pub log: PathBuf,
@@ -18,11 +22,71 @@ pub struct Args {
     pub summary: String,
     pub strict: bool,
     pub terrain: Option<String>,
+    pub watch: bool,
+    pub realtime: bool,
 }
 
 pub const DEFAULT_RULES: &str = "rulesets/flexnav.fuzz";
 
+/// While watching, trajectory rows reach the reader at least this often.
+const FLUSH_EVERY: Duration = Duration::from_millis(100);
+
 pub fn run(args: &Args) -> Result<u8, CliError> {
+    let robot = robot(args)?;
+    let mode = Mode::parse(&args.mode)
+        .ok_or_else(|| CliError::Usage(format!("error: unknown mode `{}`", args.mode)))?;
+    if args.watch && mode != Mode::Flexnav {
+        return Err(CliError::Usage(
+            "error: --watch reloads the rules, which only --mode flexnav uses".into(),
+        ));
+    }
+    let rules_path = args
+        .rules
+        .clone()
+        .or_else(|| robot.rules.clone())
+        .unwrap_or_else(|| PathBuf::from(DEFAULT_RULES));
+    let loaded = if mode == Mode::Flexnav {
+        let l = flexnav_nav::rulefile::load(&rules_path)?;
+        eprint!("{}", l.warnings);
+        Some(l)
+    } else {
+        None
+    };
+    let nav = Navigator::new(robot, mode, loaded.as_ref().map(|l| l.table.signature()))
+        .map_err(|e| CliError::Invalid(format!("{}: error: {e}", rules_path.display())))?;
+    let name = if args.log.as_os_str() == "-" {
+        "<stdin>".to_string()
+    } else {
+        args.log.display().to_string()
+    };
+    let reader = open_log(&args.log, &name)?;
+    if nav.needs_encoders() && !reader.has_encoders() {
+        return Err(CliError::Invalid(format!(
+            "{name}: error: the ruleset reads `ae` (encoder acceleration) but the log has no `odo_dist`; use an IMU-only ruleset such as rulesets/flexnav-imu.fuzz"
+        )));
+    }
+    let has_encoders = reader.has_encoders();
+    let (live, _watch) = match loaded {
+        Some(l) => {
+            let live = Arc::new(LiveTable::new(l.table));
+            let watch = if args.watch {
+                Some(start_watch(
+                    &rules_path,
+                    l.source,
+                    live.clone(),
+                    has_encoders,
+                )?)
+            } else {
+                None
+            };
+            (Some(live), watch)
+        }
+        None => (None, None),
+    };
+    replay(args, &name, reader, nav, live.as_deref())
+}
+
+fn robot(args: &Args) -> Result<Robot, CliError> {
     let mut robot = match &args.robot {
         Some(p) => Robot::load(p).map_err(CliError::Usage)?,
         None => Robot::default_for(Platform::Segway),
@@ -34,53 +98,105 @@ pub fn run(args: &Args) -> Result<u8, CliError> {
             _ => Terrain::Ir,
         });
     }
-    let mode = Mode::parse(&args.mode)
-        .ok_or_else(|| CliError::Usage(format!("error: unknown mode `{}`", args.mode)))?;
-    let table = if mode == Mode::Flexnav {
-        let path = args
-            .rules
-            .clone()
-            .or_else(|| robot.rules.clone())
-            .unwrap_or_else(|| PathBuf::from(DEFAULT_RULES));
-        Some(super::load(&path)?)
+    Ok(robot)
+}
+
+fn open_log(path: &Path, name: &str) -> Result<LogReader<Box<dyn Read>>, CliError> {
+    let input: Box<dyn Read> = if path.as_os_str() == "-" {
+        Box::new(std::io::BufReader::new(std::io::stdin()))
     } else {
-        None
+        Box::new(std::io::BufReader::new(std::fs::File::open(path).map_err(
+            |e| CliError::Usage(format!("{name}: error: cannot read: {e}")),
+        )?))
     };
-    let mut nav = Navigator::new(robot, mode, table.as_ref().map(|t| t.signature()))
-        .map_err(|e| CliError::Invalid(format!("error: {e}")))?;
-    let name = if args.log.as_os_str() == "-" {
-        "<stdin>".to_string()
-    } else {
-        args.log.display().to_string()
+    LogReader::new(input).map_err(|e| CliError::Invalid(format!("{name}:{e}")))
+}
+
+/// Starts the watcher; every attempt prints one line (or the diagnostics) on stderr.
+fn start_watch(
+    path: &Path,
+    source: String,
+    live: Arc<LiveTable>,
+    has_encoders: bool,
+) -> Result<live::Watch, CliError> {
+    let shown = path.display().to_string();
+    let policy = Policy {
+        compile: Box::new(|p: &Path, text: String| {
+            flexnav_nav::rulefile::compile_text(p, text)
+                .map(|l| l.table)
+                .map_err(|e| e.to_string())
+        }),
+        accept: Box::new(move |sig| {
+            let b = Binding::new(sig)?;
+            match b.accel {
+                flexnav_nav::navigator::AccelInput::Encoder(_) if !has_encoders => {
+                    Err("the new ruleset reads `ae` but the log has no `odo_dist`".into())
+                }
+                _ => Ok(()),
+            }
+        }),
+        report: Box::new(move |r: &Reload| match r {
+            Reload::Reloaded {
+                generation,
+                compile_ms,
+            } => {
+                eprintln!(
+                    "reloaded {shown}: generation {generation} (compiled in {compile_ms:.1} ms)"
+                )
+            }
+            Reload::Rejected {
+                diagnostics,
+                keeping,
+            } => {
+                eprint!("{}", diagnostics.trim_end_matches('\n'));
+                eprintln!("\n{shown}: edit rejected, keeping generation {keeping}");
+            }
+        }),
     };
-    let input: Box<dyn Read> = if args.log.as_os_str() == "-" {
-        Box::new(std::io::stdin())
-    } else {
-        Box::new(
-            std::fs::File::open(&args.log)
-                .map_err(|e| CliError::Usage(format!("{name}: error: cannot read: {e}")))?,
-        )
-    };
-    let mut reader = LogReader::new(std::io::BufReader::new(input))
-        .map_err(|e| CliError::Invalid(format!("{name}:{e}")))?;
-    if nav.needs_encoders() && !reader.has_encoders() {
-        return Err(CliError::Invalid(format!(
-            "{name}: error: the ruleset reads `ae` (encoder acceleration) but the log has no `odo_dist`; use an IMU-only ruleset such as rulesets/flexnav-imu.fuzz"
-        )));
-    }
+    live::watch(path, source, live, policy).map_err(CliError::Usage)
+}
+
+/// The sample loop. Each sample reads the live table once, so it sees
+/// exactly one generation; a new generation gets a fresh scratch and the
+/// navigator's state carries on.
+fn replay(
+    args: &Args,
+    name: &str,
+    mut reader: LogReader<Box<dyn Read>>,
+    mut nav: Navigator,
+    live: Option<&LiveTable>,
+) -> Result<u8, CliError> {
     let mut out = open_output(args.output.as_deref())?;
     if let Some(o) = out.as_mut() {
         writeln!(o, "{HEADER}").map_err(write_err)?;
     }
-    let mut scratch = table.as_ref().map(Scratch::new);
+    let mut current = live.map(|l| l.load_full());
+    let mut scratch = current.as_ref().map(|g| Scratch::new(&g.table));
     let mut summary = Summary::default();
+    let mut pace = Pacer::new(args.realtime);
+    let mut last_flush = Instant::now();
     while let Some(sample) = reader.next_sample(args.strict) {
         let sample = sample.map_err(|e| CliError::Invalid(format!("{name}:{e}")))?;
-        let rules = table.as_ref().zip(scratch.as_mut());
-        let estimate = nav.step(&sample, rules);
+        pace.wait(&sample);
+        if let (Some(l), Some(cur)) = (live, current.as_mut()) {
+            let latest = l.load();
+            if latest.number != cur.number {
+                *cur = Arc::clone(&latest);
+                scratch = Some(Scratch::new(&cur.table));
+                // The live table only publishes signatures the policy accepted.
+                let _ = nav.rebind(cur.table.signature());
+            }
+        }
+        let generation = current.as_ref().map_or(1, |g| g.number);
+        let table: Option<&Table> = current.as_deref().map(|g| &g.table);
+        let estimate = nav.step(&sample, table.zip(scratch.as_mut()));
         summary.add(&sample, &estimate);
         if let Some(o) = out.as_mut() {
-            write_row(o, &estimate, 1).map_err(write_err)?;
+            write_row(o, &estimate, generation).map_err(write_err)?;
+            if (args.watch || args.realtime) && last_flush.elapsed() >= FLUSH_EVERY {
+                o.flush().map_err(write_err)?;
+                last_flush = Instant::now();
+            }
         }
     }
     if let Some(o) = out.as_mut() {
@@ -90,10 +206,15 @@ pub fn run(args: &Args) -> Result<u8, CliError> {
         eprintln!("{name}:{r}: row skipped");
     }
     summary.rows_rejected = reader.rejected;
+    summary.reloads = current.map_or(0, |g| g.number as usize - 1);
     summary.calibration = nav.calibration().to_string();
     summary.bias_updates = nav.bias_updates;
+    print_summary(&args.summary, &summary)
+}
+
+fn print_summary(format: &str, summary: &Summary) -> Result<u8, CliError> {
     let report = summary.report();
-    if args.summary == "json" {
+    if format == "json" {
         let json =
             serde_json::to_string(&report).map_err(|e| CliError::Usage(format!("error: {e}")))?;
         outln!("{json}");
@@ -101,6 +222,32 @@ pub fn run(args: &Args) -> Result<u8, CliError> {
         out!("{}", report.text());
     }
     Ok(0)
+}
+
+/// `--realtime`: holds each sample until its time has come, relative to the first.
+struct Pacer {
+    start: Option<(Instant, f64)>,
+    enabled: bool,
+}
+
+impl Pacer {
+    fn new(enabled: bool) -> Pacer {
+        Pacer {
+            start: None,
+            enabled,
+        }
+    }
+
+    fn wait(&mut self, s: &Sample) {
+        if !self.enabled {
+            return;
+        }
+        let (t0, log_t0) = *self.start.get_or_insert((Instant::now(), s.t));
+        let due = t0 + Duration::from_secs_f64((s.t - log_t0).max(0.0));
+        if let Some(ahead) = due.checked_duration_since(Instant::now()) {
+            std::thread::sleep(ahead);
+        }
+    }
 }
 
 fn write_err(e: std::io::Error) -> CliError {
