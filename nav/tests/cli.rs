@@ -426,3 +426,110 @@ fn simulate_refuses_an_unknown_scenario() {
         text(&out.stderr)
     );
 }
+
+/// Lines from a child's pipe, as they come.
+fn lines_of(pipe: impl std::io::Read + Send + 'static) -> std::sync::mpsc::Receiver<String> {
+    use std::io::BufRead;
+    let (tx, rx) = std::sync::mpsc::channel();
+    std::thread::spawn(move || {
+        for line in std::io::BufReader::new(pipe).lines() {
+            let Ok(line) = line else { break };
+            if tx.send(line).is_err() {
+                break;
+            }
+        }
+    });
+    rx
+}
+
+/// Waits (generously: a loaded CI machine is slow) for a line matching `want`.
+fn wait_for(rx: &std::sync::mpsc::Receiver<String>, want: impl Fn(&str) -> bool) -> String {
+    let deadline = std::time::Instant::now() + std::time::Duration::from_secs(30);
+    loop {
+        let left = deadline.saturating_duration_since(std::time::Instant::now());
+        match rx.recv_timeout(left) {
+            Ok(line) if want(&line) => return line,
+            Ok(_) => {}
+            Err(e) => panic!("no matching line before the timeout: {e}"),
+        }
+    }
+}
+
+#[test]
+fn run_watch_reloads_an_edited_ruleset_while_it_streams() {
+    use std::io::Write;
+    let dir = tempfile::tempdir().expect("tempdir");
+    let rules = dir.path().join("my.fuzz");
+    let original = std::fs::read_to_string(root().join("rulesets/flexnav.fuzz")).unwrap();
+    std::fs::write(&rules, &original).unwrap();
+    let log = simulated(&["--scenario", "carpet", "--seed", "3"]);
+    let mut child = Command::new(env!("CARGO_BIN_EXE_flexnav"))
+        .args(["run", "-", "--watch", "--realtime", "-o", "-", "--rules"])
+        .arg(&rules)
+        .current_dir(root())
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("spawn");
+    let mut stdin = child.stdin.take().unwrap();
+    std::thread::spawn(move || {
+        // Ends with an error once the child is killed: expected.
+        let _ = stdin.write_all(log.as_bytes());
+    });
+    let out = lines_of(child.stdout.take().unwrap());
+    let err = lines_of(child.stderr.take().unwrap());
+    wait_for(&out, |l| l.ends_with(",1") && !l.starts_with("t,"));
+    // Save as an editor does: a temporary file renamed over the original.
+    let tmp = dir.path().join(".my.fuzz.swp");
+    std::fs::write(
+        &tmp,
+        original.replace(
+            "SLOW = trapezoid(0, 0, 2, 5)",
+            "SLOW = trapezoid(0, 0, 2, 6)",
+        ),
+    )
+    .unwrap();
+    std::fs::rename(&tmp, &rules).unwrap();
+    let line = wait_for(&err, |l| l.starts_with("reloaded"));
+    assert!(
+        line.contains("my.fuzz: generation 2 (compiled in"),
+        "{line}"
+    );
+    wait_for(&out, |l| l.ends_with(",2"));
+    std::fs::write(
+        &rules,
+        original.replace("omega_t is not SLOW", "omega_t is not SLUW"),
+    )
+    .unwrap();
+    let kept = wait_for(&err, |l| l.contains("keeping generation"));
+    assert!(
+        kept.ends_with("edit rejected, keeping generation 2"),
+        "{kept}"
+    );
+    child.kill().expect("kill");
+    let _ = child.wait();
+}
+
+#[test]
+fn a_ruleset_whose_gain_range_is_not_a_gain_is_refused() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let rules = dir.path().join("wide.fuzz");
+    let shipped = std::fs::read_to_string(root().join("rulesets/flexnav.fuzz")).unwrap();
+    let wide = shipped.replace(
+        "output theta_tau \"pitch blending gain, 0 = gyro only\" [0, 0.02] 1",
+        "output theta_tau \"pitch blending gain, 0 = gyro only\" [0, 2] 1",
+    );
+    assert_ne!(shipped, wide, "the fixture must change the range");
+    std::fs::write(&rules, wide).unwrap();
+    let out = flexnav_stdin(
+        &["run", "-", "--rules", rules.to_str().unwrap()],
+        "t,gyro_x,gyro_y,gyro_z,acc_x,acc_y,odo_dist\n0,0,0,0,0,0,0\n",
+    );
+    assert_eq!(out.status.code(), Some(1));
+    let err = text(&out.stderr);
+    assert!(
+        err.contains("output `theta_tau` ranges over [0, 2]"),
+        "{err}"
+    );
+}

@@ -43,10 +43,18 @@ impl Binding {
                     0
                 }
                 Some(i) => {
-                    let found = sig.inputs[i].unit.as_deref().unwrap_or("");
+                    let port = &sig.inputs[i];
+                    let found = port.unit.as_deref().unwrap_or("");
                     if found != unit {
                         problems.push(format!(
                             "input `{name}` is in `{found}`, the navigator feeds `{unit}`"
+                        ));
+                    }
+                    // Every input is a magnitude: its range must start at zero.
+                    if port.min > 0.0 {
+                        problems.push(format!(
+                            "input `{name}` starts at {}, but the navigator feeds magnitudes from 0",
+                            port.min
                         ));
                     }
                     i
@@ -68,7 +76,16 @@ impl Binding {
             }
         };
         let mut output = |name: &str| match sig.output(name) {
-            Some(o) => o,
+            Some(o) => {
+                let port = &sig.outputs[o];
+                if port.min < 0.0 || port.max > 1.0 {
+                    problems.push(format!(
+                        "output `{name}` ranges over [{}, {}]; a blending gain lies in [0, 1]",
+                        port.min, port.max
+                    ));
+                }
+                o
+            }
             None => {
                 problems.push(format!("no output `{name}`"));
                 0
