@@ -8,22 +8,14 @@ use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use flexnav_engine::{Scratch, Table};
 use flexnav_nav::log::{LogReader, Sample};
 use flexnav_nav::navigator::{Mode, Navigator};
-use flexnav_nav::robot::{Platform, Robot, Site};
+use flexnav_nav::robot::{Platform, Robot};
 use flexnav_nav::sim::{simulate, Noise, Spec};
 use flexnav_nav::trajectory::write_row;
 use std::hint::black_box;
 use std::path::Path;
 
 fn mission_log() -> Vec<u8> {
-    let spec = Spec {
-        scenario: "asphalt".into(),
-        ccw: true,
-        platform: Platform::Segway,
-        seed: 1,
-        noise: Noise::Realistic,
-        latitude_deg: Site::default().latitude_deg,
-        gravity_m_s2: Site::default().gravity_m_s2,
-    };
+    let spec = Spec::new("asphalt", true, Platform::Segway, 1, Noise::Realistic);
     let mut log = Vec::new();
     simulate(&spec, &mut log).expect("simulate");
     log

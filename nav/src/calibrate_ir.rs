@@ -45,6 +45,16 @@ pub struct IrCalibration {
     pub pitch_span_deg: f64,
 }
 
+/// A sample's contribution: the navigator's pitch with whatever ranges it
+/// has, or `None` when neither IR sensor read.
+pub fn observation(s: &crate::log::Sample, e: &crate::navigator::Estimate) -> Option<Observation> {
+    (s.ir_rear.is_some() || s.ir_front.is_some()).then_some(Observation {
+        pitch_rad: e.attitude[1],
+        rear_m: s.ir_rear,
+        front_m: s.ir_front,
+    })
+}
+
 /// Below this pitch span the run cannot separate H_CR from H_S.
 pub const MIN_PITCH_SPAN_DEG: f64 = 6.0;
 /// A standard error above this means the solution is noise, m.

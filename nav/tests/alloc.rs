@@ -7,47 +7,17 @@
 use flexnav_engine::Scratch;
 use flexnav_nav::log::LogReader;
 use flexnav_nav::navigator::{Mode, Navigator};
-use flexnav_nav::robot::{Platform, Robot, Site};
+use flexnav_nav::robot::{Platform, Robot};
 use flexnav_nav::sim::{simulate, Noise, Spec};
-use std::alloc::{GlobalAlloc, Layout, System};
 use std::path::Path;
-use std::sync::atomic::{AtomicUsize, Ordering};
+#[path = "../../tests/support/counting_alloc.rs"]
+mod counting_alloc;
 
-struct Counting;
-
-static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
-        // SAFETY: forwarded unchanged to the system allocator.
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        // SAFETY: forwarded unchanged to the system allocator.
-        unsafe { System.dealloc(ptr, layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
-        // SAFETY: forwarded unchanged to the system allocator.
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
-
-#[global_allocator]
-static GLOBAL: Counting = Counting;
+use counting_alloc::allocations;
 
 #[test]
 fn reading_and_navigating_allocate_nothing_per_sample() {
-    let spec = Spec {
-        scenario: "grass".into(),
-        ccw: true,
-        platform: Platform::Segway,
-        seed: 8,
-        noise: Noise::Realistic,
-        latitude_deg: Site::default().latitude_deg,
-        gravity_m_s2: Site::default().gravity_m_s2,
-    };
+    let spec = Spec::new("grass", true, Platform::Segway, 8, Noise::Realistic);
     let mut log = Vec::new();
     simulate(&spec, &mut log).expect("simulate");
     let rules = Path::new(env!("CARGO_MANIFEST_DIR")).join("../rulesets/flexnav.fuzz");
@@ -61,13 +31,13 @@ fn reading_and_navigating_allocate_nothing_per_sample() {
         let mut before = 0;
         while let Some(s) = reader.next_sample(true) {
             if steps == 100 {
-                before = ALLOCATIONS.load(Ordering::SeqCst);
+                before = allocations();
             }
             let e = nav.step(&s.expect("valid"), Some((&table, &mut scratch)));
             assert!(e.position[0].is_finite());
             steps += 1;
         }
-        let after = ALLOCATIONS.load(Ordering::SeqCst);
+        let after = allocations();
         assert!(steps > 10_000, "{steps}");
         assert_eq!(
             after - before,

@@ -5,21 +5,13 @@ use flexnav_engine::{Scratch, Table};
 use flexnav_nav::attitude::angle_difference;
 use flexnav_nav::log::{LogReader, Sample};
 use flexnav_nav::navigator::{Estimate, Mode, Navigator};
-use flexnav_nav::robot::{Platform, Robot, Site};
+use flexnav_nav::robot::{Platform, Robot};
 use flexnav_nav::sim::{simulate, Noise, Spec, SIM_GEOMETRY};
 use flexnav_nav::trajectory::{Report, Summary};
 use std::path::Path;
 
 fn log(scenario: &str, ccw: bool, platform: Platform, seed: u64, noise: Noise) -> Vec<u8> {
-    let spec = Spec {
-        scenario: scenario.to_string(),
-        ccw,
-        platform,
-        seed,
-        noise,
-        latitude_deg: Site::default().latitude_deg,
-        gravity_m_s2: Site::default().gravity_m_s2,
-    };
+    let spec = Spec::new(scenario, ccw, platform, seed, noise);
     let mut out = Vec::new();
     simulate(&spec, &mut out).expect("simulate");
     out

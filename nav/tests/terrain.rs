@@ -3,12 +3,12 @@
 //! table is pinned at a fixed seed.
 
 use flexnav_engine::Table;
-use flexnav_nav::calibrate_ir::{solve, Observation};
+use flexnav_nav::calibrate_ir::{observation, solve, Observation};
 use flexnav_nav::experiments::{self, Config, Figures};
 use flexnav_nav::navigator::Mode;
-use flexnav_nav::replay::{read_all, replay};
-use flexnav_nav::robot::{Geometry, Platform, Robot, Site};
-use flexnav_nav::sim::{simulate, Noise, Spec, SIM_GEOMETRY};
+use flexnav_nav::replay::replay;
+use flexnav_nav::robot::{Geometry, Platform, Robot};
+use flexnav_nav::sim::{Noise, Spec, SIM_GEOMETRY};
 use std::path::Path;
 
 fn table() -> Table {
@@ -17,28 +17,12 @@ fn table() -> Table {
 }
 
 fn observations(scenario: &str, seed: u64, table: &Table) -> Vec<Observation> {
-    let spec = Spec {
-        scenario: scenario.into(),
-        ccw: false,
-        platform: Platform::Segway,
-        seed,
-        noise: Noise::Realistic,
-        latitude_deg: Site::default().latitude_deg,
-        gravity_m_s2: Site::default().gravity_m_s2,
-    };
-    let mut log = Vec::new();
-    simulate(&spec, &mut log).expect("simulate");
-    let samples = read_all(&log).expect("valid log");
+    let spec = Spec::new(scenario, false, Platform::Segway, seed, Noise::Realistic);
+    let samples = flexnav_nav::sim::samples(&spec).expect("simulate");
     let robot = Robot::default_for(Platform::Segway);
     let mut obs = Vec::new();
     replay(&samples, robot, Mode::Flexnav, Some(table), |s, e| {
-        if s.ir_rear.is_some() || s.ir_front.is_some() {
-            obs.push(Observation {
-                pitch_rad: e.attitude[1],
-                rear_m: s.ir_rear,
-                front_m: s.ir_front,
-            });
-        }
+        obs.extend(observation(s, e))
     })
     .expect("replay");
     obs
@@ -102,18 +86,8 @@ fn the_experiments_table_at_a_fixed_seed() {
 #[test]
 fn the_ir_terrain_pitch_removes_the_ramp_shortfall() {
     // Noise-free sensors and the true geometry: what is left is the method.
-    let spec = Spec {
-        scenario: "ramp-laps".into(),
-        ccw: true,
-        platform: Platform::Segway,
-        seed: 1,
-        noise: Noise::None,
-        latitude_deg: Site::default().latitude_deg,
-        gravity_m_s2: Site::default().gravity_m_s2,
-    };
-    let mut log = Vec::new();
-    simulate(&spec, &mut log).expect("simulate");
-    let samples = read_all(&log).expect("valid");
+    let spec = Spec::new("ramp-laps", true, Platform::Segway, 1, Noise::None);
+    let samples = flexnav_nav::sim::samples(&spec).expect("simulate");
     let mut robot = Robot::default_for(Platform::Segway);
     robot.geometry = SIM_GEOMETRY;
     let table = table();

@@ -2,16 +2,25 @@
 
 use super::CliError;
 use flexnav_engine::Scratch;
-use flexnav_nav::calibrate_ir::{solve, IrCalibration, Observation};
+use flexnav_nav::calibrate_ir::{observation, solve, IrCalibration};
 use flexnav_nav::log::LogReader;
 use flexnav_nav::navigator::{Calibrated, Mode, Navigator};
 use flexnav_nav::robot::Robot;
 use std::path::{Path, PathBuf};
 
+/// `flexnav calibrate-ir`.
+#[derive(Debug, clap::Args)]
 pub struct Args {
+    /// The sensor log, with `ir_rear` and/or `ir_front`.
     pub log: PathBuf,
+    /// Robot configuration (TOML); its geometry is the starting guess.
+    #[arg(long)]
     pub robot: PathBuf,
+    /// Ruleset for the navigator's pitch (default: the robot's).
+    #[arg(long)]
     pub rules: Option<PathBuf>,
+    /// Write the solved values into the robot file's [geometry], keeping its comments.
+    #[arg(long)]
     pub write: bool,
 }
 
@@ -40,13 +49,7 @@ pub fn run(args: &Args) -> Result<u8, CliError> {
         if matches!(nav.calibration(), Calibrated::Pending) {
             continue;
         }
-        if s.ir_rear.is_some() || s.ir_front.is_some() {
-            observations.push(Observation {
-                pitch_rad: e.attitude[1],
-                rear_m: s.ir_rear,
-                front_m: s.ir_front,
-            });
-        }
+        observations.extend(observation(&s, &e));
     }
     for r in &reader.rejections {
         eprintln!("{name}:{r}: row skipped");

@@ -144,37 +144,7 @@ enum Command {
         output: Option<PathBuf>,
     },
     /// Replay a sensor log (file or `-` for stdin) through the navigator.
-    Run {
-        /// The sensor log.
-        log: PathBuf,
-        /// Ruleset (default: the robot's, else rulesets/flexnav.fuzz).
-        #[arg(long)]
-        rules: Option<PathBuf>,
-        /// Robot configuration (TOML).
-        #[arg(long)]
-        robot: Option<PathBuf>,
-        /// Estimator.
-        #[arg(long, default_value = "flexnav", value_parser = ["flexnav", "flat2d", "gyro3d", "accel", "complementary", "wheel"])]
-        mode: String,
-        /// Trajectory CSV (`-` for stdout).
-        #[arg(short, long, value_name = "TRAJ.csv")]
-        output: Option<PathBuf>,
-        /// Summary format.
-        #[arg(long, default_value = "text", value_parser = ["text", "json"])]
-        summary: String,
-        /// Stop at the first bad row instead of skipping it.
-        #[arg(long)]
-        strict: bool,
-        /// Terrain pitch for the position (default: the robot file's; Segway `ir`, rigid `platform`).
-        #[arg(long, value_parser = ["flat", "platform", "ir"])]
-        terrain: Option<String>,
-        /// Reload the ruleset whenever its file changes; a bad edit keeps the last good table.
-        #[arg(long)]
-        watch: bool,
-        /// Pace the log at its own timestamps (tuning at a desk on a recorded drive).
-        #[arg(long)]
-        realtime: bool,
-    },
+    Run(run::Args),
     /// Rerun the paper's Section 4 on simulated replicas, beside its figures.
     Experiments {
         /// Runs per experiment and direction.
@@ -189,19 +159,7 @@ enum Command {
     },
     /// Solve the IR sensor geometry (H_CR, H_S, R_D, F_D) from a pitch-in-place
     /// log on flat ground (Section 3.2, least squares).
-    CalibrateIr {
-        /// The sensor log, with `ir_rear` and/or `ir_front`.
-        log: PathBuf,
-        /// Robot configuration (TOML); its geometry is the starting guess.
-        #[arg(long)]
-        robot: PathBuf,
-        /// Ruleset for the navigator's pitch (default: the robot's).
-        #[arg(long)]
-        rules: Option<PathBuf>,
-        /// Write the solved values into the robot file's [geometry], keeping its comments.
-        #[arg(long)]
-        write: bool,
-    },
+    CalibrateIr(calibrate_ir::Args),
     /// Compare against fuzzylite: evaluate every X.fll under DIR on the inputs of
     /// X.fld and check every output to 1e-6 relative to max(1, |expected|).
     Conformance {
@@ -299,41 +257,9 @@ pub fn run(cli: Cli) -> Result<u8, CliError> {
             ideal,
             output.as_deref(),
         ),
-        Command::Run {
-            log,
-            rules,
-            robot,
-            mode,
-            output,
-            summary,
-            strict,
-            terrain,
-            watch,
-            realtime,
-        } => run::run(&run::Args {
-            log,
-            rules,
-            robot,
-            mode,
-            output,
-            summary,
-            strict,
-            terrain,
-            watch,
-            realtime,
-        }),
+        Command::Run(args) => run::run(&args),
         Command::Experiments { runs, seed, json } => experiments::run(runs, seed, json),
-        Command::CalibrateIr {
-            log,
-            robot,
-            rules,
-            write,
-        } => calibrate_ir::run(&calibrate_ir::Args {
-            log,
-            robot,
-            rules,
-            write,
-        }),
+        Command::CalibrateIr(args) => calibrate_ir::run(&args),
         Command::Import { file, output } => interchange::import(&file, output.as_deref()),
         Command::Export {
             file,

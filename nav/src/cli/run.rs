@@ -13,16 +13,37 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 
+/// `flexnav run`.
+#[derive(Debug, clap::Args)]
 pub struct Args {
+    /// The sensor log.
     pub log: PathBuf,
+    /// Ruleset (default: the robot's, else rulesets/flexnav.fuzz).
+    #[arg(long)]
     pub rules: Option<PathBuf>,
+    /// Robot configuration (TOML).
+    #[arg(long)]
     pub robot: Option<PathBuf>,
+    /// Estimator.
+    #[arg(long, default_value = "flexnav", value_parser = ["flexnav", "flat2d", "gyro3d", "accel", "complementary", "wheel"])]
     pub mode: String,
+    /// Trajectory CSV (`-` for stdout).
+    #[arg(short, long, value_name = "TRAJ.csv")]
     pub output: Option<PathBuf>,
+    /// Summary format.
+    #[arg(long, default_value = "text", value_parser = ["text", "json"])]
     pub summary: String,
+    /// Stop at the first bad row instead of skipping it.
+    #[arg(long)]
     pub strict: bool,
+    /// Terrain pitch for the position (default: the robot file's; Segway `ir`, rigid `platform`).
+    #[arg(long, value_parser = ["flat", "platform", "ir"])]
     pub terrain: Option<String>,
+    /// Reload the ruleset whenever its file changes; a bad edit keeps the last good table.
+    #[arg(long)]
     pub watch: bool,
+    /// Pace the log at its own timestamps (tuning at a desk on a recorded drive).
+    #[arg(long)]
     pub realtime: bool,
 }
 

@@ -1,7 +1,7 @@
 //! `flexnav simulate`: a seeded sensor log with ground truth.
 
 use super::CliError;
-use flexnav_nav::robot::{Platform, Site};
+use flexnav_nav::robot::Platform;
 use flexnav_nav::sim::{simulate, Noise, Spec};
 use std::io::Write;
 use std::path::Path;
@@ -14,19 +14,17 @@ pub fn run(
     ideal: bool,
     output: Option<&Path>,
 ) -> Result<u8, CliError> {
-    let spec = Spec {
-        scenario: scenario.to_string(),
-        ccw: direction == "ccw",
-        platform: if platform == "rigid" {
+    let spec = Spec::new(
+        scenario,
+        direction == "ccw",
+        if platform == "rigid" {
             Platform::Rigid
         } else {
             Platform::Segway
         },
         seed,
-        noise: if ideal { Noise::None } else { Noise::Realistic },
-        latitude_deg: Site::default().latitude_deg,
-        gravity_m_s2: Site::default().gravity_m_s2,
-    };
+        if ideal { Noise::None } else { Noise::Realistic },
+    );
     let result = match output {
         Some(p) => {
             let file = std::fs::File::create(p).map_err(|e| {

@@ -12,12 +12,12 @@ mod table;
 
 pub use table::render;
 
-use crate::calibrate_ir::{self, Observation};
+use crate::calibrate_ir;
 use crate::log::Sample;
 use crate::navigator::{Mode, Navigator};
-use crate::replay::{read_all, replay};
-use crate::robot::{Platform, Robot, Site, Terrain};
-use crate::sim::{simulate, Noise, Spec};
+use crate::replay::replay;
+use crate::robot::{Platform, Robot, Terrain};
+use crate::sim::{Noise, Spec};
 use flexnav_engine::Table;
 use serde::Serialize;
 
@@ -142,18 +142,8 @@ pub fn run(c: &Config, table: &Table, mut progress: impl FnMut(&str)) -> Result<
 }
 
 fn simulated(scenario: &str, ccw: bool, seed: u64) -> Result<Vec<Sample>, String> {
-    let spec = Spec {
-        scenario: scenario.to_string(),
-        ccw,
-        platform: Platform::Segway,
-        seed,
-        noise: Noise::Realistic,
-        latitude_deg: Site::default().latitude_deg,
-        gravity_m_s2: Site::default().gravity_m_s2,
-    };
-    let mut log = Vec::new();
-    simulate(&spec, &mut log)?;
-    read_all(&log).map_err(|e| format!("simulated log: {e}"))
+    let spec = Spec::new(scenario, ccw, Platform::Segway, seed, Noise::Realistic);
+    crate::sim::samples(&spec)
 }
 
 /// The Segway with its IR geometry solved from a pitch-in-place run.
@@ -166,15 +156,7 @@ fn calibrated_robot(seed: u64, table: &Table) -> Result<Robot, String> {
         robot.clone(),
         Mode::Flexnav,
         Some(table),
-        |s, e| {
-            if s.ir_rear.is_some() || s.ir_front.is_some() {
-                obs.push(Observation {
-                    pitch_rad: e.attitude[1],
-                    rear_m: s.ir_rear,
-                    front_m: s.ir_front,
-                });
-            }
-        },
+        |s, e| obs.extend(calibrate_ir::observation(s, e)),
     )?;
     robot.geometry = calibrate_ir::solve(&obs, &robot.geometry)?.geometry;
     Ok(robot)

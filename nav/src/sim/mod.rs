@@ -47,6 +47,29 @@ pub struct Spec {
     pub gravity_m_s2: f64,
 }
 
+impl Spec {
+    /// A run at the default site (`Site::default()`'s latitude and gravity).
+    pub fn new(scenario: &str, ccw: bool, platform: Platform, seed: u64, noise: Noise) -> Spec {
+        let site = crate::robot::Site::default();
+        Spec {
+            scenario: scenario.to_string(),
+            ccw,
+            platform,
+            seed,
+            noise,
+            latitude_deg: site.latitude_deg,
+            gravity_m_s2: site.gravity_m_s2,
+        }
+    }
+}
+
+/// A simulated run read back as samples, for replaying in memory.
+pub fn samples(spec: &Spec) -> Result<Vec<crate::log::Sample>, String> {
+    let mut log = Vec::new();
+    simulate(spec, &mut log)?;
+    crate::replay::read_all(&log).map_err(|e| format!("simulated log: {e}"))
+}
+
 /// Terrain roughness and wheel slip of a surface.
 #[derive(Debug, Clone, Copy)]
 struct Surface {
