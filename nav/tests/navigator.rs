@@ -180,3 +180,32 @@ fn scenario_summaries_at_fixed_seeds() {
     }
     insta::assert_snapshot!(out);
 }
+
+#[test]
+fn a_noisy_accelerometer_with_a_scale_error_still_calibrates_at_rest() {
+    // |f| reads 9.87 m/s^2 (not g) with 0.07 m/s^2 of noise and an outlier
+    // in the first samples: the BROAD IMU at rest. Stillness is a steady |f|, not |f| = g.
+    let mut text = String::from("t,gyro_x,gyro_y,gyro_z,acc_x,acc_y,acc_z\n");
+    for k in 0..2000 {
+        let noise = if k <= 1 {
+            0.25
+        } else {
+            0.07 * (k as f64 * 12.9898).sin()
+        };
+        let t = k as f64 * 0.0035;
+        text.push_str(&format!(
+            "{t},0.001,-0.002,0.0015,0.08,0.11,{}\n",
+            9.87 + noise
+        ));
+    }
+    let samples = flexnav_nav::replay::read_all(text.as_bytes()).expect("valid");
+    let mut robot = Robot::default_for(Platform::Rigid);
+    robot.calibration.still_accel_m_s2 = 0.06; // as robots/rigid-4wd.toml
+    let report = flexnav_nav::replay::replay(&samples, robot, Mode::Gyro3d, None, |_, _| {})
+        .expect("replay");
+    assert!(
+        report.calibration.starts_with("static, over 5.00 s"),
+        "{}",
+        report.calibration
+    );
+}

@@ -48,9 +48,8 @@ pub struct Args {
 }
 
 pub const DEFAULT_RULES: &str = "rulesets/flexnav.fuzz";
-
-/// While watching, trajectory rows reach the reader at least this often.
-const FLUSH_EVERY: Duration = Duration::from_millis(100);
+/// The default for logs without encoders (its acceleration input is `af`).
+pub const DEFAULT_IMU_RULES: &str = "rulesets/flexnav-imu.fuzz";
 
 pub fn run(args: &Args) -> Result<u8, CliError> {
     let robot = robot(args)?;
@@ -61,11 +60,21 @@ pub fn run(args: &Args) -> Result<u8, CliError> {
             "error: --watch reloads the rules, which only --mode flexnav uses".into(),
         ));
     }
-    let rules_path = args
-        .rules
-        .clone()
-        .or_else(|| robot.rules.clone())
-        .unwrap_or_else(|| PathBuf::from(DEFAULT_RULES));
+    let name = if args.log.as_os_str() == "-" {
+        "<stdin>".to_string()
+    } else {
+        args.log.display().to_string()
+    };
+    let reader = open_log(&args.log, &name)?;
+    let has_encoders = reader.has_encoders();
+    let rules_path = args.rules.clone().or_else(|| robot.rules.clone()).unwrap_or_else(|| {
+        if has_encoders || mode != Mode::Flexnav {
+            PathBuf::from(DEFAULT_RULES)
+        } else {
+            eprintln!("{name}: note: no `odo_dist` column, so the IMU-only ruleset {DEFAULT_IMU_RULES}");
+            PathBuf::from(DEFAULT_IMU_RULES)
+        }
+    });
     let loaded = if mode == Mode::Flexnav {
         let l = flexnav_nav::rulefile::load(&rules_path)?;
         eprint!("{}", l.warnings);
@@ -75,18 +84,11 @@ pub fn run(args: &Args) -> Result<u8, CliError> {
     };
     let nav = Navigator::new(robot, mode, loaded.as_ref().map(|l| l.table.signature()))
         .map_err(|e| CliError::Invalid(format!("{}: error: {e}", rules_path.display())))?;
-    let name = if args.log.as_os_str() == "-" {
-        "<stdin>".to_string()
-    } else {
-        args.log.display().to_string()
-    };
-    let reader = open_log(&args.log, &name)?;
     if nav.needs_encoders() && !reader.has_encoders() {
         return Err(CliError::Invalid(format!(
             "{name}: error: the ruleset reads `ae` (encoder acceleration) but the log has no `odo_dist`; use an IMU-only ruleset such as rulesets/flexnav-imu.fuzz"
         )));
     }
-    let has_encoders = reader.has_encoders();
     let (live, _watch) = match loaded {
         Some(l) => {
             let live = Arc::new(LiveTable::new(l.table));
@@ -195,7 +197,6 @@ fn replay(
     let mut scratch = current.as_ref().map(|g| Scratch::new(&g.table));
     let mut summary = Summary::default();
     let mut pace = Pacer::new(args.realtime);
-    let mut last_flush = Instant::now();
     while let Some(sample) = reader.next_sample(args.strict) {
         let sample = sample.map_err(|e| CliError::Invalid(format!("{name}:{e}")))?;
         pace.wait(&sample);
@@ -214,9 +215,11 @@ fn replay(
         summary.add(&sample, &estimate);
         if let Some(o) = out.as_mut() {
             write_row(o, &estimate, generation).map_err(write_err)?;
-            if (args.watch || args.realtime) && last_flush.elapsed() >= FLUSH_EVERY {
+            // Live use: a row is flushed as soon as it exists (a robot's
+            // stream may pause for any length of time after it). At 100 Hz
+            // that is 100 small writes a second.
+            if args.watch || args.realtime {
                 o.flush().map_err(write_err)?;
-                last_flush = Instant::now();
             }
         }
     }

@@ -149,6 +149,8 @@ pub struct Navigator {
     /// ‖f‖ low-passed fast and slow (`F_NORM_FAST_S`, `F_NORM_SLOW_S`):
     /// stillness is a steady ‖f‖, i.e. the two agree.
     f_norm_lp: Option<(f64, f64)>,
+    /// Samples the low-passes have seen.
+    f_norm_count: f64,
     /// How many times Rule 2 re-estimated the bias.
     pub bias_updates: usize,
 }
@@ -204,6 +206,7 @@ impl Navigator {
             ir_beta: None,
             g_ref_m_s2: robot_g,
             f_norm_lp: None,
+            f_norm_count: 0.0,
             bias_updates: 0,
         })
     }
@@ -301,11 +304,16 @@ impl Navigator {
         }
     }
 
+    /// Both low-passes start as the running mean (gain 1/n) until their own
+    /// gain takes over, so one noisy first sample cannot hold the slow one
+    /// away from the fast one and make a still start look like motion.
     fn f_norm_filtered(&mut self, f_norm: Option<f64>, dt: f64) -> Option<(f64, f64)> {
         let f = f_norm?;
+        self.f_norm_count += 1.0;
+        let warm = 1.0 / self.f_norm_count;
         let (fast, slow) = self.f_norm_lp.get_or_insert((f, f));
-        *fast += (dt / F_NORM_FAST_S).min(1.0) * (f - *fast);
-        *slow += (dt / F_NORM_SLOW_S).min(1.0) * (f - *slow);
+        *fast += (dt / F_NORM_FAST_S).max(warm).min(1.0) * (f - *fast);
+        *slow += (dt / F_NORM_SLOW_S).max(warm).min(1.0) * (f - *slow);
         Some((*fast, *slow))
     }
 
