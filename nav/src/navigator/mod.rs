@@ -17,7 +17,7 @@ pub use binding::{AccelInput, Binding};
 use crate::attitude::{self, Euler};
 use crate::ir::IrPitch;
 use crate::log::Sample;
-use crate::robot::{Robot, Terrain};
+use crate::robot::{Platform, Robot, Terrain};
 use flexnav_engine::{Scratch, Table};
 use still::{is_still, StillRun};
 
@@ -355,7 +355,10 @@ impl Navigator {
         }
         let earth =
             attitude::earth_rate_body(self.est.attitude, self.robot.site.latitude_deg.to_radians());
-        let mean = run.mean_gyro();
+        let mean = match self.robot.platform {
+            Platform::Segway => run.swaying_bias(),
+            Platform::Rigid => run.mean_gyro(),
+        };
         self.bias = [mean[0] - earth[0], mean[1] - earth[1], mean[2] - earth[2]];
     }
 
