@@ -126,7 +126,13 @@ pub fn inclination_error(estimate: Euler, truth: Euler) -> f64 {
 
 /// `a - b` wrapped into (-π, π].
 pub fn angle_difference(a: f64, b: f64) -> f64 {
-    let d = (a - b).rem_euclid(std::f64::consts::TAU);
+    use std::f64::consts::PI;
+    let d = a - b;
+    // The common case, every sample: already in range, no division.
+    if d > -PI && d <= PI {
+        return d;
+    }
+    let d = d.rem_euclid(std::f64::consts::TAU);
     if d > std::f64::consts::PI {
         d - std::f64::consts::TAU
     } else {
@@ -139,6 +145,49 @@ mod tests {
     use super::*;
 
     const ATT: Euler = [0.1, -0.2, 0.7];
+
+    #[test]
+    fn eq1_by_hand() {
+        // φ = 30°, θ = 45°, ω = (0.1, 0.2, 0.3) rad/s, row by row of C_b^ε:
+        // θ̇ = cos φ ωx + sin φ ωz = 0.0866025 + 0.15 = 0.2366025
+        // φ̇ = tan θ sin φ ωx + ωy − tan θ cos φ ωz = 0.05 + 0.2 − 0.2598076 = −0.0098076
+        // ψ̇ = (−sin φ ωx + cos φ ωz) / cos θ = 0.2098076 / 0.7071068 = 0.2967128
+        let [roll_rate, pitch_rate, yaw_rate] = euler_rates(
+            [30f64.to_radians(), 45f64.to_radians(), 1.0],
+            [0.1, 0.2, 0.3],
+        );
+        assert!((pitch_rate - 0.236_602_5).abs() < 1e-7, "{pitch_rate}");
+        assert!((roll_rate + 0.009_807_6).abs() < 1e-7, "{roll_rate}");
+        assert!((yaw_rate - 0.296_712_8).abs() < 1e-7, "{yaw_rate}");
+    }
+
+    #[test]
+    fn eq3_is_eq1_on_level_ground() {
+        let rates = euler_rates([0.0, 0.0, 2.0], [0.1, 0.2, 0.3]);
+        assert_eq!(rates, [0.2, 0.1, 0.3]);
+    }
+
+    #[test]
+    fn eq16_17_by_hand() {
+        // f_y = 1.0, g = 9.81: θ_a = asin(0.1019368) = 0.1021142 rad;
+        // f_x = -0.5 with θ[k-1] = 0.1: φ_a = asin(0.5 / (9.81 cos 0.1))
+        //     = asin(0.0512243) = 0.0512467 rad.
+        let (roll, pitch) = accel_tilt(-0.5, 1.0, 9.81, 0.1);
+        assert!((pitch - 0.102_114_2).abs() < 1e-7, "{pitch}");
+        assert!((roll - 0.051_246_7).abs() < 1e-7, "{roll}");
+        // A jolt beyond 1 g saturates instead of giving NaN.
+        assert_eq!(
+            accel_tilt(0.0, 20.0, 9.81, 0.0).1,
+            std::f64::consts::FRAC_PI_2
+        );
+    }
+
+    #[test]
+    fn eq12_13_by_hand() {
+        // θ = θ_g + (θ_a − θ_g) θ_τ = 0.10 + (0.20 − 0.10) · 0.25 = 0.125
+        assert!((blend(0.10, 0.20, 0.25) - 0.125).abs() < 1e-15);
+        assert_eq!(blend(0.10, 0.20, 0.0), 0.10);
+    }
 
     #[test]
     fn nav_to_body_is_the_transposed_rotation() {

@@ -32,29 +32,29 @@ pub fn plane_height(g: &Geometry, beta: f64) -> f64 {
     g.H_CR * (1.0 - beta.cos()) + g.H_S * beta.cos()
 }
 
-/// Solves `r cos β + d sin β = h` for the root near zero.
-fn solve(r: f64, d: f64, h: f64) -> Option<f64> {
-    let norm = r.hypot(d);
-    let c = h / norm;
-    (c.abs() <= 1.0).then(|| d.atan2(r) - c.acos())
+/// Solves `r cos β + d sin β = H(β)` for the root near zero. Eq. 23 is
+/// H(β) = H_CR − (H_CR − H_S) cos β, so moving its cosine term to the left
+/// leaves (r + H_CR − H_S) cos β + d sin β = H_CR: one harmonic equation,
+/// β = δ ∓ acos(H_CR / hypot(r', d)) with δ = atan2(d, r'), the sign of δ
+/// picking the root. Closed form, no iteration. `None` when the geometry
+/// has no solution.
+fn solve(g: &Geometry, r: f64, d: f64) -> Option<f64> {
+    let r_shifted = r + g.H_CR - g.H_S;
+    let (delta, norm) = (d.atan2(r_shifted), r_shifted.hypot(d));
+    let c = g.H_CR / norm;
+    let side = if delta < 0.0 { -1.0 } else { 1.0 };
+    (c.abs() <= 1.0).then(|| delta - side * c.acos())
 }
 
-/// Eq. 18-19 with Eq. 23: β from the rear range alone, iterated because H
-/// depends on β. `None` when the range is outside the sensor's span or the
-/// geometry has no solution.
+/// Eq. 18-19 with Eq. 23: β from the rear range alone. `None` when the
+/// range is outside the sensor's span or the geometry has no solution.
 pub fn beta_rear(g: &Geometry, rear_m: f64) -> Option<f64> {
-    if !valid(rear_m) {
-        return None;
-    }
-    fixed_point(|beta| solve(rear_m, g.R_D, plane_height(g, beta)))
+    valid(rear_m).then(|| solve(g, rear_m, g.R_D)).flatten()
 }
 
 /// Eq. 20-21 with Eq. 23: β from the front range alone.
 pub fn beta_front(g: &Geometry, front_m: f64) -> Option<f64> {
-    if !valid(front_m) {
-        return None;
-    }
-    fixed_point(|beta| solve(front_m, g.F_D, plane_height(g, beta)).map(|b| -b))
+    valid(front_m).then(|| solve(g, front_m, -g.F_D)).flatten()
 }
 
 /// Eq. 22: β from both ranges.
@@ -64,22 +64,6 @@ pub fn beta_both(g: &Geometry, rear_m: f64, front_m: f64) -> Option<f64> {
 
 fn valid(range_m: f64) -> bool {
     (MIN_RANGE_M..=MAX_RANGE_M).contains(&range_m)
-}
-
-/// H varies with β only through 1 − cos β, so each round shrinks the error
-/// by a factor of about (H_CR − H_S) sin β / R_D: a few rounds reach
-/// rounding for any pitch a robot survives.
-fn fixed_point(f: impl Fn(f64) -> Option<f64>) -> Option<f64> {
-    let mut beta = 0.0;
-    for _ in 0..12 {
-        let next = f(beta)?;
-        let done = (next - beta).abs() < 1e-14;
-        beta = next;
-        if done {
-            break;
-        }
-    }
-    Some(beta)
 }
 
 /// The three estimates of one sample.

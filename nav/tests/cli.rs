@@ -533,3 +533,26 @@ fn a_ruleset_whose_gain_range_is_not_a_gain_is_refused() {
         "{err}"
     );
 }
+
+#[test]
+fn a_ruleset_with_an_input_the_navigator_does_not_feed_is_refused() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let rules = dir.path().join("extra.fuzz");
+    let shipped = std::fs::read_to_string(root().join("rulesets/flexnav.fuzz")).unwrap();
+    let extra = shipped.replacen(
+        "input omega_t",
+        "input speed [0, 2] m/s\n  FAST = ramp(0.5, 1)\n\ninput omega_t",
+        1,
+    );
+    std::fs::write(&rules, extra).unwrap();
+    let out = flexnav_stdin(
+        &["run", "-", "--rules", rules.to_str().unwrap()],
+        "t,gyro_x,gyro_y,gyro_z,acc_x,acc_y,odo_dist\n0,0,0,0,0,0,0\n",
+    );
+    assert_eq!(out.status.code(), Some(1), "{}", text(&out.stderr));
+    let err = text(&out.stderr);
+    assert!(
+        err.contains("input `speed` is not one the navigator feeds"),
+        "{err}"
+    );
+}

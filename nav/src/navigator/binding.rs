@@ -31,11 +31,25 @@ pub struct Binding {
 }
 
 const ACCEL_UNIT: &str = "m/s^2";
+/// Every input the navigator computes.
+const FED: [&str; 5] = ["omega_t", "dax", "day", "ae", "af"];
 
 impl Binding {
     /// Binds a signature, or says everything that does not fit.
     pub fn new(sig: &Signature) -> Result<Binding, String> {
         let mut problems = Vec::new();
+        for port in &sig.inputs {
+            if !FED.contains(&port.name.as_str()) {
+                problems.push(format!(
+                    "input `{}` is not one the navigator feeds ({})",
+                    port.name,
+                    FED.join(", ")
+                ));
+            }
+        }
+        if sig.input("ae").is_some() && sig.input("af").is_some() {
+            problems.push("both `ae` and `af`: a ruleset reads one acceleration input".into());
+        }
         let mut input = |name: &str, unit: &str| -> usize {
             match sig.input(name) {
                 None => {

@@ -10,6 +10,7 @@
 //! every bit of integrator state carries on.
 
 mod binding;
+pub mod inputs;
 mod still;
 
 pub use binding::{AccelInput, Binding};
@@ -136,11 +137,13 @@ pub struct Navigator {
     prev: Option<Sample>,
     velocity_filtered: f64,
     prev_velocity: f64,
-    inputs: [f64; 6],
-    outputs: [f64; 2],
+    inputs: Vec<f64>,
+    outputs: Vec<f64>,
     start_t: Option<f64>,
     /// β_IR as last chosen; `None` until an IR sensor first reads.
     ir_beta: Option<f64>,
+    /// The ranges `est.ir` was computed from.
+    ir_ranges: Option<(Option<f64>, Option<f64>)>,
     /// Time and value of the last encoder reading.
     last_odo: Option<(f64, f64)>,
     /// ‖f‖ when still, m/s²: an accelerometer's own gravity (its scale error
@@ -199,11 +202,12 @@ impl Navigator {
             prev: None,
             velocity_filtered: 0.0,
             prev_velocity: 0.0,
-            inputs: [0.0; 6],
-            outputs: [0.0; 2],
+            inputs: Vec::new(),
+            outputs: Vec::new(),
             start_t: None,
             last_odo: None,
             ir_beta: None,
+            ir_ranges: None,
             g_ref_m_s2: robot_g,
             f_norm_lp: None,
             f_norm_count: 0.0,
@@ -405,20 +409,26 @@ impl Navigator {
                     return (0.0, 0.0);
                 };
                 let prev_acc = [prev.acc[0].unwrap_or(acc[0]), prev.acc[1].unwrap_or(acc[1])];
-                let n = table.signature().inputs.len();
-                let inputs = &mut self.inputs[..n.min(6)];
-                inputs[b.omega_t] = (w[0].abs() + w[1].abs() + w[2].abs()).to_degrees();
-                inputs[b.dax] = (acc[0] - prev_acc[0]).abs();
-                inputs[b.day] = (acc[1] - prev_acc[1]).abs();
+                let sig = table.signature();
+                // Sized by the table (a reload may change the count); no
+                // allocation while the count stays the same.
+                self.inputs.resize(sig.inputs.len(), 0.0);
+                self.outputs.resize(sig.outputs.len(), 0.0);
+                let inputs = &mut self.inputs[..];
+                inputs[b.omega_t] = inputs::omega_t_deg_s(w);
+                (inputs[b.dax], inputs[b.day]) = inputs::accel_changes([acc[0], acc[1]], prev_acc);
                 match b.accel {
                     AccelInput::Encoder(i) => {
-                        inputs[i] = ((self.velocity_filtered - self.prev_velocity) / dt).abs()
+                        inputs[i] =
+                            inputs::encoder_accel(self.velocity_filtered, self.prev_velocity, dt)
                     }
                     AccelInput::SpecificForce(i) => {
-                        inputs[i] = f_norm.map_or(0.0, |f| (f - self.g_ref_m_s2).abs())
+                        inputs[i] = f_norm.map_or(0.0, |_| {
+                            inputs::specific_force_deviation(acc, self.g_ref_m_s2)
+                        })
                     }
                 }
-                let outputs = &mut self.outputs[..table.signature().outputs.len().min(2)];
+                let outputs = &mut self.outputs[..];
                 if table.eval(inputs, outputs, scratch).is_err() {
                     return (0.0, 0.0);
                 }
@@ -505,6 +515,15 @@ impl Navigator {
     /// β_R, β_F, β_RF of this sample and the chosen β_IR (held when neither
     /// sensor is in range).
     fn update_ir(&mut self, s: &Sample) {
+        if self.robot.terrain() != Terrain::Ir {
+            return;
+        }
+        let ranges = (s.ir_rear, s.ir_front);
+        // A GP2D12 updates every 38 ms and holds in between: same ranges, same β.
+        if self.ir_ranges == Some(ranges) {
+            return;
+        }
+        self.ir_ranges = Some(ranges);
         if s.ir_rear.is_none() && s.ir_front.is_none() {
             self.est.ir = IrPitch::default();
             return;
