@@ -163,7 +163,12 @@ fn an_unknown_robot_key_is_an_error_naming_it_and_its_line() {
 #[test]
 fn the_shipped_robots_load() {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../robots");
-    for name in ["segway-rmp.toml", "rigid-4wd.toml", "husky.toml", "broad-imu.toml"] {
+    for name in [
+        "segway-rmp.toml",
+        "rigid-4wd.toml",
+        "husky.toml",
+        "broad-imu.toml",
+    ] {
         let robot = Robot::load(&dir.join(name)).unwrap_or_else(|e| panic!("{e}"));
         assert!(robot.rules.is_some_and(|r| r.exists()), "{name}");
     }

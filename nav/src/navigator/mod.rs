@@ -10,118 +10,20 @@
 //! every bit of integrator state carries on.
 
 mod binding;
+mod fusion;
 pub mod inputs;
 mod still;
+mod terrain;
+mod types;
 
 pub use binding::{AccelInput, Binding};
+pub use types::{Calibrated, Estimate, Mode};
 
-use crate::attitude::{self, Euler};
-use crate::ir::IrPitch;
+use crate::attitude;
 use crate::log::Sample;
-use crate::robot::{Platform, Robot, Terrain};
+use crate::robot::{Platform, Robot};
 use flexnav_engine::{Scratch, Table};
 use still::{is_still, StillRun};
-
-/// Which estimator runs (all on the same code path).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Mode {
-    /// Eq. 3: heading from ωz alone, tilt assumed zero.
-    Flat2d,
-    /// Eq. 1-2 with gyros only.
-    Gyro3d,
-    /// Tilt from the accelerometers alone, heading by Eq. 1 with that tilt.
-    Accel,
-    /// One fixed blending gain.
-    Complementary,
-    /// The fuzzy expert rules choose the gains.
-    Flexnav,
-    /// Wheel odometry alone: heading from the `wheel_yaw_rate` column, flat.
-    Wheel,
-}
-
-impl Mode {
-    /// Parses a `--mode` value.
-    pub fn parse(s: &str) -> Option<Mode> {
-        Some(match s {
-            "flat2d" => Mode::Flat2d,
-            "gyro3d" => Mode::Gyro3d,
-            "accel" => Mode::Accel,
-            "complementary" => Mode::Complementary,
-            "flexnav" => Mode::Flexnav,
-            "wheel" => Mode::Wheel,
-            _ => return None,
-        })
-    }
-
-    /// The `--mode` name.
-    pub fn name(self) -> &'static str {
-        match self {
-            Mode::Flat2d => "flat2d",
-            Mode::Gyro3d => "gyro3d",
-            Mode::Accel => "accel",
-            Mode::Complementary => "complementary",
-            Mode::Flexnav => "flexnav",
-            Mode::Wheel => "wheel",
-        }
-    }
-}
-
-/// The navigator's estimate after one sample.
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
-pub struct Estimate {
-    /// Time, s.
-    pub t: f64,
-    /// Position, nav frame, m.
-    pub position: [f64; 3],
-    /// Roll, pitch, yaw, rad.
-    pub attitude: Euler,
-    /// Terrain pitch used for the position, rad.
-    pub terrain_pitch: f64,
-    /// Roll gain applied this sample.
-    pub phi_tau: f64,
-    /// Pitch gain applied this sample.
-    pub theta_tau: f64,
-    /// Encoder distance so far, m (absolute increments).
-    pub distance: f64,
-    /// This sample's IR platform/terrain pitch estimates (Section 3).
-    pub ir: IrPitch,
-}
-
-/// What happened to the static calibration before the mission.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Calibrated {
-    /// Still collecting.
-    Pending,
-    /// Done over this many seconds.
-    Done(f64),
-    /// The robot moved before the window was full; the bias starts at zero
-    /// and waits for Rule 2's first still stretch.
-    SkippedMoving,
-    /// Skipped at the start, then taken from the first still stretch, which
-    /// ended at `at_s` after lasting `over_s` seconds.
-    Late {
-        /// Log time of the calibration, s.
-        at_s: f64,
-        /// Length of the still stretch, s.
-        over_s: f64,
-    },
-}
-
-impl std::fmt::Display for Calibrated {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self {
-            Calibrated::Pending => write!(f, "still collecting (the log ended first)"),
-            Calibrated::Done(s) => write!(f, "static, over {s:.2} s before the mission"),
-            Calibrated::SkippedMoving => {
-                write!(f, "none: moving at the start and never still long enough")
-            }
-            Calibrated::Late { at_s, over_s } => write!(
-                f,
-                "moving at the start; bias from the first still stretch ({over_s:.2} s, at t = {at_s:.2} s)"
-            ),
-        }
-    }
-}
 
 /// The navigator's state between samples.
 #[derive(Debug, Clone)]
@@ -167,10 +69,6 @@ const VELOCITY_FILTER_S: f64 = 0.1;
 /// still stretch), the slow one is the level it should stay at.
 const F_NORM_FAST_S: f64 = 0.1;
 const F_NORM_SLOW_S: f64 = 1.0;
-
-/// Below this cos θ (|θ| above about 84°) Eq. 1's 1/cos θ is steep and the
-/// attitude steps on the rotation matrix instead.
-const MIN_COS_PITCH_EQ1: f64 = 0.1;
 
 impl Navigator {
     /// A navigator for `robot` in `mode`. `signature` is the ruleset's, needed
@@ -376,116 +274,6 @@ impl Navigator {
         ]
     }
 
-    /// The blending gains for this sample, per mode.
-    #[allow(clippy::too_many_arguments)]
-    fn gains(
-        &mut self,
-        prev: &Sample,
-        acc: [f64; 3],
-        f_norm: Option<f64>,
-        w: [f64; 3],
-        dt: f64,
-        rules: Option<(&Table, &mut Scratch)>,
-    ) -> (f64, f64) {
-        let steps = self.robot.site.gain_rate_hz * dt;
-        let rescale = |tau: f64| {
-            // A per-sample gain tuned at `gain_rate_hz` keeps its time constant at this rate.
-            let tau = tau.clamp(0.0, 1.0);
-            if (steps - 1.0).abs() < 1e-6 {
-                tau
-            } else {
-                1.0 - (1.0 - tau).powf(steps)
-            }
-        };
-        match self.mode {
-            Mode::Flat2d | Mode::Gyro3d | Mode::Wheel => (0.0, 0.0),
-            Mode::Accel => (1.0, 1.0),
-            Mode::Complementary => {
-                let k = rescale(self.robot.site.complementary_gain);
-                (k, k)
-            }
-            Mode::Flexnav => {
-                let (Some(b), Some((table, scratch))) = (self.binding, rules) else {
-                    return (0.0, 0.0);
-                };
-                let prev_acc = [prev.acc[0].unwrap_or(acc[0]), prev.acc[1].unwrap_or(acc[1])];
-                let sig = table.signature();
-                // Sized by the table (a reload may change the count); no
-                // allocation while the count stays the same.
-                self.inputs.resize(sig.inputs.len(), 0.0);
-                self.outputs.resize(sig.outputs.len(), 0.0);
-                let inputs = &mut self.inputs[..];
-                inputs[b.omega_t] = inputs::omega_t_deg_s(w);
-                (inputs[b.dax], inputs[b.day]) = inputs::accel_changes([acc[0], acc[1]], prev_acc);
-                match b.accel {
-                    AccelInput::Encoder(i) => {
-                        inputs[i] =
-                            inputs::encoder_accel(self.velocity_filtered, self.prev_velocity, dt)
-                    }
-                    AccelInput::SpecificForce(i) => {
-                        inputs[i] = f_norm.map_or(0.0, |_| {
-                            inputs::specific_force_deviation(acc, self.g_ref_m_s2)
-                        })
-                    }
-                }
-                let outputs = &mut self.outputs[..];
-                if table.eval(inputs, outputs, scratch).is_err() {
-                    return (0.0, 0.0);
-                }
-                let clean = |v: f64| if v.is_finite() { rescale(v) } else { 0.0 };
-                self.est.phi_tau = outputs[b.phi_tau];
-                self.est.theta_tau = outputs[b.theta_tau];
-                (clean(outputs[b.phi_tau]), clean(outputs[b.theta_tau]))
-            }
-        }
-    }
-
-    fn integrate_attitude(
-        &mut self,
-        s: &Sample,
-        w: [f64; 3],
-        acc: [f64; 3],
-        dt: f64,
-        tau_roll: f64,
-        tau_pitch: f64,
-    ) {
-        let att = self.est.attitude;
-        match self.mode {
-            Mode::Flat2d => {
-                self.est.attitude = [0.0, 0.0, att[2] + w[2] * dt];
-                return;
-            }
-            Mode::Wheel => {
-                let yaw_rate = s.wheel_yaw_rate.unwrap_or(0.0);
-                self.est.attitude = [0.0, 0.0, att[2] + yaw_rate * dt];
-                return;
-            }
-            _ => {}
-        }
-        // Eq. 14-15: gyro angles from the previous fused attitude.
-        let gyro = if att[1].cos() >= MIN_COS_PITCH_EQ1 {
-            let rates = attitude::euler_rates(att, w);
-            [
-                att[0] + rates[0] * dt,
-                att[1] + rates[1] * dt,
-                attitude::angle_difference(att[2] + rates[2] * dt, 0.0),
-            ]
-        } else {
-            attitude::integrate_rotation(att, w, dt)
-        };
-        // Eq. 16-17 with θ[k-1].
-        let (roll_a, pitch_a) = self.accel_angles(acc, s.acc[2].is_some(), att[1]);
-        self.est.attitude = [
-            attitude::blend(gyro[0], roll_a, tau_roll),
-            attitude::blend(gyro[1], pitch_a, tau_pitch),
-            gyro[2],
-        ];
-        if self.mode != Mode::Flexnav {
-            self.est.phi_tau = tau_roll;
-            self.est.theta_tau = tau_pitch;
-        }
-    }
-
     /// Rule 2: after several still seconds, re-estimate the bias and reset
     /// the tilt toward the accelerometers.
     fn rule2(&mut self, s: &Sample, acc: [f64; 3], still: bool) {
@@ -510,50 +298,5 @@ impl Navigator {
             self.bias_updates += 1;
             self.rule2 = StillRun::default();
         }
-    }
-
-    /// β_R, β_F, β_RF of this sample and the chosen β_IR (held when neither
-    /// sensor is in range).
-    fn update_ir(&mut self, s: &Sample) {
-        if self.robot.terrain() != Terrain::Ir {
-            return;
-        }
-        let ranges = (s.ir_rear, s.ir_front);
-        // A GP2D12 updates every 38 ms and holds in between: same ranges, same β.
-        if self.ir_ranges == Some(ranges) {
-            return;
-        }
-        self.ir_ranges = Some(ranges);
-        if s.ir_rear.is_none() && s.ir_front.is_none() {
-            self.est.ir = IrPitch::default();
-            return;
-        }
-        self.est.ir = IrPitch::new(&self.robot.geometry, s.ir_rear, s.ir_front);
-        if let Some(b) = self.est.ir.choose(self.ir_beta.unwrap_or(0.0)) {
-            self.ir_beta = Some(b);
-        }
-    }
-
-    /// Projects the encoder increment with the heading and terrain pitch at
-    /// the middle of the sample interval.
-    fn integrate_position(&mut self, odo_step: Option<f64>, before: Euler) {
-        let Some(step) = odo_step else {
-            return;
-        };
-        let now = self.est.attitude;
-        let beta = self.ir_beta;
-        let terrain = |a: Euler| match self.robot.terrain() {
-            Terrain::Flat => 0.0,
-            Terrain::Platform => a[1],
-            // Eq. 24 in our signs; flat until the IR sensors have read once.
-            Terrain::Ir => beta.map_or(0.0, |b| a[1] - b),
-        };
-        self.est.terrain_pitch = terrain(now);
-        let yaw = before[2] + 0.5 * attitude::angle_difference(now[2], before[2]);
-        let f = attitude::forward(yaw, 0.5 * (terrain(before) + terrain(now)));
-        for (p, fk) in self.est.position.iter_mut().zip(f) {
-            *p += step * fk;
-        }
-        self.est.distance += step.abs();
     }
 }
