@@ -556,3 +556,108 @@ fn a_ruleset_with_an_input_the_navigator_does_not_feed_is_refused() {
         "{err}"
     );
 }
+
+#[test]
+fn calibrate_ir_solves_and_writes_back_keeping_comments() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let log = dir.path().join("rock.csv");
+    let out = flexnav(&[
+        "simulate",
+        "--scenario",
+        "pitch-in-place",
+        "--seed",
+        "5",
+        "-o",
+        log.to_str().unwrap(),
+    ]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let robot = dir.path().join("segway.toml");
+    let shipped = std::fs::read_to_string(root().join("robots/segway-rmp.toml")).unwrap();
+    std::fs::write(
+        &robot,
+        shipped.replace(
+            "../rulesets/flexnav.fuzz",
+            root().join("rulesets/flexnav.fuzz").to_str().unwrap(),
+        ),
+    )
+    .unwrap();
+    let out = flexnav(&[
+        "calibrate-ir",
+        log.to_str().unwrap(),
+        "--robot",
+        robot.to_str().unwrap(),
+        "--write",
+    ]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let report = text(&out.stdout);
+    for key in [
+        "H_CR  =",
+        "H_S   =",
+        "R_D   =",
+        "F_D   =",
+        "residual rear:",
+        "condition",
+    ] {
+        assert!(report.contains(key), "{key}: {report}");
+    }
+    let written = std::fs::read_to_string(&robot).unwrap();
+    assert!(
+        written.contains("# height of the axle (centre of rotation) above the ground, m"),
+        "{written}"
+    );
+    let r = flexnav_nav::robot::Robot::from_toml(&written, &robot).expect("still a robot file");
+    assert!((r.geometry.R_D - 0.32).abs() < 0.005, "{:?}", r.geometry);
+    // A log without pitch excitation is refused, and the file is left alone.
+    let flat = dir.path().join("flat.csv");
+    let out = flexnav(&[
+        "simulate",
+        "--scenario",
+        "ramp-3",
+        "-o",
+        flat.to_str().unwrap(),
+    ]);
+    assert!(out.status.success());
+    let head: String = std::fs::read_to_string(&flat)
+        .unwrap()
+        .lines()
+        .take(900)
+        .map(|l| format!("{l}\n"))
+        .collect();
+    std::fs::write(&flat, head).unwrap();
+    let out = flexnav(&[
+        "calibrate-ir",
+        flat.to_str().unwrap(),
+        "--robot",
+        robot.to_str().unwrap(),
+        "--write",
+    ]);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(
+        text(&out.stderr).contains("not enough pitch excitation"),
+        "{}",
+        text(&out.stderr)
+    );
+    assert_eq!(std::fs::read_to_string(&robot).unwrap(), written);
+}
+
+#[test]
+fn experiments_json_is_one_array_of_rows() {
+    let out = flexnav(&["experiments", "--runs", "1", "--seed", "4", "--json"]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let rows: serde_json::Value = serde_json::from_slice(&out.stdout).expect("JSON");
+    let rows = rows.as_array().expect("an array");
+    assert_eq!(rows.len(), 4 * 2 * 5 + 3 * 3);
+    let find = |e: &str, d: Option<&str>, m: &str| {
+        rows.iter()
+            .find(|r| r["experiment"] == e && r["direction"].as_str() == d && r["method"] == m)
+            .unwrap_or_else(|| panic!("{e} {d:?} {m}"))
+    };
+    let carpet = find("carpet", Some("ccw"), "flexnav");
+    assert_eq!(carpet["paper"]["y_e_mm"].as_f64(), Some(305.0));
+    assert!(carpet["x_e_mm"].is_f64() && carpet["pct_of_distance"].is_f64() && carpet["runs"] == 1);
+    assert!(find("carpet", Some("ccw"), "gyro3d").get("paper").is_none());
+    let ramp = find("ramp-6", None, "both");
+    assert!(ramp["error_deg"].is_f64() && ramp["direction"].is_null());
+    assert_eq!(ramp["paper"]["error_deg"].as_f64(), Some(0.5));
+    assert!(find("ramp-laps", Some("cw"), "flexnav_ir")["paper"]["y_e_mm"] == 56.0);
+}
