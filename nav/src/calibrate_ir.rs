@@ -6,11 +6,14 @@
 //! see `ir.rs`):
 //!
 //! - rear (Eq. 25): H_CR (1 − cos θ) + H_S cos θ − R_D sin θ = R_IR cos θ
-//! - front:         H_CR (1 − cos θ) + H_S cos θ + F_D sin θ = F_IR cos θ
+//! - front:         H_CR (1 − cos θ) + H_S_F cos θ + F_D sin θ = F_IR cos θ
 //!
 //! Stacking every sample of both sensors gives one over-determined system
-//! A x = b in x = (H_CR, H_S, R_D, F_D) (Eq. 26-29), solved by least squares
-//! through the SVD (Eq. 30 for n ≫ 3). H_CR is seen only through 1 − cos θ,
+//! A x = b in x = (H_CR, H_S, R_D, H_S_F, F_D) (Eq. 26-29, with the paper's
+//! "same procedure" for the front sharing the axle height), solved by least
+//! squares through the SVD (Eq. 30 for n ≫ 3). Each sensor keeps its own
+//! plane height: that absorbs each unit's zero error, which would otherwise
+//! show up as a constant β_RF offset and a climbing z on flat ground. H_CR is seen only through 1 − cos θ,
 //! which is tiny for small pitch, so the excitation decides whether the
 //! problem is solvable; the standard errors say how well.
 
@@ -33,8 +36,8 @@ pub struct Observation {
 pub struct IrCalibration {
     /// The geometry: solved values, and the prior's where a sensor never read.
     pub geometry: Geometry,
-    /// Standard errors of (H_CR, H_S, R_D, F_D), m; `None` where not solved.
-    pub std_error_m: [Option<f64>; 4],
+    /// Standard errors of (H_CR, H_S, R_D, H_S_F, F_D), m; `None` where not solved.
+    pub std_error_m: [Option<f64>; 5],
     /// Rows used from the rear and front sensors.
     pub rows: [usize; 2],
     /// RMS residual of the rear and front equations, m.
@@ -76,18 +79,19 @@ pub fn solve(observations: &[Observation], prior: &Geometry) -> Result<IrCalibra
             "not enough pitch excitation: the platform pitched over {span:.1} deg, the calibration needs at least {MIN_PITCH_SPAN_DEG} deg (rock the robot back and forth in place)"
         ));
     }
-    // Columns: H_CR, H_S, then R_D and F_D where that sensor has rows.
+    // Columns: H_CR, then (plane height, distance) for each sensor with rows.
     let (has_r, has_f) = (!rear.is_empty(), !front.is_empty());
-    let cols = 2 + has_r as usize + has_f as usize;
+    let front_col = if has_r { 3 } else { 1 };
+    let cols = 1 + 2 * (has_r as usize + has_f as usize);
     let n = rear.len() + front.len();
     let mut a = DMatrix::zeros(n, cols);
     let mut b = DVector::zeros(n);
     for (i, (theta, range, is_front)) in rows(&rear, &front).enumerate() {
         let (s, c) = theta.sin_cos();
+        let col = if is_front { front_col } else { 1 };
         a[(i, 0)] = 1.0 - c;
-        a[(i, 1)] = c;
-        let col = if is_front { 2 + has_r as usize } else { 2 };
-        a[(i, col)] = if is_front { s } else { -s };
+        a[(i, col)] = c;
+        a[(i, col + 1)] = if is_front { s } else { -s };
         b[i] = range * c;
     }
     let svd = a.clone().svd(true, true);
@@ -105,16 +109,21 @@ pub fn solve(observations: &[Observation], prior: &Geometry) -> Result<IrCalibra
     let se = |k: usize| (sigma2 * cov[(k, k)]).sqrt();
     let mut geometry = *prior;
     geometry.H_CR = x[0];
-    geometry.H_S = x[1];
-    let mut std_error_m = [Some(se(0)), Some(se(1)), None, None];
+    let mut std_error_m = [Some(se(0)), None, None, None, None];
     if has_r {
-        geometry.R_D = x[2];
-        std_error_m[2] = Some(se(2));
+        (geometry.H_S, geometry.R_D) = (x[1], x[2]);
+        (std_error_m[1], std_error_m[2]) = (Some(se(1)), Some(se(2)));
     }
     if has_f {
-        let k = 2 + has_r as usize;
-        geometry.F_D = x[k];
-        std_error_m[3] = Some(se(k));
+        let k = front_col;
+        geometry.H_S_F = Some(x[k]);
+        geometry.F_D = x[k + 1];
+        (std_error_m[3], std_error_m[4]) = (Some(se(k)), Some(se(k + 1)));
+        if !has_r {
+            // One sensor: its plane height is the robot's.
+            geometry.H_S = x[k];
+            geometry.H_S_F = None;
+        }
     }
     let rms = |from: usize, len: usize| {
         (len > 0).then(|| (residual.rows(from, len).norm_squared() / len as f64).sqrt())
@@ -165,6 +174,7 @@ mod tests {
     const TRUE: Geometry = Geometry {
         H_CR: 0.24,
         H_S: 0.20,
+        H_S_F: Some(0.205),
         R_D: 0.32,
         F_D: 0.30,
     };
@@ -187,7 +197,14 @@ mod tests {
     fn exact_data_gives_the_exact_geometry() {
         let c = solve(&run(8.0), &Geometry::default()).unwrap();
         let g = c.geometry;
-        for (got, want) in [(g.H_CR, 0.24), (g.H_S, 0.20), (g.R_D, 0.32), (g.F_D, 0.30)] {
+        let front = g.H_S_F.unwrap();
+        for (got, want) in [
+            (g.H_CR, 0.24),
+            (g.H_S, 0.20),
+            (g.R_D, 0.32),
+            (front, 0.205),
+            (g.F_D, 0.30),
+        ] {
             assert!((got - want).abs() < 1e-9, "{g:?}");
         }
         assert!(c.residual_rms_m[0].unwrap() < 1e-12);
@@ -211,6 +228,6 @@ mod tests {
         let c = solve(&obs, &Geometry::default()).unwrap();
         assert!((c.geometry.R_D - 0.32).abs() < 1e-9);
         assert_eq!(c.geometry.F_D, Geometry::default().F_D);
-        assert_eq!(c.std_error_m[3], None);
+        assert_eq!((c.std_error_m[3], c.std_error_m[4]), (None, None));
     }
 }

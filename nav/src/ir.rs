@@ -9,12 +9,15 @@
 //! - Eq. 23: H = H_CR (1 − cos β) + H_S cos β, the sensor plane's height
 //!   under the axle (the paper writes θ; on the flat ground of its
 //!   calibration the two coincide, and on a slope the plane swings about the
-//!   axle relative to the ground under it, which is β);
+//!   axle relative to the ground under it, which is β); each sensor has its
+//!   own H_S (H_S for the rear, `H_S_F` for the front), which absorbs each
+//!   unit's zero error when `calibrate-ir` solves them;
 //! - Eq. 18 (rear): R_IR cos β + R_D sin β = H;
 //! - Eq. 20 (front): F_IR cos β − F_D sin β = H;
-//! - Eq. 22 (both): tan β = (F_IR − R_IR) / (R_D + F_D), with R_D and F_D
-//!   both positive distances; it needs neither H nor the true zero of the
-//!   ranges, so a common offset (grass tips, deep carpet) cancels.
+//! - Eq. 22 (both): tan β = (F_IR − R_IR − (H_S_F − H_S)) / (R_D + F_D),
+//!   with R_D and F_D both positive distances; it needs neither H_CR nor the
+//!   true zero of the ranges, so a common offset (grass tips, deep carpet)
+//!   cancels. (Subtracting the two equations gives it exactly.)
 
 use crate::robot::Geometry;
 
@@ -27,9 +30,10 @@ pub const MAX_RANGE_M: f64 = 0.80;
 /// sees a change of inclination before the wheels reach it (a ramp's edge).
 pub const DISAGREEMENT_RAD: f64 = 0.035;
 
-/// Eq. 23: height of the sensor plane's point under the axle, m.
-pub fn plane_height(g: &Geometry, beta: f64) -> f64 {
-    g.H_CR * (1.0 - beta.cos()) + g.H_S * beta.cos()
+/// Eq. 23: height of the sensor plane's point under the axle, m, for a
+/// sensor whose level plane height is `h_s`.
+pub fn plane_height(g: &Geometry, h_s: f64, beta: f64) -> f64 {
+    g.H_CR * (1.0 - beta.cos()) + h_s * beta.cos()
 }
 
 /// Solves `r cos β + d sin β = H(β)` for the root near zero. Eq. 23 is
@@ -38,8 +42,8 @@ pub fn plane_height(g: &Geometry, beta: f64) -> f64 {
 /// β = δ ∓ acos(H_CR / hypot(r', d)) with δ = atan2(d, r'), the sign of δ
 /// picking the root. Closed form, no iteration. `None` when the geometry
 /// has no solution.
-fn solve(g: &Geometry, r: f64, d: f64) -> Option<f64> {
-    let r_shifted = r + g.H_CR - g.H_S;
+fn solve(g: &Geometry, h_s: f64, r: f64, d: f64) -> Option<f64> {
+    let r_shifted = r + g.H_CR - h_s;
     let (delta, norm) = (d.atan2(r_shifted), r_shifted.hypot(d));
     let c = g.H_CR / norm;
     let side = if delta < 0.0 { -1.0 } else { 1.0 };
@@ -49,17 +53,23 @@ fn solve(g: &Geometry, r: f64, d: f64) -> Option<f64> {
 /// Eq. 18-19 with Eq. 23: β from the rear range alone. `None` when the
 /// range is outside the sensor's span or the geometry has no solution.
 pub fn beta_rear(g: &Geometry, rear_m: f64) -> Option<f64> {
-    valid(rear_m).then(|| solve(g, rear_m, g.R_D)).flatten()
+    valid(rear_m)
+        .then(|| solve(g, g.H_S, rear_m, g.R_D))
+        .flatten()
 }
 
 /// Eq. 20-21 with Eq. 23: β from the front range alone.
 pub fn beta_front(g: &Geometry, front_m: f64) -> Option<f64> {
-    valid(front_m).then(|| solve(g, front_m, -g.F_D)).flatten()
+    valid(front_m)
+        .then(|| solve(g, g.front_plane_m(), front_m, -g.F_D))
+        .flatten()
 }
 
 /// Eq. 22: β from both ranges.
 pub fn beta_both(g: &Geometry, rear_m: f64, front_m: f64) -> Option<f64> {
-    (valid(rear_m) && valid(front_m)).then(|| ((front_m - rear_m) / (g.R_D + g.F_D)).atan())
+    let zero_difference = g.front_plane_m() - g.H_S;
+    (valid(rear_m) && valid(front_m))
+        .then(|| ((front_m - rear_m - zero_difference) / (g.R_D + g.F_D)).atan())
 }
 
 fn valid(range_m: f64) -> bool {
@@ -114,9 +124,8 @@ impl IrPitch {
 /// Ranges a perfect sensor reads over flat ground at platform/terrain pitch
 /// β: the inverse of Eq. 18 and 20 (for tests and the calibration check).
 pub fn ranges_on_flat(g: &Geometry, beta: f64) -> (f64, f64) {
-    let h = plane_height(g, beta);
-    let rear = (h - g.R_D * beta.sin()) / beta.cos();
-    let front = (h + g.F_D * beta.sin()) / beta.cos();
+    let rear = (plane_height(g, g.H_S, beta) - g.R_D * beta.sin()) / beta.cos();
+    let front = (plane_height(g, g.front_plane_m(), beta) + g.F_D * beta.sin()) / beta.cos();
     (rear, front)
 }
 
@@ -127,13 +136,14 @@ mod tests {
     const G: Geometry = Geometry {
         H_CR: 0.24,
         H_S: 0.20,
+        H_S_F: None,
         R_D: 0.32,
         F_D: 0.30,
     };
 
     #[test]
     fn level_platform_reads_the_plane_height() {
-        assert_eq!(plane_height(&G, 0.0), 0.20);
+        assert_eq!(plane_height(&G, G.H_S, 0.0), 0.20);
         assert_eq!(beta_rear(&G, 0.20), Some(0.0));
         assert!(beta_front(&G, 0.20).unwrap().abs() < 1e-15);
         assert_eq!(beta_both(&G, 0.2, 0.2), Some(0.0));
@@ -162,6 +172,22 @@ mod tests {
             let beta = f64::to_radians(deg);
             let (r, f) = ranges_on_flat(&G, beta);
             let p = IrPitch::new(&G, Some(r), Some(f));
+            for b in [p.rear, p.front, p.both] {
+                assert!((b.unwrap() - beta).abs() < 1e-12, "{deg}: {p:?}");
+            }
+        }
+    }
+
+    #[test]
+    fn unequal_sensor_zeros_are_taken_into_account() {
+        let g = Geometry {
+            H_S_F: Some(0.207),
+            ..G
+        };
+        for deg in [-8.0f64, 0.0, 4.0, 11.0] {
+            let beta = deg.to_radians();
+            let (r, f) = ranges_on_flat(&g, beta);
+            let p = IrPitch::new(&g, Some(r), Some(f));
             for b in [p.rear, p.front, p.both] {
                 assert!((b.unwrap() - beta).abs() < 1e-12, "{deg}: {p:?}");
             }

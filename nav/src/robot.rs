@@ -58,12 +58,23 @@ pub struct Robot {
 pub struct Geometry {
     /// Height of the centre of rotation (the axle) above the ground, m.
     pub H_CR: f64,
-    /// Height of the sensor plane above the ground with the platform level, m.
+    /// Height of the sensor plane above the ground with the platform level, m
+    /// (as the rear sensor reads it).
     pub H_S: f64,
+    /// The same height as the front sensor reads it, when it differs
+    /// (mounting, or each unit's own zero); `calibrate-ir` solves it. Default: H_S.
+    pub H_S_F: Option<f64>,
     /// Horizontal distance from the axle to the rear sensor, m.
     pub R_D: f64,
     /// Horizontal distance from the axle to the front sensor, m.
     pub F_D: f64,
+}
+
+impl Geometry {
+    /// The front sensor's plane height, m.
+    pub fn front_plane_m(&self) -> f64 {
+        self.H_S_F.unwrap_or(self.H_S)
+    }
 }
 
 impl Default for Geometry {
@@ -71,6 +82,7 @@ impl Default for Geometry {
         Geometry {
             H_CR: 0.25,
             H_S: 0.30,
+            H_S_F: None,
             R_D: 0.35,
             F_D: 0.35,
         }

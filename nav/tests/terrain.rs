@@ -42,7 +42,13 @@ fn calibration_recovers_the_simulated_geometry() {
         .expect("a pitch-in-place run calibrates");
         let (g, t) = (c.geometry, SIM_GEOMETRY);
         assert!((g.H_CR - t.H_CR).abs() < 0.010, "seed {seed}: {g:?}");
-        for (got, want) in [(g.H_S, t.H_S), (g.R_D, t.R_D), (g.F_D, t.F_D)] {
+        let front_plane = g.H_S_F.expect("both sensors read");
+        for (got, want) in [
+            (g.H_S, t.H_S),
+            (front_plane, t.H_S),
+            (g.R_D, t.R_D),
+            (g.F_D, t.F_D),
+        ] {
             assert!((got - want).abs() < 0.005, "seed {seed}: {g:?}");
         }
         assert!(c.residual_rms_m[0].unwrap() < 0.005, "{c:?}");

@@ -74,7 +74,13 @@ fn report(c: &IrCalibration, prior: &flexnav_nav::robot::Geometry) -> String {
         ("H_CR", g.H_CR, prior.H_CR, c.std_error_m[0]),
         ("H_S", g.H_S, prior.H_S, c.std_error_m[1]),
         ("R_D", g.R_D, prior.R_D, c.std_error_m[2]),
-        ("F_D", g.F_D, prior.F_D, c.std_error_m[3]),
+        (
+            "H_S_F",
+            g.front_plane_m(),
+            prior.front_plane_m(),
+            c.std_error_m[3],
+        ),
+        ("F_D", g.F_D, prior.F_D, c.std_error_m[4]),
     ];
     for (key, value, was, se) in lines {
         match se {
@@ -110,6 +116,7 @@ fn write_back(path: &Path, c: &IrCalibration) -> Result<(), CliError> {
         ("H_CR", g.H_CR),
         ("H_S", g.H_S),
         ("R_D", g.R_D),
+        ("H_S_F", g.front_plane_m()),
         ("F_D", g.F_D),
     ] {
         let rounded = (value * 1e4).round() / 1e4;
@@ -118,8 +125,12 @@ fn write_back(path: &Path, c: &IrCalibration) -> Result<(), CliError> {
             .and_then(|i| i.as_value())
             .map(|v| v.decor().clone());
         doc["geometry"][key] = toml_edit::value(rounded);
-        if let (Some(d), Some(v)) = (decor, doc["geometry"][key].as_value_mut()) {
-            *v.decor_mut() = d;
+        match (decor, doc["geometry"][key].as_value_mut()) {
+            (Some(d), Some(v)) => *v.decor_mut() = d,
+            (None, Some(v)) => v
+                .decor_mut()
+                .set_suffix("   # written by flexnav calibrate-ir, m"),
+            _ => {}
         }
     }
     std::fs::write(path, doc.to_string()).map_err(io)

@@ -13,6 +13,7 @@ use crate::robot::Geometry;
 pub const SIM_GEOMETRY: Geometry = Geometry {
     H_CR: 0.24,
     H_S: 0.20,
+    H_S_F: None,
     R_D: 0.32,
     F_D: 0.30,
 };
