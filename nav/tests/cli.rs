@@ -511,23 +511,31 @@ fn run_watch_reloads_an_edited_ruleset_while_it_streams() {
     let _ = child.wait();
 }
 
-#[test]
-fn a_ruleset_whose_gain_range_is_not_a_gain_is_refused() {
+/// Runs a one-row log with the shipped Table II after `edit`; returns the
+/// exit code and stderr.
+fn run_with_edited_table_ii(edit: impl Fn(&str) -> String) -> (Option<i32>, String) {
     let dir = tempfile::tempdir().expect("tempdir");
-    let rules = dir.path().join("wide.fuzz");
+    let rules = dir.path().join("edited.fuzz");
     let shipped = std::fs::read_to_string(root().join("rulesets/flexnav.fuzz")).unwrap();
-    let wide = shipped.replace(
-        "output theta_tau \"pitch blending gain, 0 = gyro only\" [0, 0.02] 1",
-        "output theta_tau \"pitch blending gain, 0 = gyro only\" [0, 2] 1",
-    );
-    assert_ne!(shipped, wide, "the fixture must change the range");
-    std::fs::write(&rules, wide).unwrap();
+    let edited = edit(&shipped);
+    assert_ne!(shipped, edited, "the edit must change the ruleset");
+    std::fs::write(&rules, edited).unwrap();
     let out = flexnav_stdin(
         &["run", "-", "--rules", rules.to_str().unwrap()],
         "t,gyro_x,gyro_y,gyro_z,acc_x,acc_y,odo_dist\n0,0,0,0,0,0,0\n",
     );
-    assert_eq!(out.status.code(), Some(1));
-    let err = text(&out.stderr);
+    (out.status.code(), text(&out.stderr))
+}
+
+#[test]
+fn a_ruleset_whose_gain_range_is_not_a_gain_is_refused() {
+    let (code, err) = run_with_edited_table_ii(|s| {
+        s.replace(
+            "output theta_tau \"pitch blending gain, 0 = gyro only\" [0, 0.02] 1",
+            "output theta_tau \"pitch blending gain, 0 = gyro only\" [0, 2] 1",
+        )
+    });
+    assert_eq!(code, Some(1), "{err}");
     assert!(
         err.contains("output `theta_tau` ranges over [0, 2]"),
         "{err}"
@@ -536,21 +544,14 @@ fn a_ruleset_whose_gain_range_is_not_a_gain_is_refused() {
 
 #[test]
 fn a_ruleset_with_an_input_the_navigator_does_not_feed_is_refused() {
-    let dir = tempfile::tempdir().expect("tempdir");
-    let rules = dir.path().join("extra.fuzz");
-    let shipped = std::fs::read_to_string(root().join("rulesets/flexnav.fuzz")).unwrap();
-    let extra = shipped.replacen(
-        "input omega_t",
-        "input speed [0, 2] m/s\n  FAST = ramp(0.5, 1)\n\ninput omega_t",
-        1,
-    );
-    std::fs::write(&rules, extra).unwrap();
-    let out = flexnav_stdin(
-        &["run", "-", "--rules", rules.to_str().unwrap()],
-        "t,gyro_x,gyro_y,gyro_z,acc_x,acc_y,odo_dist\n0,0,0,0,0,0,0\n",
-    );
-    assert_eq!(out.status.code(), Some(1), "{}", text(&out.stderr));
-    let err = text(&out.stderr);
+    let (code, err) = run_with_edited_table_ii(|s| {
+        s.replacen(
+            "input omega_t",
+            "input speed [0, 2] m/s\n  FAST = ramp(0.5, 1)\n\ninput omega_t",
+            1,
+        )
+    });
+    assert_eq!(code, Some(1), "{err}");
     assert!(
         err.contains("input `speed` is not one the navigator feeds"),
         "{err}"
