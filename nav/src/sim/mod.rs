@@ -287,7 +287,16 @@ pub fn simulate(spec: &Spec, out: &mut impl Write) -> Result<usize, String> {
                 Platform::Rigid => 0.0,
             };
             let attitude = [bump[0], terrain_pitch + lean + m.rock, yaw0 + m.yaw];
-            let truth = step_truth(&prev, t, distance, speed, m.accel, attitude, terrain_pitch);
+            let truth = Truth {
+                t,
+                distance,
+                speed,
+                accel: m.accel,
+                attitude,
+                terrain_pitch,
+                position: prev.position,
+            }
+            .moved_from(&prev);
             let mut row = sensors.read(&mut rng, spec, &prev, &truth, lat, surface, dt);
             let slopes = match seg {
                 Segment::Straight { slopes, .. } => slopes.as_slice(),
@@ -315,30 +324,18 @@ pub fn simulate(spec: &Spec, out: &mut impl Write) -> Result<usize, String> {
     Ok(k)
 }
 
-fn step_truth(
-    prev: &Truth,
-    t: f64,
-    distance: f64,
-    speed: f64,
-    accel: f64,
-    attitude: Euler,
-    terrain_pitch: f64,
-) -> Truth {
-    let step = distance - prev.distance;
-    let yaw = prev.attitude[2] + 0.5 * attitude::angle_difference(attitude[2], prev.attitude[2]);
-    let f = attitude::forward(yaw, 0.5 * (prev.terrain_pitch + terrain_pitch));
-    let mut position = prev.position;
-    for k in 0..3 {
-        position[k] += step * f[k];
-    }
-    Truth {
-        t,
-        distance,
-        speed,
-        accel,
-        attitude,
-        terrain_pitch,
-        position,
+impl Truth {
+    /// The position after the distance since `prev`, projected with the
+    /// mid-sample heading and terrain pitch, as the navigator integrates it.
+    fn moved_from(mut self, prev: &Truth) -> Truth {
+        let step = self.distance - prev.distance;
+        let yaw_change = attitude::angle_difference(self.attitude[2], prev.attitude[2]);
+        let yaw = prev.attitude[2] + 0.5 * yaw_change;
+        let f = attitude::forward(yaw, 0.5 * (prev.terrain_pitch + self.terrain_pitch));
+        for (p, fk) in self.position.iter_mut().zip(f) {
+            *p += step * fk;
+        }
+        self
     }
 }
 
