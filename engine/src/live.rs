@@ -132,12 +132,12 @@ pub fn watch(
     let target = path.clone();
     let handler = move |result: DebounceEventResult| {
         let Ok(events) = result else { return };
-        // Reading the file ourselves raises access events: only changes count.
-        let ours = events.iter().filter(|e| !e.kind.is_access()).any(|e| {
-            e.paths
-                .iter()
-                .any(|p| p == &target || p.file_name() == target.file_name())
-        });
+        // Reading the file ourselves raises access events: only changes
+        // count. The watch is on this one directory, so the name decides.
+        let ours = events
+            .iter()
+            .filter(|e| !e.kind.is_access())
+            .any(|e| e.paths.iter().any(|p| p.file_name() == target.file_name()));
         if ours {
             attempt(&target, &last, &live, &policy);
         }

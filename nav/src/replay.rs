@@ -32,7 +32,6 @@ pub fn replay(
         summary.add(s, &e);
         each(s, &e);
     }
-    summary.calibration = nav.calibration().to_string();
-    summary.bias_updates = nav.bias_updates;
+    summary.note_calibration(&nav);
     Ok(summary.report())
 }

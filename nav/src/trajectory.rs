@@ -125,6 +125,12 @@ impl Summary {
         }
     }
 
+    /// Records how the navigator's gyro bias was obtained, at the end of a run.
+    pub fn note_calibration(&mut self, nav: &crate::navigator::Navigator) {
+        self.calibration = nav.calibration().to_string();
+        self.bias_updates = nav.bias_updates;
+    }
+
     /// The report.
     pub fn report(&self) -> Report {
         let e = &self.last;

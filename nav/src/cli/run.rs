@@ -231,8 +231,7 @@ fn replay(
     }
     summary.rows_rejected = reader.rejected;
     summary.reloads = current.map_or(0, |g| g.number as usize - 1);
-    summary.calibration = nav.calibration().to_string();
-    summary.bias_updates = nav.bias_updates;
+    summary.note_calibration(&nav);
     print_summary(&args.summary, &summary)
 }
 

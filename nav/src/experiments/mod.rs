@@ -14,7 +14,7 @@ pub use table::render;
 
 use crate::calibrate_ir;
 use crate::log::Sample;
-use crate::navigator::{Mode, Navigator};
+use crate::navigator::Mode;
 use crate::replay::replay;
 use crate::robot::{Platform, Robot, Terrain};
 use crate::sim::{Noise, Spec};
@@ -204,25 +204,28 @@ fn ramp_errors(samples: &[Sample], robot: &Robot, table: &Table) -> Result<[f64;
         .iter()
         .filter_map(|s| s.true_terrain_pitch)
         .fold(0.0f64, |m, p| m.max(p.abs()));
-    let mut nav = Navigator::new(robot.clone(), Mode::Flexnav, Some(table.signature()))?;
-    let mut scratch = flexnav_engine::Scratch::new(table);
     let (mut last, mut sums, mut n) = ([0.0f64; 3], [0.0; 3], 0usize);
-    for s in samples {
-        let e = nav.step(s, Some((table, &mut scratch)));
-        for (k, b) in [e.ir.rear, e.ir.front, e.ir.both].into_iter().enumerate() {
-            if let Some(b) = b {
-                last[k] = b;
+    replay(
+        samples,
+        robot.clone(),
+        Mode::Flexnav,
+        Some(table),
+        |s, e| {
+            for (k, b) in [e.ir.rear, e.ir.front, e.ir.both].into_iter().enumerate() {
+                if let Some(b) = b {
+                    last[k] = b;
+                }
             }
-        }
-        let Some(truth) = s.true_terrain_pitch else {
-            continue;
-        };
-        if truth.abs() > 0.5 * peak {
-            for k in 0..3 {
-                sums[k] += (e.attitude[1] - last[k] - truth).abs();
+            match s.true_terrain_pitch {
+                Some(truth) if truth.abs() > 0.5 * peak => {
+                    for k in 0..3 {
+                        sums[k] += (e.attitude[1] - last[k] - truth).abs();
+                    }
+                    n += 1;
+                }
+                _ => {}
             }
-            n += 1;
-        }
-    }
+        },
+    )?;
     Ok(sums.map(|s| (s / n.max(1) as f64).to_degrees()))
 }

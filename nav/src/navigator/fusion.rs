@@ -58,8 +58,8 @@ impl Navigator {
                             inputs::encoder_accel(self.velocity_filtered, self.prev_velocity, dt)
                     }
                     AccelInput::SpecificForce(i) => {
-                        inputs[i] = f_norm.map_or(0.0, |_| {
-                            inputs::specific_force_deviation(acc, self.g_ref_m_s2)
+                        inputs[i] = f_norm.map_or(0.0, |f| {
+                            inputs::specific_force_deviation(f, self.g_ref_m_s2)
                         })
                     }
                 }

@@ -17,9 +17,14 @@ pub fn encoder_accel(v_m_s: f64, prev_v_m_s: f64, dt_s: f64) -> f64 {
     ((v_m_s - prev_v_m_s) / dt_s).abs()
 }
 
+/// ‖f‖, m/s².
+pub fn norm(f: [f64; 3]) -> f64 {
+    (f[0] * f[0] + f[1] * f[1] + f[2] * f[2]).sqrt()
+}
+
 /// `af` = | ‖f‖ − g |, m/s²: what an IMU alone knows of linear acceleration.
-pub fn specific_force_deviation(f: [f64; 3], g: f64) -> f64 {
-    ((f[0] * f[0] + f[1] * f[1] + f[2] * f[2]).sqrt() - g).abs()
+pub fn specific_force_deviation(f_norm_m_s2: f64, g: f64) -> f64 {
+    (f_norm_m_s2 - g).abs()
 }
 
 #[cfg(test)]
@@ -50,9 +55,9 @@ mod tests {
         // 30 deg of roll: f = (-g/2, 0, g cos 30).
         let g = 9.81;
         let f = [-g * 0.5, 0.0, g * 3f64.sqrt() / 2.0];
-        assert!(specific_force_deviation(f, g) < 1e-12);
+        assert!(specific_force_deviation(norm(f), g) < 1e-12);
         // A 1 m/s^2 push, level: sqrt(9.81^2 + 1) - 9.81 = 0.0508367.
-        let pushed = specific_force_deviation([0.0, 1.0, g], g);
+        let pushed = specific_force_deviation(norm([0.0, 1.0, g]), g);
         assert!((pushed - 0.050_836_7).abs() < 1e-6, "{pushed}");
     }
 }

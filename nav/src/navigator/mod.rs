@@ -41,7 +41,6 @@ pub struct Navigator {
     prev_velocity: f64,
     inputs: Vec<f64>,
     outputs: Vec<f64>,
-    start_t: Option<f64>,
     /// β_IR as last chosen; `None` until an IR sensor first reads.
     ir_beta: Option<f64>,
     /// The ranges `est.ir` was computed from.
@@ -102,7 +101,6 @@ impl Navigator {
             prev_velocity: 0.0,
             inputs: Vec::new(),
             outputs: Vec::new(),
-            start_t: None,
             last_odo: None,
             ir_beta: None,
             ir_ranges: None,
@@ -144,7 +142,7 @@ impl Navigator {
             s.acc[1].unwrap_or(0.0),
             s.acc[2].unwrap_or(g),
         ];
-        let f_norm = s.acc[2].map(|_| (acc[0] * acc[0] + acc[1] * acc[1] + acc[2] * acc[2]).sqrt());
+        let f_norm = s.acc[2].map(|_| inputs::norm(acc));
         let Some(prev) = self.prev else {
             self.start(s, acc);
             return self.est;
@@ -178,7 +176,6 @@ impl Navigator {
     }
 
     fn start(&mut self, s: &Sample, acc: [f64; 3]) {
-        self.start_t = Some(s.t);
         self.est.t = s.t;
         self.last_odo = s.odo_dist.map(|d| (s.t, d));
         if self.mode != Mode::Flat2d && self.mode != Mode::Wheel {
@@ -248,7 +245,7 @@ impl Navigator {
         let f = run.mean_acc();
         let has_z = self.prev.is_some_and(|p| p.acc[2].is_some());
         if has_z {
-            self.g_ref_m_s2 = (f[0] * f[0] + f[1] * f[1] + f[2] * f[2]).sqrt();
+            self.g_ref_m_s2 = inputs::norm(f);
         }
         if !matches!(self.mode, Mode::Flat2d | Mode::Wheel) {
             let (roll, pitch) = self.level_tilt(f, has_z);

@@ -20,10 +20,6 @@ impl Navigator {
             return;
         }
         self.ir_ranges = Some(ranges);
-        if s.ir_rear.is_none() && s.ir_front.is_none() {
-            self.est.ir = IrPitch::default();
-            return;
-        }
         self.est.ir = IrPitch::new(&self.robot.geometry, s.ir_rear, s.ir_front);
         if let Some(b) = self.est.ir.choose(self.ir_beta.unwrap_or(0.0)) {
             self.ir_beta = Some(b);
