@@ -2,8 +2,21 @@
 //! section 4: nav x east, y north, z up; body x right, y forward, z up;
 //! roll φ about body y, pitch θ about body x, yaw ψ about z, and
 //! body -> nav rotation R = Rz(ψ)·Rx(θ)·Ry(φ).
+//!
+//! The paper writes the kinematics on Euler angles (Eq. 1) and blends Euler
+//! angles (Eq. 12-13). Both are small-angle, slow-rate forms: Eq. 1 divides by
+//! cos θ and explicit steps on it commute rotations that do not commute, and
+//! a blend on angles wraps at roll ±180°. The navigator therefore keeps its
+//! attitude on SO(3), as a unit quaternion ([`Orientation`]), steps it with
+//! the exact exponential of each sample's rotation increment
+//! ([`propagate`]), and corrects it by a rotation toward the measured
+//! gravity ([`tilt_correction`]). Eq. 1 and Eq. 12-13 stay here as the
+//! paper's forms, and the tests hold the SO(3) steps to them where they apply.
 
-use nalgebra::{Matrix3, Vector3};
+use nalgebra::{Matrix3, UnitQuaternion, Vector3};
+
+/// Body -> nav attitude on SO(3).
+pub type Orientation = UnitQuaternion<f64>;
 
 /// Earth's rotation rate, rad/s.
 pub const EARTH_RATE_RAD_S: f64 = 7.292_115e-5;
@@ -71,20 +84,97 @@ pub fn accel_tilt_3d([f_x, f_y, f_z]: [f64; 3]) -> (f64, f64) {
     (roll, pitch)
 }
 
-/// One step of the body-rate kinematics on the rotation matrix,
-/// R[k] = R[k-1]·exp([ω]× dt), read back into Euler angles. Eq. 1 divides by
-/// cos θ; near θ = ±90° the navigator steps this way instead.
-pub fn integrate_rotation(att: Euler, w: [f64; 3], dt: f64) -> Euler {
-    let step = nalgebra::Rotation3::new(Vector3::new(w[0], w[1], w[2]) * dt);
-    euler_of(&(rotation(att) * step.matrix()))
-}
-
 /// Euler angles of a body -> nav rotation R = Rz(ψ)·Rx(θ)·Ry(φ).
+///
+/// At θ = ±90° (gimbal lock) only ψ ± φ is defined: roll is then taken as
+/// 0 and the whole turn about the vertical goes into yaw, so the triple
+/// still rebuilds R.
 pub fn euler_of(r: &Matrix3<f64>) -> Euler {
-    let pitch = r[(2, 1)].atan2(r[(2, 0)].hypot(r[(2, 2)]));
+    let cos_pitch = r[(2, 0)].hypot(r[(2, 2)]);
+    let pitch = r[(2, 1)].atan2(cos_pitch);
+    if cos_pitch < 1e-9 {
+        return [0.0, pitch, r[(1, 0)].atan2(r[(0, 0)])];
+    }
     let roll = (-r[(2, 0)]).atan2(r[(2, 2)]);
     let yaw = (-r[(0, 1)]).atan2(r[(1, 1)]);
     [roll, pitch, yaw]
+}
+
+/// The orientation with Euler angles `att` (R = Rz(ψ)·Rx(θ)·Ry(φ)).
+pub fn orientation(att: Euler) -> Orientation {
+    let [roll, pitch, yaw] = att;
+    UnitQuaternion::from_axis_angle(&Vector3::z_axis(), yaw)
+        * UnitQuaternion::from_axis_angle(&Vector3::x_axis(), pitch)
+        * UnitQuaternion::from_axis_angle(&Vector3::y_axis(), roll)
+}
+
+/// Euler angles of an orientation, for output and for the rules.
+pub fn euler_of_orientation(q: &Orientation) -> Euler {
+    euler_of(q.to_rotation_matrix().matrix())
+}
+
+/// One gyro sample on SO(3): q[k] = q[k-1]·exp(ω dt), ω the body rate over
+/// the sample (a gyro reports the mean rate over its sample interval, so
+/// ω dt is the sample's rotation vector). Exact for any rate and any axis;
+/// at small angles it is Eq. 1 to first order (see the tests).
+pub fn propagate(q: &Orientation, w_rad_s: [f64; 3], dt_s: f64) -> Orientation {
+    q * UnitQuaternion::from_scaled_axis(Vector3::from(w_rad_s) * dt_s)
+}
+
+/// The body rate that carries attitude `from` into `to` in `dt_s` (the
+/// logarithm of R_from^T R_to over dt): what a perfect gyro reads over that
+/// sample, and so exactly what [`propagate`] undoes.
+pub fn body_rate_between(from: Euler, to: Euler, dt_s: f64) -> [f64; 3] {
+    let step = orientation(from).inverse() * orientation(to);
+    let v = step.scaled_axis() / dt_s;
+    [v.x, v.y, v.z]
+}
+
+/// Nav "up" seen in the body frame, R^T (0, 0, 1): where a still
+/// accelerometer's specific force points if the attitude is right.
+pub fn body_up(q: &Orientation) -> Vector3<f64> {
+    q.inverse_transform_vector(&Vector3::z())
+}
+
+/// Angle between the gravity direction the attitude predicts (`up`, a unit
+/// vector) and the measured specific force `f`, rad.
+pub fn gravity_gap(up: &Vector3<f64>, f: &Vector3<f64>) -> f64 {
+    up.cross(f).norm().atan2(up.dot(f))
+}
+
+/// The accelerometer correction as a rotation (Eq. 12-13 on SO(3)).
+///
+/// `e` is the body-frame rotation vector that turns the predicted up
+/// direction `up` onto the measured `f`. A rotation about body x is pitch
+/// and is observed through f_y (Eq. 16), so it takes `gain_x` (θ_τ); about
+/// body y is roll, observed through f_x (Eq. 17), `gain_y` (φ_τ). A rotation
+/// about body z moves gravity within the x-y plane, which both f_x and f_y
+/// see, so it takes the smaller gain: it is only trusted when both axes
+/// are. The result is kept perpendicular to `up`, i.e. horizontal in nav:
+/// the accelerometers know nothing of heading, so their noise must not
+/// move it. Returns the body rotation vector to apply with [`correct`].
+///
+/// With both gains 1 the corrected up is exactly `f`'s direction; at small
+/// tilt the step equals Eq. 12-13 to first order.
+pub fn tilt_correction(
+    up: &Vector3<f64>,
+    f: &Vector3<f64>,
+    gain_x: f64,
+    gain_y: f64,
+) -> Vector3<f64> {
+    let axis = up.cross(f);
+    let sin = axis.norm();
+    if sin < 1e-15 || (gain_x == 0.0 && gain_y == 0.0) {
+        return Vector3::zeros();
+    }
+    let e = axis * (sin.atan2(up.dot(f)) / sin);
+    let c = Vector3::new(gain_x * e.x, gain_y * e.y, gain_x.min(gain_y) * e.z);
+    -(c - up * c.dot(up))
+}
+
+/// Applies a correction from [`tilt_correction`].
+pub fn correct(q: &Orientation, c: &Vector3<f64>) -> Orientation {
+    q * UnitQuaternion::from_scaled_axis(*c)
 }
 
 /// Eq. 12-13: blend gyro and accelerometer angles with gain `tau` (0 = gyro).
@@ -222,15 +312,111 @@ mod tests {
         }
     }
 
+    /// Euler angles of the SO(3) step against one explicit Eq. 1 step: equal
+    /// to first order, the difference shrinking as dt².
     #[test]
-    fn rotation_step_agrees_with_eq1_away_from_the_singularity() {
+    fn so3_step_is_eq1_to_first_order() {
         let w = [0.3, -0.2, 0.5];
-        let dt = 1e-4;
-        let by_matrix = integrate_rotation(ATT, w, dt);
         let rates = euler_rates(ATT, w);
-        for k in 0..3 {
-            let by_eq1 = ATT[k] + rates[k] * dt;
-            assert!((by_matrix[k] - by_eq1).abs() < 1e-8, "{k}");
+        let mut last = f64::INFINITY;
+        for dt in [1e-2, 1e-3, 1e-4] {
+            let stepped = euler_of_orientation(&propagate(&orientation(ATT), w, dt));
+            let worst = (0..3)
+                .map(|k| angle_difference(stepped[k], ATT[k] + rates[k] * dt).abs())
+                .fold(0.0, f64::max);
+            assert!(worst < 2.0 * dt * dt, "dt {dt}: {worst}");
+            assert!(worst < last / 50.0, "second order: {worst} after {last}");
+            last = worst;
+        }
+    }
+
+    #[test]
+    fn orientation_is_the_euler_rotation() {
+        for att in [ATT, [3.0, 1.2, -2.5], [-2.9, -0.4, 0.1]] {
+            let q = orientation(att);
+            assert!((q.to_rotation_matrix().matrix() - rotation(att)).norm() < 1e-14);
+            let back = euler_of_orientation(&q);
+            for k in 0..3 {
+                assert!(angle_difference(back[k], att[k]).abs() < 1e-12);
+            }
+        }
+    }
+
+    #[test]
+    fn euler_angles_at_gimbal_lock_still_rebuild_the_rotation() {
+        let h = std::f64::consts::FRAC_PI_2;
+        for att in [[0.4, h, 1.0], [-2.0, -h, 0.3]] {
+            let r = rotation(att);
+            let back = euler_of(&r);
+            assert!((rotation(back) - r).norm() < 1e-12, "{att:?} -> {back:?}");
+        }
+    }
+
+    #[test]
+    fn body_rate_between_is_undone_by_the_step() {
+        let (from, to) = ([0.4, 1.5, -3.0], [-2.8, 1.2, 2.9]);
+        let w = body_rate_between(from, to, 0.01);
+        let q = propagate(&orientation(from), w, 0.01);
+        assert!(q.angle_to(&orientation(to)) < 1e-12);
+    }
+
+    /// The rotation correction at small tilt is Eq. 12-13 with the
+    /// full-range accelerometer angles: per axis, to second order.
+    #[test]
+    fn tilt_correction_is_eq12_13_at_small_tilt() {
+        let g = 9.81;
+        for scale in [1e-2, 1e-3] {
+            let gyro: Euler = [0.7 * scale, -0.4 * scale, 1.3];
+            let accel_att: Euler = [-0.2 * scale, 0.9 * scale, 1.3];
+            let f = Vector3::from(specific_force_at_rest(accel_att, g * 1.01));
+            let (roll_a, pitch_a) = accel_tilt_3d([f.x, f.y, f.z]);
+            let (tau_roll, tau_pitch) = (0.3, 0.05);
+            let q = orientation(gyro);
+            let c = tilt_correction(&body_up(&q), &f, tau_pitch, tau_roll);
+            let fused = euler_of_orientation(&correct(&q, &c));
+            let roll = blend(gyro[0], roll_a, tau_roll);
+            let pitch = blend(gyro[1], pitch_a, tau_pitch);
+            let tol = 5.0 * scale * scale;
+            assert!(
+                (fused[0] - roll).abs() < tol,
+                "{scale}: roll {} vs {roll}",
+                fused[0]
+            );
+            assert!(
+                (fused[1] - pitch).abs() < tol,
+                "{scale}: pitch {} vs {pitch}",
+                fused[1]
+            );
+            assert!((fused[2] - gyro[2]).abs() < tol, "{scale}: yaw moved");
+        }
+    }
+
+    /// Full gains put the up direction exactly on the measured one, at any
+    /// attitude, pitch ±90° and roll ±180° included; the correction is
+    /// always horizontal in nav, so it never turns the heading.
+    #[test]
+    fn full_correction_lands_on_the_measured_gravity_anywhere() {
+        let h = std::f64::consts::FRAC_PI_2;
+        let cases: [(Euler, Euler); 4] = [
+            ([0.1, h, 0.3], [0.2, h - 0.05, 0.3]),
+            ([3.1, 0.2, -1.0], [-3.1, 0.25, -1.0]),
+            ([0.0, -h, 2.0], [0.3, -h + 0.1, 2.0]),
+            ([2.0, 1.0, 0.0], [-2.5, -0.5, 1.0]),
+        ];
+        for (estimate, truth) in cases {
+            let f = Vector3::from(specific_force_at_rest(truth, 9.8));
+            let q = orientation(estimate);
+            let c = tilt_correction(&body_up(&q), &f, 1.0, 1.0);
+            let up = body_up(&correct(&q, &c));
+            assert!(gravity_gap(&up, &f) < 1e-12, "{estimate:?}");
+            assert!(
+                (q * c).z.abs() < 1e-12,
+                "correction not horizontal: {estimate:?}"
+            );
+            // Partial gains move part of the way, never past the measurement.
+            let c = tilt_correction(&body_up(&q), &f, 0.25, 0.25);
+            let gap = gravity_gap(&body_up(&correct(&q, &c)), &f);
+            assert!(gap < gravity_gap(&body_up(&q), &f) && gap.is_finite());
         }
     }
 

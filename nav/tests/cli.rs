@@ -411,7 +411,8 @@ fn a_ruleset_that_does_not_fit_says_what_is_missing() {
     assert_eq!(out.status.code(), Some(1));
     let err = text(&out.stderr);
     assert!(
-        err.contains("no input `omega_t` [deg/s]") && err.contains("no output `phi_tau`"),
+        err.contains("input `service` is not one the navigator feeds")
+            && err.contains("no output `phi_tau`"),
         "{err}"
     );
 }

@@ -152,7 +152,7 @@ fn start_watch(
         accept: Box::new(move |sig| {
             let b = Binding::new(sig)?;
             match b.accel {
-                flexnav_nav::navigator::AccelInput::Encoder(_) if !has_encoders => {
+                Some(flexnav_nav::navigator::AccelInput::Encoder(_)) if !has_encoders => {
                     Err("the new ruleset reads `ae` but the log has no `odo_dist`".into())
                 }
                 _ => Ok(()),

@@ -1,6 +1,7 @@
 //! Binding a ruleset to the navigator by name: which table slot holds each
-//! fuzzy input and output. A ruleset whose signature or units do not fit is
-//! refused with a message saying what is missing.
+//! fuzzy input and output. A ruleset reads any of the inputs the navigator
+//! computes (by name and unit); one whose signature does not fit is refused
+//! with a message saying everything that is wrong.
 
 use flexnav_engine::Signature;
 
@@ -13,17 +14,21 @@ pub enum AccelInput {
     SpecificForce(usize),
 }
 
-/// Slots of the FLEXnav inputs and outputs in a table.
+/// Slots of the FLEXnav inputs and outputs in a table. An input the
+/// ruleset does not read is `None`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Binding {
-    /// `omega_t`, deg/s.
-    pub omega_t: usize,
-    /// `dax`, m/s².
-    pub dax: usize,
-    /// `day`, m/s².
-    pub day: usize,
+    /// `omega_t`, deg/s (Eq. 8).
+    pub omega_t: Option<usize>,
+    /// `dax`, m/s² (Eq. 9).
+    pub dax: Option<usize>,
+    /// `day`, m/s² (Eq. 10).
+    pub day: Option<usize>,
     /// `ae` or `af`, m/s².
-    pub accel: AccelInput,
+    pub accel: Option<AccelInput>,
+    /// `tilt_gap`, deg: the angle between the gravity the gyro-propagated
+    /// attitude predicts and the measured specific force.
+    pub tilt_gap: Option<usize>,
     /// `phi_tau`.
     pub phi_tau: usize,
     /// `theta_tau`.
@@ -31,63 +36,52 @@ pub struct Binding {
 }
 
 const ACCEL_UNIT: &str = "m/s^2";
-/// Every input the navigator computes.
-const FED: [&str; 5] = ["omega_t", "dax", "day", "ae", "af"];
+/// Every input the navigator computes, with its unit.
+const FED: [(&str, &str); 6] = [
+    ("omega_t", "deg/s"),
+    ("dax", ACCEL_UNIT),
+    ("day", ACCEL_UNIT),
+    ("ae", ACCEL_UNIT),
+    ("af", ACCEL_UNIT),
+    ("tilt_gap", "deg"),
+];
 
 impl Binding {
     /// Binds a signature, or says everything that does not fit.
     pub fn new(sig: &Signature) -> Result<Binding, String> {
         let mut problems = Vec::new();
         for port in &sig.inputs {
-            if !FED.contains(&port.name.as_str()) {
+            let Some((name, unit)) = FED.iter().find(|(n, _)| *n == port.name) else {
+                let names: Vec<&str> = FED.iter().map(|(n, _)| *n).collect();
                 problems.push(format!(
                     "input `{}` is not one the navigator feeds ({})",
                     port.name,
-                    FED.join(", ")
+                    names.join(", ")
+                ));
+                continue;
+            };
+            let found = port.unit.as_deref().unwrap_or("");
+            if found != *unit {
+                problems.push(format!(
+                    "input `{name}` is in `{found}`, the navigator feeds `{unit}`"
+                ));
+            }
+            // Every input is a magnitude: its range must start at zero.
+            if port.min > 0.0 {
+                problems.push(format!(
+                    "input `{name}` starts at {}, but the navigator feeds magnitudes from 0",
+                    port.min
                 ));
             }
         }
-        if sig.input("ae").is_some() && sig.input("af").is_some() {
-            problems.push("both `ae` and `af`: a ruleset reads one acceleration input".into());
-        }
-        let mut input = |name: &str, unit: &str| -> usize {
-            match sig.input(name) {
-                None => {
-                    problems.push(format!("no input `{name}` [{unit}]"));
-                    0
-                }
-                Some(i) => {
-                    let port = &sig.inputs[i];
-                    let found = port.unit.as_deref().unwrap_or("");
-                    if found != unit {
-                        problems.push(format!(
-                            "input `{name}` is in `{found}`, the navigator feeds `{unit}`"
-                        ));
-                    }
-                    // Every input is a magnitude: its range must start at zero.
-                    if port.min > 0.0 {
-                        problems.push(format!(
-                            "input `{name}` starts at {}, but the navigator feeds magnitudes from 0",
-                            port.min
-                        ));
-                    }
-                    i
-                }
-            }
-        };
-        let omega_t = input("omega_t", "deg/s");
-        let dax = input("dax", ACCEL_UNIT);
-        let day = input("day", ACCEL_UNIT);
         let accel = match (sig.input("ae"), sig.input("af")) {
-            (Some(_), _) => AccelInput::Encoder(input("ae", ACCEL_UNIT)),
-            (None, Some(_)) => AccelInput::SpecificForce(input("af", ACCEL_UNIT)),
-            (None, None) => {
-                problems.push(
-                    "no acceleration input: `ae` (encoder acceleration) or `af` (|‖f‖ - g|)"
-                        .to_string(),
-                );
-                AccelInput::Encoder(0)
+            (Some(_), Some(_)) => {
+                problems.push("both `ae` and `af`: a ruleset reads one acceleration input".into());
+                None
             }
+            (Some(i), None) => Some(AccelInput::Encoder(i)),
+            (None, Some(i)) => Some(AccelInput::SpecificForce(i)),
+            (None, None) => None,
         };
         let mut output = |name: &str| match sig.output(name) {
             Some(o) => {
@@ -106,20 +100,20 @@ impl Binding {
             }
         };
         let (phi_tau, theta_tau) = (output("phi_tau"), output("theta_tau"));
-        if problems.is_empty() {
-            Ok(Binding {
-                omega_t,
-                dax,
-                day,
-                accel,
-                phi_tau,
-                theta_tau,
-            })
-        } else {
-            Err(format!(
+        if !problems.is_empty() {
+            return Err(format!(
                 "the ruleset does not fit the navigator: {}",
                 problems.join("; ")
-            ))
+            ));
         }
+        Ok(Binding {
+            omega_t: sig.input("omega_t"),
+            dax: sig.input("dax"),
+            day: sig.input("day"),
+            accel,
+            tilt_gap: sig.input("tilt_gap"),
+            phi_tau,
+            theta_tau,
+        })
     }
 }

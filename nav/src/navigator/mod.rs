@@ -1,11 +1,12 @@
 //! The FLEXnav navigator: one call per sensor sample.
 //!
 //! Per sample: static calibration while the mission has not started, gyro
-//! bias and Earth-rate compensation, Euler-rate integration (Eq. 1-2, or
-//! Eq. 3 in `flat2d`), accelerometer tilt (Eq. 16-17), the fuzzy inputs
-//! (Eq. 8-11) evaluated by the compiled table, fusion (Eq. 12-15), Rule 2
-//! after several still seconds, and the encoder distance projected with
-//! heading and terrain pitch into a 3-D position. The table is passed in on
+//! bias and Earth-rate compensation, the attitude stepped on SO(3) (Eq. 1-2
+//! in exact form, or Eq. 3 in `flat2d`), the fuzzy inputs (Eq. 8-11, and
+//! the gravity gap) evaluated by the compiled table, fusion as a rotation
+//! toward the measured gravity (Eq. 12-17 on SO(3)), Rule 2 after several
+//! still seconds, and the encoder distance projected with heading and
+//! terrain pitch into a 3-D position. The table is passed in on
 //! every call, so a caller may swap it between samples (hot reload) while
 //! every bit of integrator state carries on.
 
@@ -19,7 +20,7 @@ mod types;
 pub use binding::{AccelInput, Binding};
 pub use types::{Calibrated, Estimate, Mode};
 
-use crate::attitude;
+use crate::attitude::{self, Orientation};
 use crate::log::Sample;
 use crate::robot::{Platform, Robot};
 use flexnav_engine::{Scratch, Table};
@@ -32,7 +33,13 @@ pub struct Navigator {
     mode: Mode,
     binding: Option<Binding>,
     est: Estimate,
+    /// The attitude itself; `est.attitude` is read off it after each sample.
+    q: Orientation,
     bias: [f64; 3],
+    /// Still since the first sample: the static calibration keeps refining
+    /// its mean over the whole rest before the mission, not only the first
+    /// `still_window_s` (more samples, less noise in the bias).
+    pre_mission: bool,
     calibration: Calibrated,
     calib_run: StillRun,
     rule2: StillRun,
@@ -92,7 +99,9 @@ impl Navigator {
                 attitude: [0.0, 0.0, heading],
                 ..Estimate::default()
             },
+            q: attitude::orientation([0.0, 0.0, heading]),
             bias: [0.0; 3],
+            pre_mission: true,
             calibration: Calibrated::Pending,
             calib_run: StillRun::default(),
             rule2: StillRun::default(),
@@ -124,6 +133,11 @@ impl Navigator {
         self.calibration
     }
 
+    /// The attitude on SO(3) (body -> nav).
+    pub fn orientation(&self) -> Orientation {
+        self.q
+    }
+
     /// The current gyro bias estimate, rad/s.
     pub fn bias(&self) -> [f64; 3] {
         self.bias
@@ -131,7 +145,10 @@ impl Navigator {
 
     /// Whether an IMU-only ruleset is bound (its acceleration input is `af`).
     pub fn needs_encoders(&self) -> bool {
-        matches!(self.binding.map(|b| b.accel), Some(AccelInput::Encoder(_)))
+        matches!(
+            self.binding.and_then(|b| b.accel),
+            Some(AccelInput::Encoder(_))
+        )
     }
 
     /// Processes one sample. `rules` (the table and its scratch) is used in flexnav mode.
@@ -160,13 +177,25 @@ impl Navigator {
         let speed = self.encoder_speed(odo_step);
         let f_lp = self.f_norm_filtered(f_norm, dt);
         let still = is_still(&self.robot.calibration, s.gyro, f_lp, speed);
-        if self.calibration == Calibrated::Pending {
+        if self.pre_mission {
             self.calibrate(s, acc, still);
         }
         let w = self.corrected_rates(s.gyro);
-        let (tau_roll, tau_pitch) = self.gains(&prev, acc, f_norm, w, dt, rules);
         let before = self.est.attitude;
-        self.integrate_attitude(s, w, acc, dt, tau_roll, tau_pitch);
+        let predicted = self.predict(s, w, dt);
+        let f = self.measured_gravity(acc, s.acc[2].is_some());
+        let cues = fusion::Cues {
+            w,
+            acc,
+            prev_acc: [prev.acc[0].unwrap_or(acc[0]), prev.acc[1].unwrap_or(acc[1])],
+            f_norm,
+            gap_rad: predicted.map(|q| attitude::gravity_gap(&attitude::body_up(&q), &f)),
+            dt,
+        };
+        let (tau_roll, tau_pitch) = self.gains(&cues, rules);
+        if let Some(q) = predicted {
+            self.fuse(q, &f, tau_roll, tau_pitch);
+        }
         self.rule2(s, acc, still);
         self.update_ir(s);
         self.integrate_position(odo_step.map(|(step, _)| step), before);
@@ -179,28 +208,33 @@ impl Navigator {
         self.est.t = s.t;
         self.last_odo = s.odo_dist.map(|d| (s.t, d));
         if self.mode != Mode::Flat2d && self.mode != Mode::Wheel {
-            let (roll, pitch) = self.level_tilt(acc, s.acc[2].is_some());
-            self.est.attitude[0] = roll;
-            self.est.attitude[1] = pitch;
+            self.level_on(acc, s.acc[2].is_some());
         }
         self.calib_run.update(s.t, true, s.gyro, acc);
         self.prev = Some(*s);
     }
 
-    /// Tilt of a still accelerometer, with no previous pitch to lean on.
-    fn level_tilt(&self, f: [f64; 3], has_z: bool) -> (f64, f64) {
-        let (_, pitch) = self.accel_angles(f, has_z, 0.0);
-        self.accel_angles(f, has_z, pitch)
+    /// Turns the attitude (by the smallest rotation, heading kept) so that
+    /// its up direction is the specific force `f` of a still accelerometer.
+    fn level_on(&mut self, f: [f64; 3], has_z: bool) {
+        let f = self.measured_gravity(f, has_z);
+        let c = attitude::tilt_correction(&attitude::body_up(&self.q), &f, 1.0, 1.0);
+        self.q = attitude::correct(&self.q, &c);
+        self.est.attitude = attitude::euler_of_orientation(&self.q);
     }
 
-    /// Accelerometer roll and pitch: full range from three axes, Eq. 16-17
-    /// (with θ[k-1]) from the paper's two.
-    fn accel_angles(&self, f: [f64; 3], has_z: bool, pitch_prev: f64) -> (f64, f64) {
-        if has_z {
-            attitude::accel_tilt_3d(f)
+    /// The measured specific force as a body vector. A two-axis log (the
+    /// paper's Segway) has no f_z: it is taken as the positive root that
+    /// makes ‖f‖ = g, which is what Eq. 16-17 assume (|roll| below 90°); a
+    /// jolt with f_x² + f_y² above g² leaves f horizontal.
+    fn measured_gravity(&self, acc: [f64; 3], has_z: bool) -> nalgebra::Vector3<f64> {
+        let z = if has_z {
+            acc[2]
         } else {
-            attitude::accel_tilt(f[0], f[1], self.g_ref_m_s2, pitch_prev)
-        }
+            let g = self.g_ref_m_s2;
+            (g * g - acc[0] * acc[0] - acc[1] * acc[1]).max(0.0).sqrt()
+        };
+        nalgebra::Vector3::new(acc[0], acc[1], z)
     }
 
     /// Both low-passes start as the running mean (gain 1/n) until their own
@@ -225,11 +259,16 @@ impl Navigator {
         Some(v)
     }
 
-    /// Section 2.3: average the gyros while still before the mission.
+    /// Section 2.3: average the gyros while still before the mission. Done
+    /// once `still_window_s` is full; the mean keeps growing until the
+    /// robot first moves.
     fn calibrate(&mut self, s: &Sample, acc: [f64; 3], still: bool) {
         let window = self.robot.calibration.still_window_s;
         if !self.calib_run.update(s.t, still, s.gyro, acc) {
-            self.calibration = Calibrated::SkippedMoving;
+            self.pre_mission = false;
+            if self.calibration == Calibrated::Pending {
+                self.calibration = Calibrated::SkippedMoving;
+            }
             return;
         }
         let elapsed = self.calib_run.duration(s.t);
@@ -248,12 +287,9 @@ impl Navigator {
             self.g_ref_m_s2 = inputs::norm(f);
         }
         if !matches!(self.mode, Mode::Flat2d | Mode::Wheel) {
-            let (roll, pitch) = self.level_tilt(f, has_z);
-            self.est.attitude[0] = roll;
-            self.est.attitude[1] = pitch;
+            self.level_on(f, has_z);
         }
-        let earth =
-            attitude::earth_rate_body(self.est.attitude, self.robot.site.latitude_deg.to_radians());
+        let earth = self.earth_rate_body();
         let mean = match self.robot.platform {
             Platform::Segway => run.swaying_bias(),
             Platform::Rigid => run.mean_gyro(),
@@ -261,9 +297,16 @@ impl Navigator {
         self.bias = [mean[0] - earth[0], mean[1] - earth[1], mean[2] - earth[2]];
     }
 
+    /// Earth's rotation in the body frame at the current attitude, rad/s.
+    fn earth_rate_body(&self) -> [f64; 3] {
+        let (s, c) = self.robot.site.latitude_deg.to_radians().sin_cos();
+        let nav = nalgebra::Vector3::new(0.0, c, s) * attitude::EARTH_RATE_RAD_S;
+        let b = self.q.inverse_transform_vector(&nav);
+        [b.x, b.y, b.z]
+    }
+
     fn corrected_rates(&self, raw: [f64; 3]) -> [f64; 3] {
-        let earth =
-            attitude::earth_rate_body(self.est.attitude, self.robot.site.latitude_deg.to_radians());
+        let earth = self.earth_rate_body();
         [
             raw[0] - self.bias[0] - earth[0],
             raw[1] - self.bias[1] - earth[1],
@@ -274,7 +317,8 @@ impl Navigator {
     /// Rule 2: after several still seconds, re-estimate the bias and reset
     /// the tilt toward the accelerometers.
     fn rule2(&mut self, s: &Sample, acc: [f64; 3], still: bool) {
-        if self.calibration == Calibrated::Pending {
+        // Before the mission the static calibration's longer mean rules.
+        if self.pre_mission {
             return;
         }
         let still = self.rule2.update(s.t, still, s.gyro, acc);

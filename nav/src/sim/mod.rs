@@ -3,8 +3,9 @@
 //!
 //! Truth is generated sample by sample: the plan gives along-path distance,
 //! heading and terrain pitch; the platform adds its balancing pitch; body
-//! rates are the Eq. 1 inverse of the attitude change over each sample (a
-//! gyro reports the mean rate over its sample), plus Earth's rotation; the
+//! rates are the rotation vector of the attitude change over each sample,
+//! over the sample interval (a gyro reports the mean rate over its sample),
+//! plus Earth's rotation; the
 //! specific force is R^T (a + g). Positions integrate the distance with the
 //! mid-sample heading and terrain pitch, as the navigator does, so a
 //! noise-free log replays onto its truth.
@@ -385,13 +386,9 @@ impl Sensors {
         surface: Surface,
         dt: f64,
     ) -> Row {
-        // Mean body rate over the sample: the Eq. 1 inverse of the attitude change.
-        let rates = [
-            attitude::angle_difference(truth.attitude[0], prev.attitude[0]) / dt,
-            attitude::angle_difference(truth.attitude[1], prev.attitude[1]) / dt,
-            attitude::angle_difference(truth.attitude[2], prev.attitude[2]) / dt,
-        ];
-        let body = attitude::body_rates(prev.attitude, rates);
+        // Mean body rate over the sample: the rotation vector of the attitude
+        // change, over dt (what the navigator's SO(3) step undoes exactly).
+        let body = attitude::body_rate_between(prev.attitude, truth.attitude, dt);
         let earth = attitude::earth_rate_body(prev.attitude, lat);
         let w = [body[0] + earth[0], body[1] + earth[1], body[2] + earth[2]];
         // Specific force: R^T (a + g), a along the path direction.
