@@ -172,6 +172,34 @@ pub fn tilt_correction(
     -(c - up * c.dot(up))
 }
 
+/// `after` turned about nav up so that its heading (the direction of the
+/// body y axis's horizontal projection, the Euler yaw) is `before`'s.
+///
+/// A tilt correction is a rotation about a horizontal axis, which leaves
+/// the heading alone only to first order: a sequence of them about varying
+/// axes turns the body about the vertical by their commutators, about
+/// (correction × tilt) per sample. Sample after sample of accelerometer
+/// noise, that is a random walk in heading the accelerometers have no
+/// right to cause. Near pitch ±90° the heading is undefined (body y is
+/// vertical) and `after` is returned as it is; the step this makes at the
+/// threshold is only that second-order amount.
+pub fn keep_heading(before: &Orientation, after: &Orientation) -> Orientation {
+    let heading = |q: &Orientation| {
+        let y = q * Vector3::y();
+        (y.x.hypot(y.y) >= MIN_HORIZONTAL_FORWARD).then(|| (-y.x).atan2(y.y))
+    };
+    match (heading(before), heading(after)) {
+        (Some(h0), Some(h1)) => {
+            UnitQuaternion::from_axis_angle(&Vector3::z_axis(), angle_difference(h0, h1)) * after
+        }
+        _ => *after,
+    }
+}
+
+/// The horizontal length of the unit body y axis (cos θ) below which
+/// heading is not kept: |θ| above about 84°.
+const MIN_HORIZONTAL_FORWARD: f64 = 0.1;
+
 /// Applies a correction from [`tilt_correction`].
 pub fn correct(q: &Orientation, c: &Vector3<f64>) -> Orientation {
     q * UnitQuaternion::from_scaled_axis(*c)
@@ -389,6 +417,20 @@ mod tests {
             );
             assert!((fused[2] - gyro[2]).abs() < tol, "{scale}: yaw moved");
         }
+    }
+
+    #[test]
+    fn keeping_the_heading_keeps_the_tilt() {
+        let before = orientation([0.05, -0.08, 1.0]);
+        let after = orientation([0.3, 0.2, 1.02]);
+        let kept = keep_heading(&before, &after);
+        let e = euler_of_orientation(&kept);
+        assert!((e[2] - 1.0).abs() < 1e-12, "{e:?}");
+        assert!(gravity_gap(&body_up(&kept), &body_up(&after)) < 1e-12);
+        // At pitch 90 there is no heading to keep.
+        let h = std::f64::consts::FRAC_PI_2;
+        let locked = orientation([0.0, h, 0.0]);
+        assert_eq!(keep_heading(&before, &locked), locked);
     }
 
     /// Full gains put the up direction exactly on the measured one, at any

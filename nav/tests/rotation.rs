@@ -140,3 +140,53 @@ fn the_complementary_filter_survives_the_tumble() {
     let (worst, _) = tumble(Mode::Complementary, None);
     assert!(worst < 0.01, "worst {worst} deg");
 }
+
+/// The wheel-bias mechanism: a ruleset with a `bias_tau` output moves the
+/// gyro bias toward the gyro-minus-wheel yaw rate. A robot driving straight
+/// from its first sample (no static calibration) with a 2 deg/s z bias
+/// and wheels that say "straight" learns the bias; without wheel data the
+/// same ruleset learns nothing.
+#[test]
+fn a_bias_tau_output_learns_the_gyro_bias_from_the_wheel_yaw_rate() {
+    let source = r#"
+system learn "constant gains"
+input yaw_rate_gap [0, 10] deg/s
+  ANY = trapezoid(0, 0, 10, 10)
+output phi_tau [0, 0.1] 1
+  NONE = constant(0)
+  defuzzify weighted_average
+output theta_tau [0, 0.1] 1
+  NONE = constant(0)
+  defuzzify weighted_average
+output bias_tau [0, 0.01] 1
+  LEARN = constant(0.001)
+  defuzzify weighted_average
+rules
+  if yaw_rate_gap is ANY then phi_tau is NONE and theta_tau is NONE and bias_tau is LEARN
+"#;
+    let table = flexnav_engine::compile_source(source)
+        .expect("compiles")
+        .table;
+    // Above `still_rate_deg_s`: no still stretch, so no static calibration.
+    let bias_deg_s: f64 = 2.0;
+    let learnt = |wheels: bool| {
+        let mut nav =
+            Navigator::new(robot(), Mode::Flexnav, Some(table.signature())).expect("bind");
+        let mut scratch = Scratch::new(&table);
+        for k in 0..(60.0 * RATE_HZ) as usize {
+            let s = Sample {
+                t: k as f64 / RATE_HZ,
+                gyro: [0.0, 0.0, bias_deg_s.to_radians()],
+                // A small vibration keeps the robot from looking still.
+                acc: [Some(0.3 * (k as f64).sin()), Some(0.0), Some(G)],
+                wheel_yaw_rate: wheels.then_some(0.0),
+                ..Sample::default()
+            };
+            nav.step(&s, Some((&table, &mut scratch)));
+        }
+        nav.bias()[2].to_degrees()
+    };
+    let with = learnt(true);
+    assert!((with - bias_deg_s).abs() < 0.01, "learnt {with} deg/s");
+    assert_eq!(learnt(false), 0.0);
+}

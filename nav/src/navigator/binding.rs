@@ -29,21 +29,29 @@ pub struct Binding {
     /// `tilt_gap`, deg: the angle between the gravity the gyro-propagated
     /// attitude predicts and the measured specific force.
     pub tilt_gap: Option<usize>,
+    /// `yaw_rate_wheel`, deg/s: |wheel-odometry yaw rate|.
+    pub yaw_rate_wheel: Option<usize>,
+    /// `yaw_rate_gap`, deg/s: |gyro yaw rate − wheel yaw rate|.
+    pub yaw_rate_gap: Option<usize>,
     /// `phi_tau`.
     pub phi_tau: usize,
     /// `theta_tau`.
     pub theta_tau: usize,
+    /// `bias_tau`, if the ruleset learns the gyro bias from the wheels.
+    pub bias_tau: Option<usize>,
 }
 
 const ACCEL_UNIT: &str = "m/s^2";
 /// Every input the navigator computes, with its unit.
-const FED: [(&str, &str); 6] = [
+const FED: [(&str, &str); 8] = [
     ("omega_t", "deg/s"),
     ("dax", ACCEL_UNIT),
     ("day", ACCEL_UNIT),
     ("ae", ACCEL_UNIT),
     ("af", ACCEL_UNIT),
     ("tilt_gap", "deg"),
+    ("yaw_rate_wheel", "deg/s"),
+    ("yaw_rate_gap", "deg/s"),
 ];
 
 impl Binding {
@@ -100,6 +108,15 @@ impl Binding {
             }
         };
         let (phi_tau, theta_tau) = (output("phi_tau"), output("theta_tau"));
+        let bias_tau = sig.output("bias_tau").map(|_| output("bias_tau"));
+        for port in &sig.outputs {
+            if !["phi_tau", "theta_tau", "bias_tau"].contains(&port.name.as_str()) {
+                problems.push(format!(
+                    "output `{}` is not one the navigator reads (phi_tau, theta_tau, bias_tau)",
+                    port.name
+                ));
+            }
+        }
         if !problems.is_empty() {
             return Err(format!(
                 "the ruleset does not fit the navigator: {}",
@@ -112,8 +129,11 @@ impl Binding {
             day: sig.input("day"),
             accel,
             tilt_gap: sig.input("tilt_gap"),
+            yaw_rate_wheel: sig.input("yaw_rate_wheel"),
+            yaw_rate_gap: sig.input("yaw_rate_gap"),
             phi_tau,
             theta_tau,
+            bias_tau,
         })
     }
 }

@@ -21,57 +21,81 @@ pub(super) struct Cues {
     pub f_norm: Option<f64>,
     /// Angle between the predicted and the measured gravity, rad (the 3-D modes).
     pub gap_rad: Option<f64>,
+    /// Yaw rate about nav up from the gyros (bias removed), rad/s.
+    pub yaw_rate_gyro: f64,
+    /// The wheel odometry's yaw rate, rad/s, when the log has one.
+    pub yaw_rate_wheel: Option<f64>,
     /// Sample interval, s.
     pub dt: f64,
 }
 
+/// What the rules decide for one sample.
+#[derive(Debug, Clone, Copy, Default)]
+pub(super) struct Gains {
+    /// φ_τ, per sample at this sample's rate.
+    pub roll: f64,
+    /// θ_τ, per sample at this sample's rate.
+    pub pitch: f64,
+    /// The gyro-bias learning gain, per sample; 0 when not learning.
+    pub bias: f64,
+}
+
 impl Navigator {
-    /// The blending gains (φ_τ, θ_τ) for this sample, per mode.
-    pub(super) fn gains(
-        &mut self,
-        cues: &Cues,
-        rules: Option<(&Table, &mut Scratch)>,
-    ) -> (f64, f64) {
-        let steps = self.robot.site.gain_rate_hz * cues.dt;
-        let rescale = |tau: f64| {
-            // A per-sample gain tuned at `gain_rate_hz` keeps its time constant at this rate.
-            let tau = tau.clamp(0.0, 1.0);
-            if (steps - 1.0).abs() < 1e-6 {
-                tau
-            } else {
-                1.0 - (1.0 - tau).powf(steps)
-            }
+    /// A per-sample gain tuned at `gain_rate_hz`, at this sample's
+    /// interval: the same time constant at any rate. Non-finite is 0.
+    fn per_sample(&self, tau: f64, dt: f64) -> f64 {
+        if !tau.is_finite() {
+            return 0.0;
+        }
+        let tau = tau.clamp(0.0, 1.0);
+        let steps = self.robot.site.gain_rate_hz * dt;
+        if (steps - 1.0).abs() < 1e-6 {
+            tau
+        } else {
+            1.0 - (1.0 - tau).powf(steps)
+        }
+    }
+
+    /// The blending gains (φ_τ, θ_τ) and the bias gain for this sample, per mode.
+    pub(super) fn gains(&mut self, cues: &Cues, rules: Option<(&Table, &mut Scratch)>) -> Gains {
+        let both = |k: f64| Gains {
+            roll: k,
+            pitch: k,
+            bias: 0.0,
         };
         match self.mode {
-            Mode::Flat2d | Mode::Gyro3d | Mode::Wheel => (0.0, 0.0),
-            Mode::Accel => (1.0, 1.0),
+            Mode::Flat2d | Mode::Gyro3d | Mode::Wheel => both(0.0),
+            Mode::Accel => both(1.0),
             Mode::Complementary => {
-                let k = rescale(self.robot.site.complementary_gain);
-                (k, k)
+                both(self.per_sample(self.robot.site.complementary_gain, cues.dt))
             }
             Mode::Flexnav => {
                 let Some((table, scratch)) = rules else {
-                    return (0.0, 0.0);
+                    return both(0.0);
                 };
-                let Some([phi, theta]) = self.evaluate_rules(cues, table, scratch) else {
-                    return (0.0, 0.0);
+                let Some([phi, theta, bias]) = self.evaluate_rules(cues, table, scratch) else {
+                    return both(0.0);
                 };
                 self.est.phi_tau = phi;
                 self.est.theta_tau = theta;
-                let clean = |v: f64| if v.is_finite() { rescale(v) } else { 0.0 };
-                (clean(phi), clean(theta))
+                Gains {
+                    roll: self.per_sample(phi, cues.dt),
+                    pitch: self.per_sample(theta, cues.dt),
+                    bias: self.per_sample(bias, cues.dt),
+                }
             }
         }
     }
 
-    /// Feeds the bound inputs and evaluates the table: (φ_τ, θ_τ) as the
-    /// rules give them, or `None` if the table cannot be evaluated.
+    /// Feeds the bound inputs and evaluates the table: (φ_τ, θ_τ, bias_tau)
+    /// as the rules give them (bias_tau 0 without wheels or without the
+    /// output), or `None` if the table cannot be evaluated.
     fn evaluate_rules(
         &mut self,
         cues: &Cues,
         table: &Table,
         scratch: &mut Scratch,
-    ) -> Option<[f64; 2]> {
+    ) -> Option<[f64; 3]> {
         let b = self.binding?;
         let sig = table.signature();
         // Sized by the table (a reload may change the count); no allocation
@@ -89,6 +113,12 @@ impl Navigator {
         feed(b.dax, dax);
         feed(b.day, day);
         feed(b.tilt_gap, cues.gap_rad.unwrap_or(0.0).to_degrees());
+        let wheel = cues.yaw_rate_wheel.unwrap_or(0.0);
+        feed(b.yaw_rate_wheel, wheel.abs().to_degrees());
+        feed(
+            b.yaw_rate_gap,
+            (cues.yaw_rate_gyro - wheel).abs().to_degrees(),
+        );
         match b.accel {
             Some(AccelInput::Encoder(i)) => {
                 inputs[i] =
@@ -103,7 +133,11 @@ impl Navigator {
         }
         let outputs = &mut self.outputs[..];
         table.eval(inputs, outputs, scratch).ok()?;
-        Some([outputs[b.phi_tau], outputs[b.theta_tau]])
+        let bias = match (b.bias_tau, cues.yaw_rate_wheel) {
+            (Some(o), Some(_)) => outputs[o],
+            _ => 0.0,
+        };
+        Some([outputs[b.phi_tau], outputs[b.theta_tau], bias])
     }
 
     /// The gyro step: the attitude this sample's rates carry the last one
@@ -140,7 +174,7 @@ impl Navigator {
         } else {
             let up = attitude::body_up(&predicted);
             let c = attitude::tilt_correction(&up, f, tau_pitch, tau_roll);
-            attitude::correct(&predicted, &c)
+            attitude::keep_heading(&predicted, &attitude::correct(&predicted, &c))
         };
         // Products of unit quaternions drift off the unit sphere by
         // rounding, a little every sample; millions of samples would add up.

@@ -190,11 +190,14 @@ impl Navigator {
             prev_acc: [prev.acc[0].unwrap_or(acc[0]), prev.acc[1].unwrap_or(acc[1])],
             f_norm,
             gap_rad: predicted.map(|q| attitude::gravity_gap(&attitude::body_up(&q), &f)),
+            yaw_rate_gyro: self.q.transform_vector(&nalgebra::Vector3::from(w)).z,
+            yaw_rate_wheel: s.wheel_yaw_rate,
             dt,
         };
-        let (tau_roll, tau_pitch) = self.gains(&cues, rules);
+        let gains = self.gains(&cues, rules);
+        self.learn_bias(&cues, gains.bias);
         if let Some(q) = predicted {
-            self.fuse(q, &f, tau_roll, tau_pitch);
+            self.fuse(q, &f, gains.roll, gains.pitch);
         }
         self.rule2(s, acc, still);
         self.update_ir(s);
@@ -303,6 +306,22 @@ impl Navigator {
         let nav = nalgebra::Vector3::new(0.0, c, s) * attitude::EARTH_RATE_RAD_S;
         let b = self.q.inverse_transform_vector(&nav);
         [b.x, b.y, b.z]
+    }
+
+    /// Moves the gyro bias toward what the wheels say: the yaw-rate
+    /// difference is a bias about nav up, i.e. along the body's up
+    /// direction. The static calibration, while it lasts, rules instead.
+    fn learn_bias(&mut self, cues: &fusion::Cues, gain: f64) {
+        let Some(wheel) = cues.yaw_rate_wheel else {
+            return;
+        };
+        if gain <= 0.0 || self.pre_mission {
+            return;
+        }
+        let step = attitude::body_up(&self.q) * (gain * (cues.yaw_rate_gyro - wheel));
+        for (b, d) in self.bias.iter_mut().zip(step.iter()) {
+            *b += d;
+        }
     }
 
     fn corrected_rates(&self, raw: [f64; 3]) -> [f64; 3] {
