@@ -221,8 +221,7 @@ fn a_noisy_accelerometer_with_a_scale_error_still_calibrates_at_rest() {
     let report = flexnav_nav::replay::replay(&samples, robot, Mode::Gyro3d, None, |_, _| {})
         .expect("replay");
     assert!(
-        // The whole still log is the rest before the mission (2000 samples).
-        report.calibration.starts_with("static, over 7.00 s"),
+        report.calibration.starts_with("static, over 5.00 s"),
         "{}",
         report.calibration
     );

@@ -37,12 +37,14 @@ if [ -d "$shared/data/broad" ]; then
   echo "== BROAD: tilt RMS error over the scored rows, deg (robots/broad-imu.toml, rulesets/flexnav-imu.fuzz)"
   for f in "$shared"/data/broad/*.csv; do
     printf '%-40s' "$(basename "$f" .csv)"
-    for m in flat2d gyro3d accel complementary flexnav; do
+    for m in gyro3d accel complementary flexnav; do
       json=$($flexnav run "$f" --robot robots/broad-imu.toml --mode $m --summary json 2>/dev/null)
       printf ' %s %6s' $m "$(field tilt_rmse_deg <<<"$json")"
     done
     echo
   done
+  echo "== BROAD: the gyro-only rotation-vector reference (tools/report/rotvec_reference.py)"
+  python3 tools/report/rotvec_reference.py "$shared"/data/broad/*.csv
 fi
 
 husky="$shared/data/husky/outdoor-359m.csv"

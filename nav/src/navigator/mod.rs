@@ -36,10 +36,6 @@ pub struct Navigator {
     /// The attitude itself; `est.attitude` is read off it after each sample.
     q: Orientation,
     bias: [f64; 3],
-    /// Still since the first sample: the static calibration keeps refining
-    /// its mean over the whole rest before the mission, not only the first
-    /// `still_window_s` (more samples, less noise in the bias).
-    pre_mission: bool,
     calibration: Calibrated,
     calib_run: StillRun,
     rule2: StillRun,
@@ -101,7 +97,6 @@ impl Navigator {
             },
             q: attitude::orientation([0.0, 0.0, heading]),
             bias: [0.0; 3],
-            pre_mission: true,
             calibration: Calibrated::Pending,
             calib_run: StillRun::default(),
             rule2: StillRun::default(),
@@ -177,7 +172,7 @@ impl Navigator {
         let speed = self.encoder_speed(odo_step);
         let f_lp = self.f_norm_filtered(f_norm, dt);
         let still = is_still(&self.robot.calibration, s.gyro, f_lp, speed);
-        if self.pre_mission {
+        if self.calibration == Calibrated::Pending {
             self.calibrate(s, acc, still);
         }
         let w = self.corrected_rates(s.gyro);
@@ -262,16 +257,11 @@ impl Navigator {
         Some(v)
     }
 
-    /// Section 2.3: average the gyros while still before the mission. Done
-    /// once `still_window_s` is full; the mean keeps growing until the
-    /// robot first moves.
+    /// Section 2.3: average the gyros while still before the mission.
     fn calibrate(&mut self, s: &Sample, acc: [f64; 3], still: bool) {
         let window = self.robot.calibration.still_window_s;
         if !self.calib_run.update(s.t, still, s.gyro, acc) {
-            self.pre_mission = false;
-            if self.calibration == Calibrated::Pending {
-                self.calibration = Calibrated::SkippedMoving;
-            }
+            self.calibration = Calibrated::SkippedMoving;
             return;
         }
         let elapsed = self.calib_run.duration(s.t);
@@ -310,12 +300,12 @@ impl Navigator {
 
     /// Moves the gyro bias toward what the wheels say: the yaw-rate
     /// difference is a bias about nav up, i.e. along the body's up
-    /// direction. The static calibration, while it lasts, rules instead.
+    /// direction. Not before the static calibration is done.
     fn learn_bias(&mut self, cues: &fusion::Cues, gain: f64) {
         let Some(wheel) = cues.yaw_rate_wheel else {
             return;
         };
-        if gain <= 0.0 || self.pre_mission {
+        if gain <= 0.0 || self.calibration == Calibrated::Pending {
             return;
         }
         let step = attitude::body_up(&self.q) * (gain * (cues.yaw_rate_gyro - wheel));
@@ -336,8 +326,7 @@ impl Navigator {
     /// Rule 2: after several still seconds, re-estimate the bias and reset
     /// the tilt toward the accelerometers.
     fn rule2(&mut self, s: &Sample, acc: [f64; 3], still: bool) {
-        // Before the mission the static calibration's longer mean rules.
-        if self.pre_mission {
+        if self.calibration == Calibrated::Pending {
             return;
         }
         let still = self.rule2.update(s.t, still, s.gyro, acc);
