@@ -219,21 +219,25 @@ pub fn forward(yaw: f64, terrain_pitch: f64) -> [f64; 3] {
     [-sy * ct, cy * ct, st]
 }
 
-/// Earth's rotation as body rates, for attitude `att` at `latitude` (rad).
-pub fn earth_rate_body(att: Euler, latitude: f64) -> [f64; 3] {
+/// Earth's rotation as body rates at attitude `q` and `latitude` (rad).
+pub fn earth_rate_body(q: &Orientation, latitude: f64) -> [f64; 3] {
     let (s, c) = latitude.sin_cos();
-    nav_to_body(att, [0.0, EARTH_RATE_RAD_S * c, EARTH_RATE_RAD_S * s])
+    let b = q.inverse_transform_vector(&(Vector3::new(0.0, c, s) * EARTH_RATE_RAD_S));
+    [b.x, b.y, b.z]
 }
 
-/// R^T v, one elementary rotation at a time: the navigator needs it every
-/// sample, and three scalar rotations cost far less than building R.
-pub fn nav_to_body([roll, pitch, yaw]: Euler, v: [f64; 3]) -> [f64; 3] {
-    let (sr, cr) = roll.sin_cos();
-    let (sp, cp) = pitch.sin_cos();
-    let (sy, cy) = yaw.sin_cos();
-    let a = [cy * v[0] + sy * v[1], -sy * v[0] + cy * v[1], v[2]];
-    let b = [a[0], cp * a[1] + sp * a[2], -sp * a[1] + cp * a[2]];
-    [cr * b[0] - sr * b[2], b[1], sr * b[0] + cr * b[2]]
+/// The accelerometer correction applied: `q` turned so that its up
+/// direction `up` moves toward the measured `f` by the gains (see
+/// [`tilt_correction`]), its heading kept (see [`keep_heading`]).
+pub fn turn_toward(
+    q: &Orientation,
+    up: &Vector3<f64>,
+    f: &Vector3<f64>,
+    gain_x: f64,
+    gain_y: f64,
+) -> Orientation {
+    let c = tilt_correction(up, f, gain_x, gain_y);
+    keep_heading(q, &correct(q, &c))
 }
 
 /// Angle between the estimated and the true gravity directions (inclination error), rad.
@@ -305,16 +309,6 @@ mod tests {
         // θ = θ_g + (θ_a − θ_g) θ_τ = 0.10 + (0.20 − 0.10) · 0.25 = 0.125
         assert!((blend(0.10, 0.20, 0.25) - 0.125).abs() < 1e-15);
         assert_eq!(blend(0.10, 0.20, 0.0), 0.10);
-    }
-
-    #[test]
-    fn nav_to_body_is_the_transposed_rotation() {
-        let v = [0.3, -1.2, 2.0];
-        let by_matrix = rotation(ATT).transpose() * Vector3::from(v);
-        let mine = nav_to_body(ATT, v);
-        for k in 0..3 {
-            assert!((by_matrix[k] - mine[k]).abs() < 1e-15);
-        }
     }
 
     #[test]

@@ -19,6 +19,8 @@ pub(super) struct Cues {
     pub prev_acc: [f64; 2],
     /// ‖f‖ when the log has three axes, m/s².
     pub f_norm: Option<f64>,
+    /// Nav up in the body frame at the predicted attitude.
+    pub up: Vector3<f64>,
     /// Angle between the predicted and the measured gravity, rad (the 3-D modes).
     pub gap_rad: Option<f64>,
     /// Yaw rate about nav up from the gyros (bias removed), rad/s.
@@ -30,7 +32,7 @@ pub(super) struct Cues {
 }
 
 /// What the rules decide for one sample.
-#[derive(Debug, Clone, Copy, Default)]
+#[derive(Debug, Clone, Copy)]
 pub(super) struct Gains {
     /// φ_τ, per sample at this sample's rate.
     pub roll: f64,
@@ -156,26 +158,18 @@ impl Navigator {
     }
 
     /// Eq. 12-13 and 16-17 as one rotation: the predicted attitude turned
-    /// toward the measured gravity `f` by the gains.
+    /// toward the measured gravity `f` by the gains, heading kept. The
+    /// `accel` baseline's gains of 1 land on the accelerometer tilt exactly,
+    /// with the gyros' heading (Eq. 1 with that tilt).
     pub(super) fn fuse(
         &mut self,
         predicted: Orientation,
+        up: &Vector3<f64>,
         f: &Vector3<f64>,
         tau_roll: f64,
         tau_pitch: f64,
     ) {
-        self.q = if self.mode == Mode::Accel {
-            // The accelerometer-only baseline: its tilt, and the heading
-            // the gyros give with it (Eq. 1 with that tilt), unmoved by
-            // the accelerometer noise a full correction would turn into it.
-            let (roll, pitch) = attitude::accel_tilt_3d([f.x, f.y, f.z]);
-            let yaw = attitude::euler_of_orientation(&predicted)[2];
-            attitude::orientation([roll, pitch, yaw])
-        } else {
-            let up = attitude::body_up(&predicted);
-            let c = attitude::tilt_correction(&up, f, tau_pitch, tau_roll);
-            attitude::keep_heading(&predicted, &attitude::correct(&predicted, &c))
-        };
+        self.q = attitude::turn_toward(&predicted, up, f, tau_pitch, tau_roll);
         // Products of unit quaternions drift off the unit sphere by
         // rounding, a little every sample; millions of samples would add up.
         self.q.renormalize_fast();

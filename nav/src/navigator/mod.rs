@@ -179,20 +179,24 @@ impl Navigator {
         let before = self.est.attitude;
         let predicted = self.predict(s, w, dt);
         let f = self.measured_gravity(acc, s.acc[2].is_some());
+        // Computed once: the gap, the nav yaw rate (up · ω) and the
+        // correction all need it.
+        let up = attitude::body_up(&predicted.unwrap_or(self.q));
         let cues = fusion::Cues {
             w,
             acc,
             prev_acc: [prev.acc[0].unwrap_or(acc[0]), prev.acc[1].unwrap_or(acc[1])],
             f_norm,
-            gap_rad: predicted.map(|q| attitude::gravity_gap(&attitude::body_up(&q), &f)),
-            yaw_rate_gyro: self.q.transform_vector(&nalgebra::Vector3::from(w)).z,
+            up,
+            gap_rad: predicted.map(|_| attitude::gravity_gap(&up, &f)),
+            yaw_rate_gyro: up.dot(&nalgebra::Vector3::from(w)),
             yaw_rate_wheel: s.wheel_yaw_rate,
             dt,
         };
         let gains = self.gains(&cues, rules);
         self.learn_bias(&cues, gains.bias);
         if let Some(q) = predicted {
-            self.fuse(q, &f, gains.roll, gains.pitch);
+            self.fuse(q, &up, &f, gains.roll, gains.pitch);
         }
         self.rule2(s, acc, still);
         self.update_ir(s);
@@ -212,8 +216,8 @@ impl Navigator {
         self.prev = Some(*s);
     }
 
-    /// Turns the attitude (by the smallest rotation, heading kept) so that
-    /// its up direction is the specific force `f` of a still accelerometer.
+    /// Turns the attitude (by the smallest rotation) so that its up
+    /// direction is the specific force `f` of a still accelerometer.
     fn level_on(&mut self, f: [f64; 3], has_z: bool) {
         let f = self.measured_gravity(f, has_z);
         let c = attitude::tilt_correction(&attitude::body_up(&self.q), &f, 1.0, 1.0);
@@ -292,10 +296,7 @@ impl Navigator {
 
     /// Earth's rotation in the body frame at the current attitude, rad/s.
     fn earth_rate_body(&self) -> [f64; 3] {
-        let (s, c) = self.robot.site.latitude_deg.to_radians().sin_cos();
-        let nav = nalgebra::Vector3::new(0.0, c, s) * attitude::EARTH_RATE_RAD_S;
-        let b = self.q.inverse_transform_vector(&nav);
-        [b.x, b.y, b.z]
+        attitude::earth_rate_body(&self.q, self.robot.site.latitude_deg.to_radians())
     }
 
     /// Moves the gyro bias toward what the wheels say: the yaw-rate
@@ -308,7 +309,7 @@ impl Navigator {
         if gain <= 0.0 || self.calibration == Calibrated::Pending {
             return;
         }
-        let step = attitude::body_up(&self.q) * (gain * (cues.yaw_rate_gyro - wheel));
+        let step = cues.up * (gain * (cues.yaw_rate_gyro - wheel));
         for (b, d) in self.bias.iter_mut().zip(step.iter()) {
             *b += d;
         }

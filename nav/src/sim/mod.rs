@@ -389,7 +389,7 @@ impl Sensors {
         // Mean body rate over the sample: the rotation vector of the attitude
         // change, over dt (what the navigator's SO(3) step undoes exactly).
         let body = attitude::body_rate_between(prev.attitude, truth.attitude, dt);
-        let earth = attitude::earth_rate_body(prev.attitude, lat);
+        let earth = attitude::earth_rate_body(&attitude::orientation(prev.attitude), lat);
         let w = [body[0] + earth[0], body[1] + earth[1], body[2] + earth[2]];
         // Specific force: R^T (a + g), a along the path direction.
         let fwd = attitude::forward(truth.attitude[2], truth.terrain_pitch);
