@@ -184,16 +184,26 @@ pub fn tilt_correction(
 /// vertical) and `after` is returned as it is; the step this makes at the
 /// threshold is only that second-order amount.
 pub fn keep_heading(before: &Orientation, after: &Orientation) -> Orientation {
+    // The forward axis's horizontal direction, as a unit 2-vector.
     let heading = |q: &Orientation| {
         let y = q * Vector3::y();
-        (y.x.hypot(y.y) >= MIN_HORIZONTAL_FORWARD).then(|| (-y.x).atan2(y.y))
+        let n = y.x.hypot(y.y);
+        (n >= MIN_HORIZONTAL_FORWARD).then(|| (y.x / n, y.y / n))
     };
-    match (heading(before), heading(after)) {
-        (Some(h0), Some(h1)) => {
-            UnitQuaternion::from_axis_angle(&Vector3::z_axis(), angle_difference(h0, h1)) * after
-        }
-        _ => *after,
+    let (Some(h0), Some(h1)) = (heading(before), heading(after)) else {
+        return *after;
+    };
+    // The turn about z from h1 to h0, as a quaternion built from its cosine
+    // and sine by the half-angle formulas (every sample: no atan2, sin, cos).
+    let cos = h1.0 * h0.0 + h1.1 * h0.1;
+    let sin = h1.0 * h0.1 - h1.1 * h0.0;
+    if cos <= -0.5 {
+        // A turn past 120° is no tilt correction's doing; take the exact angle.
+        return UnitQuaternion::from_axis_angle(&Vector3::z_axis(), sin.atan2(cos)) * after;
     }
+    let w = (0.5 * (1.0 + cos)).sqrt();
+    let turn = nalgebra::Quaternion::new(w, 0.0, 0.0, sin / (2.0 * w));
+    UnitQuaternion::new_normalize(turn) * after
 }
 
 /// The horizontal length of the unit body y axis (cos θ) below which
@@ -237,6 +247,10 @@ pub fn turn_toward(
     gain_y: f64,
 ) -> Orientation {
     let c = tilt_correction(up, f, gain_x, gain_y);
+    if c == Vector3::zeros() {
+        // Gains of 0 (the gyro modes, and every GYRO sample): nothing to turn.
+        return *q;
+    }
     keep_heading(q, &correct(q, &c))
 }
 
