@@ -49,6 +49,9 @@ pub struct Robot {
     /// Site and fusion settings.
     #[serde(default)]
     pub site: Site,
+    /// How good the gyro and the wheel yaw rate are, for learning the bias
+    /// while driving; without it the bias is learned only at rest.
+    pub bias: Option<crate::navigator::BiasModel>,
 }
 
 /// Downward IR sensor geometry (Eq. 18-24).
@@ -183,6 +186,7 @@ impl Robot {
             geometry: Geometry::default(),
             calibration,
             site: Site::default(),
+            bias: None,
         }
     }
 

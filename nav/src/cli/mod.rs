@@ -124,7 +124,7 @@ enum Command {
     },
     /// Write a simulated sensor log with ground truth (CSV).
     Simulate {
-        /// carpet, asphalt, grass, ramp-3, ramp-6, ramp-9, ramp-laps, pitch-in-place.
+        /// carpet, asphalt, grass, ramp-3, ramp-6, ramp-9, ramp-laps, pitch-in-place, long-drive.
         #[arg(long)]
         scenario: String,
         /// Loop direction.
@@ -133,6 +133,10 @@ enum Command {
         /// Platform.
         #[arg(long, default_value = "segway", value_parser = ["segway", "rigid"])]
         platform: String,
+        /// Gyros: the paper's fiber-optic ones, or a drifting MEMS IMU
+        /// (which also logs the wheels' yaw rate).
+        #[arg(long, default_value = "fog", value_parser = ["fog", "mems"])]
+        gyro: String,
         /// Random seed.
         #[arg(long, default_value_t = 1)]
         seed: u64,
@@ -246,6 +250,7 @@ pub fn run(cli: Cli) -> Result<u8, CliError> {
             scenario,
             direction,
             platform,
+            gyro,
             seed,
             ideal,
             output,
@@ -253,6 +258,7 @@ pub fn run(cli: Cli) -> Result<u8, CliError> {
             &scenario,
             &direction,
             &platform,
+            &gyro,
             seed,
             ideal,
             output.as_deref(),

@@ -2,7 +2,7 @@
 
 use super::CliError;
 use flexnav_nav::robot::Platform;
-use flexnav_nav::sim::{simulate, Noise, Spec};
+use flexnav_nav::sim::{simulate, GyroGrade, Noise, Spec};
 use std::io::Write;
 use std::path::Path;
 
@@ -10,11 +10,12 @@ pub fn run(
     scenario: &str,
     direction: &str,
     platform: &str,
+    gyro: &str,
     seed: u64,
     ideal: bool,
     output: Option<&Path>,
 ) -> Result<u8, CliError> {
-    let spec = Spec::new(
+    let mut spec = Spec::new(
         scenario,
         direction == "ccw",
         if platform == "rigid" {
@@ -25,6 +26,9 @@ pub fn run(
         seed,
         if ideal { Noise::None } else { Noise::Realistic },
     );
+    if gyro == "mems" {
+        spec.gyro = GyroGrade::Mems;
+    }
     let result = match output {
         Some(p) => {
             let file = std::fs::File::create(p).map_err(|e| {

@@ -38,7 +38,7 @@ pub(super) struct Gains {
     pub roll: f64,
     /// θ_τ, per sample at this sample's rate.
     pub pitch: f64,
-    /// The gyro-bias learning gain, per sample; 0 when not learning.
+    /// The rules' trust in the wheel yaw rate for learning the bias, 0 to 1.
     pub bias: f64,
 }
 
@@ -83,7 +83,11 @@ impl Navigator {
                 Gains {
                     roll: self.per_sample(phi, cues.dt),
                     pitch: self.per_sample(theta, cues.dt),
-                    bias: self.per_sample(bias, cues.dt),
+                    bias: if bias.is_finite() {
+                        bias.clamp(0.0, 1.0)
+                    } else {
+                        0.0
+                    },
                 }
             }
         }

@@ -10,6 +10,7 @@
 //! every call, so a caller may swap it between samples (hot reload) while
 //! every bit of integrator state carries on.
 
+mod bias;
 mod binding;
 mod fusion;
 pub mod inputs;
@@ -17,6 +18,7 @@ mod still;
 mod terrain;
 mod types;
 
+pub use bias::{BiasFilter, BiasModel};
 pub use binding::{AccelInput, Binding};
 pub use types::{Calibrated, Estimate, Mode};
 
@@ -36,6 +38,8 @@ pub struct Navigator {
     /// The attitude itself; `est.attitude` is read off it after each sample.
     q: Orientation,
     bias: [f64; 3],
+    /// What the bias estimate is worth, when the robot says how to learn it while driving.
+    bias_filter: Option<BiasFilter>,
     calibration: Calibrated,
     calib_run: StillRun,
     rule2: StillRun,
@@ -87,6 +91,7 @@ impl Navigator {
         };
         let heading = robot.site.initial_heading_deg.to_radians();
         let robot_g = robot.site.gravity_m_s2;
+        let bias_filter = robot.bias.map(BiasFilter::new);
         Ok(Navigator {
             robot,
             mode,
@@ -97,6 +102,7 @@ impl Navigator {
             },
             q: attitude::orientation([0.0, 0.0, heading]),
             bias: [0.0; 3],
+            bias_filter,
             calibration: Calibrated::Pending,
             calib_run: StillRun::default(),
             rule2: StillRun::default(),
@@ -292,6 +298,9 @@ impl Navigator {
             Platform::Rigid => run.mean_gyro(),
         };
         self.bias = [mean[0] - earth[0], mean[1] - earth[1], mean[2] - earth[2]];
+        if let Some(f) = &mut self.bias_filter {
+            f.calibrated();
+        }
     }
 
     /// Earth's rotation in the body frame at the current attitude, rad/s.
@@ -299,10 +308,15 @@ impl Navigator {
         attitude::earth_rate_body(&self.q, self.robot.site.latitude_deg.to_radians())
     }
 
-    /// Moves the gyro bias toward what the wheels say: the yaw-rate
+    /// Moves the gyro bias toward what the wheels say, by the Kalman gain of
+    /// the robot's `[bias]` model and the rules' trust: the yaw-rate
     /// difference is a bias about nav up, i.e. along the body's up
-    /// direction. Not before the static calibration is done.
-    fn learn_bias(&mut self, cues: &fusion::Cues, gain: f64) {
+    /// direction. Not before the static calibration has had its chance.
+    fn learn_bias(&mut self, cues: &fusion::Cues, trust: f64) {
+        let Some(filter) = &mut self.bias_filter else {
+            return;
+        };
+        let gain = filter.gain(trust, cues.dt);
         let Some(wheel) = cues.yaw_rate_wheel else {
             return;
         };
@@ -313,6 +327,11 @@ impl Navigator {
         for (b, d) in self.bias.iter_mut().zip(step.iter()) {
             *b += d;
         }
+    }
+
+    /// 1σ of the yaw-gyro bias estimate, deg/s, when the robot has a `[bias]` model.
+    pub fn bias_sigma_deg_s(&self) -> Option<f64> {
+        self.bias_filter.map(|f| f.sigma_deg_s())
     }
 
     fn corrected_rates(&self, raw: [f64; 3]) -> [f64; 3] {

@@ -17,13 +17,13 @@ mod sensors;
 
 pub use ir::SIM_GEOMETRY;
 pub use path::{Segment, Slope};
-pub use sensors::Noise;
+pub use sensors::{GyroGrade, Noise};
 
 use crate::attitude::{self, Euler};
 use crate::robot::Platform;
 use nalgebra::Vector3;
 use rng::Rng;
-use sensors::{Accelerometer, Encoder, Gyro};
+use sensors::{Accelerometer, Encoder, Gyro, WheelYawRate};
 use std::io::Write;
 
 /// Sample rate of simulated logs, Hz (the paper's).
@@ -42,6 +42,8 @@ pub struct Spec {
     pub seed: u64,
     /// Sensor errors.
     pub noise: Noise,
+    /// The gyros; a MEMS robot also logs its wheels' yaw rate.
+    pub gyro: GyroGrade,
     /// Latitude, deg.
     pub latitude_deg: f64,
     /// Gravity, m/s².
@@ -58,6 +60,7 @@ impl Spec {
             platform,
             seed,
             noise,
+            gyro: GyroGrade::Fog,
             latitude_deg: site.latitude_deg,
             gravity_m_s2: site.gravity_m_s2,
         }
@@ -111,6 +114,7 @@ pub const SCENARIOS: &[&str] = &[
     "ramp-9",
     "ramp-laps",
     "pitch-in-place",
+    "long-drive",
 ];
 
 fn loop_plan(
@@ -147,6 +151,29 @@ fn loop_plan(
         }
     }
     plan.push(Segment::Pause(3.0));
+    plan
+}
+
+fn long_drive(ccw: bool) -> Vec<Segment> {
+    let angle = if ccw {
+        std::f64::consts::FRAC_PI_2
+    } else {
+        -std::f64::consts::FRAC_PI_2
+    };
+    let mut plan = vec![Segment::Pause(10.0)];
+    for _ in 0..4 {
+        for length in [22.5, 40.0, 22.5, 40.0] {
+            plan.push(Segment::Straight {
+                distance: length,
+                speed: 1.0,
+                slopes: Vec::new(),
+            });
+            plan.push(Segment::Turn {
+                angle,
+                rate: 30f64.to_radians(),
+            });
+        }
+    }
     plan
 }
 
@@ -208,6 +235,9 @@ fn scenario(name: &str, ccw: bool) -> Option<(Vec<Segment>, Surface)> {
             ];
             (loop_plan(10.0, 8.0, 4, 0.4, ccw, Some(ramp)), CARPET)
         }
+        // Ten minutes around a 40 x 22.5 m block at 1 m/s, turning at the
+        // corners without stopping: only the start is still.
+        "long-drive" => (long_drive(ccw), ASPHALT),
         "pitch-in-place" => (
             vec![
                 Segment::Pause(10.0),
@@ -254,9 +284,14 @@ pub fn simulate(spec: &Spec, out: &mut impl Write) -> Result<usize, String> {
         )
     })?;
     let mut rng = Rng::new(spec.seed);
-    let mut sensors = Sensors::new(&mut rng, surface);
+    let samples: f64 = plan.iter().map(|s| s.duration() * RATE_HZ).sum();
+    let mut sensors = Sensors::new(&mut rng, surface, spec.gyro, samples);
     let io = |e: std::io::Error| e.to_string();
-    writeln!(out, "{HEADER}").map_err(io)?;
+    match spec.gyro {
+        GyroGrade::Fog => writeln!(out, "{HEADER}"),
+        GyroGrade::Mems => writeln!(out, "{HEADER},wheel_yaw_rate"),
+    }
+    .map_err(io)?;
     let dt = 1.0 / RATE_HZ;
     let lat = spec.latitude_deg.to_radians();
     let phase = rng.uniform() * std::f64::consts::TAU;
@@ -347,10 +382,12 @@ struct Row {
     odo: f64,
     ir_rear: Option<f64>,
     ir_front: Option<f64>,
+    wheel_yaw_rate: Option<f64>,
 }
 
 struct Sensors {
     gyro: [Gyro; 3],
+    wheels: Option<WheelYawRate>,
     acc: [Accelerometer; 3],
     encoder: Encoder,
     /// Rear, front.
@@ -358,13 +395,30 @@ struct Sensors {
 }
 
 impl Sensors {
-    fn new(rng: &mut Rng, surface: Surface) -> Sensors {
+    fn new(rng: &mut Rng, surface: Surface, grade: GyroGrade, samples: f64) -> Sensors {
+        let (gyro, wheels) = match grade {
+            GyroGrade::Fog => (
+                [
+                    Gyro::new(rng, false, RATE_HZ),
+                    Gyro::new(rng, false, RATE_HZ),
+                    Gyro::new(rng, true, RATE_HZ),
+                ],
+                None,
+            ),
+            // Tilt axes get a bias too: the static calibration removes it and
+            // the accelerometers hold the tilt; the yaw axis is the test.
+            GyroGrade::Mems => (
+                [
+                    Gyro::mems(rng, 0.3, -0.1, samples, RATE_HZ),
+                    Gyro::mems(rng, -0.2, 0.1, samples, RATE_HZ),
+                    Gyro::mems(rng, 0.2, 0.1, samples, RATE_HZ),
+                ],
+                Some(WheelYawRate::new(rng, 0.55, RATE_HZ)),
+            ),
+        };
         Sensors {
-            gyro: [
-                Gyro::new(rng, false, RATE_HZ),
-                Gyro::new(rng, false, RATE_HZ),
-                Gyro::new(rng, true, RATE_HZ),
-            ],
+            gyro,
+            wheels,
             acc: [
                 Accelerometer::new(rng, 50.0),
                 Accelerometer::new(rng, 50.0),
@@ -397,6 +451,7 @@ impl Sensors {
             + Vector3::new(0.0, 0.0, spec.gravity_m_s2);
         let f = attitude::rotation(truth.attitude).transpose() * a_nav;
         let f = [f.x, f.y, f.z];
+        let yaw_rate = attitude::angle_difference(truth.attitude[2], prev.attitude[2]) / dt;
         match spec.noise {
             Noise::None => Row {
                 gyro: w,
@@ -404,6 +459,7 @@ impl Sensors {
                 odo: truth.distance,
                 ir_rear: None,
                 ir_front: None,
+                wheel_yaw_rate: self.wheels.as_ref().map(|_| yaw_rate),
             },
             Noise::Realistic => {
                 let moving = truth.speed.abs() > 1e-6;
@@ -423,12 +479,17 @@ impl Sensors {
                     let v = vib(rng);
                     self.acc[k].read(rng, f[k], v)
                 });
+                let wheel_yaw_rate = self
+                    .wheels
+                    .as_mut()
+                    .map(|wheels| wheels.read(rng, yaw_rate, truth.speed));
                 Row {
                     gyro,
                     acc,
                     odo: self.encoder.read(rng, truth.distance),
                     ir_rear: None,
                     ir_front: None,
+                    wheel_yaw_rate,
                 }
             }
         }
@@ -449,5 +510,9 @@ fn write_row(out: &mut impl Write, r: &Row, t: &Truth) -> std::io::Result<()> {
         }
         out.write_all(b",")?;
     }
-    writeln!(out, "{x},{y},{z},{roll},{pitch},{yaw},{}", t.terrain_pitch)
+    write!(out, "{x},{y},{z},{roll},{pitch},{yaw},{}", t.terrain_pitch)?;
+    if let Some(w) = r.wheel_yaw_rate {
+        write!(out, ",{w}")?;
+    }
+    writeln!(out)
 }
