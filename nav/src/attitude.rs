@@ -90,7 +90,8 @@ pub fn accel_tilt_3d([f_x, f_y, f_z]: [f64; 3]) -> (f64, f64) {
 /// 0 and the whole turn about the vertical goes into yaw, so the triple
 /// still rebuilds R.
 pub fn euler_of(r: &Matrix3<f64>) -> Euler {
-    let cos_pitch = r[(2, 0)].hypot(r[(2, 2)]);
+    // A rotation matrix's entries are at most 1: no overflow for hypot to guard.
+    let cos_pitch = (r[(2, 0)] * r[(2, 0)] + r[(2, 2)] * r[(2, 2)]).sqrt();
     let pitch = r[(2, 1)].atan2(cos_pitch);
     if cos_pitch < 1e-9 {
         return [0.0, pitch, r[(1, 0)].atan2(r[(0, 0)])];
@@ -118,7 +119,24 @@ pub fn euler_of_orientation(q: &Orientation) -> Euler {
 /// ω dt is the sample's rotation vector). Exact for any rate and any axis;
 /// at small angles it is Eq. 1 to first order (see the tests).
 pub fn propagate(q: &Orientation, w_rad_s: [f64; 3], dt_s: f64) -> Orientation {
-    q * UnitQuaternion::from_scaled_axis(Vector3::from(w_rad_s) * dt_s)
+    q * exp(&(Vector3::from(w_rad_s) * dt_s))
+}
+
+/// The rotation of rotation vector `v` (the exponential map), exact to
+/// rounding. Below 1e-3 rad (every sample of a 100 Hz log turning under
+/// 6 deg/s) the half-angle sine and cosine come from their series: the
+/// first term left out is below 1e-22, far under f64's resolution, and the
+/// sin/cos pair was a tenth of the per-sample cost.
+pub fn exp(v: &Vector3<f64>) -> Orientation {
+    let theta2 = v.norm_squared();
+    if theta2 >= 1e-6 {
+        return UnitQuaternion::from_scaled_axis(*v);
+    }
+    // x = θ/2: cos x = 1 - x²/2 + x⁴/24; sin x / θ = (1 - x²/6 + x⁴/120) / 2.
+    let x2 = 0.25 * theta2;
+    let w = 1.0 - x2 / 2.0 + x2 * x2 / 24.0;
+    let k = 0.5 * (1.0 - x2 / 6.0 + x2 * x2 / 120.0);
+    UnitQuaternion::new_unchecked(nalgebra::Quaternion::new(w, k * v.x, k * v.y, k * v.z))
 }
 
 /// The body rate that carries attitude `from` into `to` in `dt_s` (the
@@ -185,18 +203,21 @@ pub fn tilt_correction(
 /// threshold is only that second-order amount.
 pub fn keep_heading(before: &Orientation, after: &Orientation) -> Orientation {
     // The forward axis's horizontal direction, as a unit 2-vector.
+    // The forward axis's horizontal direction and its squared length.
     let heading = |q: &Orientation| {
         let y = q * Vector3::y();
-        let n = y.x.hypot(y.y);
-        (n >= MIN_HORIZONTAL_FORWARD).then(|| (y.x / n, y.y / n))
+        let n2 = y.x * y.x + y.y * y.y;
+        (n2 >= MIN_HORIZONTAL_FORWARD * MIN_HORIZONTAL_FORWARD).then_some((y.x, y.y, n2))
     };
     let (Some(h0), Some(h1)) = (heading(before), heading(after)) else {
         return *after;
     };
     // The turn about z from h1 to h0, as a quaternion built from its cosine
-    // and sine by the half-angle formulas (every sample: no atan2, sin, cos).
-    let cos = h1.0 * h0.0 + h1.1 * h0.1;
-    let sin = h1.0 * h0.1 - h1.1 * h0.0;
+    // and sine by the half-angle formulas (every sample: no atan2, sin, cos;
+    // one square root normalises both directions).
+    let n = (h0.2 * h1.2).sqrt();
+    let cos = (h1.0 * h0.0 + h1.1 * h0.1) / n;
+    let sin = (h1.0 * h0.1 - h1.1 * h0.0) / n;
     if cos <= -0.5 {
         // A turn past 120° is no tilt correction's doing; take the exact angle.
         return UnitQuaternion::from_axis_angle(&Vector3::z_axis(), sin.atan2(cos)) * after;
@@ -212,7 +233,7 @@ const MIN_HORIZONTAL_FORWARD: f64 = 0.1;
 
 /// Applies a correction from [`tilt_correction`].
 pub fn correct(q: &Orientation, c: &Vector3<f64>) -> Orientation {
-    q * UnitQuaternion::from_scaled_axis(*c)
+    q * exp(c)
 }
 
 /// Eq. 12-13: blend gyro and accelerometer angles with gain `tau` (0 = gyro).
@@ -231,8 +252,19 @@ pub fn forward(yaw: f64, terrain_pitch: f64) -> [f64; 3] {
 
 /// Earth's rotation as body rates at attitude `q` and `latitude` (rad).
 pub fn earth_rate_body(q: &Orientation, latitude: f64) -> [f64; 3] {
+    earth_rate_in_body(q, &earth_rate_nav(latitude))
+}
+
+/// Earth's rotation in the nav frame (east, north, up) at `latitude` (rad),
+/// rad/s: a constant of the site, computed once by the navigator.
+pub fn earth_rate_nav(latitude: f64) -> Vector3<f64> {
     let (s, c) = latitude.sin_cos();
-    let b = q.inverse_transform_vector(&(Vector3::new(0.0, c, s) * EARTH_RATE_RAD_S));
+    Vector3::new(0.0, c, s) * EARTH_RATE_RAD_S
+}
+
+/// The nav-frame Earth rate `earth_nav` seen in the body at attitude `q`.
+pub fn earth_rate_in_body(q: &Orientation, earth_nav: &Vector3<f64>) -> [f64; 3] {
+    let b = q.inverse_transform_vector(earth_nav);
     [b.x, b.y, b.z]
 }
 

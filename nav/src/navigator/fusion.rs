@@ -21,7 +21,8 @@ pub(super) struct Cues {
     pub f_norm: Option<f64>,
     /// Nav up in the body frame at the predicted attitude.
     pub up: Vector3<f64>,
-    /// Angle between the predicted and the measured gravity, rad (the 3-D modes).
+    /// Angle between the predicted and the measured gravity, rad (the 3-D
+    /// modes, when the ruleset reads it).
     pub gap_rad: Option<f64>,
     /// Yaw rate about nav up from the gyros (bias removed), rad/s.
     pub yaw_rate_gyro: f64,

@@ -43,7 +43,9 @@ pub struct Navigator {
     calibration: Calibrated,
     calib_run: StillRun,
     rule2: StillRun,
-    prev: Option<Sample>,
+    prev: Option<Previous>,
+    /// Earth's rotation in nav, rad/s (a constant of the site).
+    earth_nav: nalgebra::Vector3<f64>,
     velocity_filtered: f64,
     prev_velocity: f64,
     inputs: Vec<f64>,
@@ -64,6 +66,20 @@ pub struct Navigator {
     f_norm_count: f64,
     /// How many times Rule 2 re-estimated the bias.
     pub bias_updates: usize,
+}
+
+/// What the next sample needs of the last one (a whole `Sample` is a few
+/// hundred bytes to copy every sample).
+#[derive(Debug, Clone, Copy)]
+struct Previous {
+    t: f64,
+    acc: [Option<f64>; 3],
+}
+
+impl From<&Sample> for Previous {
+    fn from(s: &Sample) -> Previous {
+        Previous { t: s.t, acc: s.acc }
+    }
 }
 
 /// Time constant of the low-pass on encoder speed before Eq. 11 differentiates
@@ -92,6 +108,7 @@ impl Navigator {
         let heading = robot.site.initial_heading_deg.to_radians();
         let robot_g = robot.site.gravity_m_s2;
         let bias_filter = robot.bias.map(BiasFilter::new);
+        let earth_nav = attitude::earth_rate_nav(robot.site.latitude_deg.to_radians());
         Ok(Navigator {
             robot,
             mode,
@@ -107,6 +124,7 @@ impl Navigator {
             calib_run: StillRun::default(),
             rule2: StillRun::default(),
             prev: None,
+            earth_nav,
             velocity_filtered: 0.0,
             prev_velocity: 0.0,
             inputs: Vec::new(),
@@ -194,7 +212,10 @@ impl Navigator {
             prev_acc: [prev.acc[0].unwrap_or(acc[0]), prev.acc[1].unwrap_or(acc[1])],
             f_norm,
             up,
-            gap_rad: predicted.map(|_| attitude::gravity_gap(&up, &f)),
+            // Only a ruleset that reads it pays for the gap's atan2.
+            gap_rad: predicted
+                .filter(|_| self.binding.is_some_and(|b| b.tilt_gap.is_some()))
+                .map(|_| attitude::gravity_gap(&up, &f)),
             yaw_rate_gyro: up.dot(&nalgebra::Vector3::from(w)),
             yaw_rate_wheel: s.wheel_yaw_rate,
             dt,
@@ -208,7 +229,7 @@ impl Navigator {
         self.update_ir(s);
         self.integrate_position(odo_step.map(|(step, _)| step), before);
         self.est.t = s.t;
-        self.prev = Some(*s);
+        self.prev = Some(Previous::from(s));
         self.est
     }
 
@@ -219,7 +240,7 @@ impl Navigator {
             self.level_on(acc, s.acc[2].is_some());
         }
         self.calib_run.update(s.t, true, s.gyro, acc);
-        self.prev = Some(*s);
+        self.prev = Some(Previous::from(s));
     }
 
     /// Turns the attitude (by the smallest rotation) so that its up
@@ -305,7 +326,7 @@ impl Navigator {
 
     /// Earth's rotation in the body frame at the current attitude, rad/s.
     fn earth_rate_body(&self) -> [f64; 3] {
-        attitude::earth_rate_body(&self.q, self.robot.site.latitude_deg.to_radians())
+        attitude::earth_rate_in_body(&self.q, &self.earth_nav)
     }
 
     /// Moves the gyro bias toward what the wheels say, by the Kalman gain of
