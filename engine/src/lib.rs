@@ -17,6 +17,7 @@ pub mod live;
 pub mod model;
 pub mod ops;
 pub mod shape;
+mod smoke;
 mod surface;
 mod table;
 mod trace;

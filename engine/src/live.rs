@@ -11,7 +11,8 @@
 //! table published with the next generation number. Any failure keeps the
 //! previous table and reports why.
 
-use crate::{Scratch, Signature, Table};
+pub use crate::smoke::{smoke_test, SMOKE_MAX_POINTS};
+use crate::{Signature, Table};
 use arc_swap::{ArcSwap, Guard};
 use notify_debouncer_full::notify::{RecommendedWatcher, RecursiveMode};
 use notify_debouncer_full::{new_debouncer, DebounceEventResult, Debouncer, RecommendedCache};
@@ -183,48 +184,4 @@ fn attempt(path: &Path, last: &Mutex<Option<String>>, live: &LiveTable, policy: 
         },
     };
     (policy.report)(&report);
-}
-
-/// Points per input of the smoke-test grid (ends included).
-const SMOKE_STEPS: usize = 5;
-
-/// Evaluates a coarse grid over every input's range (at most a few thousand
-/// points); every output must be finite and inside its range.
-pub fn smoke_test(table: &Table) -> Result<(), String> {
-    let sig = table.signature();
-    let n = sig.inputs.len();
-    let steps = if n > 5 { 2 } else { SMOKE_STEPS };
-    let mut scratch = Scratch::new(table);
-    let mut inputs = vec![0.0; n];
-    let mut outputs = vec![0.0; sig.outputs.len()];
-    let total = steps.pow(n as u32);
-    for k in 0..total {
-        let mut rest = k;
-        for (x, port) in inputs.iter_mut().zip(&sig.inputs) {
-            let i = rest % steps;
-            rest /= steps;
-            *x = port.min + (port.max - port.min) * i as f64 / (steps - 1) as f64;
-        }
-        table
-            .eval(&inputs, &mut outputs, &mut scratch)
-            .map_err(|e| format!("smoke test: {e:?}"))?;
-        for (v, port) in outputs.iter().zip(&sig.outputs) {
-            if !v.is_finite() || *v < port.min || *v > port.max {
-                let at: Vec<String> = sig
-                    .inputs
-                    .iter()
-                    .zip(&inputs)
-                    .map(|(p, x)| format!("{}={x}", p.name))
-                    .collect();
-                return Err(format!(
-                    "smoke test: output `{}` is {v} at {}, outside [{}, {}]",
-                    port.name,
-                    at.join(", "),
-                    port.min,
-                    port.max
-                ));
-            }
-        }
-    }
-    Ok(())
 }
