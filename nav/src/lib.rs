@@ -10,6 +10,7 @@ pub mod calibrate_ir;
 pub mod conformance;
 pub mod experiments;
 pub mod ir;
+pub mod limits;
 pub mod log;
 pub mod navigator;
 pub mod replay;

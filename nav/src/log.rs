@@ -2,7 +2,24 @@
 //! never the whole file. Empty cells are "no reading"; bad rows are rejected
 //! with their line number and counted (or end the run under `strict`), and
 //! never reach the estimator.
+//!
+//! A row is bad when a cell does not parse, is not finite or is past its
+//! column's plausibility limit ([`Limits`]), when it has fewer or more cells
+//! than the header, or when it is out of order:
+//!
+//! - Time must increase past the last *accepted* row, so a stamp that jumps
+//!   back costs its own row only.
+//! - A row more than `max_time_step_s` after the last accepted row (or the
+//!   very first row) is accepted only if the next row follows it by
+//!   (0, `max_time_step_s`]: a real dropout is followed by rows at the usual
+//!   rate, a corrupt stamp (`1e6` among seconds) by a row back at the old
+//!   time, which is then accepted. An unconfirmed jump at the end of the log
+//!   is rejected. The reader holds at most that one parsed row ahead.
+//! - `odo_dist` may move by at most `odo_step_m` from the last accepted
+//!   reading or from the previous row's reading: a spike costs its own row,
+//!   and an odometer reset costs one row instead of the rest of the log.
 
+use crate::limits::{Bound, Limits};
 use std::fmt;
 use std::io::Read;
 
@@ -55,6 +72,9 @@ impl fmt::Display for LogError {
 
 const REQUIRED: &[&str] = &["t", "gyro_x", "gyro_y", "gyro_z", "acc_x", "acc_y"];
 
+/// The rejections listed one by one; the rest are counted by column.
+const LISTED: usize = 20;
+
 /// Column positions of the schema's fields in this log.
 #[derive(Debug, Clone, Default)]
 struct Columns {
@@ -71,17 +91,32 @@ struct Columns {
     movement: Option<usize>,
 }
 
+/// What the last accepted rows left behind for the order checks.
+#[derive(Debug, Clone, Copy, Default)]
+struct Order {
+    last_t: Option<f64>,
+    last_odo: Option<f64>,
+    prev_odo: Option<f64>,
+}
+
 /// A streaming reader of sensor logs.
 pub struct LogReader<R: Read> {
     csv: csv::Reader<R>,
     columns: Columns,
     names: Vec<String>,
     record: csv::StringRecord,
-    last_t: Option<f64>,
+    limits: Limits,
+    order: Order,
+    /// A row read ahead to confirm a time jump, not yet order-checked (or,
+    /// under `strict`, the error reading it gave).
+    pending: Option<Result<(usize, Sample), LogError>>,
+    line: usize,
     /// Rows refused so far.
     pub rejected: usize,
     /// The first few refusals, for the report.
     pub rejections: Vec<LogError>,
+    /// Refusals past the listed ones, counted by column (`row` for none).
+    unlisted: Vec<(String, usize)>,
 }
 
 impl<R: Read> fmt::Debug for LogReader<R> {
@@ -94,54 +129,35 @@ impl<R: Read> fmt::Debug for LogReader<R> {
 }
 
 impl<R: Read> LogReader<R> {
-    /// Reads the header; a missing required column is an error naming it.
+    /// Reads the header with the default [`Limits`].
     pub fn new(input: R) -> Result<Self, LogError> {
+        Self::with_limits(input, Limits::default())
+    }
+
+    /// Reads the header; a missing required column or a column named twice
+    /// is an error naming it. Rows are held to `limits`.
+    pub fn with_limits(input: R, limits: Limits) -> Result<Self, LogError> {
         let mut csv = csv::ReaderBuilder::new().flexible(true).from_reader(input);
         let header = csv
             .headers()
-            .map_err(|e| LogError {
-                line: 1,
-                column: None,
-                message: e.to_string(),
-            })?
+            .map_err(|e| header_error(None, e.to_string()))?
             .clone();
         let names: Vec<String> = header.iter().map(|h| h.trim().to_string()).collect();
-        let find = |n: &str| names.iter().position(|h| h == n);
-        let missing: Vec<&str> = REQUIRED
-            .iter()
-            .copied()
-            .filter(|n| find(n).is_none())
-            .collect();
-        if !missing.is_empty() {
-            return Err(LogError {
-                line: 1,
-                column: None,
-                message: format!("missing required column(s) {}", missing.join(", ")),
-            });
-        }
-        let req = |n: &str| find(n).unwrap_or(0);
-        let columns = Columns {
-            t: req("t"),
-            gyro: [req("gyro_x"), req("gyro_y"), req("gyro_z")],
-            acc: [find("acc_x"), find("acc_y"), find("acc_z")],
-            odo: find("odo_dist"),
-            ir_front: find("ir_front"),
-            ir_rear: find("ir_rear"),
-            true_pos: [find("true_x"), find("true_y"), find("true_z")],
-            true_att: [find("true_roll"), find("true_pitch"), find("true_yaw")],
-            terrain: find("true_terrain_pitch"),
-            wheel_yaw_rate: find("wheel_yaw_rate"),
-            movement: find("movement"),
-        };
+        check_duplicates(&names)?;
+        let columns = columns(&names)?;
         Ok(LogReader {
             csv,
             columns,
             names,
             // Room for any sane row up front, so reading never grows it per sample.
             record: csv::StringRecord::with_capacity(1024, header.len()),
-            last_t: None,
+            limits,
+            order: Order::default(),
+            pending: None,
+            line: 1,
             rejected: 0,
             rejections: Vec::new(),
+            unlisted: Vec::new(),
         })
     }
 
@@ -150,31 +166,44 @@ impl<R: Read> LogReader<R> {
         self.columns.odo.is_some()
     }
 
+    /// The line of the sample `next_sample` returned last (1 before any).
+    pub fn line(&self) -> usize {
+        self.line
+    }
+
+    /// The line closing a report of the listed rejections, when there were
+    /// more than those: `... and N more rejected rows (by column: t 3, ...)`.
+    pub fn unlisted_summary(&self) -> Option<String> {
+        let more = self.rejected - self.rejections.len();
+        if more == 0 {
+            return None;
+        }
+        let by: Vec<String> = self
+            .unlisted
+            .iter()
+            .map(|(c, n)| format!("{c} {n}"))
+            .collect();
+        Some(format!(
+            "... and {more} more rejected rows (by column: {})",
+            by.join(", ")
+        ))
+    }
+
     /// The next good row; bad rows are counted and skipped, or returned as
     /// errors when `strict`. `None` at the end of the log.
     pub fn next_sample(&mut self, strict: bool) -> Option<Result<Sample, LogError>> {
         loop {
-            let line = self.csv.position().line() as usize;
-            match self.csv.read_record(&mut self.record) {
-                Ok(false) => return None,
-                Ok(true) => {}
-                Err(e) => {
-                    let err = LogError {
-                        line,
-                        column: None,
-                        message: e.to_string(),
-                    };
-                    if strict {
-                        return Some(Err(err));
-                    }
-                    self.reject(err);
-                    continue;
-                }
-            }
-            let line = self.record.position().map_or(line, |p| p.line() as usize);
-            match self.parse(line) {
-                Ok(s) => {
-                    self.last_t = Some(s.t);
+            let next = match self.pending.take() {
+                Some(p) => p,
+                None => self.next_parsed(strict)?,
+            };
+            let (line, s) = match next {
+                Ok(p) => p,
+                Err(e) => return Some(Err(e)),
+            };
+            match self.check_order(line, &s, strict) {
+                Ok(()) => {
+                    self.accept(line, &s);
                     return Some(Ok(s));
                 }
                 Err(e) if strict => return Some(Err(e)),
@@ -183,43 +212,139 @@ impl<R: Read> LogReader<R> {
         }
     }
 
-    fn reject(&mut self, e: LogError) {
-        self.rejected += 1;
-        if self.rejections.len() < 20 {
-            self.rejections.push(e);
+    fn accept(&mut self, line: usize, s: &Sample) {
+        self.line = line;
+        self.order.last_t = Some(s.t);
+        if s.odo_dist.is_some() {
+            self.order.last_odo = s.odo_dist;
         }
     }
 
-    fn parse(&self, line: usize) -> Result<Sample, LogError> {
-        if self.record.len() < self.names.len() {
-            return Err(LogError {
-                line,
-                column: None,
-                message: format!(
-                    "{} cells, the header has {} (truncated line?)",
-                    self.record.len(),
-                    self.names.len()
-                ),
-            });
-        }
-        let c = &self.columns;
-        let t = self.required(line, c.t)?;
-        if let Some(last) = self.last_t {
-            if t <= last {
-                return Err(LogError {
+    /// The next row that parses, before the order checks; rows that do not
+    /// parse are rejected here (or returned, when `strict`).
+    fn next_parsed(&mut self, strict: bool) -> Option<Result<(usize, Sample), LogError>> {
+        loop {
+            let line = self.csv.position().line() as usize;
+            let parsed = match self.csv.read_record(&mut self.record) {
+                Ok(false) => return None,
+                Ok(true) => {
+                    let line = self.record.position().map_or(line, |p| p.line() as usize);
+                    self.parse(line).map(|s| (line, s))
+                }
+                Err(e) => Err(LogError {
                     line,
-                    column: Some("t".into()),
-                    message: format!("time {t} does not increase (previous row: {last})"),
-                });
+                    column: None,
+                    message: e.to_string(),
+                }),
+            };
+            match parsed {
+                Ok(p) => return Some(Ok(p)),
+                Err(e) if strict => return Some(Err(e)),
+                Err(e) => self.reject(e),
             }
         }
+    }
+
+    fn reject(&mut self, e: LogError) {
+        self.rejected += 1;
+        if self.rejections.len() < LISTED {
+            self.rejections.push(e);
+            return;
+        }
+        let column = e.column.as_deref().unwrap_or("row");
+        match self.unlisted.iter_mut().find(|(c, _)| c == column) {
+            Some((_, n)) => *n += 1,
+            None => self.unlisted.push((column.to_string(), 1)),
+        }
+    }
+
+    /// Time and odometer order against the accepted rows (module docs).
+    fn check_order(&mut self, line: usize, s: &Sample, strict: bool) -> Result<(), LogError> {
+        let max_step = self.limits.max_time_step_s;
+        if let Some(last) = self.order.last_t {
+            if s.t <= last {
+                let message = format!("time {} does not increase (last accepted row: {last})", s.t);
+                return Err(time_error(line, message));
+            }
+            if s.t - last <= max_step {
+                return self.check_odo(line, s);
+            }
+        }
+        // The first row, or a jump: the next row decides. A strict error
+        // there is kept for the next call, after this row's verdict.
+        self.pending = self.next_parsed(strict);
+        let next = match &self.pending {
+            Some(Ok((next_line, next))) => Some((*next_line, next.t)),
+            _ => None,
+        };
+        self.time_verdict(line, s.t, next)?;
+        self.check_odo(line, s)
+    }
+
+    /// The first row is refused only when the next one is more than a
+    /// step behind it (it is the outlier, not its successor); a jump only
+    /// stands when the next row follows it within a step.
+    fn time_verdict(
+        &self,
+        line: usize,
+        t: f64,
+        next: Option<(usize, f64)>,
+    ) -> Result<(), LogError> {
+        let max_step = self.limits.max_time_step_s;
+        let Some(last) = self.order.last_t else {
+            return match next {
+                Some((next_line, next_t)) if t - next_t > max_step => Err(time_error(line, format!(
+                    "time {t} of the first row is an outlier: the next row (line {next_line}, t = {next_t}) is more than max_time_step_s = {max_step} behind it"
+                ))),
+                _ => Ok(()),
+            };
+        };
+        let jump = format!("time {t} is {} s after the last accepted row ({last}), more than max_time_step_s = {max_step}", t - last);
+        match next {
+            Some((_, next_t)) if next_t > t && next_t - t <= max_step => Ok(()),
+            Some((next_line, next_t)) => Err(time_error(line, format!(
+                "{jump}, and the next row (line {next_line}, t = {next_t}) does not follow it within a step: an outlier"
+            ))),
+            None => Err(time_error(line, format!("{jump}, and no row follows to confirm it"))),
+        }
+    }
+
+    fn check_odo(&mut self, line: usize, s: &Sample) -> Result<(), LogError> {
+        let Some(v) = s.odo_dist else { return Ok(()) };
+        let step = self.limits.odo_step_m;
+        let near = |r: Option<f64>| r.is_some_and(|r| (v - r).abs() <= step);
+        let last = self.order.last_odo;
+        let ok = last.is_none() || near(last) || near(self.order.prev_odo);
+        self.order.prev_odo = Some(v);
+        if ok {
+            return Ok(());
+        }
+        Err(LogError {
+            line,
+            column: Some("odo_dist".into()),
+            message: format!(
+                "{v} m jumps more than odo_step_m = {step} m from the last accepted reading ({} m)",
+                last.unwrap_or(0.0)
+            ),
+        })
+    }
+
+    fn parse(&self, line: usize) -> Result<Sample, LogError> {
+        self.check_cell_count(line)?;
+        let c = &self.columns;
+        let l = &self.limits;
+        let bound = |max_abs: f64, key: &'static str| Bound { max_abs, key };
+        let (gyro, acc) = (
+            bound(l.gyro_rad_s, "gyro_rad_s"),
+            bound(l.acc_m_s2, "acc_m_s2"),
+        );
         let mut s = Sample {
-            t,
+            t: self.required(line, c.t, bound(l.time_s, "time_s"))?,
             ..Sample::default()
         };
         for k in 0..3 {
-            s.gyro[k] = self.required(line, c.gyro[k])?;
-            s.acc[k] = self.optional(line, c.acc[k])?;
+            s.gyro[k] = self.required(line, c.gyro[k], gyro)?;
+            s.acc[k] = self.optional(line, c.acc[k], acc)?;
         }
         if s.acc[0].is_none() || s.acc[1].is_none() {
             return Err(LogError {
@@ -228,15 +353,41 @@ impl<R: Read> LogReader<R> {
                 message: "no accelerometer reading".into(),
             });
         }
-        s.odo_dist = self.optional(line, c.odo)?;
-        s.ir_front = self.optional(line, c.ir_front)?;
-        s.ir_rear = self.optional(line, c.ir_rear)?;
-        s.true_pos = self.triple(line, c.true_pos)?;
-        s.true_att = self.triple(line, c.true_att)?;
-        s.true_terrain_pitch = self.optional(line, c.terrain)?;
-        s.wheel_yaw_rate = self.optional(line, c.wheel_yaw_rate)?;
-        s.movement = self.optional(line, c.movement)?.map(|v| v != 0.0);
+        let ir = bound(l.ir_range_m, "ir_range_m");
+        s.odo_dist = self.optional(line, c.odo, bound(l.odo_dist_m, "odo_dist_m"))?;
+        s.ir_front = self.optional(line, c.ir_front, ir)?;
+        s.ir_rear = self.optional(line, c.ir_rear, ir)?;
+        s.true_pos = self.triple(
+            line,
+            c.true_pos,
+            bound(l.true_position_m, "true_position_m"),
+        )?;
+        s.true_att = self.triple(line, c.true_att, bound(l.true_angle_rad, "true_angle_rad"))?;
+        let terrain = bound(l.true_terrain_pitch_rad, "true_terrain_pitch_rad");
+        s.true_terrain_pitch = self.optional(line, c.terrain, terrain)?;
+        let wheel = bound(l.wheel_yaw_rate_rad_s, "wheel_yaw_rate_rad_s");
+        s.wheel_yaw_rate = self.optional(line, c.wheel_yaw_rate, wheel)?;
+        let any = bound(f64::MAX, "");
+        s.movement = self.optional(line, c.movement, any)?.map(|v| v != 0.0);
         Ok(s)
+    }
+
+    /// Fewer cells is a truncated line; more is a decimal comma or an
+    /// unquoted comma, which shifts every later column: both are refused.
+    fn check_cell_count(&self, line: usize) -> Result<(), LogError> {
+        let (cells, header) = (self.record.len(), self.names.len());
+        let why = match cells.cmp(&header) {
+            std::cmp::Ordering::Equal => return Ok(()),
+            std::cmp::Ordering::Less => "truncated line?",
+            std::cmp::Ordering::Greater => {
+                "a decimal comma or an unquoted comma would shift every later column"
+            }
+        };
+        Err(LogError {
+            line,
+            column: None,
+            message: format!("{cells} cells, the header has {header} ({why})"),
+        })
     }
 
     fn cell(&self, col: usize) -> &str {
@@ -244,15 +395,21 @@ impl<R: Read> LogReader<R> {
         self.record.get(col).unwrap_or("").trim()
     }
 
-    fn required(&self, line: usize, col: usize) -> Result<f64, LogError> {
-        self.optional(line, Some(col))?.ok_or_else(|| LogError {
-            line,
-            column: Some(self.names[col].clone()),
-            message: "empty, but this column is required".into(),
-        })
+    fn required(&self, line: usize, col: usize, bound: Bound) -> Result<f64, LogError> {
+        self.optional(line, Some(col), bound)?
+            .ok_or_else(|| LogError {
+                line,
+                column: Some(self.names[col].clone()),
+                message: "empty, but this column is required".into(),
+            })
     }
 
-    fn optional(&self, line: usize, col: Option<usize>) -> Result<Option<f64>, LogError> {
+    fn optional(
+        &self,
+        line: usize,
+        col: Option<usize>,
+        bound: Bound,
+    ) -> Result<Option<f64>, LogError> {
         let Some(col) = col else { return Ok(None) };
         let text = self.cell(col);
         if text.is_empty() {
@@ -269,14 +426,25 @@ impl<R: Read> LogReader<R> {
         if !v.is_finite() {
             return Err(bad(format!("`{text}` is not finite")));
         }
+        if !bound.admits(v) {
+            return Err(bad(format!(
+                "`{text}` is past the plausible limit ±{} ([limits] {})",
+                bound.max_abs, bound.key
+            )));
+        }
         Ok(Some(v))
     }
 
-    fn triple(&self, line: usize, cols: [Option<usize>; 3]) -> Result<Option<[f64; 3]>, LogError> {
+    fn triple(
+        &self,
+        line: usize,
+        cols: [Option<usize>; 3],
+        bound: Bound,
+    ) -> Result<Option<[f64; 3]>, LogError> {
         let v = [
-            self.optional(line, cols[0])?,
-            self.optional(line, cols[1])?,
-            self.optional(line, cols[2])?,
+            self.optional(line, cols[0], bound)?,
+            self.optional(line, cols[1], bound)?,
+            self.optional(line, cols[2], bound)?,
         ];
         Ok(match v {
             [Some(a), Some(b), Some(c)] => Some([a, b, c]),
@@ -284,4 +452,72 @@ impl<R: Read> LogReader<R> {
             _ => None,
         })
     }
+}
+
+fn time_error(line: usize, message: String) -> LogError {
+    LogError {
+        line,
+        column: Some("t".into()),
+        message,
+    }
+}
+
+fn header_error(column: Option<String>, message: String) -> LogError {
+    LogError {
+        line: 1,
+        column,
+        message,
+    }
+}
+
+/// Two columns of one name would leave one of them silently unread.
+fn check_duplicates(names: &[String]) -> Result<(), LogError> {
+    let mut twice = Vec::new();
+    let mut first = None;
+    for (j, name) in names.iter().enumerate().filter(|(_, n)| !n.is_empty()) {
+        if let Some(i) = names[..j].iter().position(|n| n == name) {
+            first.get_or_insert_with(|| name.clone());
+            twice.push(format!(
+                "`{name}` is both column {} and column {}",
+                i + 1,
+                j + 1
+            ));
+        }
+    }
+    match first {
+        None => Ok(()),
+        Some(name) => Err(header_error(
+            Some(name),
+            format!("duplicate column: {}", twice.join("; ")),
+        )),
+    }
+}
+
+fn columns(names: &[String]) -> Result<Columns, LogError> {
+    let find = |n: &str| names.iter().position(|h| h == n);
+    let missing: Vec<&str> = REQUIRED
+        .iter()
+        .copied()
+        .filter(|n| find(n).is_none())
+        .collect();
+    if !missing.is_empty() {
+        return Err(header_error(
+            None,
+            format!("missing required column(s) {}", missing.join(", ")),
+        ));
+    }
+    let req = |n: &str| find(n).unwrap_or(0);
+    Ok(Columns {
+        t: req("t"),
+        gyro: [req("gyro_x"), req("gyro_y"), req("gyro_z")],
+        acc: [find("acc_x"), find("acc_y"), find("acc_z")],
+        odo: find("odo_dist"),
+        ir_front: find("ir_front"),
+        ir_rear: find("ir_rear"),
+        true_pos: [find("true_x"), find("true_y"), find("true_z")],
+        true_att: [find("true_roll"), find("true_pitch"), find("true_yaw")],
+        terrain: find("true_terrain_pitch"),
+        wheel_yaw_rate: find("wheel_yaw_rate"),
+        movement: find("movement"),
+    })
 }

@@ -1,7 +1,12 @@
 //! Robot configuration (TOML, read with serde; an unknown key is an error
 //! naming it): platform, sensor geometry, calibration and stillness settings,
-//! latitude and gravity, and the ruleset.
+//! latitude and gravity, the ruleset, and the log's plausibility limits.
+//! Every numeric key has a valid range (`robot/ranges.rs`); a value outside
+//! it is an error naming the file, line and key.
 
+mod ranges;
+
+use crate::limits::Limits;
 use serde::Deserialize;
 use std::path::{Path, PathBuf};
 
@@ -49,6 +54,9 @@ pub struct Robot {
     /// Site and fusion settings.
     #[serde(default)]
     pub site: Site,
+    /// Plausibility limits for the sensor log's columns (`[limits]`).
+    #[serde(default)]
+    pub limits: Limits,
 }
 
 /// Downward IR sensor geometry (Eq. 18-24).
@@ -148,12 +156,19 @@ impl Default for Site {
 }
 
 impl Robot {
-    /// Parses TOML text; errors name the file, line and key.
+    /// Parses TOML text; errors name the file, line and key. Every key out
+    /// of its range is reported, one per line.
     pub fn from_toml(text: &str, path: &Path) -> Result<Robot, String> {
-        toml::from_str(text).map_err(|e| {
+        let robot: Robot = toml::from_str(text).map_err(|e| {
             let (line, col) = e.span().map_or((0, 0), |s| line_col(text, s.start));
             format!("{}:{line}:{col}: error: {}", path.display(), e.message())
-        })
+        })?;
+        let violations = ranges::violations(&robot, text, path);
+        if violations.is_empty() {
+            Ok(robot)
+        } else {
+            Err(violations.join("\n"))
+        }
     }
 
     /// Reads a robot file.
@@ -183,6 +198,7 @@ impl Robot {
             geometry: Geometry::default(),
             calibration,
             site: Site::default(),
+            limits: Limits::default(),
         }
     }
 

@@ -9,8 +9,39 @@ use std::io::Write;
 /// The trajectory CSV header.
 pub const HEADER: &str = "t,x,y,z,roll,pitch,yaw,terrain_pitch,phi_tau,theta_tau,dist,generation";
 
-/// Writes one trajectory row.
+/// The first trajectory field of `e` that is not a finite number, by its
+/// column name, with its value. The reader's limits keep every input finite
+/// and plausible, so this should never fire; if it does, the run stops with
+/// this instead of writing `NaN` into a trajectory others will read.
+pub fn non_finite_field(e: &Estimate) -> Option<(&'static str, f64)> {
+    let [x, y, z] = e.position;
+    let [r, p, yaw] = e.attitude;
+    [
+        ("t", e.t),
+        ("x", x),
+        ("y", y),
+        ("z", z),
+        ("roll", r),
+        ("pitch", p),
+        ("yaw", yaw),
+        ("terrain_pitch", e.terrain_pitch),
+        ("phi_tau", e.phi_tau),
+        ("theta_tau", e.theta_tau),
+        ("dist", e.distance),
+    ]
+    .into_iter()
+    .find(|(_, v)| !v.is_finite())
+}
+
+/// Writes one trajectory row; a non-finite field is an `InvalidData` error
+/// naming it, and nothing is written.
 pub fn write_row(out: &mut impl Write, e: &Estimate, generation: u64) -> std::io::Result<()> {
+    if let Some((field, v)) = non_finite_field(e) {
+        return Err(std::io::Error::new(
+            std::io::ErrorKind::InvalidData,
+            format!("trajectory row at t = {}: `{field}` is {v}", e.t),
+        ));
+    }
     let [x, y, z] = e.position;
     let [r, p, yaw] = e.attitude;
     writeln!(
@@ -194,6 +225,28 @@ pub fn aligned_track_rmse(pairs: &[([f64; 2], [f64; 2])]) -> Option<f64> {
 }
 
 impl Report {
+    /// The first summary field that is not a finite number (JSON would
+    /// print it as `null`, text as `NaN`), with its name.
+    pub fn non_finite_field(&self) -> Option<(&'static str, f64)> {
+        let f = &self.final_position;
+        let r = self.return_error;
+        [
+            ("duration_s", Some(self.duration_s)),
+            ("distance_m", Some(self.distance_m)),
+            ("final.x", Some(f.x)),
+            ("final.y", Some(f.y)),
+            ("final.z", Some(f.z)),
+            ("return_error.x", r.map(|r| r.x)),
+            ("return_error.y", r.map(|r| r.y)),
+            ("error_pct_of_distance", self.error_pct_of_distance),
+            ("tilt_rmse_deg", self.tilt_rmse_deg),
+            ("heading_rmse_deg", self.heading_rmse_deg),
+            ("track_rmse_m", self.track_rmse_m),
+        ]
+        .into_iter()
+        .find_map(|(name, v)| v.filter(|v| !v.is_finite()).map(|v| (name, v)))
+    }
+
     /// Human-readable lines.
     pub fn text(&self) -> String {
         let mut out = format!(

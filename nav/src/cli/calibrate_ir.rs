@@ -35,7 +35,7 @@ pub fn run(args: &Args) -> Result<u8, CliError> {
     let name = args.log.display().to_string();
     let file = std::fs::File::open(&args.log)
         .map_err(|e| CliError::Usage(format!("{name}: error: cannot read: {e}")))?;
-    let mut reader = LogReader::new(std::io::BufReader::new(file))
+    let mut reader = LogReader::with_limits(std::io::BufReader::new(file), robot.limits)
         .map_err(|e| CliError::Invalid(format!("{name}:{e}")))?;
     let prior = robot.geometry;
     let mut nav = Navigator::new(robot, Mode::Flexnav, Some(table.signature()))
@@ -51,9 +51,7 @@ pub fn run(args: &Args) -> Result<u8, CliError> {
         }
         observations.extend(observation(&s, &e));
     }
-    for r in &reader.rejections {
-        eprintln!("{name}:{r}: row skipped");
-    }
+    super::run::report_rejections(&name, &reader);
     let c = solve(&observations, &prior)
         .map_err(|e| CliError::Invalid(format!("{name}: error: {e}")))?;
     out!("{}", report(&c, &prior));

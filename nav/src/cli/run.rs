@@ -4,10 +4,11 @@
 use super::CliError;
 use flexnav_engine::live::{self, LiveTable, Policy, Reload};
 use flexnav_engine::{Scratch, Table};
+use flexnav_nav::limits::Limits;
 use flexnav_nav::log::{LogReader, Sample};
 use flexnav_nav::navigator::{Binding, Mode, Navigator};
 use flexnav_nav::robot::{Platform, Robot, Terrain};
-use flexnav_nav::trajectory::{write_row, Summary, HEADER};
+use flexnav_nav::trajectory::{non_finite_field, write_row, Summary, HEADER};
 use std::io::{BufWriter, Read, Write};
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
@@ -65,7 +66,7 @@ pub fn run(args: &Args) -> Result<u8, CliError> {
     } else {
         args.log.display().to_string()
     };
-    let reader = open_log(&args.log, &name)?;
+    let reader = open_log(&args.log, &name, robot.limits)?;
     let has_encoders = reader.has_encoders();
     let rules_path = args.rules.clone().or_else(|| robot.rules.clone()).unwrap_or_else(|| {
         if has_encoders || mode != Mode::Flexnav {
@@ -124,7 +125,7 @@ fn robot(args: &Args) -> Result<Robot, CliError> {
     Ok(robot)
 }
 
-fn open_log(path: &Path, name: &str) -> Result<LogReader<Box<dyn Read>>, CliError> {
+fn open_log(path: &Path, name: &str, limits: Limits) -> Result<LogReader<Box<dyn Read>>, CliError> {
     let input: Box<dyn Read> = if path.as_os_str() == "-" {
         Box::new(std::io::BufReader::new(std::io::stdin()))
     } else {
@@ -132,7 +133,7 @@ fn open_log(path: &Path, name: &str) -> Result<LogReader<Box<dyn Read>>, CliErro
             |e| CliError::Usage(format!("{name}: error: cannot read: {e}")),
         )?))
     };
-    LogReader::new(input).map_err(|e| CliError::Invalid(format!("{name}:{e}")))
+    LogReader::with_limits(input, limits).map_err(|e| CliError::Invalid(format!("{name}:{e}")))
 }
 
 /// Starts the watcher; every attempt prints one line (or the diagnostics) on stderr.
@@ -181,7 +182,8 @@ fn start_watch(
 
 /// The sample loop. Each sample reads the live table once, so it sees
 /// exactly one generation; a new generation gets a fresh scratch and the
-/// navigator's state carries on.
+/// navigator's state carries on. The rejected rows are reported however
+/// the loop ends.
 fn replay(
     args: &Args,
     name: &str,
@@ -189,13 +191,31 @@ fn replay(
     mut nav: Navigator,
     live: Option<&LiveTable>,
 ) -> Result<u8, CliError> {
+    let mut summary = Summary::default();
+    let looped = sample_loop(args, name, &mut reader, &mut nav, live, &mut summary);
+    report_rejections(name, &reader);
+    summary.reloads = looped?;
+    summary.rows_rejected = reader.rejected;
+    summary.note_calibration(&nav);
+    print_summary(&args.summary, name, &summary)
+}
+
+/// Every sample through the navigator (and the trajectory); the number of
+/// reloads seen.
+fn sample_loop(
+    args: &Args,
+    name: &str,
+    reader: &mut LogReader<Box<dyn Read>>,
+    nav: &mut Navigator,
+    live: Option<&LiveTable>,
+    summary: &mut Summary,
+) -> Result<usize, CliError> {
     let mut out = open_output(args.output.as_deref())?;
     if let Some(o) = out.as_mut() {
         writeln!(o, "{HEADER}").map_err(write_err)?;
     }
     let mut current = live.map(|l| l.load_full());
     let mut scratch = current.as_ref().map(|g| Scratch::new(&g.table));
-    let mut summary = Summary::default();
     let mut pace = Pacer::new(args.realtime);
     while let Some(sample) = reader.next_sample(args.strict) {
         let sample = sample.map_err(|e| CliError::Invalid(format!("{name}:{e}")))?;
@@ -212,6 +232,13 @@ fn replay(
         let generation = current.as_ref().map_or(1, |g| g.number);
         let table: Option<&Table> = current.as_deref().map(|g| &g.table);
         let estimate = nav.step(&sample, table.zip(scratch.as_mut()));
+        if let Some((field, v)) = non_finite_field(&estimate) {
+            return Err(CliError::Invalid(format!(
+                "{name}:line {}: error: the estimate's `{field}` is {v} at t = {}; stopping rather than writing a non-finite trajectory",
+                reader.line(),
+                sample.t
+            )));
+        }
         summary.add(&sample, &estimate);
         if let Some(o) = out.as_mut() {
             write_row(o, &estimate, generation).map_err(write_err)?;
@@ -226,17 +253,26 @@ fn replay(
     if let Some(o) = out.as_mut() {
         o.flush().map_err(write_err)?;
     }
+    Ok(current.map_or(0, |g| g.number as usize - 1))
+}
+
+/// The listed rejections, one line each, then the count of the rest.
+pub(super) fn report_rejections<R: Read>(name: &str, reader: &LogReader<R>) {
     for r in &reader.rejections {
         eprintln!("{name}:{r}: row skipped");
     }
-    summary.rows_rejected = reader.rejected;
-    summary.reloads = current.map_or(0, |g| g.number as usize - 1);
-    summary.note_calibration(&nav);
-    print_summary(&args.summary, &summary)
+    if let Some(more) = reader.unlisted_summary() {
+        eprintln!("{name}: {more}");
+    }
 }
 
-fn print_summary(format: &str, summary: &Summary) -> Result<u8, CliError> {
+fn print_summary(format: &str, name: &str, summary: &Summary) -> Result<u8, CliError> {
     let report = summary.report();
+    if let Some((field, v)) = report.non_finite_field() {
+        return Err(CliError::Invalid(format!(
+            "{name}: error: the summary's `{field}` is {v}; refusing to print a non-finite summary"
+        )));
+    }
     if format == "json" {
         let json =
             serde_json::to_string(&report).map_err(|e| CliError::Usage(format!("error: {e}")))?;
