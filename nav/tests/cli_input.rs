@@ -1,0 +1,159 @@
+//! `flexnav run` on logs and robot files with implausible values: every bad
+//! row is named on stderr, the summary holds only finite numbers, `--strict`
+//! stops, and a robot file's bad keys are all listed with their lines.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output, Stdio};
+
+fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
+}
+
+fn flexnav_stdin(args: &[&str], stdin: &str) -> Output {
+    use std::io::Write;
+    let mut child = Command::new(env!("CARGO_BIN_EXE_flexnav"))
+        .args(args)
+        .current_dir(root())
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("spawn flexnav");
+    let mut pipe = child.stdin.take().expect("stdin");
+    let input = stdin.to_string();
+    // From a thread: the child may stop reading early (an error), and it
+    // streams output while it reads.
+    let writer = std::thread::spawn(move || {
+        let _ = pipe.write_all(input.as_bytes());
+    });
+    let out = child.wait_with_output().expect("wait");
+    writer.join().expect("writer thread");
+    out
+}
+
+fn text(bytes: &[u8]) -> String {
+    String::from_utf8_lossy(bytes).into_owned()
+}
+
+const HEADER: &str =
+    "t,gyro_x,gyro_y,gyro_z,acc_x,acc_y,acc_z,odo_dist,true_x,true_y,true_z,true_roll,true_pitch,true_yaw";
+
+/// Eight seconds of a robot standing, then creeping east, as CSV rows.
+fn rows() -> Vec<Vec<String>> {
+    (0..800)
+        .map(|k| {
+            let t = k as f64 * 0.01;
+            let d = (t - 6.0).max(0.0) * 0.2;
+            [
+                t, 0.0, 0.0, 0.0, 0.0, 0.0, 9.80338, d, 0.0, d, 0.0, 0.0, 0.0, 0.0,
+            ]
+            .iter()
+            .map(|v| v.to_string())
+            .collect()
+        })
+        .collect()
+}
+
+fn log_of(rows: &[Vec<String>]) -> String {
+    let mut out = format!("{HEADER}\n");
+    for r in rows {
+        out.push_str(&r.join(","));
+        out.push('\n');
+    }
+    out
+}
+
+fn numbers_in(v: &serde_json::Value, out: &mut Vec<String>, at: &str) {
+    match v {
+        serde_json::Value::Object(m) => m
+            .iter()
+            .for_each(|(k, v)| numbers_in(v, out, &format!("{at}.{k}"))),
+        serde_json::Value::Null => out.push(at.to_string()),
+        _ => {}
+    }
+}
+
+#[test]
+fn huge_cells_are_rejected_and_the_summary_stays_finite() {
+    let mut rows = rows();
+    let huge = [
+        ("t", 0),
+        ("gyro_z", 3),
+        ("odo_dist", 7),
+        ("true_x", 8),
+        ("true_yaw", 13),
+    ];
+    for (k, (_, col)) in huge.iter().enumerate() {
+        rows[650 + 10 * k][*col] = "1e308".into();
+    }
+    let log = log_of(&rows);
+    let out = flexnav_stdin(&["run", "-", "--summary", "json"], &log);
+    let err = text(&out.stderr);
+    assert!(out.status.success(), "{err}");
+    for (k, (name, _)) in huge.iter().enumerate() {
+        let want = format!(
+            "<stdin>:line {}: column `{name}`: `1e308` is past",
+            652 + 10 * k
+        );
+        assert!(err.contains(&want), "{err}\nwanted {want}");
+    }
+    let json: serde_json::Value = serde_json::from_slice(&out.stdout).expect("json");
+    assert_eq!(json["rows_rejected"].as_u64(), Some(huge.len() as u64));
+    let mut nulls = Vec::new();
+    numbers_in(&json, &mut nulls, "");
+    assert!(nulls.is_empty(), "null fields {nulls:?} in {json}");
+    assert!(json["return_error"]["x"]
+        .as_f64()
+        .is_some_and(f64::is_finite));
+
+    let strict = flexnav_stdin(&["run", "-", "--strict"], &log);
+    assert_eq!(strict.status.code(), Some(1));
+    assert!(
+        text(&strict.stderr).contains("<stdin>:line 652: column `t`"),
+        "{}",
+        text(&strict.stderr)
+    );
+}
+
+#[test]
+fn more_than_twenty_bad_rows_end_with_a_count_of_the_rest() {
+    let mut rows = rows();
+    for k in 0..33 {
+        rows[100 + 3 * k][1] = "oops".into();
+    }
+    let out = flexnav_stdin(&["run", "-", "--summary", "json"], &log_of(&rows));
+    let err = text(&out.stderr);
+    assert!(out.status.success(), "{err}");
+    assert_eq!(err.matches(": row skipped").count(), 20, "{err}");
+    assert!(
+        err.contains("<stdin>: ... and 13 more rejected rows (by column: gyro_x 13)"),
+        "{err}"
+    );
+}
+
+#[test]
+fn a_robot_file_with_bad_values_names_each_file_line_and_key() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let robot = dir.path().join("x.toml");
+    std::fs::write(
+        &robot,
+        "platform = \"rigid\"\n\n[geometry]\nH_CR = nan\n\n[calibration]\nstill_window_s = -5\n",
+    )
+    .unwrap();
+    let robot = robot.display().to_string();
+    let out = flexnav_stdin(&["run", "-", "--robot", &robot], &log_of(&rows()));
+    assert_eq!(out.status.code(), Some(2));
+    let err = text(&out.stderr);
+    assert!(
+        err.contains(&format!(
+            "{robot}:4: error: [geometry] H_CR = nan: must be a finite number > 0"
+        )),
+        "{err}"
+    );
+    assert!(
+        err.contains(&format!(
+            "{robot}:7: error: [calibration] still_window_s = -5: must be a finite number > 0"
+        )),
+        "{err}"
+    );
+}
