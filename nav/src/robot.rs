@@ -1,7 +1,12 @@
 //! Robot configuration (TOML, read with serde; an unknown key is an error
 //! naming it): platform, sensor geometry, calibration and stillness settings,
-//! latitude and gravity, and the ruleset.
+//! latitude and gravity, the ruleset, and the log's plausibility limits.
+//! Every numeric key has a valid range (`robot/ranges.rs`); a value outside
+//! it is an error naming the file, line and key.
 
+mod ranges;
+
+use crate::limits::Limits;
 use serde::Deserialize;
 use std::path::{Path, PathBuf};
 
@@ -52,6 +57,9 @@ pub struct Robot {
     /// How good the gyro and the wheel yaw rate are, for learning the bias
     /// while driving; without it the bias is learned only at rest.
     pub bias: Option<crate::navigator::BiasModel>,
+    /// Plausibility limits for the sensor log's columns (`[limits]`).
+    #[serde(default)]
+    pub limits: Limits,
 }
 
 /// Downward IR sensor geometry (Eq. 18-24).
@@ -151,12 +159,19 @@ impl Default for Site {
 }
 
 impl Robot {
-    /// Parses TOML text; errors name the file, line and key.
+    /// Parses TOML text; errors name the file, line and key. Every key out
+    /// of its range is reported, one per line.
     pub fn from_toml(text: &str, path: &Path) -> Result<Robot, String> {
-        toml::from_str(text).map_err(|e| {
+        let robot: Robot = toml::from_str(text).map_err(|e| {
             let (line, col) = e.span().map_or((0, 0), |s| line_col(text, s.start));
             format!("{}:{line}:{col}: error: {}", path.display(), e.message())
-        })
+        })?;
+        let violations = ranges::violations(&robot, text, path);
+        if violations.is_empty() {
+            Ok(robot)
+        } else {
+            Err(violations.join("\n"))
+        }
     }
 
     /// Reads a robot file.
@@ -187,6 +202,7 @@ impl Robot {
             calibration,
             site: Site::default(),
             bias: None,
+            limits: Limits::default(),
         }
     }
 
