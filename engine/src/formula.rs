@@ -141,6 +141,16 @@ pub fn compile(
             da.max(db + 1)
         }
         Formula::Call(name, args, span) => compile_call(name, args, *span, lookup, out, errors),
+        Formula::Chain(first, rest, _) => {
+            // A loop, not a recursion per term: the running value stays on
+            // the stack while each operand is computed above it.
+            let mut depth = compile(first, lookup, out, errors);
+            for (op, rhs) in rest {
+                depth = depth.max(compile(rhs, lookup, out, errors) + 1);
+                out.push(FormulaOp::Binary(*op));
+            }
+            depth
+        }
     }
 }
 

@@ -130,6 +130,12 @@ pub enum Formula {
     Binary(BinaryOp, Box<Formula>, Box<Formula>, Span),
     /// `name(args)`.
     Call(Ident, Vec<Formula>, Span),
+    /// `a OP b OP c ...`: a run of the left-associative operators of one
+    /// precedence level (`+ -` or `* / %`), evaluated left to right. The parser
+    /// keeps such a run as one node, so a 100,000-term sum is a wide tree, not
+    /// a 100,000-deep one that every later stage would recurse down (see
+    /// `crate::depth`). `Binary` is what it builds for `^`.
+    Chain(Box<Formula>, Vec<(BinaryOp, Formula)>, Span),
 }
 
 /// A binary arithmetic operator.
@@ -174,7 +180,8 @@ impl Formula {
             Formula::Number(_, s)
             | Formula::Neg(_, s)
             | Formula::Binary(_, _, _, s)
-            | Formula::Call(_, _, s) => *s,
+            | Formula::Call(_, _, s)
+            | Formula::Chain(_, _, s) => *s,
             Formula::Var(v) => v.span,
         }
     }

@@ -562,7 +562,7 @@ impl Parser {
             self.sym(":")?;
         }
         self.word("IF")?;
-        let antecedent = self.condition()?;
+        let antecedent = self.condition(0)?.expr;
         self.word("THEN")?;
         let mut conclusions = vec![self.conclusion()?];
         while self.is_sym(",") || self.is_word("AND") {
@@ -587,8 +587,12 @@ impl Parser {
     }
 
     /// `AND` and `OR` share one level, grouped left to right (jFuzzyLogic).
-    fn condition(&mut self) -> Res<Expr> {
-        let mut acc = self.operand()?;
+    /// A run of one connective is kept as one node, so a long run is wide,
+    /// not deep; each switch between them nests, and so does each `(`. Both
+    /// count against [`MAX_NESTING`](crate::MAX_NESTING), checked here
+    /// because this parser recurses per parenthesis.
+    fn condition(&mut self, parens: usize) -> Res<Nested> {
+        let mut acc = self.operand(parens)?;
         loop {
             let and = if self.is_word("AND") {
                 true
@@ -597,20 +601,22 @@ impl Parser {
             } else {
                 return Ok(acc);
             };
+            let at = self.here();
             self.pos += 1;
-            let rhs = self.operand()?;
-            acc = if and {
-                Expr::And(vec![acc, rhs])
-            } else {
-                Expr::Or(vec![acc, rhs])
-            };
+            let rhs = self.operand(parens)?;
+            acc = acc
+                .join(and, rhs)
+                .ok_or_else(|| crate::depth::too_deep(at))?;
         }
     }
 
-    fn operand(&mut self) -> Res<Expr> {
+    fn operand(&mut self, parens: usize) -> Res<Nested> {
         if self.is_sym("(") {
+            if parens >= crate::MAX_NESTING {
+                return Err(crate::depth::too_deep(self.here()));
+            }
             self.pos += 1;
-            let e = self.condition()?;
+            let e = self.condition(parens + 1)?;
             self.sym(")")?;
             return Ok(e);
         }
@@ -623,12 +629,15 @@ impl Parser {
         }
         let term = self.name()?;
         let span = Span::new(var.span.start, term.span.end);
-        Ok(Expr::Prop(Proposition {
-            var,
-            hedges,
-            term: Some(term),
-            span,
-        }))
+        Ok(Nested {
+            expr: Expr::Prop(Proposition {
+                var,
+                hedges,
+                term: Some(term),
+                span,
+            }),
+            levels: 0,
+        })
     }
 
     fn conclusion(&mut self) -> Res<Conclusion> {
@@ -642,6 +651,37 @@ impl Parser {
             term,
             span,
         })
+    }
+}
+
+/// A condition with its nesting depth as `crate::depth` counts it.
+struct Nested {
+    expr: Expr,
+    levels: usize,
+}
+
+impl Nested {
+    /// `self AND rhs` or `self OR rhs`, grouped left to right: the same
+    /// connective extends `self`, the other one wraps it. `None` past the limit.
+    fn join(self, and: bool, rhs: Nested) -> Option<Nested> {
+        let rhs_levels = rhs.levels + crate::depth::expr_cost(and, &rhs.expr);
+        let (expr, lhs_levels) = match (self.expr, and) {
+            (Expr::And(mut ops), true) => {
+                ops.push(rhs.expr);
+                (Expr::And(ops), self.levels)
+            }
+            (Expr::Or(mut ops), false) => {
+                ops.push(rhs.expr);
+                (Expr::Or(ops), self.levels)
+            }
+            (lhs, _) => {
+                let levels = self.levels + crate::depth::expr_cost(and, &lhs);
+                let ops = vec![lhs, rhs.expr];
+                (if and { Expr::And(ops) } else { Expr::Or(ops) }, levels)
+            }
+        };
+        let levels = lhs_levels.max(rhs_levels);
+        (levels <= crate::MAX_NESTING).then_some(Nested { expr, levels })
     }
 }
 

@@ -237,6 +237,7 @@ fn formula_in(f: &Formula, outer: u8) -> String {
             let args: Vec<String> = args.iter().map(|a| formula_in(a, 0)).collect();
             format!("{}({})", name.name, args.join(", "))
         }
+        Formula::Chain(first, rest, _) => chain(first, rest, outer),
         Formula::Binary(op, a, b, _) => {
             let p = op.precedence();
             // Left-associative except `^`: the tighter side needs no parentheses.
@@ -257,6 +258,32 @@ fn formula_in(f: &Formula, outer: u8) -> String {
                 s
             }
         }
+    }
+}
+
+/// A left-to-right run printed into one buffer (a long sum stays linear).
+/// Operands bind one tighter than their operator, and the text so far is
+/// parenthesised when a tighter operator follows a looser one (which only a
+/// hand-built chain mixing levels has).
+fn chain(first: &Formula, rest: &[(BinaryOp, Formula)], outer: u8) -> String {
+    let mut level = crate::depth::chain_precedence(rest);
+    let mut s = formula_in(first, level);
+    for (op, rhs) in rest {
+        let p = op.precedence();
+        if p > level {
+            s.insert(0, '(');
+            s.push(')');
+        }
+        level = p;
+        s.push(' ');
+        s.push_str(op.symbol());
+        s.push(' ');
+        s.push_str(&formula_in(rhs, p + 1));
+    }
+    if level < outer {
+        format!("({s})")
+    } else {
+        s
     }
 }
 

@@ -8,6 +8,7 @@
 #![deny(missing_docs)]
 
 pub mod ast;
+mod depth;
 mod diagnostic;
 mod fcl;
 mod fll;
@@ -17,6 +18,7 @@ mod render;
 mod shift;
 mod span;
 
+pub use depth::{nesting_errors, MAX_NESTING};
 pub use diagnostic::{did_you_mean, has_errors, Diagnostic, Severity};
 pub use fcl::import_fcl;
 pub use fll::import_fll;

@@ -28,26 +28,37 @@ use generated::{FuzzParser, Rule};
 /// `output` and `rules` that starts a line) so that every broken item is
 /// reported, not only the first.
 pub fn parse(source: &str) -> Result<File, Vec<Diagnostic>> {
-    match FuzzParser::parse(Rule::file, source) {
-        Ok(mut pairs) => match pairs.next() {
-            Some(file) => Ok(lower_file(file)),
-            None => Ok(File::default()),
-        },
-        Err(first) => {
-            let mut errors = recover_item_errors(source);
-            if errors.is_empty() {
-                errors.push(syntax_diagnostic(&first, source, 0));
+    // pest recurses once per nesting level, so the depth is checked first.
+    let first = match crate::depth::scan(source, 0) {
+        Ok(()) => match FuzzParser::parse(Rule::file, source) {
+            Ok(mut pairs) => {
+                return Ok(pairs.next().map(lower_file).unwrap_or_default());
             }
-            Err(errors)
-        }
+            Err(e) => syntax_diagnostic(&e, source, 0),
+        },
+        Err(deep) => deep,
+    };
+    let mut errors = recover_item_errors(source);
+    if errors.is_empty() {
+        errors.push(first);
     }
+    Err(errors)
+}
+
+/// pest's parse of one chunk, after the nesting scan; errors point into the file.
+fn parse_chunk(
+    entry: Rule,
+    chunk: &str,
+    offset: usize,
+) -> Result<pest::iterators::Pairs<'_, Rule>, Diagnostic> {
+    crate::depth::scan(chunk, offset)?;
+    FuzzParser::parse(entry, chunk).map_err(|e| syntax_diagnostic(&e, chunk, offset))
 }
 
 /// Parses one rule written in `.fuzz`/FLL syntax that starts at byte `offset`
 /// of its file, so spans point into that file.
 pub(crate) fn parse_rule_at(text: &str, offset: usize) -> Result<Rule_, Diagnostic> {
-    let mut pairs = FuzzParser::parse(Rule::rule_only, text)
-        .map_err(|e| syntax_diagnostic(&e, text, offset))?;
+    let mut pairs = parse_chunk(Rule::rule_only, text, offset)?;
     let rule = pairs
         .next()
         .and_then(|p| p.into_inner().find(|p| p.as_rule() == Rule::rule));
@@ -60,8 +71,7 @@ pub(crate) fn parse_rule_at(text: &str, offset: usize) -> Result<Rule_, Diagnost
 
 /// Parses one formula (the inside of `function(...)`) at byte `offset`.
 pub(crate) fn parse_formula_at(text: &str, offset: usize) -> Result<Formula, Diagnostic> {
-    let mut pairs = FuzzParser::parse(Rule::formula_only, text)
-        .map_err(|e| syntax_diagnostic(&e, text, offset))?;
+    let mut pairs = parse_chunk(Rule::formula_only, text, offset)?;
     let f = pairs
         .next()
         .and_then(|p| p.into_inner().find(|p| p.as_rule() == Rule::fexpr));
@@ -82,14 +92,14 @@ fn recover_item_errors(source: &str) -> Vec<Diagnostic> {
     for (i, &start) in starts.iter().enumerate() {
         let end = starts.get(i + 1).copied().unwrap_or(source.len());
         let chunk = &source[start..end];
-        if let Err(e) = FuzzParser::parse(Rule::item_only, chunk) {
-            errors.push(syntax_diagnostic(&e, chunk, start));
+        if let Err(d) = parse_chunk(Rule::item_only, chunk, start) {
+            errors.push(d);
         }
     }
     if starts.first().is_some_and(|&s| s > 0) {
         let head = &source[..starts[0]];
-        if let Err(e) = FuzzParser::parse(Rule::file, head) {
-            errors.insert(0, syntax_diagnostic(&e, head, 0));
+        if let Err(d) = parse_chunk(Rule::file, head, 0) {
+            errors.insert(0, d);
         }
     }
     errors
@@ -431,26 +441,7 @@ fn lower_shape(pair: Pair<Rule>, term: &mut TermDecl) {
 fn lower_fexpr(pair: Pair<Rule>) -> Formula {
     let span = span_of(&pair);
     match pair.as_rule() {
-        Rule::fexpr | Rule::fproduct => {
-            let mut inner = pair.into_inner();
-            let mut acc = inner
-                .next()
-                .map(lower_fexpr)
-                .unwrap_or(Formula::Number(f64::NAN, span));
-            while let (Some(op), Some(rhs)) = (inner.next(), inner.next()) {
-                let op = match op.as_str() {
-                    "+" => BinaryOp::Add,
-                    "-" => BinaryOp::Sub,
-                    "*" => BinaryOp::Mul,
-                    "/" => BinaryOp::Div,
-                    _ => BinaryOp::Mod,
-                };
-                let rhs = lower_fexpr(rhs);
-                let s = Span::new(acc.span().start, rhs.span().end);
-                acc = Formula::Binary(op, Box::new(acc), Box::new(rhs), s);
-            }
-            acc
-        }
+        Rule::fexpr | Rule::fproduct => lower_chain(pair),
         Rule::funary => {
             let parts: Vec<Pair<Rule>> = pair.into_inner().collect();
             let negations = parts.iter().filter(|p| p.as_rule() == Rule::fneg).count();
@@ -493,6 +484,43 @@ fn lower_fexpr(pair: Pair<Rule>) -> Formula {
             span,
         })),
         _ => Formula::Number(pair.as_str().parse().unwrap_or(f64::NAN), span),
+    }
+}
+
+/// A run of `+ -` or `* / %` becomes one [`Formula::Chain`], built by a loop.
+/// A parenthesised run of the same level in first place (`(a + b) + c`) is
+/// spliced in: it means the same left-to-right fold, and the formatter prints
+/// it without the parentheses, so the round trip gives the same tree.
+fn lower_chain(pair: Pair<Rule>) -> Formula {
+    let span = span_of(&pair);
+    let mut inner = pair.into_inner();
+    let first = inner
+        .next()
+        .map(lower_fexpr)
+        .unwrap_or(Formula::Number(f64::NAN, span));
+    let mut rest = Vec::new();
+    while let (Some(op), Some(rhs)) = (inner.next(), inner.next()) {
+        let op = match op.as_str() {
+            "+" => BinaryOp::Add,
+            "-" => BinaryOp::Sub,
+            "*" => BinaryOp::Mul,
+            "/" => BinaryOp::Div,
+            _ => BinaryOp::Mod,
+        };
+        rest.push((op, lower_fexpr(rhs)));
+    }
+    if rest.is_empty() {
+        return first;
+    }
+    let level = crate::depth::chain_precedence(&rest);
+    match first {
+        Formula::Chain(head, mut earlier, _)
+            if crate::depth::chain_precedence(&earlier) == level =>
+        {
+            earlier.append(&mut rest);
+            Formula::Chain(head, earlier, span)
+        }
+        first => Formula::Chain(Box::new(first), rest, span),
     }
 }
 

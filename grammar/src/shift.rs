@@ -67,5 +67,10 @@ pub(crate) fn formula(f: &mut Formula, by: usize) {
             ident(name, by);
             args.iter_mut().for_each(|a| formula(a, by));
         }
+        Formula::Chain(first, rest, s) => {
+            span(s, by);
+            formula(first, by);
+            rest.iter_mut().for_each(|(_, r)| formula(r, by));
+        }
     }
 }

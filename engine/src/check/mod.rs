@@ -24,6 +24,15 @@ pub struct Checked {
 
 /// Checks a parsed file.
 pub fn check(file: &File) -> Checked {
+    // Every pass below recurses per nesting level; a tree built in code may
+    // be deeper than anything the parser makes, so it is measured first.
+    let too_deep = flexnav_grammar::nesting_errors(file);
+    if !too_deep.is_empty() {
+        return Checked {
+            model: None,
+            diagnostics: too_deep,
+        };
+    }
     let mut cx = Context::default();
     let (inputs, outputs) = vars::check_variables(&mut cx, file);
     let names = Names::new(file);
