@@ -158,6 +158,22 @@ fn a_semantic_error_is_rejected_with_its_diagnostic() {
 }
 
 #[test]
+fn a_deeply_nested_edit_is_rejected_with_the_limit() {
+    // The watcher runs on a spawned thread with the default 2 MiB stack:
+    // before the nesting limit this edit overflowed it and aborted the robot.
+    let f = start();
+    let deep = 100_000;
+    let condition = format!("{}a is HIGH{}", "(".repeat(deep), ")".repeat(deep));
+    std::fs::write(&f.path, source(2, "b").replace("a is HIGH", &condition)).unwrap();
+    let (why, keeping) = f.rejected();
+    let limit = format!("limit is {}", flexnav_grammar::MAX_NESTING);
+    assert!(why.contains(&limit), "{}", &why[..why.len().min(300)]);
+    assert_eq!((keeping, f.name()), (1, "v1".to_string()));
+    std::fs::write(&f.path, source(3, "b")).unwrap();
+    f.until_live(3);
+}
+
+#[test]
 fn a_signature_change_is_rejected() {
     let f = start();
     std::fs::write(&f.path, source(2, "c")).unwrap();
