@@ -33,6 +33,34 @@ for scenario in asphalt grass; do
   done
 done
 
+echo "== simulated Segway, grass ccw, seeds 11-15: mean tilt RMS, deg"
+for m in gyro3d accel flexnav; do
+  sum=0
+  for seed in 11 12 13 14 15; do
+    $flexnav simulate --scenario grass --direction ccw --seed $seed -o "$tmp/log.csv"
+    v=$($flexnav run "$tmp/log.csv" --robot robots/segway-rmp.toml --mode $m --summary json | field tilt_rmse_deg)
+    sum=$(python3 -c "print($sum + $v)")
+  done
+  printf '%-8s %6.3f\n' $m "$(python3 -c "print($sum / 5)")"
+done
+
+echo "== simulated MEMS robot, long-drive (ten minutes, no stop): final heading error, deg"
+sed '/^\[bias\]/,$d' robots/rigid-mems.toml > "$tmp/no-bias.toml"
+sed -i "s#^rules = .*#rules = \"$PWD/rulesets/flexnav-imu.fuzz\"#" "$tmp/no-bias.toml"
+for seed in 1 2 3 4 5; do
+  $flexnav simulate --scenario long-drive --platform rigid --gyro mems --seed $seed -o "$tmp/log.csv"
+  printf 'seed %s' $seed
+  for robot in robots/rigid-mems.toml "$tmp/no-bias.toml"; do
+    $flexnav run "$tmp/log.csv" --robot "$robot" -o "$tmp/traj.csv" >/dev/null
+    err=$(python3 -c 'import csv,math,sys
+t=list(csv.DictReader(open(sys.argv[1])))[-1]; l=list(csv.DictReader(open(sys.argv[2])))[-1]
+d=float(t["yaw"])-float(l["true_yaw"]); print("%.2f" % abs(math.degrees(math.atan2(math.sin(d), math.cos(d)))))' "$tmp/traj.csv" "$tmp/log.csv")
+    name=$([ "$robot" = robots/rigid-mems.toml ] && echo "with estimator" || echo "without")
+    printf '   %s %6s' "$name" "$err"
+  done
+  echo
+done
+
 if [ -d "$shared/data/broad" ]; then
   echo "== BROAD: tilt RMS error over the scored rows, deg (robots/broad-imu.toml, rulesets/flexnav-imu.fuzz)"
   for f in "$shared"/data/broad/*.csv; do
