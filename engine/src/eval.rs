@@ -6,7 +6,7 @@
 
 use crate::defuzz;
 use crate::model::Defuzz;
-use crate::ops::{apply_hedge, Activation, SNorm, TNorm};
+use crate::ops::{apply_hedge, fired, Activation, SNorm, TNorm};
 use crate::table::{BlockEntry, Instr, MembershipId, MembershipSlot, OutputPlan, Table};
 use std::fmt;
 
@@ -241,14 +241,16 @@ impl Table {
         for r in block.rules.start as usize..block.rules.end as usize {
             let rule = &self.rules[r];
             let program = &self.program[rule.program.start as usize..rule.program.end as usize];
-            s.rule_degrees[r] = rule.weight
-                * run_program(
-                    program,
-                    block,
-                    &s.memberships,
-                    &s.term_degrees,
-                    &mut s.stack,
-                );
+            s.rule_degrees[r] = fired(
+                rule.weight
+                    * run_program(
+                        program,
+                        block,
+                        &s.memberships,
+                        &s.term_degrees,
+                        &mut s.stack,
+                    ),
+            );
             let (c0, c1) = (
                 rule.conclusions.start as usize,
                 rule.conclusions.end as usize,
@@ -343,10 +345,9 @@ fn fire_literal_rules(
     for ((degree, &end), &weight) in degrees.iter_mut().zip(&rules.ends).zip(&rules.weights) {
         let mut acc = 1.0;
         for m in &literals[start..end as usize] {
-            let v = memberships[m.0 as usize];
-            acc = if v < acc { v } else { acc };
+            acc = nan_min(acc, memberships[m.0 as usize]);
         }
-        *degree = weight * acc;
+        *degree = fired(weight * acc);
         start = end as usize;
     }
 }
@@ -376,7 +377,18 @@ fn fire_rules(
                 stack,
             ),
         };
-        *degree = rule.weight * d;
+        *degree = fired(rule.weight * d);
+    }
+}
+
+/// `min` that keeps a NaN membership (f64::min would drop it and let the
+/// rule fire fully); `fired` then turns the NaN into "does not fire".
+#[inline]
+fn nan_min(acc: f64, v: f64) -> f64 {
+    if v < acc || v.is_nan() {
+        v
+    } else {
+        acc
     }
 }
 
@@ -432,8 +444,7 @@ fn conjunction(literals: &[MembershipId], block: &BlockEntry, memberships: &[f64
     match block.and {
         TNorm::Minimum => {
             for m in literals {
-                let v = memberships[m.0 as usize];
-                acc = if v < acc { v } else { acc };
+                acc = nan_min(acc, memberships[m.0 as usize]);
             }
         }
         and => {

@@ -58,9 +58,14 @@ pub const SNORM_NAMES: &[(&str, SNorm)] = &[
 ];
 
 impl TNorm {
-    /// Combines two degrees.
+    /// Combines two degrees. A NaN operand (a membership of a NaN input)
+    /// makes the result NaN, as numpy's norms in fuzzylite do, so that the
+    /// rule it belongs to does not fire (see [`fired`]).
     #[inline]
     pub fn apply(self, a: f64, b: f64) -> f64 {
+        if a.is_nan() || b.is_nan() {
+            return f64::NAN;
+        }
         match self {
             TNorm::Minimum => a.min(b),
             TNorm::Product => a * b,
@@ -100,9 +105,12 @@ impl TNorm {
 }
 
 impl SNorm {
-    /// Combines two degrees.
+    /// Combines two degrees; a NaN operand makes the result NaN (see [`TNorm::apply`]).
     #[inline]
     pub fn apply(self, a: f64, b: f64) -> f64 {
+        if a.is_nan() || b.is_nan() {
+            return f64::NAN;
+        }
         match self {
             SNorm::Maximum => a.max(b),
             SNorm::Probabilistic => a + b - a * b,
@@ -140,6 +148,18 @@ impl SNorm {
             .iter()
             .find(|(_, s)| *s == self)
             .map_or("max", |(n, _)| n)
+    }
+}
+
+/// A rule's firing degree from its antecedent's value: a NaN antecedent
+/// (one of its inputs is NaN) does not fire, as fuzzylite turns a NaN
+/// activation degree into 0. Every later stage therefore sees numbers only.
+#[inline]
+pub fn fired(degree: f64) -> f64 {
+    if degree.is_nan() {
+        0.0
+    } else {
+        degree
     }
 }
 

@@ -500,6 +500,9 @@ pub(crate) fn trapezoid(x: f64, a: f64, b: f64, c: f64, d: f64) -> f64 {
         } else {
             (d - x) / (d - c)
         }
+    } else if x.is_nan() {
+        // Only x == d or NaN get here, so the common cases pay nothing.
+        f64::NAN
     } else if d < f64::INFINITY {
         0.0
     } else {
