@@ -4,6 +4,7 @@
 //! something is wrong, so one mistake does not hide the next. Any error
 //! rejects the file whole; warnings ride along with an accepted model.
 
+mod finite;
 mod lints;
 mod rules;
 mod vars;

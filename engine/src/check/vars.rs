@@ -157,20 +157,15 @@ fn check_term(
         height: 1.0,
     };
     let height = t.height.as_ref().map_or(1.0, |h| h.value);
-    if let Some(h) = &t.height {
-        if !(0.0..=1.0).contains(&h.value) {
-            cx.push(Diagnostic::error(
-                h.span,
-                format!(
-                    "height {} of term `{}` is outside [0, 1]",
-                    format_f64(h.value),
-                    t.name.name
-                ),
-            ));
-        }
-    }
+    super::finite::height(cx, t);
     if let Some(f) = &t.formula {
-        return check_formula(cx, t, f, values, height).unwrap_or(placeholder);
+        let shape = check_formula(cx, t, f, values, height);
+        if let Some(ShapeKind::Function { code, .. }) = shape.as_ref().map(|s| &s.kind) {
+            if super::finite::formula_constants(cx, f) {
+                super::finite::formula_values(cx, v, t, code);
+            }
+        }
+        return shape.unwrap_or(placeholder);
     }
     let Some(spec) = find_spec(&t.shape.name) else {
         let mut d = Diagnostic::error(t.shape.span, format!("unknown shape `{}`", t.shape.name));
@@ -599,6 +594,10 @@ fn check_no_fire(
     second: Option<&Fallback>,
     span: Span,
 ) -> NoFire {
+    super::finite::fallback(cx, first);
+    if let Some(f) = second {
+        super::finite::fallback(cx, f);
+    }
     let value_of = |f: &Fallback| match f {
         Fallback::Value(n) => n.value,
         _ => f64::NAN,

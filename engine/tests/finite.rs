@@ -1,0 +1,78 @@
+//! Non-finite constants are refused where they are written, and a formula
+//! term with no finite value in its range is an error.
+
+use flexnav_engine::check;
+
+/// The rendered errors of a file that must not check.
+fn errors(source: &str) -> String {
+    let file = flexnav_grammar::parse(source).expect("parses");
+    let checked = check(&file);
+    assert!(checked.model.is_none(), "accepted:\n{source}");
+    flexnav_grammar::render(&checked.diagnostics, "t.fuzz", source)
+}
+
+fn model(term: &str, fallback: &str) -> String {
+    format!(
+        "input u [0, 10]\n  A = {term}\n\noutput y [0, 1]\n  LO = triangle(0, 0, 1)\n  \
+         defuzzify centroid(exact)\n  aggregation max\n  no rule fired => {fallback}\n\n\
+         rules\n  if u is A then y is LO\n"
+    )
+}
+
+#[test]
+fn infinite_fallback_is_an_error_at_the_value() {
+    for v in ["inf", "-inf", "1e999"] {
+        let text = errors(&model("triangle(0, 5, 10)", v));
+        assert!(
+            text.contains("t.fuzz:8:20: error: the `no rule fired` value must be finite"),
+            "{text}"
+        );
+    }
+    let text = errors(&model("triangle(0, 5, 10)", "hold else inf"));
+    assert!(
+        text.contains("t.fuzz:8:30: error: the `no rule fired` value"),
+        "{text}"
+    );
+}
+
+#[test]
+fn height_zero_and_above_one_are_errors() {
+    for h in ["0", "-0.5", "1.5", "inf"] {
+        let text = errors(&model(&format!("triangle(0, 5, 10) height {h}"), "0"));
+        assert!(text.contains("t.fuzz:2:33: error: height"), "{h}: {text}");
+        assert!(text.contains("is outside (0, 1]"), "{h}: {text}");
+    }
+}
+
+#[test]
+fn formula_without_a_finite_value_is_an_error() {
+    for f in [
+        "function(1 / 0)",
+        "function(log(-1 - x))",
+        "function(sqrt(-1))",
+    ] {
+        let text = errors(&model(f, "0"));
+        assert!(
+            text.contains("t.fuzz:2:7: error: formula of term `A` is not finite anywhere in the range [0, 10] of `u`"),
+            "{f}: {text}"
+        );
+    }
+}
+
+#[test]
+fn formula_with_an_overflowing_constant_is_an_error() {
+    let text = errors(&model("function(x * 1e999)", "0"));
+    assert!(
+        text.contains("t.fuzz:2:20: error: formula constant inf is not finite"),
+        "{text}"
+    );
+}
+
+#[test]
+fn formula_finite_somewhere_and_infinite_shape_shoulders_still_check() {
+    for term in ["function(1 / (x - 5))", "trapezoid(-inf, -inf, 2, 8)"] {
+        let file = flexnav_grammar::parse(&model(term, "0")).expect("parses");
+        let checked = check(&file);
+        assert!(checked.model.is_some(), "{term}: {:?}", checked.diagnostics);
+    }
+}
