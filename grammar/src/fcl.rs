@@ -73,7 +73,7 @@ fn lex(source: &str) -> Result<Vec<Token>, Diagnostic> {
                 span: Span::new(start, i),
             });
         } else {
-            let sym = [":=", "..", ":", ";", "(", ")", ",", "["]
+            let sym = [":=", "..", ":", ";", "(", ")", ",", "[", "|"]
                 .into_iter()
                 .find(|s| source[i..].starts_with(s));
             let Some(sym) = sym else {
@@ -345,6 +345,7 @@ impl Parser {
         let name = self.name()?;
         let index = self.var_mut(&name, kind)?;
         let mut method: Option<(String, Span)> = None;
+        let mut resolution: Option<Number> = None;
         while !self.is_word(end) {
             if self.is_word("TERM") {
                 let t = self.term()?;
@@ -363,19 +364,23 @@ impl Parser {
             } else if kind == VarKind::Output && self.is_word("DEFAULT") {
                 self.pos += 1;
                 self.sym(":=")?;
-                let fallback = if self.is_word("NC") {
-                    let s = self.word("NC")?;
-                    Fallback::Hold(s)
+                let property = self.default_value()?;
+                self.vars[index].properties.push(property);
+            } else if kind == VarKind::Output && self.is_word("RESOLUTION") {
+                self.pos += 1;
+                if self.is_sym(":=") {
+                    self.sym(":=")?;
                 } else {
-                    Fallback::Value(self.number()?)
-                };
+                    self.sym(":")?;
+                }
+                resolution = Some(self.number()?);
                 self.sym(";")?;
-                let span = self.here();
-                self.vars[index].properties.push(Property::NoFire {
-                    first: fallback,
-                    second: None,
-                    span,
-                });
+            } else if self.is_word("LOCK") {
+                self.pos += 1;
+                self.sym(":")?;
+                let span = self.word("RANGE")?;
+                self.sym(";")?;
+                self.vars[index].properties.push(Property::Clamp(span));
             } else if kind == VarKind::Output && self.is_word("ACCU") {
                 let value = self.setting("ACCU", ACCU)?;
                 self.vars[index]
@@ -383,9 +388,9 @@ impl Parser {
                     .push(Property::Aggregation(value));
             } else {
                 return self.fail(&format!(
-                    "TERM, RANGE{} or {end}",
+                    "TERM, RANGE, LOCK{} or {end}",
                     if kind == VarKind::Output {
-                        ", METHOD, DEFAULT, ACCU"
+                        ", METHOD, RESOLUTION, DEFAULT, ACCU"
                     } else {
                         ""
                     }
@@ -395,10 +400,43 @@ impl Parser {
         self.pos += 1;
         if kind == VarKind::Output {
             let (m, span) = method.unwrap_or(("COG".to_string(), name.span));
-            let d = defuzzify(&self.vars[index], &m, span)?;
+            let d = defuzzify(&self.vars[index], &m, span, resolution)?;
             self.vars[index].properties.push(Property::Defuzzify(d));
         }
         Ok(())
+    }
+
+    /// `DEFAULT := V;`, `NAN`, `NC` (hold), or `V | NC` (hold, else V).
+    fn default_value(&mut self) -> Res<Property> {
+        let start = self.here();
+        let first = self.fallback()?;
+        let property = if self.is_sym("|") {
+            self.pos += 1;
+            let nc = self.word("NC")?;
+            Property::NoFire {
+                first: Fallback::Hold(nc),
+                second: Some(first),
+                span: Span::new(start.start, nc.end),
+            }
+        } else {
+            Property::NoFire {
+                first,
+                second: None,
+                span: Span::new(start.start, self.here().start),
+            }
+        };
+        self.sym(";")?;
+        Ok(property)
+    }
+
+    fn fallback(&mut self) -> Res<Fallback> {
+        if self.is_word("NC") {
+            Ok(Fallback::Hold(self.word("NC")?))
+        } else if self.is_word("NAN") {
+            Ok(Fallback::Nan(self.word("NAN")?))
+        } else {
+            Ok(Fallback::Value(self.number()?))
+        }
     }
 
     fn term(&mut self) -> Res<TermDecl> {
@@ -708,7 +746,7 @@ fn reorder(word: &str, n: Vec<Number>) -> Vec<ShapeArg> {
     }
 }
 
-fn defuzzify(v: &Variable, method: &str, span: Span) -> Res<OpValue> {
+fn defuzzify(v: &Variable, method: &str, span: Span, resolution: Option<Number>) -> Res<OpValue> {
     let singletons = !v.terms.is_empty() && v.terms.iter().all(|t| t.shape.name == "constant");
     let linear = v
         .terms
@@ -722,7 +760,9 @@ fn defuzzify(v: &Variable, method: &str, span: Span) -> Res<OpValue> {
     };
     // FCL names no resolution: COG is the true centre of gravity, exact for
     // piecewise-linear sets and fine sampling otherwise.
-    let scheme = if linear {
+    let scheme = if let Some(n) = resolution {
+        vec![word("midpoint"), OpArg::Number(n)]
+    } else if linear {
         vec![word("exact")]
     } else {
         vec![

@@ -352,21 +352,40 @@ impl Importer {
             return;
         };
         let param = l.value.split_whitespace().nth(1);
+        let param_span = param.map_or(l.value_span, |p| sub_span(l.value_span, l.value, p));
         let args = if name.starts_with("weighted") {
             match param {
-                Some("TakagiSugeno") => vec![OpArg::Word(ident("takagi_sugeno", l.value_span))],
-                Some("Tsukamoto") => vec![OpArg::Word(ident("tsukamoto", l.value_span))],
-                _ => Vec::new(),
+                Some("TakagiSugeno") => vec![OpArg::Word(ident("takagi_sugeno", param_span))],
+                Some("Tsukamoto") => vec![OpArg::Word(ident("tsukamoto", param_span))],
+                None | Some("Automatic") => Vec::new(),
+                Some(other) => {
+                    self.error(
+                        param_span,
+                        format!("defuzzifier: unknown type `{other}` (expected TakagiSugeno, Tsukamoto or Automatic)"),
+                    );
+                    return;
+                }
             }
         } else {
-            let resolution = param
-                .and_then(|p| p.parse().ok())
-                .unwrap_or(DEFAULT_RESOLUTION);
+            let resolution = match param.map(str::parse::<f64>) {
+                None => DEFAULT_RESOLUTION,
+                Some(Ok(n)) => n,
+                Some(Err(_)) => {
+                    self.error(
+                        param_span,
+                        format!(
+                            "defuzzifier: resolution `{}` is not a number (write an integer such as 1000)",
+                            param.unwrap_or_default()
+                        ),
+                    );
+                    return;
+                }
+            };
             vec![
                 OpArg::Word(ident("midpoint", l.value_span)),
                 OpArg::Number(Number {
                     value: resolution,
-                    span: l.value_span,
+                    span: param_span,
                 }),
             ]
         };

@@ -2,7 +2,7 @@
 //! standard has none.
 
 use super::{condition, unsupported, ExportError, ExportOptions, Words};
-use crate::model::{BlockModel, Defuzz, IntegralMethod, Model, OutputModel, VarModel};
+use crate::model::{BlockModel, Defuzz, IntegralMethod, Model, OutputModel, Scheme, VarModel};
 use crate::ops::{Activation, SNorm, TNorm};
 use crate::shape::{Shape, ShapeKind};
 use flexnav_grammar::ast::Hedge;
@@ -30,7 +30,7 @@ fn n(v: f64) -> String {
 }
 
 /// Writes a model as FCL.
-pub fn to_fcl(model: &Model, _options: ExportOptions) -> Result<String, ExportError> {
+pub fn to_fcl(model: &Model, options: ExportOptions) -> Result<String, ExportError> {
     let mut out = String::new();
     let name = if model.name.is_empty() {
         "engine"
@@ -48,16 +48,10 @@ pub fn to_fcl(model: &Model, _options: ExportOptions) -> Result<String, ExportEr
     }
     let _ = writeln!(out, "END_VAR");
     for v in &model.inputs {
-        if v.clamp {
-            return Err(unsupported(format!(
-                "input `{}` is clamped, which FCL cannot say",
-                v.name
-            )));
-        }
         fuzzify(&mut out, v)?;
     }
     for o in &model.outputs {
-        defuzzify(&mut out, o)?;
+        defuzzify(&mut out, o, options)?;
     }
     for (i, b) in model.blocks.iter().enumerate() {
         block(&mut out, model, b, i)?;
@@ -82,11 +76,14 @@ fn terms(out: &mut String, v: &VarModel) -> Result<(), ExportError> {
 fn fuzzify(out: &mut String, v: &VarModel) -> Result<(), ExportError> {
     let _ = writeln!(out, "FUZZIFY {}", v.name);
     terms(out, v)?;
+    if v.clamp {
+        let _ = writeln!(out, "  LOCK : RANGE;");
+    }
     let _ = writeln!(out, "END_FUZZIFY");
     Ok(())
 }
 
-fn defuzzify(out: &mut String, o: &OutputModel) -> Result<(), ExportError> {
+fn defuzzify(out: &mut String, o: &OutputModel, options: ExportOptions) -> Result<(), ExportError> {
     let _ = writeln!(out, "DEFUZZIFY {}", o.var.name);
     terms(out, &o.var)?;
     let method = match o.defuzz {
@@ -97,9 +94,6 @@ fn defuzzify(out: &mut String, o: &OutputModel) -> Result<(), ExportError> {
                 o.var.name
             )))
         }
-        // FCL names no integration scheme or resolution: COG means the true
-        // centre of gravity (the importer reads it back as exact integration
-        // when the terms are piecewise linear).
         Defuzz::Integral { method, .. } => match method {
             IntegralMethod::Centroid => "COG",
             IntegralMethod::Bisector => "COA",
@@ -109,16 +103,73 @@ fn defuzzify(out: &mut String, o: &OutputModel) -> Result<(), ExportError> {
         },
     };
     let _ = writeln!(out, "  METHOD : {method};");
-    if o.no_fire.hold {
-        let _ = writeln!(out, "  DEFAULT := NC;");
-    } else if !o.no_fire.value.is_nan() {
-        let _ = writeln!(out, "  DEFAULT := {};", n(o.no_fire.value));
+    if let Some(n) = resolution(o, options)? {
+        let _ = writeln!(out, "  RESOLUTION := {n};");
     }
+    let _ = writeln!(out, "  DEFAULT := {};", default(o));
     if let Some(a) = o.aggregation {
         let _ = writeln!(out, "  ACCU : {};", accu(a, &o.var.name)?);
     }
+    if o.clamp {
+        let _ = writeln!(out, "  LOCK : RANGE;");
+    }
     let _ = writeln!(out, "END_DEFUZZIFY");
     Ok(())
+}
+
+/// `DEFAULT`: without it the standard's fallback is 0, so NaN is written
+/// out; `V | NC` is `hold else V`.
+fn default(o: &OutputModel) -> String {
+    let value = if o.no_fire.value.is_nan() {
+        "NAN".to_string()
+    } else {
+        n(o.no_fire.value)
+    };
+    match (o.no_fire.hold, o.no_fire.value.is_nan()) {
+        (true, true) => "NC".to_string(),
+        (true, false) => format!("{value} | NC"),
+        (false, _) => value,
+    }
+}
+
+/// FCL names no integration scheme: the importer reads COG & co. as exact
+/// integration over piecewise-linear terms and as 1000 midpoint samples
+/// otherwise. `RESOLUTION` (an extension of this project's FCL reader)
+/// says any other midpoint resolution; endpoint sampling has no spelling.
+fn resolution(o: &OutputModel, options: ExportOptions) -> Result<Option<usize>, ExportError> {
+    let Defuzz::Integral { scheme, .. } = o.defuzz else {
+        return Ok(None);
+    };
+    let read_back_exact = o
+        .var
+        .terms
+        .iter()
+        .all(|t| exported_piecewise_linear(&t.shape.kind));
+    let wanted = match (scheme, options.resolution) {
+        (Scheme::Midpoint(r), _) => r,
+        (Scheme::Exact, _) if read_back_exact => return Ok(None),
+        (Scheme::Exact | Scheme::Endpoint(_), Some(r)) => r,
+        (Scheme::Exact | Scheme::Endpoint(_), None) => {
+            return Err(unsupported(format!(
+                "output `{}`: FCL integrates exactly or by the midpoint rule, so `{}` cannot be written; pass --resolution N to write it as midpoint sampling",
+                o.var.name,
+                crate::describe_defuzz(o.defuzz)
+            )))
+        }
+    };
+    let default = (!read_back_exact).then_some(1000);
+    Ok((default != Some(wanted)).then_some(wanted))
+}
+
+/// Whether a term comes back from FCL as a triangle, trapezoid or point list.
+fn exported_piecewise_linear(kind: &ShapeKind) -> bool {
+    matches!(
+        kind,
+        ShapeKind::Triangle { .. }
+            | ShapeKind::Trapezoid { .. }
+            | ShapeKind::Ramp { .. }
+            | ShapeKind::Discrete { .. }
+    )
 }
 
 fn term(s: &Shape, var: &str, name: &str) -> Result<String, ExportError> {
@@ -137,6 +188,8 @@ fn term(s: &Shape, var: &str, name: &str) -> Result<String, ExportError> {
     Ok(match &s.kind {
         S::Triangle { a, b, c } => format!("TRIAN {} {} {}", n(*a), n(*b), n(*c)),
         S::Trapezoid { a, b, c, d } => format!("TRAPE {} {} {} {}", n(*a), n(*b), n(*c), n(*d)),
+        // FCL point lists run in ascending x, so a falling ramp starts at its end.
+        S::Ramp { start, end } if start > end => points(&[(*end, 1.0), (*start, 0.0)]),
         S::Ramp { start, end } => points(&[(*start, 0.0), (*end, 1.0)]),
         S::Discrete { xs, ys } => points(
             &xs.iter()

@@ -25,17 +25,29 @@ fn write(output: Option<&Path>, text: &str) -> Result<(), CliError> {
 fn checked(
     path: &Path,
 ) -> Result<(flexnav_grammar::ast::File, flexnav_engine::Model, String), CliError> {
+    checked_with(path, |_| Vec::new())
+}
+
+/// [`checked`], with `prepare` changing the tree before the check; its
+/// warnings are rendered with the checker's.
+fn checked_with(
+    path: &Path,
+    prepare: impl FnOnce(&mut flexnav_grammar::ast::File) -> Vec<flexnav_grammar::Diagnostic>,
+) -> Result<(flexnav_grammar::ast::File, flexnav_engine::Model, String), CliError> {
     let source = read(path)?;
     let name = path.display().to_string();
-    let file = parse(Format::of(path), &source)
+    let mut file = parse(Format::of(path), &source)
         .map_err(|d| CliError::Invalid(flexnav_grammar::render(&d, &name, &source)))?;
+    let mut warnings = prepare(&mut file);
     let checked = flexnav_engine::check(&file);
-    let warnings: Vec<_> = checked
-        .diagnostics
-        .iter()
-        .filter(|d| !d.is_error())
-        .cloned()
-        .collect();
+    warnings.extend(
+        checked
+            .diagnostics
+            .iter()
+            .filter(|d| !d.is_error())
+            .cloned(),
+    );
+    warnings.sort_by_key(|d| d.span.start);
     match checked.model {
         Some(model) => {
             eprint!("{}", flexnav_grammar::render(&warnings, &name, &source));
@@ -56,7 +68,13 @@ pub fn import(path: &Path, output: Option<&Path>) -> Result<u8, CliError> {
             path.display()
         )));
     }
-    let (file, _, source) = checked(path)?;
+    // Names `.fuzz` cannot spell are renamed (with a warning each) so that
+    // the written file parses and checks; an unnamed engine takes the stem.
+    let stem = path
+        .file_stem()
+        .map_or("engine".into(), |s| s.to_string_lossy().into_owned());
+    let (file, _, source) =
+        checked_with(path, |file| flexnav_grammar::sanitize_names(file, &stem))?;
     // Comments in the source (`#` in FLL) are carried over by position.
     let text = if Format::of(path) == Format::Fll {
         flexnav_grammar::format(&file, &source)
