@@ -94,7 +94,16 @@ fn join(model: &Model, ops: &[Condition], words: &Words, op: &str, in_and: bool,
             out.push_str(op);
             out.push(' ');
         }
+        // A conjunction inside `or` is parenthesised too: FCL readers
+        // (jFuzzyLogic, this project's) give AND and OR one precedence.
+        let grouped = !in_and && matches!(o, Condition::And(_));
+        if grouped {
+            out.push('(');
+        }
         condition(model, o, words, in_and, out);
+        if grouped {
+            out.push(')');
+        }
     }
 }
 

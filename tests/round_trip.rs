@@ -1,0 +1,319 @@
+//! Every export imports back to an equal table: FLL and FCL, for every model
+//! in the repository's fixture folders and shipped rulesets, and for random
+//! engines generated here. Equal means the same outputs, to 1e-12 relative,
+//! on a grid over the inputs walked in sequence on one state (so `hold` is
+//! exercised too). An export may refuse what its language cannot say; it
+//! must never write something that reads back differently.
+
+use flexnav_engine::export::{to_fcl, to_fll, ExportOptions};
+use flexnav_engine::{compile_file, Model, Scratch, Table};
+use flexnav_grammar::ast::File;
+use proptest::prelude::*;
+use std::path::{Path, PathBuf};
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Lang {
+    Fuzz,
+    Fll,
+    Fcl,
+}
+
+fn parse(lang: Lang, text: &str) -> File {
+    let parsed = match lang {
+        Lang::Fuzz => flexnav_grammar::parse(text),
+        Lang::Fll => flexnav_grammar::import_fll(text),
+        Lang::Fcl => flexnav_grammar::import_fcl(text),
+    };
+    parsed.unwrap_or_else(|d| panic!("{}", flexnav_grammar::render(&d, "text", text)))
+}
+
+fn model(lang: Lang, text: &str) -> Option<Model> {
+    flexnav_engine::check(&parse(lang, text)).model
+}
+
+fn table(lang: Lang, text: &str) -> Table {
+    compile_file(&parse(lang, text))
+        .unwrap_or_else(|d| panic!("{}\n{text}", flexnav_grammar::render(&d, "text", text)))
+        .table
+}
+
+/// Outputs over a grid of every input (range ends and a point past each end).
+fn outputs(t: &Table) -> Vec<f64> {
+    let sig = t.signature();
+    let per = (200f64.powf(1.0 / sig.inputs.len() as f64))
+        .floor()
+        .max(3.0) as usize;
+    let mut scratch = Scratch::new(t);
+    let mut out = vec![0.0; sig.outputs.len()];
+    let mut all = Vec::new();
+    for k in 0..per.pow(sig.inputs.len() as u32) {
+        let mut rest = k;
+        let inputs: Vec<f64> = sig
+            .inputs
+            .iter()
+            .map(|p| {
+                let i = rest % per;
+                rest /= per;
+                let f = (i as f64 - 0.5) / (per - 2) as f64;
+                p.min + (p.max - p.min) * f.clamp(-0.1, 1.1)
+            })
+            .collect();
+        t.eval(&inputs, &mut out, &mut scratch).expect("eval");
+        all.extend_from_slice(&out);
+    }
+    all
+}
+
+fn same(a: &[f64], b: &[f64]) -> Result<(), String> {
+    if a.len() != b.len() {
+        return Err(format!("{} outputs vs {}", a.len(), b.len()));
+    }
+    for (i, (x, y)) in a.iter().zip(b).enumerate() {
+        let close =
+            (x.is_nan() && y.is_nan()) || (x - y).abs() <= 1e-12 * x.abs().max(y.abs()).max(1.0);
+        if !close {
+            return Err(format!("value {i}: {x} vs {y}"));
+        }
+    }
+    Ok(())
+}
+
+/// Exports `source` to FLL and FCL; each export that succeeds must read back
+/// equal. Returns how many succeeded.
+fn round_trip(lang: Lang, source: &str, what: &str) -> usize {
+    let m = model(lang, source).unwrap_or_else(|| panic!("{what} does not check"));
+    let original = outputs(&table(lang, source));
+    let mut ok = 0;
+    for (target, text) in [
+        (Lang::Fll, to_fll(&m, ExportOptions::default())),
+        (Lang::Fcl, to_fcl(&m, ExportOptions::default())),
+    ] {
+        let Ok(text) = text else { continue };
+        let back = outputs(&table(target, &text));
+        if let Err(e) = same(&original, &back) {
+            panic!("{what} -> {target:?} reads back differently: {e}\n{text}");
+        }
+        ok += 1;
+    }
+    ok
+}
+
+fn files(dir: &Path, out: &mut Vec<PathBuf>) {
+    for e in std::fs::read_dir(dir).expect("dir") {
+        let p = e.expect("entry").path();
+        if p.is_dir() {
+            files(&p, out);
+        } else if p
+            .extension()
+            .is_some_and(|e| e == "fuzz" || e == "fll" || e == "fcl")
+        {
+            out.push(p);
+        }
+    }
+}
+
+#[test]
+fn every_fixture_and_ruleset_exports_to_an_equal_table() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let mut paths = Vec::new();
+    files(&root.join("tests/fixtures"), &mut paths);
+    files(&root.join("rulesets"), &mut paths);
+    paths.sort();
+    let mut exported = 0;
+    for p in &paths {
+        let lang = match p.extension().and_then(|e| e.to_str()) {
+            Some("fll") => Lang::Fll,
+            Some("fcl") => Lang::Fcl,
+            _ => Lang::Fuzz,
+        };
+        let text = std::fs::read_to_string(p).expect("read");
+        exported += round_trip(lang, &text, &p.display().to_string());
+    }
+    assert!(paths.len() >= 10, "{paths:?}");
+    // Most fixtures are expressible in both languages; exact integration
+    // (Table II) is refused by FLL and hedges by FCL.
+    assert!(
+        exported >= paths.len(),
+        "only {exported} exports of {} files",
+        paths.len()
+    );
+}
+
+#[test]
+fn falling_ramps_export_to_fcl_in_ascending_order() {
+    let src = "input a [0, 10]\n  DOWN = ramp(8, 2)\n  UP = ramp(2, 8)\n\noutput y [0, 1]\n  \
+               LO = ramp(1, 0)\n  HI = ramp(0, 1)\n  defuzzify centroid(midpoint, 100)\n  aggregation max\n\n\
+               rules\n  if a is DOWN then y is LO\n  if a is UP then y is HI\n";
+    let fcl = to_fcl(
+        &model(Lang::Fuzz, src).expect("checks"),
+        ExportOptions::default(),
+    )
+    .expect("exports");
+    assert!(fcl.contains("TERM DOWN := (2, 1) (8, 0);"), "{fcl}");
+    assert!(fcl.contains("TERM LO := (0, 1) (1, 0);"), "{fcl}");
+    assert!(fcl.contains("RESOLUTION := 100;"), "{fcl}");
+    assert_eq!(round_trip(Lang::Fuzz, src, "ramps"), 2);
+}
+
+#[test]
+fn fcl_keeps_fallbacks_and_clamps() {
+    for fallback in ["nan", "hold", "hold else 0.25", "0.75"] {
+        let src = format!(
+            "input a [0, 1] clamp\n  ON = triangle(0.2, 0.5, 0.8)\n\noutput y [0, 1]\n  LO = triangle(0, 0, 1)\n  \
+             defuzzify centroid(exact)\n  aggregation max\n  no rule fired => {fallback}\n  clamp\n\n\
+             rules\n  if a is ON then y is LO\n"
+        );
+        assert_eq!(
+            round_trip(Lang::Fuzz, &src, fallback),
+            1,
+            "{fallback}: FCL refused"
+        );
+    }
+}
+
+#[test]
+fn imported_names_that_fuzz_cannot_spell_are_renamed() {
+    let fll = "Engine: my engine\nInputVariable: in:1\n  range: 0 1\n  term: low:x Ramp 1 0\n  term: 2hi Ramp 0 1\n\
+               InputVariable: in_1\n  range: 0 1\n  term: on Ramp 0 1\n\
+               InputVariable: if\n  range: 0 1\n  term: on Ramp 0 1\n\
+               OutputVariable: y\n  range: 0 1\n  aggregation: Maximum\n  defuzzifier: Centroid 100\n  default: nan\n\
+               term: hi Triangle 0 1 1\n\
+               RuleBlock: r\n  rule: if in_1 is on then y is hi\n";
+    let mut file = parse(Lang::Fll, fll);
+    let warnings = flexnav_grammar::sanitize_names(&mut file, "stem");
+    let text = flexnav_grammar::format(&file, "");
+    let rendered = flexnav_grammar::render(&warnings, "odd.fll", fll);
+    for expected in [
+        "odd.fll:1:9: warning: engine name `my engine` is not a .fuzz name; written as `my_engine`",
+        "odd.fll:2:16: warning: variable `in:1` is not a .fuzz name; written as `in_1_2`",
+        "term `low:x` of `in_1_2` is not a .fuzz name; written as `low_x`",
+        "term `2hi` of `in_1_2` is not a .fuzz name; written as `_2hi`",
+        "variable `if` is not a .fuzz name; written as `if_`",
+    ] {
+        assert!(
+            rendered.contains(expected),
+            "missing {expected}:\n{rendered}"
+        );
+    }
+    let checked = flexnav_engine::check(&parse(Lang::Fuzz, &text));
+    assert!(checked.model.is_some(), "{text}\n{:?}", checked.diagnostics);
+}
+
+#[test]
+fn empty_engine_names_and_fcl_labels_are_renamed() {
+    let mut file = parse(
+        Lang::Fll,
+        "Engine:\nInputVariable: a\n  range: 0 1\n  term: on Ramp 0 1\n",
+    );
+    flexnav_grammar::sanitize_names(&mut file, "tipper");
+    assert!(flexnav_grammar::format(&file, "").starts_with("system tipper"));
+    let fcl = "FUNCTION_BLOCK f\nVAR_INPUT a : REAL; END_VAR\nVAR_OUTPUT y : REAL; END_VAR\n\
+               FUZZIFY a TERM on := (0, 0) (1, 1); END_FUZZIFY\n\
+               DEFUZZIFY y TERM hi := (0, 0) (1, 1); METHOD : COG; END_DEFUZZIFY\n\
+               RULEBLOCK r RULE -0 : IF a IS on THEN y IS hi; RULE 1.5 : IF a IS NOT on THEN y IS hi; END_RULEBLOCK\nEND_FUNCTION_BLOCK";
+    let mut file = parse(Lang::Fcl, fcl);
+    let warnings = flexnav_grammar::sanitize_names(&mut file, "f");
+    let text = flexnav_grammar::format(&file, "");
+    assert!(text.contains("R_0: if a is on"), "{text}");
+    assert!(text.contains("R1_5: if a is not on"), "{text}");
+    assert_eq!(warnings.len(), 2, "{warnings:?}");
+    assert!(
+        flexnav_engine::check(&parse(Lang::Fuzz, &text))
+            .model
+            .is_some(),
+        "{text}"
+    );
+}
+
+/// A random engine in `.fuzz`, built from the choices proptest draws.
+fn engine(seed: &[u32]) -> String {
+    let mut k = 0;
+    let mut pick = |n: u32| {
+        k += 1;
+        seed[k % seed.len()]
+            .wrapping_mul(2654435761)
+            .rotate_left(k as u32 % 31)
+            % n
+    };
+    let shapes = [
+        "triangle(0, 2, 5)",
+        "trapezoid(1, 3, 5, 8)",
+        "ramp(6, 2)",
+        "ramp(3, 9)",
+        "gaussian(5, 2)",
+        "bell(6, 2, 2)",
+        "sigmoid(5, 1.5)",
+        "cosine(4, 6)",
+        "discrete((0, 0), (4, 1), (10, 0.5))",
+    ];
+    let n_in = 1 + pick(2) as usize;
+    let mut s = String::from("system random\n");
+    for i in 0..n_in {
+        s += &format!(
+            "input i{i} [0, 10]{}\n",
+            if pick(4) == 0 { " clamp" } else { "" }
+        );
+        for t in 0..3 {
+            s += &format!("  T{t} = {}\n", shapes[pick(shapes.len() as u32) as usize]);
+        }
+    }
+    let linear = pick(2) == 0;
+    let out_terms: [&str; 3] = if linear {
+        [
+            "triangle(0, 0, 0.5)",
+            "ramp(0.8, 0.2)",
+            "trapezoid(0.4, 0.6, 1, 1)",
+        ]
+    } else {
+        ["gaussian(0.2, 0.1)", "ramp(0.8, 0.2)", "sigmoid(0.7, 12)"]
+    };
+    let method = ["centroid", "bisector", "mean_of_maximum", "som", "lom"][pick(5) as usize];
+    let scheme = match (linear, pick(3)) {
+        (true, 0) => "exact".to_string(),
+        (_, 1) => "midpoint, 1000".to_string(),
+        _ => format!("midpoint, {}", 50 + pick(400)),
+    };
+    let fallback = ["0.5", "nan", "hold", "hold else 0.1"][pick(4) as usize];
+    s += "output y [0, 1]\n";
+    for (t, shape) in out_terms.iter().enumerate() {
+        s += &format!("  O{t} = {shape}\n");
+    }
+    s += &format!("  defuzzify {method}({scheme})\n  no rule fired => {fallback}\n");
+    if pick(3) == 0 {
+        s += "  clamp\n";
+    }
+    let and = ["min", "product"][pick(2) as usize];
+    let or = ["max", "probabilistic"][pick(2) as usize];
+    let implication = ["min", "product"][pick(2) as usize];
+    let aggregation = ["max", "sum", "bounded_sum"][pick(3) as usize];
+    s += &format!(
+        "rules (and: {and}, or: {or}, implication: {implication}, aggregation: {aggregation})\n"
+    );
+    for _ in 0..(2 + pick(4)) {
+        let prop = |p: &mut dyn FnMut(u32) -> u32| {
+            let not = if p(3) == 0 { "not " } else { "" };
+            format!("i{} is {not}T{}", p(n_in as u32), p(3))
+        };
+        let mut cond = prop(&mut pick);
+        for _ in 0..pick(3) {
+            let op = if pick(2) == 0 { "and" } else { "or" };
+            cond = format!("{cond} {op} {}", prop(&mut pick));
+        }
+        let weight = if pick(4) == 0 { " with 0.5" } else { "" };
+        s += &format!("  if {cond} then y is O{}{weight}\n", pick(3));
+    }
+    s
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(48))]
+    #[test]
+    fn random_engines_export_to_equal_tables(seed in prop::collection::vec(any::<u32>(), 8)) {
+        let src = engine(&seed);
+        let checked = flexnav_engine::check(&parse(Lang::Fuzz, &src));
+        prop_assume!(checked.model.is_some());
+        let exported = round_trip(Lang::Fuzz, &src, &src);
+        // FLL refuses exact integration only; FCL writes all of these.
+        prop_assert!(exported >= 1, "nothing exported:\n{src}");
+    }
+}
