@@ -317,3 +317,23 @@ proptest! {
         prop_assert!(exported >= 1, "nothing exported:\n{src}");
     }
 }
+
+#[test]
+fn fcl_keeps_unaggregated_weighted_outputs_and_labels_across_blocks() {
+    // Two rules conclude `MID`: counted apart (no aggregation) their weights
+    // add up in the average; merged by MAX they would not. Two blocks would
+    // both number their rules from 1, which are duplicate labels.
+    let src = "input a [0, 1]\n  LO = ramp(1, 0)\n  HI = ramp(0, 1)\n\noutput y [0, 10]\n  \
+               LOW = constant(1)\n  MID = constant(5)\n  defuzzify weighted_average\n  no rule fired => nan\n\n\
+               rules first\n  if a is LO then y is MID\n  if a is HI then y is LOW\n\
+               rules second\n  if a is very LO then y is MID\n";
+    let src = src.replace("very LO", "not HI");
+    let fcl = to_fcl(
+        &model(Lang::Fuzz, &src).expect("checks"),
+        ExportOptions::default(),
+    )
+    .expect("exports");
+    assert!(fcl.contains("ACCU : NONE;"), "{fcl}");
+    assert!(fcl.contains("RULE 3 :"), "{fcl}");
+    assert_eq!(round_trip(Lang::Fuzz, &src, "weighted"), 2);
+}

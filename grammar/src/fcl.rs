@@ -101,6 +101,7 @@ pub fn import_fcl(source: &str) -> Result<File, Vec<Diagnostic>> {
         pos: 0,
         end: source.len(),
         vars: Vec::new(),
+        unaggregated: Vec::new(),
         file: File::default(),
     };
     p.file_().map_err(|d| vec![d])?;
@@ -115,6 +116,9 @@ struct Parser {
     end: usize,
     /// Declared variables in VAR_INPUT / VAR_OUTPUT order.
     vars: Vec<Variable>,
+    /// Outputs written with `ACCU : NONE;` (each activation counted apart,
+    /// fuzzylite's `aggregation: none`), which get no default MAX.
+    unaggregated: Vec<usize>,
     file: File,
 }
 
@@ -130,6 +134,11 @@ impl Parser {
 
     fn is_word(&self, w: &str) -> bool {
         matches!(self.peek(), Some(Token { tok: Tok::Word(x), .. }) if x.eq_ignore_ascii_case(w))
+    }
+
+    /// Whether the token after next is the word `w` (`ACCU : NONE`).
+    fn next_is_word(&self, w: &str) -> bool {
+        matches!(self.tokens.get(self.pos + 2), Some(Token { tok: Tok::Word(x), .. }) if x.eq_ignore_ascii_case(w))
     }
 
     fn is_sym(&self, s: &str) -> bool {
@@ -238,11 +247,12 @@ impl Parser {
         let variables: Vec<Item> = self
             .vars
             .drain(..)
-            .map(|mut v| {
-                let has = v
-                    .properties
-                    .iter()
-                    .any(|p| matches!(p, Property::Aggregation(_)));
+            .enumerate()
+            .map(|(i, mut v)| {
+                let has = self.unaggregated.contains(&i)
+                    || v.properties
+                        .iter()
+                        .any(|p| matches!(p, Property::Aggregation(_)));
                 if v.kind == VarKind::Output && !has && !block_accu {
                     let span = v.name.span;
                     v.properties.push(Property::Aggregation(OpValue {
@@ -381,6 +391,11 @@ impl Parser {
                 let span = self.word("RANGE")?;
                 self.sym(";")?;
                 self.vars[index].properties.push(Property::Clamp(span));
+            } else if kind == VarKind::Output && self.is_word("ACCU") && self.next_is_word("NONE") {
+                self.pos += 2;
+                self.word("NONE")?;
+                self.sym(";")?;
+                self.unaggregated.push(index);
             } else if kind == VarKind::Output && self.is_word("ACCU") {
                 let value = self.setting("ACCU", ACCU)?;
                 self.vars[index]
@@ -445,7 +460,7 @@ impl Parser {
         self.sym(":=")?;
         let args_start = self.here().start;
         let (shape, args) = if self.is_sym("(") {
-            ("discrete", self.points()?)
+            ramp_or_points(self.points()?)
         } else if let Some(Token {
             tok: Tok::Word(w),
             span,
@@ -704,6 +719,32 @@ const ACCU: &[(&str, &str)] = &[
     ("ASUM", "probabilistic"),
 ];
 
+/// Two points from 0 to 1 (or 1 to 0) are a ramp, which is how a ramp is
+/// exported: read as a ramp it evaluates bit for bit as it was written (a
+/// point list interpolates a falling ramp with different rounding).
+fn ramp_or_points(points: Vec<ShapeArg>) -> (&'static str, Vec<ShapeArg>) {
+    if let [ShapeArg::Point(x0, y0, _), ShapeArg::Point(x1, y1, _)] = points.as_slice() {
+        if x0.value < x1.value {
+            match (y0.value, y1.value) {
+                (0.0, 1.0) => {
+                    return (
+                        "ramp",
+                        vec![ShapeArg::Number(x0.clone()), ShapeArg::Number(x1.clone())],
+                    )
+                }
+                (1.0, 0.0) => {
+                    return (
+                        "ramp",
+                        vec![ShapeArg::Number(x1.clone()), ShapeArg::Number(x0.clone())],
+                    )
+                }
+                _ => {}
+            }
+        }
+    }
+    ("discrete", points)
+}
+
 /// jFuzzyLogic's shape keywords: the `.fuzz` shape and how many numbers follow.
 fn jfuzzy_shape(word: &str) -> Option<(&'static str, usize)> {
     Some(match word.to_ascii_uppercase().as_str() {
@@ -748,10 +789,12 @@ fn reorder(word: &str, n: Vec<Number>) -> Vec<ShapeArg> {
 
 fn defuzzify(v: &Variable, method: &str, span: Span, resolution: Option<Number>) -> Res<OpValue> {
     let singletons = !v.terms.is_empty() && v.terms.iter().all(|t| t.shape.name == "constant");
-    let linear = v
-        .terms
-        .iter()
-        .all(|t| matches!(t.shape.name.as_str(), "discrete" | "triangle" | "trapezoid"));
+    let linear = v.terms.iter().all(|t| {
+        matches!(
+            t.shape.name.as_str(),
+            "discrete" | "ramp" | "triangle" | "trapezoid"
+        )
+    });
     let word = |name: &str| {
         OpArg::Word(Ident {
             name: name.to_string(),

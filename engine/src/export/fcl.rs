@@ -53,8 +53,11 @@ pub fn to_fcl(model: &Model, options: ExportOptions) -> Result<String, ExportErr
     for o in &model.outputs {
         defuzzify(&mut out, o, options)?;
     }
+    // Rule numbers run on across blocks: labels are unique in a file.
+    let mut first_rule = 1;
     for (i, b) in model.blocks.iter().enumerate() {
-        block(&mut out, model, b, i)?;
+        block(&mut out, model, b, i, first_rule)?;
+        first_rule += b.rules.len();
     }
     let _ = writeln!(out, "END_FUNCTION_BLOCK");
     Ok(out)
@@ -107,8 +110,14 @@ fn defuzzify(out: &mut String, o: &OutputModel, options: ExportOptions) -> Resul
         let _ = writeln!(out, "  RESOLUTION := {n};");
     }
     let _ = writeln!(out, "  DEFAULT := {};", default(o));
-    if let Some(a) = o.aggregation {
-        let _ = writeln!(out, "  ACCU : {};", accu(a, &o.var.name)?);
+    // Without ACCU the reader assumes MAX; NONE counts every activation apart.
+    match o.aggregation {
+        Some(a) => {
+            let _ = writeln!(out, "  ACCU : {};", accu(a, &o.var.name)?);
+        }
+        None => {
+            let _ = writeln!(out, "  ACCU : NONE;");
+        }
     }
     if o.clamp {
         let _ = writeln!(out, "  LOCK : RANGE;");
@@ -265,7 +274,13 @@ fn tnorm(t: TNorm, what: &str) -> Result<&'static str, ExportError> {
     })
 }
 
-fn block(out: &mut String, model: &Model, b: &BlockModel, index: usize) -> Result<(), ExportError> {
+fn block(
+    out: &mut String,
+    model: &Model,
+    b: &BlockModel,
+    index: usize,
+    first_rule: usize,
+) -> Result<(), ExportError> {
     if b.activation != Activation::General {
         return Err(unsupported(
             "FCL rule blocks have no activation method other than general",
@@ -310,7 +325,7 @@ fn block(out: &mut String, model: &Model, b: &BlockModel, index: usize) -> Resul
         let _ = writeln!(
             out,
             "  RULE {} : IF {cond} THEN {}{with};",
-            k + 1,
+            first_rule + k,
             conclusions.join(", ")
         );
     }
