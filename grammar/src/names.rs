@@ -252,6 +252,10 @@ fn formula_names(f: &mut Formula, vars: &Scope) {
                 stack.push(b);
             }
             Formula::Call(_, args, _) => stack.extend(args.iter_mut()),
+            Formula::Chain(first, rest, _) => {
+                stack.push(first);
+                stack.extend(rest.iter_mut().map(|(_, operand)| operand));
+            }
         }
     }
 }

@@ -64,6 +64,12 @@ pub(super) fn formula_constants(cx: &mut Context, f: &Formula) -> bool {
         Formula::Call(_, args, _) => args
             .iter()
             .fold(true, |ok, a| formula_constants(cx, a) & ok),
+        // A run of 10^5 terms is one node: iterate, do not recurse per term.
+        Formula::Chain(first, rest, _) => rest
+            .iter()
+            .fold(formula_constants(cx, first), |ok, (_, a)| {
+                formula_constants(cx, a) & ok
+            }),
     }
 }
 
