@@ -13,32 +13,7 @@ use crate::ast::{Expr, File, Formula, Ident, Item};
 use crate::Diagnostic;
 use std::collections::{HashMap, HashSet};
 
-/// The words the `.fuzz` grammar reserves (`keyword` in `fuzz.pest`).
-const KEYWORDS: &[&str] = &[
-    "system",
-    "input",
-    "output",
-    "rules",
-    "if",
-    "then",
-    "and",
-    "or",
-    "is",
-    "not",
-    "very",
-    "somewhat",
-    "extremely",
-    "seldom",
-    "any",
-    "with",
-    "defuzzify",
-    "aggregation",
-    "height",
-    "clamp",
-    "hold",
-    "nan",
-    "else",
-];
+use crate::parser::KEYWORDS;
 
 /// Whether `name` is a `.fuzz` identifier as written.
 pub fn is_identifier(name: &str) -> bool {

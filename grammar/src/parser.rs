@@ -161,33 +161,36 @@ fn found_token(chunk: &str, pos: usize) -> &str {
     rest.get(..len).unwrap_or("").trim_end_matches('\n')
 }
 
+/// The words the `.fuzz` grammar reserves (`keyword` in `fuzz.pest`): a
+/// name must not be one (the importers rename such names).
+pub(crate) const KEYWORDS: &[&str] = &[
+    "system",
+    "input",
+    "output",
+    "rules",
+    "if",
+    "then",
+    "and",
+    "or",
+    "is",
+    "not",
+    "very",
+    "somewhat",
+    "extremely",
+    "seldom",
+    "any",
+    "with",
+    "defuzzify",
+    "aggregation",
+    "height",
+    "clamp",
+    "hold",
+    "nan",
+    "else",
+];
+
 fn hint_for(found: &str) -> Option<String> {
-    let reserved = [
-        "system",
-        "input",
-        "output",
-        "rules",
-        "if",
-        "then",
-        "and",
-        "or",
-        "is",
-        "not",
-        "very",
-        "somewhat",
-        "extremely",
-        "seldom",
-        "any",
-        "with",
-        "defuzzify",
-        "aggregation",
-        "height",
-        "clamp",
-        "hold",
-        "nan",
-        "else",
-    ];
-    reserved
+    KEYWORDS
         .contains(&found)
         .then(|| format!("`{found}` is a keyword and cannot be used as a name"))
 }

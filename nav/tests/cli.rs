@@ -1,47 +1,10 @@
 //! The `flexnav` command line, run as a user would: exit codes, output
 //! formats and error messages.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output, Stdio};
+mod support;
 
-fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
-}
-
-fn flexnav(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_flexnav"))
-        .args(args)
-        .current_dir(root())
-        .output()
-        .expect("run flexnav")
-}
-
-fn flexnav_stdin(args: &[&str], stdin: &str) -> Output {
-    use std::io::Write;
-    let mut child = Command::new(env!("CARGO_BIN_EXE_flexnav"))
-        .args(args)
-        .current_dir(root())
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("spawn flexnav");
-    // Written from a thread: a child that streams its output while it reads
-    // would otherwise fill the stdout pipe and wait on us forever.
-    let mut pipe = child.stdin.take().expect("stdin");
-    let input = stdin.to_string();
-    let writer = std::thread::spawn(move || {
-        // The child may stop reading early (an error): that is its answer, not ours.
-        let _ = pipe.write_all(input.as_bytes());
-    });
-    let out = child.wait_with_output().expect("wait");
-    writer.join().expect("writer thread");
-    out
-}
-
-fn text(bytes: &[u8]) -> String {
-    String::from_utf8_lossy(bytes).into_owned()
-}
+use std::process::{Command, Stdio};
+use support::{flexnav, flexnav_stdin, root, text};
 
 #[test]
 fn check_exit_codes() {
