@@ -10,7 +10,9 @@ use crate::ops::{Activation, SNorm, TNorm};
 use crate::shape::Shape;
 use flexnav_grammar::ast::Hedge;
 use flexnav_grammar::Span;
+use std::hash::{Hash, Hasher};
 use std::ops::Range;
+use std::sync::OnceLock;
 
 /// Index of a variable's value in the evaluation's value vector
 /// (inputs first, then outputs).
@@ -231,6 +233,27 @@ impl Signature {
     pub fn output(&self, name: &str) -> Option<usize> {
         self.outputs.iter().position(|p| p.name == name)
     }
+
+    /// A 64-bit hash of every port (order, names, units, ranges, defaults):
+    /// what a caller's binding remembers, so that indexing one table with
+    /// another's slots is caught by one integer compare. Equal signatures
+    /// have equal stamps in every build of this crate.
+    pub fn stamp(&self) -> u64 {
+        let mut h = std::hash::DefaultHasher::new();
+        for (side, ports) in [(0u8, &self.inputs), (1, &self.outputs)] {
+            side.hash(&mut h);
+            ports.len().hash(&mut h);
+            for p in ports {
+                p.name.hash(&mut h);
+                p.unit.hash(&mut h);
+                for v in [p.min, p.max, p.default] {
+                    v.to_bits().hash(&mut h);
+                }
+                p.clamp.hash(&mut h);
+            }
+        }
+        h.finish()
+    }
 }
 
 /// A compiled rule file.
@@ -269,12 +292,31 @@ pub(crate) struct SideTables {
     pub(crate) rule_spans: Vec<Span>,
     pub(crate) rule_blocks: Vec<u32>,
     pub(crate) term_names: Vec<Vec<String>>,
+    pub(crate) stamp: StampCell,
+}
+
+/// [`Signature::stamp`], computed on first use (the table is immutable, so
+/// once is enough). Not part of a table's equality: a table that has been
+/// asked for its stamp equals one that has not.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct StampCell(OnceLock<u64>);
+
+impl PartialEq for StampCell {
+    fn eq(&self, _: &StampCell) -> bool {
+        true
+    }
 }
 
 impl Table {
     /// The inputs and outputs.
     pub fn signature(&self) -> &Signature {
         &self.signature
+    }
+
+    /// The signature's [`Signature::stamp`], hashed once per table: cheap
+    /// enough (one atomic load) to check on every evaluation.
+    pub fn signature_stamp(&self) -> u64 {
+        *self.info.stamp.0.get_or_init(|| self.signature.stamp())
     }
 
     /// The system name from the file (may be empty).

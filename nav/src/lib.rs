@@ -16,5 +16,6 @@ pub mod navigator;
 pub mod replay;
 pub mod robot;
 pub mod rulefile;
+pub mod session;
 pub mod sim;
 pub mod trajectory;

@@ -1,11 +1,13 @@
-//! Replaying recorded samples through a navigator: the loop that `run`,
-//! `calibrate-ir` and `experiments` share.
+//! Replaying recorded samples through a navigator: the loop that
+//! `calibrate-ir` and `experiments` share, over a [`Session`].
 
 use crate::log::{LogError, LogReader, Sample};
-use crate::navigator::{Estimate, Mode, Navigator};
+use crate::navigator::{Estimate, Mode};
 use crate::robot::Robot;
+use crate::session::Session;
 use crate::trajectory::{Report, Summary};
-use flexnav_engine::{Scratch, Table};
+use flexnav_engine::Table;
+use std::sync::Arc;
 
 /// Every good row of a log held in memory (simulated logs); the first bad
 /// row is an error.
@@ -15,7 +17,8 @@ pub fn read_all(log: &[u8]) -> Result<Vec<Sample>, LogError> {
 }
 
 /// Runs `samples` through a fresh navigator; `each` sees every sample with
-/// its estimate. The table is needed in `flexnav` mode only.
+/// its estimate. The table is needed in `flexnav` mode only (the session
+/// gets its own copy: a table is small beside a log).
 pub fn replay(
     samples: &[Sample],
     robot: Robot,
@@ -24,14 +27,13 @@ pub fn replay(
     mut each: impl FnMut(&Sample, &Estimate),
 ) -> Result<Report, String> {
     let table = table.filter(|_| mode == Mode::Flexnav);
-    let mut nav = Navigator::new(robot, mode, table.map(Table::signature))?;
-    let mut scratch = table.map(Scratch::new);
+    let mut session = Session::new(robot, mode, table.cloned().map(Arc::new))?;
     let mut summary = Summary::default();
     for s in samples {
-        let e = nav.step(s, table.zip(scratch.as_mut()));
+        let e = session.step(s);
         summary.add(s, &e);
         each(s, &e);
     }
-    summary.note_calibration(&nav);
+    summary.note_calibration(session.navigator());
     Ok(summary.report())
 }

@@ -1,15 +1,17 @@
-//! The per-sample pipeline (reading a row, the navigator step with the
-//! compiled table) allocates nothing once running: a counting global
+//! The per-sample pipeline (reading a row, the session's step with the
+//! compiled table, live or not) allocates nothing once running: a counting global
 //! allocator proves it. One test in this file, so no other test thread
 //! allocates while it counts.
 #![allow(unsafe_code)] // a global allocator is unsafe by nature
 
-use flexnav_engine::Scratch;
+use flexnav_engine::live::LiveTable;
 use flexnav_nav::log::LogReader;
-use flexnav_nav::navigator::{Mode, Navigator};
+use flexnav_nav::navigator::Mode;
 use flexnav_nav::robot::{Platform, Robot};
+use flexnav_nav::session::Session;
 use flexnav_nav::sim::{simulate, Noise, Spec};
 use std::path::Path;
+use std::sync::Arc;
 #[path = "../../tests/support/counting_alloc.rs"]
 mod counting_alloc;
 
@@ -21,11 +23,18 @@ fn reading_and_navigating_allocate_nothing_per_sample() {
     let mut log = Vec::new();
     simulate(&spec, &mut log).expect("simulate");
     let rules = Path::new(env!("CARGO_MANIFEST_DIR")).join("../rulesets/flexnav.fuzz");
-    let table = flexnav_nav::rulefile::load(&rules).expect("ruleset").table;
-    let mut scratch = Scratch::new(&table);
-    for mode in [Mode::Flexnav, Mode::Gyro3d, Mode::Complementary] {
-        let robot = Robot::default_for(Platform::Segway);
-        let mut nav = Navigator::new(robot, mode, Some(table.signature())).expect("bind");
+    let table = Arc::new(flexnav_nav::rulefile::load(&rules).expect("ruleset").table);
+    let live = Arc::new(LiveTable::new((*table).clone()));
+    let robot = || Robot::default_for(Platform::Segway);
+    let sessions = [Mode::Flexnav, Mode::Gyro3d, Mode::Complementary].map(|mode| {
+        (
+            mode.name(),
+            Session::new(robot(), mode, Some(table.clone())),
+        )
+    });
+    let live_session = Session::live(robot(), live, Box::new(|_| {}));
+    for (mode, session) in sessions.into_iter().chain([("live", live_session)]) {
+        let mut session = session.expect("bind");
         let mut reader = LogReader::new(log.as_slice()).expect("header");
         let mut steps = 0usize;
         let mut before = 0;
@@ -33,7 +42,7 @@ fn reading_and_navigating_allocate_nothing_per_sample() {
             if steps == 100 {
                 before = allocations();
             }
-            let e = nav.step(&s.expect("valid"), Some((&table, &mut scratch)));
+            let e = session.step(&s.expect("valid"));
             assert!(e.position[0].is_finite());
             steps += 1;
         }
@@ -42,7 +51,7 @@ fn reading_and_navigating_allocate_nothing_per_sample() {
         assert_eq!(
             after - before,
             0,
-            "{mode:?}: {} allocations over {steps} samples",
+            "{mode}: {} allocations over {steps} samples",
             after - before
         );
     }

@@ -2,8 +2,9 @@
 //! line (and column or key), and never reaches the estimate.
 
 use flexnav_nav::log::{LogError, LogReader};
-use flexnav_nav::navigator::{Mode, Navigator};
+use flexnav_nav::navigator::Mode;
 use flexnav_nav::robot::{Platform, Robot};
+use flexnav_nav::session::Session;
 use std::path::Path;
 
 const HEADER: &str = "t,gyro_x,gyro_y,gyro_z,acc_x,acc_y,acc_z,odo_dist";
@@ -136,9 +137,10 @@ fn bad_rows_never_reach_the_estimate() {
         }
     }
     let mut reader = LogReader::new(text.as_bytes()).expect("header");
-    let mut nav = Navigator::new(Robot::default_for(Platform::Rigid), Mode::Gyro3d, None).unwrap();
+    let mut session =
+        Session::new(Robot::default_for(Platform::Rigid), Mode::Gyro3d, None).unwrap();
     while let Some(s) = reader.next_sample(false) {
-        let e = nav.step(&s.expect("lenient"), None);
+        let e = session.step(&s.expect("lenient"));
         assert!(
             e.position.iter().chain(&e.attitude).all(|v| v.is_finite()),
             "{e:?}"
@@ -188,11 +190,11 @@ fn empty_encoder_cells_lose_no_distance() {
             text.push_str(&format!("{t},0,0,0.01,0,0,9.8,{odo}\n"));
         }
         let mut reader = LogReader::new(text.as_bytes()).expect("header");
-        let mut nav =
-            Navigator::new(Robot::default_for(Platform::Rigid), Mode::Flat2d, None).unwrap();
+        let mut session =
+            Session::new(Robot::default_for(Platform::Rigid), Mode::Flat2d, None).unwrap();
         let mut last = None;
         while let Some(s) = reader.next_sample(true) {
-            last = Some(nav.step(&s.expect("valid"), None));
+            last = Some(session.step(&s.expect("valid")));
         }
         last.expect("samples")
     };

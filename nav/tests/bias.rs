@@ -2,13 +2,14 @@
 //! mechanism on a constructed log, and the heading of a long simulated
 //! drive with a drifting MEMS gyro, with and without the estimator.
 
-use flexnav_engine::{Scratch, Table};
 use flexnav_nav::attitude::angle_difference;
 use flexnav_nav::log::{LogReader, Sample};
-use flexnav_nav::navigator::{BiasModel, Mode, Navigator};
+use flexnav_nav::navigator::{BiasModel, Mode};
 use flexnav_nav::robot::{Platform, Robot};
+use flexnav_nav::session::Session;
 use flexnav_nav::sim::{simulate, GyroGrade, Noise, Spec};
 use std::path::Path;
+use std::sync::Arc;
 
 const RATE_HZ: f64 = 100.0;
 const G: f64 = 9.81;
@@ -45,8 +46,7 @@ fn learnt(model: Option<BiasModel>, wheels: bool) -> f64 {
     let mut robot = Robot::default_for(Platform::Rigid);
     robot.site.gravity_m_s2 = G;
     robot.bias = model;
-    let mut nav = Navigator::new(robot, Mode::Flexnav, Some(table.signature())).expect("bind");
-    let mut scratch = Scratch::new(&table);
+    let mut session = Session::new(robot, Mode::Flexnav, Some(Arc::new(table))).expect("bind");
     let bias_deg_s: f64 = 2.0;
     for k in 0..(60.0 * RATE_HZ) as usize {
         let s = Sample {
@@ -57,9 +57,9 @@ fn learnt(model: Option<BiasModel>, wheels: bool) -> f64 {
             wheel_yaw_rate: wheels.then_some(0.0),
             ..Sample::default()
         };
-        nav.step(&s, Some((&table, &mut scratch)));
+        session.step(&s);
     }
-    nav.bias()[2].to_degrees()
+    session.navigator().bias()[2].to_degrees()
 }
 
 fn model(initial_deg_s: f64, wheel_deg_s: f64) -> BiasModel {
@@ -107,16 +107,15 @@ fn final_heading_error_deg(seed: u64, estimator: bool) -> f64 {
     if !estimator {
         robot.bias = None;
     }
-    let table: Table = flexnav_nav::rulefile::load(&repo("rulesets/flexnav-imu.fuzz"))
+    let table = flexnav_nav::rulefile::load(&repo("rulesets/flexnav-imu.fuzz"))
         .expect("ruleset")
         .table;
-    let mut nav = Navigator::new(robot, Mode::Flexnav, Some(table.signature())).expect("bind");
-    let mut scratch = Scratch::new(&table);
+    let mut session = Session::new(robot, Mode::Flexnav, Some(Arc::new(table))).expect("bind");
     let mut reader = LogReader::new(&log[..]).expect("header");
     let mut last = None;
     while let Some(s) = reader.next_sample(true) {
         let s = s.expect("simulated rows are valid");
-        let e = nav.step(&s, Some((&table, &mut scratch)));
+        let e = session.step(&s);
         last = Some((s.true_att.expect("truth")[2], e.attitude[2]));
     }
     let (truth, estimate) = last.expect("rows");

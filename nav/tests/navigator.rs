@@ -1,11 +1,12 @@
 //! The navigator against the simulator's truth: noise-free consistency, the
 //! fusion beating its baselines, and pinned summaries at fixed seeds.
 
-use flexnav_engine::{Scratch, Table};
+use flexnav_engine::Table;
 use flexnav_nav::attitude::angle_difference;
 use flexnav_nav::log::{LogReader, Sample};
-use flexnav_nav::navigator::{Estimate, Mode, Navigator};
+use flexnav_nav::navigator::{Estimate, Mode};
 use flexnav_nav::robot::{Platform, Robot};
+use flexnav_nav::session::Session;
 use flexnav_nav::sim::{simulate, Noise, Spec, SIM_GEOMETRY};
 use flexnav_nav::trajectory::{Report, Summary};
 use std::path::Path;
@@ -28,20 +29,18 @@ fn ruleset(name: &str) -> Table {
 
 /// Replays a log; returns every sample with its estimate, and the summary.
 fn replay(log: &[u8], robot: Robot, mode: Mode) -> (Vec<(Sample, Estimate)>, Report) {
-    let table = (mode == Mode::Flexnav).then(|| ruleset("flexnav.fuzz"));
-    let mut nav = Navigator::new(robot, mode, table.as_ref().map(Table::signature)).expect("bind");
-    let mut scratch = table.as_ref().map(Scratch::new);
+    let table = (mode == Mode::Flexnav).then(|| std::sync::Arc::new(ruleset("flexnav.fuzz")));
+    let mut session = Session::new(robot, mode, table).expect("bind");
     let mut reader = LogReader::new(log).expect("header");
     let mut rows = Vec::new();
     let mut summary = Summary::default();
     while let Some(s) = reader.next_sample(true) {
         let s = s.expect("simulated rows are valid");
-        let e = nav.step(&s, table.as_ref().zip(scratch.as_mut()));
+        let e = session.step(&s);
         summary.add(&s, &e);
         rows.push((s, e));
     }
-    summary.calibration = nav.calibration().to_string();
-    summary.bias_updates = nav.bias_updates;
+    summary.note_calibration(session.navigator());
     (rows, summary.report())
 }
 

@@ -4,8 +4,9 @@
 
 use flexnav_nav::limits::Limits;
 use flexnav_nav::log::{LogError, LogReader};
-use flexnav_nav::navigator::{Estimate, Mode, Navigator};
+use flexnav_nav::navigator::{Estimate, Mode};
 use flexnav_nav::robot::{Platform, Robot};
+use flexnav_nav::session::Session;
 use flexnav_nav::trajectory::{non_finite_field, write_row};
 use std::path::Path;
 
@@ -89,9 +90,10 @@ fn a_huge_finite_cell_is_rejected_in_every_column_and_the_estimate_stays_finite(
     assert_eq!(times, times_except(200, &skipped));
 
     let mut reader = LogReader::new(text.as_bytes()).expect("header");
-    let mut nav = Navigator::new(Robot::default_for(Platform::Rigid), Mode::Gyro3d, None).unwrap();
+    let mut session =
+        Session::new(Robot::default_for(Platform::Rigid), Mode::Gyro3d, None).unwrap();
     while let Some(s) = reader.next_sample(false) {
-        let e = nav.step(&s.expect("lenient"), None);
+        let e = session.step(&s.expect("lenient"));
         assert_eq!(non_finite_field(&e), None, "{e:?}");
     }
     let mut strict = LogReader::new(text.as_bytes()).expect("header");

@@ -2,11 +2,12 @@
 //! Segway's small-angle world: a tumble at 720 deg/s about an axis that
 //! itself turns, through pitch ±90° and roll ±180°.
 
-use flexnav_engine::{Scratch, Table};
+use flexnav_engine::Table;
 use flexnav_nav::attitude::{self, EARTH_RATE_RAD_S};
 use flexnav_nav::log::Sample;
-use flexnav_nav::navigator::{Mode, Navigator};
+use flexnav_nav::navigator::Mode;
 use flexnav_nav::robot::{Platform, Robot};
+use flexnav_nav::session::Session;
 use nalgebra::{UnitQuaternion, Vector3};
 use std::path::Path;
 
@@ -74,12 +75,13 @@ fn imu_rules() -> Table {
 fn tumble(mode: Mode, table: Option<&Table>) -> (f64, f64) {
     let robot = robot();
     let latitude = robot.site.latitude_deg;
-    let mut nav = Navigator::new(robot, mode, table.map(Table::signature)).expect("bind");
-    let mut scratch = table.map(Scratch::new);
+    let mut session =
+        Session::new(robot, mode, table.cloned().map(std::sync::Arc::new)).expect("bind");
     let mut worst = 0.0f64;
     let mut last = 0.0;
     for s in samples(3.0, latitude) {
-        let e = nav.step(&s, table.zip(scratch.as_mut()));
+        let e = session.step(&s);
+        let nav = session.navigator();
         let truth = truth(s.t);
         last = nav.orientation().angle_to(&truth).to_degrees();
         // The Euler angles read off for the output are the same attitude.

@@ -1,11 +1,11 @@
 //! `flexnav calibrate-ir`: solve the IR geometry from a pitch-in-place log.
 
 use super::CliError;
-use flexnav_engine::Scratch;
 use flexnav_nav::calibrate_ir::{observation, solve, IrCalibration};
 use flexnav_nav::log::LogReader;
-use flexnav_nav::navigator::{Calibrated, Mode, Navigator};
+use flexnav_nav::navigator::{Calibrated, Mode};
 use flexnav_nav::robot::Robot;
+use flexnav_nav::session::Session;
 use std::path::{Path, PathBuf};
 
 /// `flexnav calibrate-ir`.
@@ -38,15 +38,14 @@ pub fn run(args: &Args) -> Result<u8, CliError> {
     let mut reader = LogReader::with_limits(std::io::BufReader::new(file), robot.limits)
         .map_err(|e| CliError::Invalid(format!("{name}:{e}")))?;
     let prior = robot.geometry;
-    let mut nav = Navigator::new(robot, Mode::Flexnav, Some(table.signature()))
+    let mut session = Session::new(robot, Mode::Flexnav, Some(std::sync::Arc::new(table)))
         .map_err(|e| CliError::Invalid(format!("{}: error: {e}", rules.display())))?;
-    let mut scratch = Scratch::new(&table);
     let mut observations = Vec::new();
     while let Some(s) = reader.next_sample(false) {
         let s = s.map_err(|e| CliError::Invalid(format!("{name}:{e}")))?;
-        let e = nav.step(&s, Some((&table, &mut scratch)));
+        let e = session.step(&s);
         // Only once the bias is known: before, the pitch is the raw start.
-        if matches!(nav.calibration(), Calibrated::Pending) {
+        if matches!(session.navigator().calibration(), Calibrated::Pending) {
             continue;
         }
         observations.extend(observation(&s, &e));

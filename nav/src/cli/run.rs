@@ -3,11 +3,11 @@
 
 use super::CliError;
 use flexnav_engine::live::{self, LiveTable, Policy, Reload};
-use flexnav_engine::{Scratch, Table};
 use flexnav_nav::limits::Limits;
 use flexnav_nav::log::{LogReader, Sample};
-use flexnav_nav::navigator::{Binding, Mode, Navigator};
+use flexnav_nav::navigator::{Binding, Mode};
 use flexnav_nav::robot::{Platform, Robot, Terrain};
+use flexnav_nav::session::{Session, SwapEvent, SwapReport};
 use flexnav_nav::trajectory::{non_finite_field, write_row, Summary, HEADER};
 use std::io::{BufWriter, Read, Write};
 use std::path::{Path, PathBuf};
@@ -83,31 +83,58 @@ pub fn run(args: &Args) -> Result<u8, CliError> {
     } else {
         None
     };
-    let nav = Navigator::new(robot, mode, loaded.as_ref().map(|l| l.table.signature()))
-        .map_err(|e| CliError::Invalid(format!("{}: error: {e}", rules_path.display())))?;
-    if nav.needs_encoders() && !reader.has_encoders() {
+    // `_watch` keeps the watcher alive while the loop runs.
+    let (session, _watch) = session(args, robot, mode, loaded, &rules_path, has_encoders)?;
+    if session.navigator().needs_encoders() && !reader.has_encoders() {
         return Err(CliError::Invalid(format!(
             "{name}: error: the ruleset reads `ae` (encoder acceleration) but the log has no `odo_dist`; use an IMU-only ruleset such as rulesets/flexnav-imu.fuzz"
         )));
     }
-    let (live, _watch) = match loaded {
-        Some(l) => {
+    replay(args, &name, reader, session)
+}
+
+/// The session, on a live table watched on disk with `--watch`.
+fn session(
+    args: &Args,
+    robot: Robot,
+    mode: Mode,
+    loaded: Option<flexnav_nav::rulefile::Loaded>,
+    rules_path: &Path,
+    has_encoders: bool,
+) -> Result<(Session, Option<live::Watch>), CliError> {
+    let bind_err = |e: String| CliError::Invalid(format!("{}: error: {e}", rules_path.display()));
+    Ok(match loaded {
+        Some(l) if args.watch => {
             let live = Arc::new(LiveTable::new(l.table));
-            let watch = if args.watch {
-                Some(start_watch(
-                    &rules_path,
-                    l.source,
-                    live.clone(),
-                    has_encoders,
-                )?)
-            } else {
-                None
-            };
-            (Some(live), watch)
+            let session =
+                Session::live(robot, live.clone(), refusal_report(rules_path)).map_err(bind_err)?;
+            let watch = start_watch(rules_path, l.source, live, has_encoders)?;
+            (session, Some(watch))
         }
-        None => (None, None),
-    };
-    replay(args, &name, reader, nav, live.as_deref())
+        l => (
+            Session::new(robot, mode, l.map(|l| Arc::new(l.table))).map_err(bind_err)?,
+            None,
+        ),
+    })
+}
+
+/// Prints a generation the navigator refused. The watcher's policy binds
+/// every table before publishing it, so this should not happen; if it
+/// does, it is said, and the old generation keeps running.
+fn refusal_report(path: &Path) -> SwapReport {
+    let shown = path.display().to_string();
+    Box::new(move |event: &SwapEvent| {
+        if let SwapEvent::Refused {
+            generation,
+            keeping,
+            error,
+        } = event
+        {
+            eprintln!(
+                "{shown}: error: generation {generation} does not fit the navigator: {error}; keeping generation {keeping}"
+            );
+        }
+    })
 }
 
 fn robot(args: &Args) -> Result<Robot, CliError> {
@@ -180,58 +207,43 @@ fn start_watch(
     live::watch(path, source, live, policy).map_err(CliError::Usage)
 }
 
-/// The sample loop. Each sample reads the live table once, so it sees
-/// exactly one generation; a new generation gets a fresh scratch and the
-/// navigator's state carries on. The rejected rows are reported however
-/// the loop ends.
+/// The sample loop over a [`Session`], which reads the live table once per
+/// sample (so each sample sees exactly one generation) and gives a new
+/// generation its own binding and scratch while the navigator's state
+/// carries on. The rejected rows are reported however the loop ends.
 fn replay(
     args: &Args,
     name: &str,
     mut reader: LogReader<Box<dyn Read>>,
-    mut nav: Navigator,
-    live: Option<&LiveTable>,
+    mut session: Session,
 ) -> Result<u8, CliError> {
     let mut summary = Summary::default();
-    let looped = sample_loop(args, name, &mut reader, &mut nav, live, &mut summary);
+    let looped = sample_loop(args, name, &mut reader, &mut session, &mut summary);
     report_rejections(name, &reader);
-    summary.reloads = looped?;
+    looped?;
+    summary.reloads = session.generation() as usize - 1;
     summary.rows_rejected = reader.rejected;
-    summary.note_calibration(&nav);
+    summary.note_calibration(session.navigator());
     print_summary(&args.summary, name, &summary)
 }
 
-/// Every sample through the navigator (and the trajectory); the number of
-/// reloads seen.
+/// Every sample through the session (and the trajectory).
 fn sample_loop(
     args: &Args,
     name: &str,
     reader: &mut LogReader<Box<dyn Read>>,
-    nav: &mut Navigator,
-    live: Option<&LiveTable>,
+    session: &mut Session,
     summary: &mut Summary,
-) -> Result<usize, CliError> {
+) -> Result<(), CliError> {
     let mut out = open_output(args.output.as_deref())?;
     if let Some(o) = out.as_mut() {
         writeln!(o, "{HEADER}").map_err(write_err)?;
     }
-    let mut current = live.map(|l| l.load_full());
-    let mut scratch = current.as_ref().map(|g| Scratch::new(&g.table));
     let mut pace = Pacer::new(args.realtime);
     while let Some(sample) = reader.next_sample(args.strict) {
         let sample = sample.map_err(|e| CliError::Invalid(format!("{name}:{e}")))?;
         pace.wait(&sample);
-        if let (Some(l), Some(cur)) = (live, current.as_mut()) {
-            let latest = l.load();
-            if latest.number != cur.number {
-                *cur = Arc::clone(&latest);
-                scratch = Some(Scratch::new(&cur.table));
-                // The live table only publishes signatures the policy accepted.
-                let _ = nav.rebind(cur.table.signature());
-            }
-        }
-        let generation = current.as_ref().map_or(1, |g| g.number);
-        let table: Option<&Table> = current.as_deref().map(|g| &g.table);
-        let estimate = nav.step(&sample, table.zip(scratch.as_mut()));
+        let estimate = session.step(&sample);
         if let Some((field, v)) = non_finite_field(&estimate) {
             return Err(CliError::Invalid(format!(
                 "{name}:line {}: error: the estimate's `{field}` is {v} at t = {}; stopping rather than writing a non-finite trajectory",
@@ -241,7 +253,7 @@ fn sample_loop(
         }
         summary.add(&sample, &estimate);
         if let Some(o) = out.as_mut() {
-            write_row(o, &estimate, generation).map_err(write_err)?;
+            write_row(o, &estimate, session.generation()).map_err(write_err)?;
             // Live use: a row is flushed as soon as it exists (a robot's
             // stream may pause for any length of time after it). At 100 Hz
             // that is 100 small writes a second.
@@ -253,7 +265,7 @@ fn sample_loop(
     if let Some(o) = out.as_mut() {
         o.flush().map_err(write_err)?;
     }
-    Ok(current.map_or(0, |g| g.number as usize - 1))
+    Ok(())
 }
 
 /// The listed rejections, one line each, then the count of the rest.

@@ -2,8 +2,13 @@
 //! fuzzy input and output. A ruleset reads any of the inputs the navigator
 //! computes (by name and unit); one whose signature does not fit is refused
 //! with a message saying everything that is wrong.
+//!
+//! A binding remembers the stamp of the signature it was made for, and the
+//! navigator evaluates only a table with that stamp: slots of one table are
+//! never used to index another (see [`Navigator::bound`]).
 
-use flexnav_engine::Signature;
+use super::Navigator;
+use flexnav_engine::{Scratch, Signature, Table};
 
 /// How the rules learn about linear acceleration.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -39,6 +44,8 @@ pub struct Binding {
     pub theta_tau: usize,
     /// `bias_tau`, if the ruleset learns the gyro bias from the wheels.
     pub bias_tau: Option<usize>,
+    /// [`Signature::stamp`] of the signature these slots index.
+    stamp: u64,
 }
 
 const ACCEL_UNIT: &str = "m/s^2";
@@ -134,6 +141,41 @@ impl Binding {
             phi_tau,
             theta_tau,
             bias_tau,
+            stamp: sig.stamp(),
         })
+    }
+
+    /// Whether these slots index `table` (one integer compare per sample).
+    pub fn fits(&self, table: &Table) -> bool {
+        self.stamp == table.signature_stamp()
+    }
+}
+
+impl Navigator {
+    /// The rules for this sample, if they are the table the binding was
+    /// made for. Another table (swapped in without [`Navigator::rebind`])
+    /// counts as no table: gyro-only gains for this sample, and the sample
+    /// is counted in [`Navigator::stale_table_samples`].
+    pub(super) fn bound<'a>(
+        &mut self,
+        rules: Option<(&'a Table, &'a mut Scratch)>,
+    ) -> Option<(&'a Table, &'a mut Scratch)> {
+        let (table, scratch) = rules?;
+        match self.binding {
+            Some(b) if b.fits(table) => Some((table, scratch)),
+            Some(_) => {
+                self.stale_table_samples += 1;
+                None
+            }
+            // Not flexnav mode: the gains ignore the table anyway.
+            None => None,
+        }
+    }
+
+    /// Samples given a table that does not match the binding (and so
+    /// navigated on the gyro alone). Zero through [`crate::session::Session`],
+    /// which rebinds before it swaps.
+    pub fn stale_table_samples(&self) -> u64 {
+        self.stale_table_samples
     }
 }

@@ -66,6 +66,8 @@ pub struct Navigator {
     f_norm_count: f64,
     /// How many times Rule 2 re-estimated the bias.
     pub bias_updates: usize,
+    /// Samples whose table did not match the binding (see `binding.rs`).
+    stale_table_samples: u64,
 }
 
 /// What the next sample needs of the last one (a whole `Sample` is a few
@@ -136,10 +138,15 @@ impl Navigator {
             f_norm_lp: None,
             f_norm_count: 0.0,
             bias_updates: 0,
+            stale_table_samples: 0,
         })
     }
 
-    /// Checks that a (new) ruleset fits this navigator, e.g. before a hot reload.
+    /// Checks that a (new) ruleset fits this navigator and binds it, e.g.
+    /// before a hot reload; on an error the old binding stays. A table is
+    /// evaluated only with its own binding, so after a successful rebind the
+    /// old table counts as stale: swap both at once, as
+    /// [`crate::session::Session::swap`] does.
     pub fn rebind(&mut self, signature: &flexnav_engine::Signature) -> Result<(), String> {
         if self.mode == Mode::Flexnav {
             self.binding = Some(Binding::new(signature)?);
@@ -170,7 +177,10 @@ impl Navigator {
         )
     }
 
-    /// Processes one sample. `rules` (the table and its scratch) is used in flexnav mode.
+    /// Processes one sample. `rules` (the table and its scratch) is used in
+    /// flexnav mode, and only if it is the table the navigator was bound to:
+    /// any other counts as no table (gyro-only gains, and one more
+    /// [`Navigator::stale_table_samples`]), never as wrong slots.
     pub fn step(&mut self, s: &Sample, rules: Option<(&Table, &mut Scratch)>) -> Estimate {
         let g = self.g_ref_m_s2;
         let acc = [
@@ -220,6 +230,7 @@ impl Navigator {
             yaw_rate_wheel: s.wheel_yaw_rate,
             dt,
         };
+        let rules = self.bound(rules);
         let gains = self.gains(&cues, rules);
         self.learn_bias(&cues, gains.bias);
         if let Some(q) = predicted {
