@@ -56,3 +56,16 @@ fn formatting_keeps_every_comment() {
         assert!(formatted.contains(comment), "lost comment {comment:?}");
     }
 }
+
+/// Found by `fuzz/fuzz_targets/fuzz_source.rs`: properties are printed after
+/// the terms, so a comment that followed a property and a blank line ends up
+/// right after a term; the second pass measured from the term's span, which
+/// swallows the trailing whitespace, and dropped the blank line.
+#[test]
+fn comment_after_a_moved_property_keeps_its_blank_line_on_reformatting() {
+    let src =
+        "output y [0, 1]\n  A = constant(0)\n  no rule fired => 0\n\n  # c\n  B = constant(1)\n";
+    let once = roundtrip(src, "moved property");
+    assert!(once.contains("A = constant(0)\n\n  # c\n"), "{once}");
+    assert_eq!(roundtrip(&once, "reformatted"), once);
+}

@@ -74,7 +74,26 @@ impl<'a> Printer<'a> {
             self.blank_line();
         }
         self.lines.push(format!("{}{text}", "  ".repeat(indent)));
-        self.last_offset = span.end;
+        self.last_offset = self.content_end(span);
+    }
+
+    /// Where a node's own text ends. pest's implicit whitespace and comments
+    /// after a node's last token can fall inside its span; measuring a blank
+    /// line from there would miss one that sits in that tail, and the output
+    /// would lose a blank line the previous pass printed.
+    fn content_end(&self, span: Span) -> usize {
+        let mut end = span.end.min(self.source.len());
+        loop {
+            let text = self.source.get(span.start..end).unwrap_or("");
+            let trimmed = span.start + text.trim_end().len();
+            let before = self.comments.partition_point(|c| c.offset < trimmed);
+            match before.checked_sub(1).map(|i| &self.comments[i]) {
+                Some(c) if c.offset >= span.start && c.offset + c.text.len() == trimmed => {
+                    end = c.offset;
+                }
+                _ => return trimmed,
+            }
+        }
     }
 
     fn flush_comments(&mut self, before: usize, indent: usize) {
