@@ -1,0 +1,82 @@
+#!/usr/bin/env bash
+# Seeds every target's corpus from the repository's own files and runs each
+# target in turn for SECONDS_PER_TARGET (default 60), one worker at a time,
+# then prints each target's execution count. Needs a nightly toolchain and
+# cargo-fuzz (`cargo +nightly install cargo-fuzz`). Crashes land in
+# fuzz/artifacts/<target>/; keep each (minimised with `cargo +nightly fuzz
+# tmin`) under tests/fixtures/fuzz-regressions/<target>/.
+#
+# usage: fuzz/run.sh [SECONDS_PER_TARGET] [TARGET...]
+set -euo pipefail
+here=$(cd "$(dirname "$0")" && pwd)
+root=$(dirname "$here")
+seconds=${1:-60}
+shift || true
+targets=("$@")
+if [ ${#targets[@]} -eq 0 ]; then
+    targets=(fuzz_source fll fcl formula log_reader robot round_trip)
+fi
+
+seed() { # seed TARGET FILE...
+    local dir="$here/corpus/$1"
+    shift
+    mkdir -p "$dir"
+    for f in "$@"; do
+        [ -f "$f" ] && cp -n "$f" "$dir/$(echo "$f" | sed "s|^$root/||; s|/|_|g")"
+    done
+    true
+}
+
+seed_all() {
+    local fuzz fll fcl robots
+    fuzz=$(find "$root/tests" "$root/rulesets" -name '*.fuzz' -not -path '*/fuzz-regressions/*')
+    fll=$(find "$root/tests" "$root/rulesets" -name '*.fll' -not -path '*/fuzz-regressions/*')
+    fcl=$(find "$root/tests" "$root/rulesets" -name '*.fcl' -not -path '*/fuzz-regressions/*')
+    robots=$(find "$root/robots" -name '*.toml')
+    # shellcheck disable=SC2086
+    {
+        seed fuzz_source $fuzz
+        seed round_trip $fuzz
+        seed fll $fll
+        seed fcl $fcl
+        seed robot $robots
+    }
+    mkdir -p "$here/corpus/formula"
+    local i=0
+    for f in 'x' '1 - abs(x - 5) / 5' 'max(0, min(1, (x - 2) / 3)) * b' \
+        'sin(x) ^ 2 + cos(b) % 3' '1 / (x - 5)' 'pow(x, 0.5) + atan2(b, x) - log10(x + 1)' \
+        'lt(x, 5) * exp(-x) + round(b * 3) / 4' '-(-x) * 2e-1 + .5'; do
+        printf '%s' "$f" >"$here/corpus/formula/seed$i"
+        i=$((i + 1))
+    done
+    local log="$here/corpus/log_reader/simulated-carpet.csv"
+    if [ ! -f "$log" ]; then
+        mkdir -p "$here/corpus/log_reader"
+        (cd "$root" && CARGO_TARGET_DIR="$root/target" cargo run --quiet --release -p flexnav-nav -- \
+            simulate --scenario carpet | head -300 >"$log") || true
+    fi
+    # Every kept regression case seeds its target too.
+    for t in "${targets[@]}"; do
+        [ -d "$root/tests/fixtures/fuzz-regressions/$t" ] &&
+            seed "$t" $(find "$root/tests/fixtures/fuzz-regressions/$t" -type f)
+    done
+    true
+}
+
+seed_all
+cd "$here"
+mkdir -p logs
+summary=()
+for t in "${targets[@]}"; do
+    echo "== $t for ${seconds}s"
+    status=ok
+    cargo +nightly fuzz run "$t" "corpus/$t" -- -max_total_time="$seconds" -jobs=1 -workers=1 \
+        -timeout=10 -print_final_stats=1 >"logs/$t.log" 2>&1 || status="FOUND (exit $?)"
+    # With -jobs, libFuzzer's worker writes its own log here.
+    if [ -f fuzz-0.log ]; then mv -f fuzz-0.log "logs/$t.worker.log"; fi
+    execs=$(cat "logs/$t"*.log | grep -o 'stat::number_of_executed_units: *[0-9]*' | grep -o '[0-9]*$' | tail -1)
+    summary+=("$t: ${execs:-?} executions, $status")
+    echo "${summary[-1]}"
+done
+echo "== summary (logs in fuzz/logs/, crashes in fuzz/artifacts/)"
+printf '%s\n' "${summary[@]}"

@@ -1,0 +1,100 @@
+//! The navigator-side targets: the sensor-log reader and the robot file.
+
+use flexnav_engine::{compile_source, Scratch, Table};
+use flexnav_nav::log::LogReader;
+use flexnav_nav::navigator::{Estimate, Mode, Navigator};
+use flexnav_nav::robot::{Platform, Robot};
+use std::path::Path;
+
+const RULES: &str = include_str!("../../rulesets/flexnav.fuzz");
+const IMU_RULES: &str = include_str!("../../rulesets/flexnav-imu.fuzz");
+
+/// Arbitrary bytes as a sensor log: every sample the reader accepts is
+/// stepped through navigators of both platforms and a rule-free mode, and
+/// every estimate must be finite (the reader is what keeps bad rows out).
+pub fn log_reader(data: &[u8]) {
+    let Ok(mut reader) = LogReader::new(data) else {
+        return;
+    };
+    // As `flexnav run` picks: the IMU-only ruleset when there are no encoders.
+    let rules = table(if reader.has_encoders() {
+        RULES
+    } else {
+        IMU_RULES
+    });
+    let mut navs = [
+        (Platform::Rigid, Mode::Flexnav),
+        (Platform::Segway, Mode::Flexnav),
+        (Platform::Rigid, Mode::Complementary),
+    ]
+    .map(|(platform, mode)| {
+        let nav = navigator(Robot::default_for(platform), mode, &rules);
+        (nav, Scratch::new(&rules))
+    });
+    while let Some(next) = reader.next_sample(false) {
+        let Ok(sample) = next else { continue };
+        for (nav, scratch) in &mut navs {
+            let e = nav.step(&sample, Some((&rules, scratch)));
+            assert_finite(&e, reader.line());
+        }
+    }
+}
+
+/// Robot TOML: parsing and range validation never panic, and a robot they
+/// accept navigates a short still-then-turning log to finite estimates.
+pub fn robot(data: &[u8]) {
+    let Ok(text) = std::str::from_utf8(data) else {
+        return;
+    };
+    let Ok(robot) = Robot::from_toml(text, Path::new("fuzz.toml")) else {
+        return;
+    };
+    let rules = table(RULES);
+    let log = short_log();
+    let Ok(mut reader) = LogReader::with_limits(log.as_bytes(), robot.limits) else {
+        return;
+    };
+    let mut nav = navigator(robot, Mode::Flexnav, &rules);
+    let mut scratch = Scratch::new(&rules);
+    while let Some(next) = reader.next_sample(false) {
+        let Ok(sample) = next else { continue };
+        let e = nav.step(&sample, Some((&rules, &mut scratch)));
+        assert_finite(&e, reader.line());
+    }
+}
+
+fn table(source: &str) -> Table {
+    compile_source(source)
+        .expect("shipped ruleset compiles")
+        .table
+}
+
+fn navigator(robot: Robot, mode: Mode, rules: &Table) -> Navigator {
+    Navigator::new(robot, mode, Some(rules.signature())).expect("shipped ruleset binds")
+}
+
+/// Six seconds at 100 Hz: still, then driving a slow left turn.
+fn short_log() -> String {
+    let mut log = String::from("t,gyro_x,gyro_y,gyro_z,acc_x,acc_y,acc_z,odo_dist\n");
+    for i in 0..600 {
+        let t = f64::from(i) * 0.01;
+        let moving = t > 3.0;
+        let yaw_rate_rad_s = if moving { 0.2 } else { 0.0 };
+        let odo_m = if moving { (t - 3.0) * 0.5 } else { 0.0 };
+        log.push_str(&format!(
+            "{t},0.001,-0.002,{yaw_rate_rad_s},0.01,0.02,9.81,{odo_m}\n"
+        ));
+    }
+    log
+}
+
+fn assert_finite(e: &Estimate, line: usize) {
+    let ir = [e.ir.rear, e.ir.front, e.ir.both];
+    let finite = [e.t, e.terrain_pitch, e.phi_tau, e.theta_tau, e.distance]
+        .iter()
+        .chain(&e.position)
+        .chain(&e.attitude)
+        .chain(ir.iter().flatten())
+        .all(|v| v.is_finite());
+    assert!(finite, "non-finite estimate after line {line}: {e:?}");
+}

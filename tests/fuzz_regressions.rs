@@ -1,0 +1,126 @@
+//! Every input a fuzz target ever crashed on, replayed on stable through the
+//! target's own code (`fuzz/src/`, included here), so a fixed crash stays
+//! fixed without a nightly toolchain. Cases live in
+//! `tests/fixtures/fuzz-regressions/<target>/`; a `known/` subfolder holds
+//! cases not fixed yet, which are skipped. The repository's own rule files,
+//! robots and a generated log go through the same targets, so the harness
+//! itself is exercised even while no case is kept.
+
+#[path = "../fuzz/src/lib.rs"]
+mod harness;
+
+use std::panic::{catch_unwind, AssertUnwindSafe};
+use std::path::{Path, PathBuf};
+
+fn root() -> &'static Path {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+}
+
+/// Files directly in `dir` (not in subfolders such as `known/`).
+fn files_in(dir: &Path) -> Vec<PathBuf> {
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return Vec::new();
+    };
+    let mut files: Vec<PathBuf> = entries
+        .map(|e| e.expect("entry").path())
+        .filter(|p| p.is_file())
+        .collect();
+    files.sort();
+    files
+}
+
+/// Runs `target` on each file, collecting the ones that panic.
+fn replay(target: &str, run: fn(&[u8]), files: &[PathBuf], failed: &mut Vec<String>) {
+    for f in files {
+        let data = std::fs::read(f).expect("read case");
+        if catch_unwind(AssertUnwindSafe(|| run(&data))).is_err() {
+            failed.push(format!("{target}: {}", f.display()));
+        }
+    }
+}
+
+fn target(name: &str) -> fn(&[u8]) {
+    harness::TARGETS
+        .iter()
+        .find(|(n, _)| *n == name)
+        .unwrap_or_else(|| panic!("no target {name}"))
+        .1
+}
+
+#[test]
+fn every_kept_crash_replays_without_a_panic() {
+    let dir = root().join("tests/fixtures/fuzz-regressions");
+    let mut failed = Vec::new();
+    for (name, run) in harness::TARGETS {
+        replay(name, *run, &files_in(&dir.join(name)), &mut failed);
+    }
+    assert!(failed.is_empty(), "panicked:\n{}", failed.join("\n"));
+}
+
+#[test]
+fn regression_folders_name_targets() {
+    let dir = root().join("tests/fixtures/fuzz-regressions");
+    let Ok(entries) = std::fs::read_dir(&dir) else {
+        return;
+    };
+    for e in entries {
+        let name = e.expect("entry").file_name().to_string_lossy().into_owned();
+        if name.ends_with(".md") {
+            continue;
+        }
+        assert!(
+            harness::TARGETS.iter().any(|(n, _)| *n == name),
+            "{name} in {} is not a fuzz target",
+            dir.display()
+        );
+    }
+}
+
+fn with_extension(dir: &str, ext: &str, out: &mut Vec<PathBuf>) {
+    for e in std::fs::read_dir(root().join(dir)).expect("dir") {
+        let p = e.expect("entry").path();
+        if p.is_dir() {
+            with_extension(&p.to_string_lossy(), ext, out);
+        } else if p.extension().is_some_and(|e| e == ext) {
+            out.push(p);
+        }
+    }
+}
+
+fn seeds(ext: &str) -> Vec<PathBuf> {
+    let mut out = Vec::new();
+    for dir in ["tests/fixtures", "rulesets", "robots"] {
+        with_extension(dir, ext, &mut out);
+    }
+    out.sort();
+    assert!(!out.is_empty(), "no .{ext} seeds");
+    out
+}
+
+#[test]
+fn the_repositorys_own_files_pass_every_target() {
+    let mut failed = Vec::new();
+    for (name, ext) in [
+        ("fuzz_source", "fuzz"),
+        ("round_trip", "fuzz"),
+        ("fll", "fll"),
+        ("fcl", "fcl"),
+        ("robot", "toml"),
+    ] {
+        replay(name, target(name), &seeds(ext), &mut failed);
+    }
+    assert!(failed.is_empty(), "panicked:\n{}", failed.join("\n"));
+}
+
+#[test]
+fn formulas_and_a_log_pass_their_targets() {
+    for f in ["x", "1 - abs(x - 5) / 5", "sin(x) * b", "1 / (x - 5)"] {
+        harness::formula(f.as_bytes());
+    }
+    let mut log = String::from("t,gyro_x,gyro_y,gyro_z,acc_x,acc_y,acc_z,odo_dist\n");
+    for i in 0..300 {
+        let t = f64::from(i) * 0.01;
+        log.push_str(&format!("{t},0.001,0,0.1,0.01,0,9.81,{}\n", t * 0.3));
+    }
+    harness::log_reader(log.as_bytes());
+}
