@@ -69,3 +69,12 @@ fn comment_after_a_moved_property_keeps_its_blank_line_on_reformatting() {
     assert!(once.contains("A = constant(0)\n\n  # c\n"), "{once}");
     assert_eq!(roundtrip(&once, "reformatted"), once);
 }
+
+/// Found by `fuzz/fuzz_targets/formula.rs`: `6e615` overflows to infinity,
+/// which was printed as `inf`, a variable name inside a formula.
+#[test]
+fn an_overflowing_formula_constant_formats_to_the_same_tree() {
+    let src = "input a [0, 10]\n  F = function(6e615 * x)\n";
+    let formatted = roundtrip(src, "overflowing constant");
+    assert!(formatted.contains("function(1e999 * x)"), "{formatted}");
+}

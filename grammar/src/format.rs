@@ -242,7 +242,7 @@ pub fn formula(f: &Formula) -> String {
 
 fn formula_in(f: &Formula, outer: u8) -> String {
     match f {
-        Formula::Number(v, _) => format_f64(*v),
+        Formula::Number(v, _) => formula_number(*v),
         Formula::Var(v) => v.name.clone(),
         Formula::Neg(inner, _) => {
             let s = format!("-{}", formula_in(inner, 3));
@@ -416,6 +416,17 @@ fn proposition(p: &Proposition) -> String {
 
 fn conclusion(c: &Conclusion) -> String {
     format!("{} is {}{}", c.var.name, hedges(&c.hedges), c.term.name)
+}
+
+/// A formula number: formulas have no `inf` literal (`inf` there is a
+/// variable name), so an overflowed constant is written as one that
+/// overflows again, keeping the tree (the checker still refuses it).
+fn formula_number(v: f64) -> String {
+    if v == f64::INFINITY {
+        "1e999".to_string()
+    } else {
+        format_f64(v)
+    }
 }
 
 /// A number in canonical form: the shortest text that parses back to it.
