@@ -125,10 +125,8 @@ struct Live {
 /// optionally a live source of new tables.
 pub struct Session {
     nav: Navigator,
-    mode: Mode,
     rules: Option<Rules>,
     live: Option<Live>,
-    swaps: usize,
 }
 
 impl std::fmt::Debug for Session {
@@ -148,10 +146,8 @@ impl Session {
         let nav = Navigator::new(robot, mode, table.as_deref().map(Table::signature))?;
         Ok(Session {
             nav,
-            mode,
             rules: table.map(|t| Rules::new(Current::Own(t), 1)),
             live: None,
-            swaps: 0,
         })
     }
 
@@ -168,14 +164,12 @@ impl Session {
         let generation = first.number;
         Ok(Session {
             nav,
-            mode: Mode::Flexnav,
             rules: Some(Rules::new(Current::Live(first), generation)),
             live: Some(Live {
                 source,
                 seen: generation,
                 report,
             }),
-            swaps: 0,
         })
     }
 
@@ -202,13 +196,12 @@ impl Session {
         let Some(rules) = &mut self.rules else {
             return Err(format!(
                 "mode `{}` evaluates no ruleset; only `flexnav` does",
-                self.mode.name()
+                self.nav.mode().name()
             ));
         };
         self.nav.rebind(current.table().signature())?;
         let generation = number.unwrap_or(rules.generation + 1);
         *rules = Rules::new(current, generation);
-        self.swaps += 1;
         Ok(())
     }
 
@@ -249,10 +242,5 @@ impl Session {
     /// The table running, if any.
     pub fn table(&self) -> Option<&Table> {
         self.rules.as_ref().map(|r| r.current.table())
-    }
-
-    /// How many tables were swapped in after the first.
-    pub fn swaps(&self) -> usize {
-        self.swaps
     }
 }

@@ -26,12 +26,7 @@ fn rows() -> Vec<Vec<String>> {
 }
 
 fn log_of(rows: &[Vec<String>]) -> String {
-    let mut out = format!("{HEADER}\n");
-    for r in rows {
-        out.push_str(&r.join(","));
-        out.push('\n');
-    }
-    out
+    support::csv(HEADER, rows)
 }
 
 fn numbers_in(v: &serde_json::Value, out: &mut Vec<String>, at: &str) {

@@ -2,6 +2,8 @@
 //! stamp, an odometer spike, a shifted column) are rejected one by one, with
 //! their line and column, and never cost the good rows around them.
 
+mod support;
+
 use flexnav_nav::limits::Limits;
 use flexnav_nav::log::{LogError, LogReader};
 use flexnav_nav::navigator::{Estimate, Mode};
@@ -41,12 +43,7 @@ fn row(k: usize) -> Vec<String> {
 }
 
 fn log_of(rows: &[Vec<String>]) -> String {
-    let mut text = format!("{HEADER}\n");
-    for r in rows {
-        text.push_str(&r.join(","));
-        text.push('\n');
-    }
-    text
+    support::csv(HEADER, rows)
 }
 
 /// Every sample's time and every rejection, lenient.

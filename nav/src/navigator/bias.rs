@@ -41,7 +41,7 @@ pub struct BiasModel {
 
 /// The bias filter's state: the variance of the bias estimate about nav up.
 #[derive(Debug, Clone, Copy)]
-pub struct BiasFilter {
+pub(crate) struct BiasFilter {
     model: BiasModel,
     variance_rad2_s2: f64,
 }
@@ -79,8 +79,9 @@ impl BiasFilter {
         k
     }
 
-    /// 1σ of the bias estimate, deg/s.
-    pub fn sigma_deg_s(&self) -> f64 {
+    /// 1σ of the bias estimate, deg/s (what the tests check the pace by).
+    #[cfg(test)]
+    fn sigma_deg_s(&self) -> f64 {
         self.variance_rad2_s2.sqrt().to_degrees()
     }
 }

@@ -43,14 +43,20 @@ pub(super) struct Gains {
     pub bias: f64,
 }
 
+/// A gain or trust from the rules, held to [0, 1]; non-finite is 0.
+fn unit(v: f64) -> f64 {
+    if v.is_finite() {
+        v.clamp(0.0, 1.0)
+    } else {
+        0.0
+    }
+}
+
 impl Navigator {
     /// A per-sample gain tuned at `gain_rate_hz`, at this sample's
     /// interval: the same time constant at any rate. Non-finite is 0.
     fn per_sample(&self, tau: f64, dt: f64) -> f64 {
-        if !tau.is_finite() {
-            return 0.0;
-        }
-        let tau = tau.clamp(0.0, 1.0);
+        let tau = unit(tau);
         let steps = self.robot.site.gain_rate_hz * dt;
         if (steps - 1.0).abs() < 1e-6 {
             tau
@@ -84,11 +90,7 @@ impl Navigator {
                 Gains {
                     roll: self.per_sample(phi, cues.dt),
                     pitch: self.per_sample(theta, cues.dt),
-                    bias: if bias.is_finite() {
-                        bias.clamp(0.0, 1.0)
-                    } else {
-                        0.0
-                    },
+                    bias: unit(bias),
                 }
             }
         }

@@ -18,7 +18,8 @@ mod still;
 mod terrain;
 mod types;
 
-pub use bias::{BiasFilter, BiasModel};
+use bias::BiasFilter;
+pub use bias::BiasModel;
 pub use binding::{AccelInput, Binding};
 pub use types::{Calibrated, Estimate, Mode};
 
@@ -152,6 +153,11 @@ impl Navigator {
             self.binding = Some(Binding::new(signature)?);
         }
         Ok(())
+    }
+
+    /// The mode it navigates in.
+    pub fn mode(&self) -> Mode {
+        self.mode
     }
 
     /// The static calibration's outcome so far.
@@ -348,22 +354,20 @@ impl Navigator {
         let Some(filter) = &mut self.bias_filter else {
             return;
         };
-        let gain = filter.gain(trust, cues.dt);
-        let Some(wheel) = cues.yaw_rate_wheel else {
+        // No wheels, or the calibration still to come: the variance grows
+        // by the drift, and nothing is measured (a gain taken here would
+        // shrink it for an update never applied).
+        let wheel = cues
+            .yaw_rate_wheel
+            .filter(|_| self.calibration != Calibrated::Pending);
+        let gain = filter.gain(if wheel.is_some() { trust } else { 0.0 }, cues.dt);
+        let Some(wheel) = wheel.filter(|_| gain > 0.0) else {
             return;
         };
-        if gain <= 0.0 || self.calibration == Calibrated::Pending {
-            return;
-        }
         let step = cues.up * (gain * (cues.yaw_rate_gyro - wheel));
         for (b, d) in self.bias.iter_mut().zip(step.iter()) {
             *b += d;
         }
-    }
-
-    /// 1σ of the yaw-gyro bias estimate, deg/s, when the robot has a `[bias]` model.
-    pub fn bias_sigma_deg_s(&self) -> Option<f64> {
-        self.bias_filter.map(|f| f.sigma_deg_s())
     }
 
     fn corrected_rates(&self, raw: [f64; 3]) -> [f64; 3] {

@@ -125,11 +125,7 @@ fn loop_plan(
     ccw: bool,
     ramp_leg: Option<Vec<Slope>>,
 ) -> Vec<Segment> {
-    let turn = if ccw {
-        std::f64::consts::FRAC_PI_2
-    } else {
-        -std::f64::consts::FRAC_PI_2
-    };
+    let turn = quarter_turn(ccw);
     let rate = 30f64.to_radians();
     let mut plan = vec![Segment::Pause(10.0)];
     for _ in 0..laps {
@@ -154,12 +150,17 @@ fn loop_plan(
     plan
 }
 
-fn long_drive(ccw: bool) -> Vec<Segment> {
-    let angle = if ccw {
+/// A left (counter-clockwise) or right quarter turn, rad.
+fn quarter_turn(ccw: bool) -> f64 {
+    if ccw {
         std::f64::consts::FRAC_PI_2
     } else {
         -std::f64::consts::FRAC_PI_2
-    };
+    }
+}
+
+fn long_drive(ccw: bool) -> Vec<Segment> {
+    let angle = quarter_turn(ccw);
     let mut plan = vec![Segment::Pause(10.0)];
     for _ in 0..4 {
         for length in [22.5, 40.0, 22.5, 40.0] {

@@ -1,5 +1,5 @@
-//! What the CLI tests share: the binary run from the repository root, with
-//! arguments and optionally a stdin to stream.
+//! What the nav tests share: the binary run from the repository root, with
+//! arguments and optionally a stdin to stream, and CSV text built from rows.
 
 #![allow(dead_code)] // each test crate uses its own subset
 
@@ -43,4 +43,14 @@ pub fn flexnav_stdin(args: &[&str], stdin: &str) -> Output {
 
 pub fn text(bytes: &[u8]) -> String {
     String::from_utf8_lossy(bytes).into_owned()
+}
+
+/// A CSV text: the header line, then each row's cells joined by commas.
+pub fn csv(header: &str, rows: &[Vec<String>]) -> String {
+    let mut out = format!("{header}\n");
+    for r in rows {
+        out.push_str(&r.join(","));
+        out.push('\n');
+    }
+    out
 }
