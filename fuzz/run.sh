@@ -52,7 +52,7 @@ seed_all() {
     local log="$here/corpus/log_reader/simulated-carpet.csv"
     if [ ! -f "$log" ]; then
         mkdir -p "$here/corpus/log_reader"
-        (cd "$root" && CARGO_TARGET_DIR="$root/target" cargo run --quiet --release -p flexnav-nav -- \
+        (cd "$root" && CARGO_TARGET_DIR="$root/target" cargo run --quiet --release -p flexnav-cli -- \
             simulate --scenario carpet | head -300 >"$log") || true
     fi
     # Every kept regression case seeds its target too.

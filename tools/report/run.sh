@@ -9,7 +9,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 shared=${1:-../shared}
-cargo build --release -q -p flexnav-nav
+cargo build --release -q -p flexnav-cli
 flexnav=target/release/flexnav
 field() { python3 -c 'import json,sys; d=json.load(sys.stdin); v=d.get(sys.argv[1]); print("-" if v is None else "%.3f" % v)' "$1"; }
 tmp=$(mktemp -d)

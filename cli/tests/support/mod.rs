@@ -1,0 +1,52 @@
+//! What the CLI tests share: the binary run from the repository root, with
+//! arguments and optionally a stdin to stream, and CSV text built from rows
+//! (the nav tests' own helper).
+
+#![allow(dead_code)] // each test crate uses its own subset
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output, Stdio};
+
+pub fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
+}
+
+pub fn flexnav(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_flexnav"))
+        .args(args)
+        .current_dir(root())
+        .output()
+        .expect("run flexnav")
+}
+
+pub fn flexnav_stdin(args: &[&str], stdin: &str) -> Output {
+    use std::io::Write;
+    let mut child = Command::new(env!("CARGO_BIN_EXE_flexnav"))
+        .args(args)
+        .current_dir(root())
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("spawn flexnav");
+    // Written from a thread: a child that streams its output while it reads
+    // would otherwise fill the stdout pipe and wait on us forever.
+    let mut pipe = child.stdin.take().expect("stdin");
+    let input = stdin.to_string();
+    let writer = std::thread::spawn(move || {
+        // The child may stop reading early (an error): that is its answer, not ours.
+        let _ = pipe.write_all(input.as_bytes());
+    });
+    let out = child.wait_with_output().expect("wait");
+    writer.join().expect("writer thread");
+    out
+}
+
+pub fn text(bytes: &[u8]) -> String {
+    String::from_utf8_lossy(bytes).into_owned()
+}
+
+#[path = "../../../nav/tests/support/mod.rs"]
+mod rows;
+#[allow(unused_imports)] // not every CLI test builds a log
+pub use rows::csv;
