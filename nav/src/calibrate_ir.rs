@@ -17,6 +17,7 @@
 //! which is tiny for small pitch, so the excitation decides whether the
 //! problem is solvable; the standard errors say how well.
 
+use crate::error::CalibrationError;
 use crate::robot::Geometry;
 use nalgebra::{DMatrix, DVector};
 
@@ -64,20 +65,23 @@ pub const MIN_PITCH_SPAN_DEG: f64 = 6.0;
 pub const MAX_STD_ERROR_M: f64 = 0.01;
 
 /// Solves the geometry, or says why the run cannot.
-pub fn solve(observations: &[Observation], prior: &Geometry) -> Result<IrCalibration, String> {
+pub fn solve(
+    observations: &[Observation],
+    prior: &Geometry,
+) -> Result<IrCalibration, CalibrationError> {
     let rear: Vec<(f64, f64)> = pick(observations, |o| o.rear_m);
     let front: Vec<(f64, f64)> = pick(observations, |o| o.front_m);
     if rear.len() + front.len() < 10 {
-        return Err(format!(
-            "only {} IR readings in range: the log needs a pitch-in-place run with `ir_rear`/`ir_front`",
-            rear.len() + front.len()
-        ));
+        return Err(CalibrationError::TooFewReadings {
+            count: rear.len() + front.len(),
+        });
     }
     let span = pitch_span_deg(rear.iter().chain(&front));
     if span < MIN_PITCH_SPAN_DEG {
-        return Err(format!(
-            "not enough pitch excitation: the platform pitched over {span:.1} deg, the calibration needs at least {MIN_PITCH_SPAN_DEG} deg (rock the robot back and forth in place)"
-        ));
+        return Err(CalibrationError::TooLittlePitch {
+            span_deg: span,
+            min_deg: MIN_PITCH_SPAN_DEG,
+        });
     }
     // Columns: H_CR, then (plane height, distance) for each sensor with rows.
     let (has_r, has_f) = (!rear.is_empty(), !front.is_empty());
@@ -97,7 +101,7 @@ pub fn solve(observations: &[Observation], prior: &Geometry) -> Result<IrCalibra
     let svd = a.clone().svd(true, true);
     let x = svd
         .solve(&b, 1e-12)
-        .map_err(|e| format!("least squares failed: {e}"))?;
+        .map_err(|e| CalibrationError::LeastSquares(e.to_string()))?;
     let sv = &svd.singular_values;
     let condition = sv.max() / sv.min();
     let residual = &b - &a * &x;
@@ -105,7 +109,7 @@ pub fn solve(observations: &[Observation], prior: &Geometry) -> Result<IrCalibra
     let sigma2 = residual.norm_squared() / dof;
     let cov = (a.transpose() * &a)
         .try_inverse()
-        .ok_or("the calibration equations are singular (no pitch variation?)")?;
+        .ok_or(CalibrationError::Singular)?;
     let se = |k: usize| (sigma2 * cov[(k, k)]).sqrt();
     let mut geometry = *prior;
     geometry.H_CR = x[0];
@@ -130,10 +134,10 @@ pub fn solve(observations: &[Observation], prior: &Geometry) -> Result<IrCalibra
     };
     let worst = std_error_m.iter().flatten().fold(0.0f64, |m, &e| m.max(e));
     if worst > MAX_STD_ERROR_M {
-        return Err(format!(
-            "the run does not determine the geometry: a standard error of {:.1} mm (condition {condition:.0}); rock the robot further or longer",
-            worst * 1e3
-        ));
+        return Err(CalibrationError::Undetermined {
+            std_error_mm: worst * 1e3,
+            condition,
+        });
     }
     Ok(IrCalibration {
         geometry,
@@ -214,9 +218,17 @@ mod tests {
     #[test]
     fn a_still_robot_is_refused_with_the_reason() {
         let err = solve(&run(1.0), &Geometry::default()).unwrap_err();
-        assert!(err.contains("not enough pitch excitation"), "{err}");
+        assert!(
+            matches!(err, CalibrationError::TooLittlePitch { span_deg, .. } if span_deg < MIN_PITCH_SPAN_DEG),
+            "{err:?}"
+        );
+        assert!(
+            err.to_string().contains("not enough pitch excitation"),
+            "{err}"
+        );
         let err = solve(&[], &Geometry::default()).unwrap_err();
-        assert!(err.contains("pitch-in-place"), "{err}");
+        assert_eq!(err, CalibrationError::TooFewReadings { count: 0 });
+        assert!(err.to_string().contains("pitch-in-place"), "{err}");
     }
 
     #[test]

@@ -61,6 +61,8 @@ pub struct LogError {
     pub message: String,
 }
 
+impl std::error::Error for LogError {}
+
 impl fmt::Display for LogError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match &self.column {

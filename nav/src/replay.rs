@@ -1,6 +1,7 @@
 //! Replaying recorded samples through a navigator: the loop that
 //! `calibrate-ir` and `experiments` share, over a [`Session`].
 
+use crate::error::BindError;
 use crate::log::{LogError, LogReader, Sample};
 use crate::navigator::{Estimate, Mode};
 use crate::robot::Robot;
@@ -25,7 +26,7 @@ pub fn replay(
     mode: Mode,
     table: Option<&Table>,
     mut each: impl FnMut(&Sample, &Estimate),
-) -> Result<Report, String> {
+) -> Result<Report, BindError> {
     let table = table.filter(|_| mode == Mode::Flexnav);
     let mut session = Session::new(robot, mode, table.cloned().map(Arc::new))?;
     let mut summary = Summary::default();

@@ -6,6 +6,7 @@
 
 mod ranges;
 
+use crate::error::RobotError;
 use crate::limits::Limits;
 use serde::Deserialize;
 use std::path::{Path, PathBuf};
@@ -161,23 +162,30 @@ impl Default for Site {
 impl Robot {
     /// Parses TOML text; errors name the file, line and key. Every key out
     /// of its range is reported, one per line.
-    pub fn from_toml(text: &str, path: &Path) -> Result<Robot, String> {
+    pub fn from_toml(text: &str, path: &Path) -> Result<Robot, RobotError> {
         let robot: Robot = toml::from_str(text).map_err(|e| {
-            let (line, col) = e.span().map_or((0, 0), |s| line_col(text, s.start));
-            format!("{}:{line}:{col}: error: {}", path.display(), e.message())
+            let (line, column) = e.span().map_or((0, 0), |s| line_col(text, s.start));
+            RobotError::Syntax {
+                path: path.to_path_buf(),
+                line,
+                column,
+                message: e.message().to_string(),
+            }
         })?;
         let violations = ranges::violations(&robot, text, path);
         if violations.is_empty() {
             Ok(robot)
         } else {
-            Err(violations.join("\n"))
+            Err(RobotError::OutOfRange { violations })
         }
     }
 
     /// Reads a robot file.
-    pub fn load(path: &Path) -> Result<Robot, String> {
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| format!("{}: error: cannot read: {e}", path.display()))?;
+    pub fn load(path: &Path) -> Result<Robot, RobotError> {
+        let text = std::fs::read_to_string(path).map_err(|error| RobotError::Io {
+            path: path.to_path_buf(),
+            error,
+        })?;
         let mut robot = Robot::from_toml(&text, path)?;
         if let (Some(rules), Some(dir)) = (&robot.rules, path.parent()) {
             robot.rules = Some(dir.join(rules));

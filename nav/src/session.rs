@@ -30,6 +30,7 @@
 //! assert_eq!(session.navigator().stale_table_samples(), 0);
 //! ```
 
+use crate::error::BindError;
 use crate::log::Sample;
 use crate::navigator::{Estimate, Mode, Navigator};
 use crate::robot::Robot;
@@ -72,7 +73,7 @@ pub enum SwapEvent {
         /// The generation still running.
         keeping: u64,
         /// Why it does not fit.
-        error: String,
+        error: BindError,
     },
 }
 
@@ -141,7 +142,7 @@ impl std::fmt::Debug for Session {
 impl Session {
     /// A fresh navigator for `robot` in `mode`, bound to `table` (needed in
     /// `flexnav` mode, ignored in the others).
-    pub fn new(robot: Robot, mode: Mode, table: Option<Arc<Table>>) -> Result<Session, String> {
+    pub fn new(robot: Robot, mode: Mode, table: Option<Arc<Table>>) -> Result<Session, BindError> {
         let table = table.filter(|_| mode == Mode::Flexnav);
         let nav = Navigator::new(robot, mode, table.as_deref().map(Table::signature))?;
         Ok(Session {
@@ -158,7 +159,7 @@ impl Session {
         robot: Robot,
         source: Arc<dyn TableSource>,
         report: SwapReport,
-    ) -> Result<Session, String> {
+    ) -> Result<Session, BindError> {
         let first = source.latest();
         let nav = Navigator::new(robot, Mode::Flexnav, Some(first.table.signature()))?;
         let generation = first.number;
@@ -188,16 +189,15 @@ impl Session {
     /// Swaps in `table` from the next sample on, with a binding and a
     /// scratch of its own; the navigator's state carries on. A table that
     /// does not fit is refused and the current one keeps running.
-    pub fn swap(&mut self, table: Arc<Table>) -> Result<(), String> {
+    pub fn swap(&mut self, table: Arc<Table>) -> Result<(), BindError> {
         self.install(Current::Own(table), None)
     }
 
-    fn install(&mut self, current: Current, number: Option<u64>) -> Result<(), String> {
+    fn install(&mut self, current: Current, number: Option<u64>) -> Result<(), BindError> {
         let Some(rules) = &mut self.rules else {
-            return Err(format!(
-                "mode `{}` evaluates no ruleset; only `flexnav` does",
-                self.nav.mode().name()
-            ));
+            return Err(BindError::NoRules {
+                mode: self.nav.mode().name(),
+            });
         };
         self.nav.rebind(current.table().signature())?;
         let generation = number.unwrap_or(rules.generation + 1);

@@ -1,6 +1,7 @@
 //! Every way a sensor log or robot file can be wrong is reported with its
 //! line (and column or key), and never reaches the estimate.
 
+use flexnav_nav::error::RobotError;
 use flexnav_nav::log::{LogError, LogReader};
 use flexnav_nav::navigator::Mode;
 use flexnav_nav::robot::{Platform, Robot};
@@ -153,9 +154,13 @@ fn bad_rows_never_reach_the_estimate() {
 fn an_unknown_robot_key_is_an_error_naming_it_and_its_line() {
     let text = "platform = \"rigid\"\n\n[calibration]\nstill_windw_s = 5.0\n";
     let err = Robot::from_toml(text, Path::new("bot.toml")).expect_err("refused");
+    assert!(matches!(err, RobotError::Syntax { line: 4, .. }), "{err:?}");
+    let err = err.to_string();
     assert!(err.starts_with("bot.toml:4:"), "{err}");
     assert!(err.contains("still_windw_s"), "{err}");
-    let err = Robot::from_toml("platform = \"hovercraft\"\n", Path::new("b.toml")).unwrap_err();
+    let err = Robot::from_toml("platform = \"hovercraft\"\n", Path::new("b.toml"))
+        .unwrap_err()
+        .to_string();
     assert!(
         err.contains("hovercraft") && err.starts_with("b.toml:1:"),
         "{err}"

@@ -2,6 +2,7 @@
 //! negative and zero values are errors naming the file, line and key, and
 //! every violation in a file is reported at once.
 
+use flexnav_nav::error::RobotError;
 use flexnav_nav::robot::Robot;
 use std::path::Path;
 
@@ -43,7 +44,8 @@ fn every_numeric_key_refuses_nan_inf_negative_and_zero_naming_file_line_and_key(
         for value in bad {
             let text = format!("platform = \"rigid\"\n\n[{section}]\n{key} = {value}\n");
             let err = Robot::from_toml(&text, Path::new("robots/x.toml"))
-                .expect_err(&format!("[{section}] {key} = {value} refused"));
+                .expect_err(&format!("[{section}] {key} = {value} refused"))
+                .to_string();
             let want = format!("robots/x.toml:4: error: [{section}] {key} = {value}: must be");
             assert!(err.starts_with(&want), "{err}\nwanted {want}");
         }
@@ -61,6 +63,11 @@ fn values_inside_each_range_load() {
 fn every_violation_is_reported_not_only_the_first() {
     let text = "platform = \"segway\"\n[geometry]\nH_CR = nan\nR_D = -0.3\n[site]\ngain_rate_hz = 0\n[limits]\ngyro_rad_s = inf\n";
     let err = Robot::from_toml(text, Path::new("bot.toml")).expect_err("refused");
+    let RobotError::OutOfRange { violations } = &err else {
+        panic!("not a range error: {err:?}");
+    };
+    assert_eq!(violations.len(), 4, "{err}");
+    let err = err.to_string();
     let lines: Vec<&str> = err.lines().collect();
     assert_eq!(lines.len(), 4, "{err}");
     assert!(
@@ -99,7 +106,8 @@ fn the_bias_model_refuses_non_physical_values_naming_the_key() {
                 text.push_str(&format!("{other} = {v}\n"));
             }
             let err = Robot::from_toml(&text, Path::new("m.toml"))
-                .expect_err(&format!("[bias] {key} = {value} refused"));
+                .expect_err(&format!("[bias] {key} = {value} refused"))
+                .to_string();
             let want = format!("m.toml:{}: error: [bias] {key} = {value}: must be", k + 3);
             assert!(err.starts_with(&want), "{err}\nwanted {want}");
         }

@@ -6,6 +6,7 @@
 
 use flexnav_engine::live::Generation;
 use flexnav_engine::Table;
+use flexnav_nav::error::BindError;
 use flexnav_nav::log::Sample;
 use flexnav_nav::navigator::{Estimate, Mode, Navigator};
 use flexnav_nav::robot::{Platform, Robot};
@@ -121,8 +122,13 @@ fn a_table_that_does_not_fit_is_refused_and_the_old_one_keeps_running() {
     let mut session = Session::new(robot(), Mode::Flexnav, Some(table.clone())).expect("bind");
     let mut estimates = run(&mut session, &samples[..SWAP_AT]);
     let err = session.swap(misfit()).expect_err("refused");
+    let BindError::Misfit { problems } = &err else {
+        panic!("not a misfit: {err:?}");
+    };
     assert!(
-        err.contains("output `speed` is not one the navigator reads"),
+        problems
+            .iter()
+            .any(|p| p.contains("output `speed` is not one the navigator reads")),
         "{err}"
     );
     assert_eq!(session.generation(), 1);
@@ -135,7 +141,12 @@ fn a_table_that_does_not_fit_is_refused_and_the_old_one_keeps_running() {
 fn a_session_without_rules_refuses_a_table() {
     let mut session = Session::new(robot(), Mode::Gyro3d, None).expect("no rules needed");
     let err = session.swap(rules(&["omega_t"])).expect_err("refused");
-    assert!(err.contains("mode `gyro3d` evaluates no ruleset"), "{err}");
+    assert_eq!(err, BindError::NoRules { mode: "gyro3d" });
+    assert!(
+        err.to_string()
+            .contains("mode `gyro3d` evaluates no ruleset"),
+        "{err}"
+    );
 }
 
 /// A live source a test publishes to by hand.
@@ -201,7 +212,7 @@ fn a_live_generation_the_navigator_refuses_is_reported_and_the_old_one_runs() {
         else {
             panic!("{events:?}");
         };
-        assert!(error.contains("output `speed`"), "{error}");
+        assert!(error.to_string().contains("output `speed`"), "{error}");
     }
     assert_eq!(session.generation(), 1);
     let mut unswapped = Session::new(robot(), Mode::Flexnav, Some(good)).expect("bind");

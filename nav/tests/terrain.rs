@@ -62,7 +62,10 @@ fn a_log_without_pitch_excitation_is_refused() {
         &Geometry::default(),
     )
     .expect_err("a still start cannot calibrate");
-    assert!(err.contains("not enough pitch excitation"), "{err}");
+    assert!(
+        err.to_string().contains("not enough pitch excitation"),
+        "{err}"
+    );
 }
 
 #[test]

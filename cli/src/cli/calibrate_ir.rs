@@ -25,7 +25,7 @@ pub struct Args {
 }
 
 pub fn run(args: &Args) -> Result<u8, CliError> {
-    let robot = Robot::load(&args.robot).map_err(CliError::Usage)?;
+    let robot = Robot::load(&args.robot)?;
     let rules = args
         .rules
         .clone()

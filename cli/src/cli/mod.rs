@@ -207,6 +207,13 @@ impl stdfmt::Display for CliError {
     }
 }
 
+/// A robot file that cannot be used is, as before, a usage error.
+impl From<flexnav_nav::error::RobotError> for CliError {
+    fn from(e: flexnav_nav::error::RobotError) -> Self {
+        CliError::Usage(e.to_string())
+    }
+}
+
 impl From<LoadError> for CliError {
     fn from(e: LoadError) -> Self {
         match e.exit_code() {

@@ -102,7 +102,9 @@ fn session(
     rules_path: &Path,
     has_encoders: bool,
 ) -> Result<(Session, Option<live::Watch>), CliError> {
-    let bind_err = |e: String| CliError::Invalid(format!("{}: error: {e}", rules_path.display()));
+    let bind_err = |e: flexnav_nav::error::BindError| {
+        CliError::Invalid(format!("{}: error: {e}", rules_path.display()))
+    };
     Ok(match loaded {
         Some(l) if args.watch => {
             let live = Arc::new(LiveTable::new(l.table));
@@ -139,7 +141,7 @@ fn refusal_report(path: &Path) -> SwapReport {
 
 fn robot(args: &Args) -> Result<Robot, CliError> {
     let mut robot = match &args.robot {
-        Some(p) => Robot::load(p).map_err(CliError::Usage)?,
+        Some(p) => Robot::load(p)?,
         None => Robot::default_for(Platform::Segway),
     };
     if let Some(t) = &args.terrain {
@@ -178,7 +180,7 @@ fn start_watch(
                 .map_err(|e| e.to_string())
         }),
         accept: Box::new(move |sig| {
-            let b = Binding::new(sig)?;
+            let b = Binding::new(sig).map_err(|e| e.to_string())?;
             match b.accel {
                 Some(flexnav_nav::navigator::AccelInput::Encoder(_)) if !has_encoders => {
                     Err("the new ruleset reads `ae` but the log has no `odo_dist`".into())

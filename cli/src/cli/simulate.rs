@@ -1,6 +1,7 @@
 //! `flexnav simulate`: a seeded sensor log with ground truth.
 
 use super::CliError;
+use flexnav_nav::error::SimError;
 use flexnav_nav::robot::Platform;
 use flexnav_nav::sim::{simulate, GyroGrade, Noise, Spec};
 use std::io::Write;
@@ -35,17 +36,18 @@ pub fn run(
                 CliError::Usage(format!("{}: error: cannot write: {e}", p.display()))
             })?;
             let mut w = std::io::BufWriter::new(file);
-            simulate(&spec, &mut w).and_then(|n| w.flush().map(|()| n).map_err(|e| e.to_string()))
+            simulate(&spec, &mut w).and_then(|n| Ok(w.flush().map(|()| n)?))
         }
         None => {
             let mut w = std::io::BufWriter::new(std::io::stdout().lock());
-            simulate(&spec, &mut w).and_then(|n| w.flush().map(|()| n).map_err(|e| e.to_string()))
+            simulate(&spec, &mut w).and_then(|n| Ok(w.flush().map(|()| n)?))
         }
     };
     match result {
         Ok(_) => Ok(0),
-        Err(e) if e.contains("Broken pipe") => Ok(0),
-        Err(e) if e.starts_with("unknown scenario") => Err(CliError::Usage(format!("error: {e}"))),
+        // A reader that stopped early (`| head`) is not an error.
+        Err(SimError::Io(e)) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(0),
+        Err(e @ SimError::UnknownScenario { .. }) => Err(CliError::Usage(format!("error: {e}"))),
         Err(e) => Err(CliError::Usage(format!("<output>: error: {e}"))),
     }
 }

@@ -13,6 +13,7 @@ mod table;
 pub use table::render;
 
 use crate::calibrate_ir;
+use crate::error::{BindError, ExperimentError, SimError};
 use crate::log::Sample;
 use crate::navigator::Mode;
 use crate::replay::replay;
@@ -79,7 +80,11 @@ pub fn jobs(c: &Config) -> usize {
 }
 
 /// Runs everything; `progress` is called after each simulated run with a label.
-pub fn run(c: &Config, table: &Table, mut progress: impl FnMut(&str)) -> Result<Vec<Row>, String> {
+pub fn run(
+    c: &Config,
+    table: &Table,
+    mut progress: impl FnMut(&str),
+) -> Result<Vec<Row>, ExperimentError> {
     let robot = calibrated_robot(c.seed, table)?;
     progress("calibrate-ir");
     let mut rows = Vec::new();
@@ -98,7 +103,7 @@ pub fn run(c: &Config, table: &Table, mut progress: impl FnMut(&str)) -> Result<
                         Some(table),
                         |_, _| {},
                     )?;
-                    let e = report.return_error.ok_or("simulated logs have truth")?;
+                    let e = report.return_error.ok_or(ExperimentError::NoTruth)?;
                     errors[m].push((e.x.abs(), e.y.abs()));
                     distance += report.distance_m / POSITION_METHODS.len() as f64;
                 }
@@ -141,13 +146,13 @@ pub fn run(c: &Config, table: &Table, mut progress: impl FnMut(&str)) -> Result<
     Ok(rows)
 }
 
-fn simulated(scenario: &str, ccw: bool, seed: u64) -> Result<Vec<Sample>, String> {
+fn simulated(scenario: &str, ccw: bool, seed: u64) -> Result<Vec<Sample>, SimError> {
     let spec = Spec::new(scenario, ccw, Platform::Segway, seed, Noise::Realistic);
     crate::sim::samples(&spec)
 }
 
 /// The Segway with its IR geometry solved from a pitch-in-place run.
-fn calibrated_robot(seed: u64, table: &Table) -> Result<Robot, String> {
+fn calibrated_robot(seed: u64, table: &Table) -> Result<Robot, ExperimentError> {
     let mut robot = Robot::default_for(Platform::Segway);
     let samples = simulated("pitch-in-place", false, seed)?;
     let mut obs = Vec::new();
@@ -199,7 +204,7 @@ fn eq31(errors: &[(f64, f64)], distance_m: f64) -> Figures {
 /// the samples on the incline (true terrain pitch above half the ramp's),
 /// with θ from FLEXnav. A sample where that sensor is out of range holds
 /// its last estimate.
-fn ramp_errors(samples: &[Sample], robot: &Robot, table: &Table) -> Result<[f64; 3], String> {
+fn ramp_errors(samples: &[Sample], robot: &Robot, table: &Table) -> Result<[f64; 3], BindError> {
     let peak = samples
         .iter()
         .filter_map(|s| s.true_terrain_pitch)

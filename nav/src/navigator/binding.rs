@@ -8,6 +8,7 @@
 //! never used to index another (see [`Navigator::bound`]).
 
 use super::Navigator;
+use crate::error::BindError;
 use flexnav_engine::{Scratch, Signature, Table};
 
 /// How the rules learn about linear acceleration.
@@ -63,7 +64,7 @@ const FED: [(&str, &str); 8] = [
 
 impl Binding {
     /// Binds a signature, or says everything that does not fit.
-    pub fn new(sig: &Signature) -> Result<Binding, String> {
+    pub fn new(sig: &Signature) -> Result<Binding, BindError> {
         let mut problems = Vec::new();
         for port in &sig.inputs {
             let Some((name, unit)) = FED.iter().find(|(n, _)| *n == port.name) else {
@@ -125,10 +126,7 @@ impl Binding {
             }
         }
         if !problems.is_empty() {
-            return Err(format!(
-                "the ruleset does not fit the navigator: {}",
-                problems.join("; ")
-            ));
+            return Err(BindError::Misfit { problems });
         }
         Ok(Binding {
             omega_t: sig.input("omega_t"),

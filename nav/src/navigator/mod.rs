@@ -24,6 +24,7 @@ pub use binding::{AccelInput, Binding};
 pub use types::{Calibrated, Estimate, Mode};
 
 use crate::attitude::{self, Orientation};
+use crate::error::BindError;
 use crate::log::Sample;
 use crate::robot::{Platform, Robot};
 use flexnav_engine::{Scratch, Table};
@@ -102,10 +103,10 @@ impl Navigator {
         robot: Robot,
         mode: Mode,
         signature: Option<&flexnav_engine::Signature>,
-    ) -> Result<Navigator, String> {
+    ) -> Result<Navigator, BindError> {
         let binding = match (mode, signature) {
             (Mode::Flexnav, Some(sig)) => Some(Binding::new(sig)?),
-            (Mode::Flexnav, None) => return Err("flexnav mode needs a ruleset".to_string()),
+            (Mode::Flexnav, None) => return Err(BindError::NoRuleset),
             _ => None,
         };
         let heading = robot.site.initial_heading_deg.to_radians();
@@ -148,7 +149,7 @@ impl Navigator {
     /// evaluated only with its own binding, so after a successful rebind the
     /// old table counts as stale: swap both at once, as
     /// [`crate::session::Session::swap`] does.
-    pub fn rebind(&mut self, signature: &flexnav_engine::Signature) -> Result<(), String> {
+    pub fn rebind(&mut self, signature: &flexnav_engine::Signature) -> Result<(), BindError> {
         if self.mode == Mode::Flexnav {
             self.binding = Some(Binding::new(signature)?);
         }

@@ -20,6 +20,7 @@ pub use path::{Segment, Slope};
 pub use sensors::{GyroGrade, Noise};
 
 use crate::attitude::{self, Euler};
+use crate::error::SimError;
 use crate::robot::Platform;
 use nalgebra::Vector3;
 use rng::Rng;
@@ -68,10 +69,10 @@ impl Spec {
 }
 
 /// A simulated run read back as samples, for replaying in memory.
-pub fn samples(spec: &Spec) -> Result<Vec<crate::log::Sample>, String> {
+pub fn samples(spec: &Spec) -> Result<Vec<crate::log::Sample>, SimError> {
     let mut log = Vec::new();
     simulate(spec, &mut log)?;
-    crate::replay::read_all(&log).map_err(|e| format!("simulated log: {e}"))
+    Ok(crate::replay::read_all(&log)?)
 }
 
 /// Terrain roughness and wheel slip of a surface.
@@ -276,23 +277,18 @@ fn segway_lean(t: f64, accel: f64, phase: f64) -> f64 {
 }
 
 /// Writes a simulated log; returns the number of rows.
-pub fn simulate(spec: &Spec, out: &mut impl Write) -> Result<usize, String> {
-    let (plan, surface) = scenario(&spec.scenario, spec.ccw).ok_or_else(|| {
-        format!(
-            "unknown scenario `{}`; scenarios are {}",
-            spec.scenario,
-            SCENARIOS.join(", ")
-        )
-    })?;
+pub fn simulate(spec: &Spec, out: &mut impl Write) -> Result<usize, SimError> {
+    let (plan, surface) =
+        scenario(&spec.scenario, spec.ccw).ok_or_else(|| SimError::UnknownScenario {
+            name: spec.scenario.clone(),
+        })?;
     let mut rng = Rng::new(spec.seed);
     let samples: f64 = plan.iter().map(|s| s.duration() * RATE_HZ).sum();
     let mut sensors = Sensors::new(&mut rng, surface, spec.gyro, samples);
-    let io = |e: std::io::Error| e.to_string();
     match spec.gyro {
         GyroGrade::Fog => writeln!(out, "{HEADER}"),
         GyroGrade::Mems => writeln!(out, "{HEADER},wheel_yaw_rate"),
-    }
-    .map_err(io)?;
+    }?;
     let dt = 1.0 / RATE_HZ;
     let lat = spec.latitude_deg.to_radians();
     let phase = rng.uniform() * std::f64::consts::TAU;
@@ -350,7 +346,7 @@ pub fn simulate(spec: &Spec, out: &mut impl Write) -> Result<usize, String> {
             let ideal = spec.noise == Noise::None;
             row.ir_rear = sensors.ir[0].read(&mut rng, rear, dt, ideal);
             row.ir_front = sensors.ir[1].read(&mut rng, front, dt, ideal);
-            write_row(out, &row, &truth).map_err(io)?;
+            write_row(out, &row, &truth)?;
             prev = truth;
             k += 1;
         }
