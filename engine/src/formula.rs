@@ -4,7 +4,7 @@
 //! The function names are fuzzylite's, so imported FLL formulas keep working.
 
 use flexnav_grammar::ast::{BinaryOp, Formula};
-use flexnav_grammar::{did_you_mean, Diagnostic};
+use flexnav_grammar::{did_you_mean, format_f64, Diagnostic};
 
 /// Deepest stack a formula may need; deeper ones are rejected by the checker.
 pub const MAX_DEPTH: usize = 32;
@@ -111,7 +111,15 @@ pub fn compile(
     errors: &mut Vec<Diagnostic>,
 ) -> usize {
     match f {
-        Formula::Number(v, _) => {
+        Formula::Number(v, span) => {
+            // The grammar has no `inf`, but `1e999` overflows to it; such a
+            // constant could only make the formula non-finite.
+            if !v.is_finite() {
+                errors.push(Diagnostic::error(
+                    *span,
+                    format!("formula constant {} is not finite", format_f64(*v)),
+                ));
+            }
             out.push(FormulaOp::Const(*v));
             1
         }

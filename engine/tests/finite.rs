@@ -66,6 +66,9 @@ fn formula_with_an_overflowing_constant_is_an_error() {
         text.contains("t.fuzz:2:20: error: formula constant inf is not finite"),
         "{text}"
     );
+    // One walk reports it: no second error for the same constant, and the
+    // formula that cannot compile is not also sampled over its range.
+    assert_eq!(text.matches("error:").count(), 1, "{text}");
 }
 
 #[test]

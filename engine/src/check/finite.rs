@@ -1,13 +1,12 @@
-//! Constants must be numbers: a non-finite fallback, height or formula
-//! constant (`inf`, or `1e999` which reads as infinity) would only ever
-//! produce non-finite outputs, so it is refused where it is written.
+//! Constants must be numbers: a non-finite fallback or height (`inf`, or
+//! `1e999` which reads as infinity) would only ever produce non-finite
+//! outputs, so it is refused where it is written. Formula constants are
+//! refused where formulas are compiled (`crate::formula::compile`), the one
+//! walk over a formula's tree.
 
 use super::Context;
-use flexnav_grammar::ast::{Fallback, Formula, Number, TermDecl, Variable};
+use flexnav_grammar::ast::{Fallback, Number, TermDecl, Variable};
 use flexnav_grammar::{format_f64, Diagnostic};
-
-/// How many points of its range a formula term is tried at.
-const FORMULA_SAMPLES: usize = 400;
 
 /// A term's height scales its membership; 0 would make a term that never
 /// fires, and above 1 is not a membership.
@@ -47,32 +46,6 @@ fn not_finite(cx: &mut Context, n: &Number, what: &str) {
     }
 }
 
-/// Every constant in a formula is finite (the grammar has no `inf`, but
-/// `1e999` overflows to it).
-pub(super) fn formula_constants(cx: &mut Context, f: &Formula) -> bool {
-    match f {
-        Formula::Number(v, span) if !v.is_finite() => {
-            cx.push(Diagnostic::error(
-                *span,
-                format!("formula constant {} is not finite", format_f64(*v)),
-            ));
-            false
-        }
-        Formula::Number(..) | Formula::Var(_) => true,
-        Formula::Neg(a, _) => formula_constants(cx, a),
-        Formula::Binary(_, a, b, _) => formula_constants(cx, a) & formula_constants(cx, b),
-        Formula::Call(_, args, _) => args
-            .iter()
-            .fold(true, |ok, a| formula_constants(cx, a) & ok),
-        // A run of 10^5 terms is one node: iterate, do not recurse per term.
-        Formula::Chain(first, rest, _) => rest
-            .iter()
-            .fold(formula_constants(cx, first), |ok, (_, a)| {
-                formula_constants(cx, a) & ok
-            }),
-    }
-}
-
 /// A formula in `x` alone that is NaN or infinite at every sampled point of
 /// its variable's range is a term with no membership anywhere. Formulas that
 /// read other variables depend on their values and are left to evaluation.
@@ -86,10 +59,8 @@ pub(super) fn formula_values(
     if crate::formula::reads_variables(code) || !(min.is_finite() && max.is_finite()) {
         return;
     }
-    let finite_somewhere = (0..=FORMULA_SAMPLES).any(|i| {
-        let x = min + (max - min) * i as f64 / FORMULA_SAMPLES as f64;
-        crate::formula::eval(code, x, &[]).is_finite()
-    });
+    let finite_somewhere =
+        super::range_points(min, max).any(|x| crate::formula::eval(code, x, &[]).is_finite());
     if !finite_somewhere {
         cx.push(
             Diagnostic::error(
@@ -104,7 +75,7 @@ pub(super) fn formula_values(
             )
             .with_hint(format!(
                 "it is NaN or infinite at all {} sampled points",
-                FORMULA_SAMPLES + 1
+                super::RANGE_SAMPLES + 1
             )),
         );
     }

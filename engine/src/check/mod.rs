@@ -61,6 +61,16 @@ pub fn check(file: &File) -> Checked {
     Checked { model, diagnostics }
 }
 
+/// Intervals a term is sampled at across its variable's range (both ends
+/// too, so one more point): enough to find a misplaced breakpoint or a
+/// formula that is nowhere finite, cheap enough for every term of a file.
+const RANGE_SAMPLES: usize = 400;
+
+/// The points the range checks of a term look at, `min` to `max`.
+fn range_points(min: f64, max: f64) -> impl Iterator<Item = f64> {
+    (0..=RANGE_SAMPLES).map(move |i| min + (max - min) * i as f64 / RANGE_SAMPLES as f64)
+}
+
 /// Where diagnostics collect.
 #[derive(Debug, Default)]
 pub(crate) struct Context {

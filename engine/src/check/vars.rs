@@ -160,10 +160,9 @@ fn check_term(
     super::finite::height(cx, t);
     if let Some(f) = &t.formula {
         let shape = check_formula(cx, t, f, values, height);
+        // Only a formula that compiled (its constants finite) is sampled.
         if let Some(ShapeKind::Function { code, .. }) = shape.as_ref().map(|s| &s.kind) {
-            if super::finite::formula_constants(cx, f) {
-                super::finite::formula_values(cx, v, t, code);
-            }
+            super::finite::formula_values(cx, v, t, code);
         }
         return shape.unwrap_or(placeholder);
     }
@@ -383,13 +382,7 @@ fn check_in_range(cx: &mut Context, v: &Variable, t: &TermDecl, shape: &Shape) {
             return;
         }
     }
-    let steps = 400;
-    let all_zero = (0..=steps).all(|i| {
-        shape
-            .kind
-            .membership(min + (max - min) * i as f64 / steps as f64, &[])
-            == 0.0
-    });
+    let all_zero = super::range_points(min, max).all(|x| shape.kind.membership(x, &[]) == 0.0);
     if all_zero {
         cx.push(Diagnostic::error(
             t.args_span,
