@@ -149,11 +149,13 @@ fn resolution(o: &OutputModel, options: ExportOptions) -> Result<Option<usize>, 
     let Defuzz::Integral { scheme, .. } = o.defuzz else {
         return Ok(None);
     };
+    // Every term has been written by now (the shapes FCL cannot say were
+    // refused), so a piecewise-linear term comes back as one.
     let read_back_exact = o
         .var
         .terms
         .iter()
-        .all(|t| exported_piecewise_linear(&t.shape.kind));
+        .all(|t| t.shape.kind.is_piecewise_linear());
     let wanted = match (scheme, options.resolution) {
         (Scheme::Midpoint(r), _) => r,
         (Scheme::Exact, _) if read_back_exact => return Ok(None),
@@ -168,17 +170,6 @@ fn resolution(o: &OutputModel, options: ExportOptions) -> Result<Option<usize>, 
     };
     let default = (!read_back_exact).then_some(1000);
     Ok((default != Some(wanted)).then_some(wanted))
-}
-
-/// Whether a term comes back from FCL as a triangle, trapezoid or point list.
-fn exported_piecewise_linear(kind: &ShapeKind) -> bool {
-    matches!(
-        kind,
-        ShapeKind::Triangle { .. }
-            | ShapeKind::Trapezoid { .. }
-            | ShapeKind::Ramp { .. }
-            | ShapeKind::Discrete { .. }
-    )
 }
 
 fn term(s: &Shape, var: &str, name: &str) -> Result<String, ExportError> {
