@@ -6,15 +6,14 @@
 //! robots and a generated log go through the same targets, so the harness
 //! itself is exercised even while no case is kept.
 
+mod common;
 #[path = "../fuzz/src/lib.rs"]
 mod harness;
 
+use common::root;
+
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::path::{Path, PathBuf};
-
-fn root() -> &'static Path {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-}
 
 /// Files directly in `dir` (not in subfolders such as `known/`).
 fn files_in(dir: &Path) -> Vec<PathBuf> {
@@ -76,23 +75,8 @@ fn regression_folders_name_targets() {
     }
 }
 
-fn with_extension(dir: &str, ext: &str, out: &mut Vec<PathBuf>) {
-    for e in std::fs::read_dir(root().join(dir)).expect("dir") {
-        let p = e.expect("entry").path();
-        if p.is_dir() {
-            with_extension(&p.to_string_lossy(), ext, out);
-        } else if p.extension().is_some_and(|e| e == ext) {
-            out.push(p);
-        }
-    }
-}
-
 fn seeds(ext: &str) -> Vec<PathBuf> {
-    let mut out = Vec::new();
-    for dir in ["tests/fixtures", "rulesets", "robots"] {
-        with_extension(dir, ext, &mut out);
-    }
-    out.sort();
+    let out = common::files_under(&["tests/fixtures", "rulesets", "robots"], &[ext]);
     assert!(!out.is_empty(), "no .{ext} seeds");
     out
 }

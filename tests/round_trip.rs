@@ -9,7 +9,8 @@ use flexnav_engine::export::{to_fcl, to_fll, ExportOptions};
 use flexnav_engine::{compile_file, Model, Scratch, Table};
 use flexnav_grammar::ast::File;
 use proptest::prelude::*;
-use std::path::{Path, PathBuf};
+
+mod common;
 
 #[derive(Clone, Copy, Debug, PartialEq)]
 enum Lang {
@@ -37,27 +38,22 @@ fn table(lang: Lang, text: &str) -> Table {
         .table
 }
 
-/// Outputs over a grid of every input (range ends and a point past each end).
+/// Outputs over a grid of every input: each range's ends, evenly spaced
+/// points between them and a point past each end.
 fn outputs(t: &Table) -> Vec<f64> {
     let sig = t.signature();
     let per = (200f64.powf(1.0 / sig.inputs.len() as f64))
         .floor()
-        .max(3.0) as usize;
+        .max(5.0) as usize;
+    let mut fractions = vec![-0.1];
+    fractions.extend(flexnav_engine::even_fractions(per - 2));
+    fractions.push(1.1);
     let mut scratch = Scratch::new(t);
+    let mut inputs = vec![0.0; sig.inputs.len()];
     let mut out = vec![0.0; sig.outputs.len()];
     let mut all = Vec::new();
-    for k in 0..per.pow(sig.inputs.len() as u32) {
-        let mut rest = k;
-        let inputs: Vec<f64> = sig
-            .inputs
-            .iter()
-            .map(|p| {
-                let i = rest % per;
-                rest /= per;
-                let f = (i as f64 - 0.5) / (per - 2) as f64;
-                p.min + (p.max - p.min) * f.clamp(-0.1, 1.1)
-            })
-            .collect();
+    for k in 0..fractions.len().pow(sig.inputs.len() as u32) {
+        sig.grid_point(&fractions, k, &mut inputs);
         t.eval(&inputs, &mut out, &mut scratch).expect("eval");
         all.extend_from_slice(&out);
     }
@@ -98,27 +94,9 @@ fn round_trip(lang: Lang, source: &str, what: &str) -> usize {
     ok
 }
 
-fn files(dir: &Path, out: &mut Vec<PathBuf>) {
-    for e in std::fs::read_dir(dir).expect("dir") {
-        let p = e.expect("entry").path();
-        if p.is_dir() {
-            files(&p, out);
-        } else if p
-            .extension()
-            .is_some_and(|e| e == "fuzz" || e == "fll" || e == "fcl")
-        {
-            out.push(p);
-        }
-    }
-}
-
 #[test]
 fn every_fixture_and_ruleset_exports_to_an_equal_table() {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let mut paths = Vec::new();
-    files(&root.join("tests/fixtures"), &mut paths);
-    files(&root.join("rulesets"), &mut paths);
-    paths.sort();
+    let paths = common::files_under(&["tests/fixtures", "rulesets"], &["fuzz", "fll", "fcl"]);
     let mut exported = 0;
     for p in &paths {
         let lang = match p.extension().and_then(|e| e.to_str()) {
@@ -326,14 +304,13 @@ fn fcl_keeps_unaggregated_weighted_outputs_and_labels_across_blocks() {
     let src = "input a [0, 1]\n  LO = ramp(1, 0)\n  HI = ramp(0, 1)\n\noutput y [0, 10]\n  \
                LOW = constant(1)\n  MID = constant(5)\n  defuzzify weighted_average\n  no rule fired => nan\n\n\
                rules first\n  if a is LO then y is MID\n  if a is HI then y is LOW\n\
-               rules second\n  if a is very LO then y is MID\n";
-    let src = src.replace("very LO", "not HI");
+               rules second\n  if a is not HI then y is MID\n";
     let fcl = to_fcl(
-        &model(Lang::Fuzz, &src).expect("checks"),
+        &model(Lang::Fuzz, src).expect("checks"),
         ExportOptions::default(),
     )
     .expect("exports");
     assert!(fcl.contains("ACCU : NONE;"), "{fcl}");
     assert!(fcl.contains("RULE 3 :"), "{fcl}");
-    assert_eq!(round_trip(Lang::Fuzz, &src, "weighted"), 2);
+    assert_eq!(round_trip(Lang::Fuzz, src, "weighted"), 2);
 }

@@ -1,7 +1,7 @@
 //! The reload smoke test: a bounded set of input points over every input's
 //! range, each evaluated once; every output must be finite and in range.
 
-use crate::{Scratch, Signature, Table};
+use crate::{even_fractions, Scratch, Signature, Table};
 
 /// Most points one smoke test evaluates. A reload runs on the watcher's
 /// thread between a save and the new generation going live: at about half a
@@ -26,7 +26,7 @@ enum Design {
     /// `SMOKE_MAX_POINTS` points, each input at min, mid or max chosen by a
     /// fixed hash of (point, input): every input still moves over its whole
     /// range, and the all-min, all-max and all-mid points come first.
-    Sampled { inputs: usize },
+    Sampled,
 }
 
 impl Design {
@@ -41,29 +41,34 @@ impl Design {
                 let points = steps.checked_pow(exponent)?;
                 (points <= SMOKE_MAX_POINTS).then_some(Design::Grid { steps, points })
             })
-            .unwrap_or(Design::Sampled { inputs: n })
+            .unwrap_or(Design::Sampled)
     }
 
     fn points(&self) -> usize {
         match *self {
             Design::Grid { points, .. } => points,
-            Design::Sampled { .. } => SMOKE_MAX_POINTS,
+            Design::Sampled => SMOKE_MAX_POINTS,
         }
     }
 
-    /// Fills `inputs` with point `k`.
-    fn fill(&self, k: usize, sig: &Signature, inputs: &mut [f64]) {
-        let mut rest = k;
-        for (i, (x, port)) in inputs.iter_mut().zip(&sig.inputs).enumerate() {
-            let (level, steps) = match *self {
-                Design::Grid { steps, .. } => {
-                    let level = rest % steps;
-                    rest /= steps;
-                    (level, steps)
+    /// The values each input takes, as fractions of its range.
+    fn fractions(&self) -> Vec<f64> {
+        match *self {
+            Design::Grid { steps, .. } => even_fractions(steps),
+            Design::Sampled => even_fractions(SAMPLED_LEVELS),
+        }
+    }
+
+    /// Fills `inputs` with point `k`; `fractions` is [`Design::fractions`].
+    fn fill(&self, k: usize, sig: &Signature, fractions: &[f64], inputs: &mut [f64]) {
+        match *self {
+            Design::Grid { .. } => sig.grid_point(fractions, k, inputs),
+            Design::Sampled => {
+                let n = sig.inputs.len();
+                for (i, (x, port)) in inputs.iter_mut().zip(&sig.inputs).enumerate() {
+                    *x = port.at(fractions[sampled_level(k, i, n)]);
                 }
-                Design::Sampled { inputs } => (sampled_level(k, i, inputs), SAMPLED_LEVELS),
-            };
-            *x = port.min + (port.max - port.min) * level as f64 / (steps - 1) as f64;
+            }
         }
     }
 }
@@ -97,11 +102,12 @@ fn splitmix64(x: u64) -> u64 {
 pub fn smoke_test(table: &Table) -> Result<(), String> {
     let sig = table.signature();
     let design = Design::for_inputs(sig.inputs.len());
+    let fractions = design.fractions();
     let mut scratch = Scratch::new(table);
     let mut inputs = vec![0.0; sig.inputs.len()];
     let mut outputs = vec![0.0; sig.outputs.len()];
     for k in 0..design.points() {
-        design.fill(k, sig, &mut inputs);
+        design.fill(k, sig, &fractions, &mut inputs);
         table
             .eval(&inputs, &mut outputs, &mut scratch)
             .map_err(|e| format!("smoke test: {e:?}"))?;
@@ -156,7 +162,7 @@ mod tests {
                 points: 4096
             }
         );
-        assert_eq!(Design::for_inputs(13), Design::Sampled { inputs: 13 });
+        assert_eq!(Design::for_inputs(13), Design::Sampled);
     }
 
     #[test]

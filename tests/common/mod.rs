@@ -30,14 +30,23 @@ pub fn flexnav_source() -> String {
 
 /// Every shipped ruleset, sorted.
 pub fn shipped_rulesets() -> Vec<PathBuf> {
+    files_under(&["rulesets"], &["fuzz"])
+}
+
+/// Every file below the folders `dirs` (relative to the workspace root,
+/// subfolders included) whose extension is one of `extensions`, sorted.
+pub fn files_under(dirs: &[&str], extensions: &[&str]) -> Vec<PathBuf> {
     let mut out = Vec::new();
-    let mut dirs = vec![root().join("rulesets")];
+    let mut dirs: Vec<PathBuf> = dirs.iter().map(|d| root().join(d)).collect();
     while let Some(dir) = dirs.pop() {
-        for entry in std::fs::read_dir(dir).expect("read rulesets") {
+        for entry in std::fs::read_dir(&dir).expect("read test folder") {
             let path = entry.expect("dir entry").path();
             if path.is_dir() {
                 dirs.push(path);
-            } else if path.extension().is_some_and(|e| e == "fuzz") {
+            } else if path
+                .extension()
+                .is_some_and(|e| extensions.iter().any(|x| e == *x))
+            {
                 out.push(path);
             }
         }
