@@ -3,7 +3,8 @@
 //! as its shallow twin, a 10^5-long flat one too, and a hand-built tree past
 //! the limit is refused by the checker before any pass recurses into it.
 
-use flexnav_engine::{compile_source, Scratch};
+mod support;
+
 use flexnav_grammar::ast::{Formula, Item};
 use flexnav_grammar::{Span, MAX_NESTING};
 
@@ -25,13 +26,9 @@ rules
     )
 }
 
+/// `y` at `a`.
 fn eval(source: &str, a: f64) -> f64 {
-    let compiled = compile_source(source).unwrap_or_else(|d| panic!("{d:?}"));
-    let table = compiled.table;
-    let mut scratch = Scratch::new(&table);
-    let mut out = [0.0];
-    table.eval(&[a], &mut out, &mut scratch).expect("eval");
-    out[0]
+    support::eval(&support::table(source), &[a])[0]
 }
 
 /// `-(-( ... x ... ))` with `pairs` pairs: `x` again, `2 * pairs` levels deep.

@@ -1,20 +1,9 @@
 //! Evaluator and defuzzifier behaviour on small hand-checkable models.
 
-use flexnav_engine::{compile_source, Scratch, Table};
+mod support;
 
-fn table(source: &str) -> Table {
-    match compile_source(source) {
-        Ok(c) => c.table,
-        Err(d) => panic!("{}", flexnav_grammar::render(&d, "test", source)),
-    }
-}
-
-fn eval(t: &Table, inputs: &[f64]) -> Vec<f64> {
-    let mut out = vec![0.0; t.signature().outputs.len()];
-    t.eval(inputs, &mut out, &mut Scratch::new(t))
-        .expect("eval");
-    out
-}
+use flexnav_engine::{Scratch, Table};
+use support::{eval, table};
 
 /// One input `a` on [0, 1] with `ON = ramp(0, 1)`, so the rule fires with degree `a`;
 /// output `y` on [0, 4] with the given terms, defuzzifier and block settings.

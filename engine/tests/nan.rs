@@ -3,7 +3,10 @@
 //! into 0). Before, `f64::min` dropped the NaN and such rules fired fully.
 
 use flexnav_engine::ops::{SNorm, TNorm, SNORM_NAMES, TNORM_NAMES};
-use flexnav_engine::{compile_source, Scratch, Table};
+mod support;
+
+use flexnav_engine::Table;
+use support::table;
 
 /// One term of every shape kind, all valid on [0, 10].
 const SHAPES: &[&str] = &[
@@ -31,18 +34,9 @@ const SHAPES: &[&str] = &[
     "function(x / 10)",
 ];
 
-fn table(source: &str) -> Table {
-    match compile_source(source) {
-        Ok(c) => c.table,
-        Err(d) => panic!("{}", flexnav_grammar::render(&d, "test", source)),
-    }
-}
-
+/// `y`, the one output.
 fn eval(t: &Table, inputs: &[f64]) -> f64 {
-    let mut out = [0.0];
-    t.eval(inputs, &mut out, &mut Scratch::new(t))
-        .expect("eval");
-    out[0]
+    support::eval(t, inputs)[0]
 }
 
 /// `u` carries the shape under test; `v` fires `LO` with degree `v`.

@@ -1,6 +1,8 @@
 //! The reload smoke test stays bounded for tables with many inputs and
 //! still refuses a table that yields a non-finite output.
 
+mod support;
+
 use flexnav_engine::live::smoke_test;
 
 /// A table with `n` inputs `x0..`; `y` comes from rules on `x{a}` and
@@ -13,9 +15,7 @@ fn wide(n: usize, a: usize, b: usize, fallback: &str) -> flexnav_engine::Table {
     text.push_str(&format!(
         "output y [0, 1]\n  SMALL = triangle(0, 0, 1)\n  defuzzify centroid(exact)\n  no rule fired => {fallback}\nrules (aggregation: max)\n  if x{a} is LOW then y is SMALL\n  if x{b} is LOW then y is SMALL\n"
     ));
-    flexnav_engine::compile_source(&text)
-        .unwrap_or_else(|d| panic!("{}", flexnav_grammar::render(&d, "wide.fuzz", &text)))
-        .table
+    support::table(&text)
 }
 
 #[test]
