@@ -748,3 +748,33 @@ fn lower_conclusion(pair: Pair<Rule>) -> Conclusion {
         span,
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `KEYWORDS` restates the `keyword` rule of `fuzz.pest` (pest cannot
+    /// export it); the importers' renaming trusts the two to agree.
+    #[test]
+    fn keywords_are_the_grammars_keyword_rule() {
+        let pest = include_str!("fuzz.pest");
+        let rule = &pest[pest.find("\nkeyword = ").expect("keyword rule")..];
+        let alternatives = &rule[..rule.find("~ !ident_char").expect("end of the rule")];
+        let words: Vec<&str> = alternatives.split('"').skip(1).step_by(2).collect();
+        assert_eq!(words, KEYWORDS);
+    }
+
+    #[test]
+    fn every_keyword_is_refused_as_a_name() {
+        let head = "input ";
+        for kw in KEYWORDS {
+            let errors = parse(&format!("{head}{kw} [0, 1]\n  A = ramp(0, 1)\n")).expect_err(kw);
+            let hint = format!("`{kw}` is a keyword");
+            assert!(
+                errors.iter().any(|e| e.span.start == head.len()
+                    && e.hint.as_ref().is_some_and(|h| h.contains(&hint))),
+                "{kw}: {errors:?}"
+            );
+        }
+    }
+}
