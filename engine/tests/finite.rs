@@ -11,6 +11,15 @@ fn errors(source: &str) -> String {
     flexnav_grammar::render(&checked.diagnostics, "t.fuzz", source)
 }
 
+/// `t.fuzz:LINE:COL` of `needle`, the first one after `after`, in `source`:
+/// where a diagnostic about it must point.
+fn at(source: &str, after: &str, needle: &str) -> String {
+    let from = source.find(after).expect("anchor") + after.len();
+    let offset = from + source[from..].find(needle).expect("needle");
+    let (line, col) = flexnav_grammar::LineIndex::new(source).line_col(source, offset);
+    format!("t.fuzz:{line}:{col}")
+}
+
 fn model(term: &str, fallback: &str) -> String {
     format!(
         "input u [0, 10]\n  A = {term}\n\noutput y [0, 1]\n  LO = triangle(0, 0, 1)\n  \
@@ -22,24 +31,30 @@ fn model(term: &str, fallback: &str) -> String {
 #[test]
 fn infinite_fallback_is_an_error_at_the_value() {
     for v in ["inf", "-inf", "1e999"] {
-        let text = errors(&model("triangle(0, 5, 10)", v));
-        assert!(
-            text.contains("t.fuzz:8:20: error: the `no rule fired` value must be finite"),
-            "{text}"
+        let source = model("triangle(0, 5, 10)", v);
+        let expected = format!(
+            "{}: error: the `no rule fired` value must be finite",
+            at(&source, "=> ", v)
         );
+        let text = errors(&source);
+        assert!(text.contains(&expected), "{expected}\n{text}");
     }
-    let text = errors(&model("triangle(0, 5, 10)", "hold else inf"));
-    assert!(
-        text.contains("t.fuzz:8:30: error: the `no rule fired` value"),
-        "{text}"
+    let source = model("triangle(0, 5, 10)", "hold else inf");
+    let expected = format!(
+        "{}: error: the `no rule fired` value",
+        at(&source, "else ", "inf")
     );
+    let text = errors(&source);
+    assert!(text.contains(&expected), "{expected}\n{text}");
 }
 
 #[test]
 fn height_zero_and_above_one_are_errors() {
     for h in ["0", "-0.5", "1.5", "inf"] {
-        let text = errors(&model(&format!("triangle(0, 5, 10) height {h}"), "0"));
-        assert!(text.contains("t.fuzz:2:33: error: height"), "{h}: {text}");
+        let source = model(&format!("triangle(0, 5, 10) height {h}"), "0");
+        let expected = format!("{}: error: height", at(&source, "height ", h));
+        let text = errors(&source);
+        assert!(text.contains(&expected), "{expected}\n{text}");
         assert!(text.contains("is outside (0, 1]"), "{h}: {text}");
     }
 }
@@ -51,21 +66,25 @@ fn formula_without_a_finite_value_is_an_error() {
         "function(log(-1 - x))",
         "function(sqrt(-1))",
     ] {
-        let text = errors(&model(f, "0"));
-        assert!(
-            text.contains("t.fuzz:2:7: error: formula of term `A` is not finite anywhere in the range [0, 10] of `u`"),
-            "{f}: {text}"
+        let source = model(f, "0");
+        let expected = format!(
+            "{}: error: formula of term `A` is not finite anywhere in the range [0, 10] of `u`",
+            at(&source, "A = ", "function")
         );
+        let text = errors(&source);
+        assert!(text.contains(&expected), "{expected}\n{text}");
     }
 }
 
 #[test]
 fn formula_with_an_overflowing_constant_is_an_error() {
-    let text = errors(&model("function(x * 1e999)", "0"));
-    assert!(
-        text.contains("t.fuzz:2:20: error: formula constant inf is not finite"),
-        "{text}"
+    let source = model("function(x * 1e999)", "0");
+    let expected = format!(
+        "{}: error: formula constant inf is not finite",
+        at(&source, "A = ", "1e999")
     );
+    let text = errors(&source);
+    assert!(text.contains(&expected), "{expected}\n{text}");
     // One walk reports it: no second error for the same constant, and the
     // formula that cannot compile is not also sampled over its range.
     assert_eq!(text.matches("error:").count(), 1, "{text}");
