@@ -31,13 +31,22 @@ fn single_error(source: &str, errors: &[Diagnostic]) -> (usize, usize) {
     LineIndex::new(source).line_col(source, e.span.start)
 }
 
-/// Column (1-based) of the `n`-th occurrence of `needle` on the line that holds it.
-fn column_of_nth(line: &str, needle: char, n: usize) -> usize {
-    line.char_indices()
-        .filter(|(_, c)| *c == needle)
+/// Asserts that `errors` is the one nesting error and that it points at the
+/// `n`-th `opening` on line `line` (1-based) of `source`.
+fn refused_at(source: &str, errors: &[Diagnostic], line: usize, opening: char, n: usize) {
+    let text = source.lines().nth(line - 1).expect("line");
+    let column = text
+        .char_indices()
+        .filter(|(_, c)| *c == opening)
         .nth(n - 1)
-        .map(|(i, _)| line[..i].chars().count() + 1)
-        .expect("occurrence")
+        .map(|(i, _)| text[..i].chars().count() + 1)
+        .expect("occurrence");
+    assert_eq!(
+        single_error(source, errors),
+        (line, column),
+        "{}",
+        &text[..text.len().min(40)]
+    );
 }
 
 fn formula_of(file: &File) -> &Formula {
@@ -55,11 +64,7 @@ fn first_antecedent(file: &File) -> Option<&Expr> {
 fn deep_fuzz_conditions_are_refused_at_the_crossing_parenthesis() {
     let source = fuzz_with_condition(&format!("{}a is LOW{}", "(".repeat(DEEP), ")".repeat(DEEP)));
     let errors = parse(&source).expect_err("too deep");
-    let line = source.lines().nth(5).expect("rule line");
-    assert_eq!(
-        single_error(&source, &errors),
-        (6, column_of_nth(line, '(', MAX_NESTING + 1))
-    );
+    refused_at(&source, &errors, 6, '(', MAX_NESTING + 1);
 }
 
 #[test]
@@ -98,13 +103,7 @@ fn deep_fuzz_formulas_are_refused_at_the_crossing_opening() {
     for (formula, opening, nth) in cases {
         let source = fuzz_with_formula(&formula);
         let errors = parse(&source).expect_err("too deep");
-        let line = source.lines().nth(1).expect("term line");
-        assert_eq!(
-            single_error(&source, &errors),
-            (2, column_of_nth(line, opening, nth)),
-            "{}",
-            &formula[..20]
-        );
+        refused_at(&source, &errors, 2, opening, nth);
     }
 }
 
@@ -172,11 +171,7 @@ fn deep_fll_functions_and_rules_are_refused() {
         "if a is LOW then y is S",
     );
     let errors = import_fll(&deep_function).expect_err("too deep");
-    let line = deep_function.lines().nth(4).expect("term line");
-    assert_eq!(
-        single_error(&deep_function, &errors),
-        (5, column_of_nth(line, '(', MAX_NESTING + 1))
-    );
+    refused_at(&deep_function, &errors, 5, '(', MAX_NESTING + 1);
     let deep_rule = fll(
         "Triangle 0 1 1",
         &format!(
@@ -186,11 +181,7 @@ fn deep_fll_functions_and_rules_are_refused() {
         ),
     );
     let errors = import_fll(&deep_rule).expect_err("too deep");
-    let line = deep_rule.lines().nth(9).expect("rule line");
-    assert_eq!(
-        single_error(&deep_rule, &errors),
-        (10, column_of_nth(line, '(', MAX_NESTING + 1))
-    );
+    refused_at(&deep_rule, &errors, 10, '(', MAX_NESTING + 1);
     let powers = fll(
         &format!("Function {}", vec!["x"; DEEP].join("^")),
         "if a is LOW then y is S",
@@ -224,11 +215,7 @@ fn fcl(condition: &str) -> String {
 fn deep_fcl_rules_are_refused() {
     let parens = fcl(&format!("{}a IS low{}", "(".repeat(DEEP), ")".repeat(DEEP)));
     let errors = import_fcl(&parens).expect_err("too deep");
-    let line = parens.lines().nth(6).expect("rule line");
-    assert_eq!(
-        single_error(&parens, &errors),
-        (7, column_of_nth(line, '(', MAX_NESTING + 1))
-    );
+    refused_at(&parens, &errors, 7, '(', MAX_NESTING + 1);
     // Left to right, `a OR a AND a OR a AND ...` nests one level per `AND` after an `OR`.
     let alternating: Vec<&str> = (0..LONG)
         .map(|i| {
