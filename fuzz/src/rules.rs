@@ -142,20 +142,13 @@ fn outputs(table: &Table, data: &[u8]) -> Vec<f64> {
     let mut out = vec![0.0; sig.outputs.len()];
     let mut all = Vec::new();
     let fractions = fractions(data);
-    for (k, _) in fractions.iter().enumerate() {
-        let inputs: Vec<f64> = sig
-            .inputs
-            .iter()
-            .enumerate()
-            .map(|(i, p)| {
-                let f = fractions[(k + i) % fractions.len()];
-                if f.is_nan() {
-                    f
-                } else {
-                    p.min + (p.max - p.min) * f
-                }
-            })
-            .collect();
+    let mut inputs = vec![0.0; sig.inputs.len()];
+    for k in 0..fractions.len() {
+        // Input i takes fraction k + i, so the inputs do not move in step;
+        // the NaN fraction gives NaN (a checked range is finite).
+        for (i, (x, p)) in inputs.iter_mut().zip(&sig.inputs).enumerate() {
+            *x = p.at(fractions[(k + i) % fractions.len()]);
+        }
         table
             .eval(&inputs, &mut out, &mut scratch)
             .expect("inputs and outputs sized by the signature");
