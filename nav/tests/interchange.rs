@@ -42,21 +42,13 @@ fn evaluate(t: &Table) -> Vec<u64> {
     let per = (300f64.powf(1.0 / sig.inputs.len() as f64))
         .floor()
         .max(2.0) as usize;
+    let fractions = flexnav_engine::even_fractions(per);
     let mut scratch = Scratch::new(t);
+    let mut inputs = vec![0.0; sig.inputs.len()];
     let mut outputs = vec![0.0; sig.outputs.len()];
     let mut bits = Vec::new();
-    let total = per.pow(sig.inputs.len() as u32);
-    for k in 0..total {
-        let mut rest = k;
-        let inputs: Vec<f64> = sig
-            .inputs
-            .iter()
-            .map(|p| {
-                let i = rest % per;
-                rest /= per;
-                p.min + (p.max - p.min) * i as f64 / (per - 1) as f64
-            })
-            .collect();
+    for k in 0..per.pow(sig.inputs.len() as u32) {
+        sig.grid_point(&fractions, k, &mut inputs);
         t.eval(&inputs, &mut outputs, &mut scratch).expect("eval");
         bits.extend(
             outputs

@@ -53,11 +53,6 @@ fn input_vectors(table: &Table) -> Vec<f64> {
     };
     let ports = &table.signature().inputs;
     (0..VECTORS)
-        .flat_map(|_| {
-            ports
-                .iter()
-                .map(|p| p.min + (p.max - p.min) * next())
-                .collect::<Vec<_>>()
-        })
+        .flat_map(|_| ports.iter().map(|p| p.at(next())).collect::<Vec<_>>())
         .collect()
 }
