@@ -3,8 +3,8 @@
 
 mod support;
 
-use std::process::{Command, Stdio};
-use support::{flexnav, flexnav_stdin, root, text};
+use std::ffi::OsStr;
+use support::{flexnav, flexnav_stdin, root, spawn_streaming, text};
 
 #[test]
 fn check_exit_codes() {
@@ -421,26 +421,14 @@ fn wait_for(rx: &std::sync::mpsc::Receiver<String>, want: impl Fn(&str) -> bool)
 
 #[test]
 fn run_watch_reloads_an_edited_ruleset_while_it_streams() {
-    use std::io::Write;
     let dir = tempfile::tempdir().expect("tempdir");
     let rules = dir.path().join("my.fuzz");
     let original = std::fs::read_to_string(root().join("rulesets/flexnav.fuzz")).unwrap();
     std::fs::write(&rules, &original).unwrap();
     let log = simulated(&["--scenario", "carpet", "--seed", "3"]);
-    let mut child = Command::new(env!("CARGO_BIN_EXE_flexnav"))
-        .args(["run", "-", "--watch", "--realtime", "-o", "-", "--rules"])
-        .arg(&rules)
-        .current_dir(root())
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("spawn");
-    let mut stdin = child.stdin.take().unwrap();
-    std::thread::spawn(move || {
-        // Ends with an error once the child is killed: expected.
-        let _ = stdin.write_all(log.as_bytes());
-    });
+    let args = ["run", "-", "--watch", "--realtime", "-o", "-", "--rules"];
+    let args = args.iter().map(OsStr::new).chain([rules.as_os_str()]);
+    let (mut child, _writer) = spawn_streaming(args, &log);
     let out = lines_of(child.stdout.take().unwrap());
     let err = lines_of(child.stderr.take().unwrap());
     wait_for(&out, |l| l.ends_with(",1") && !l.starts_with("t,"));

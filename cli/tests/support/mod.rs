@@ -4,8 +4,10 @@
 
 #![allow(dead_code)] // each test crate uses its own subset
 
+use std::ffi::OsStr;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output, Stdio};
+use std::process::{Child, Command, Output, Stdio};
+use std::thread::JoinHandle;
 
 pub fn root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
@@ -19,7 +21,15 @@ pub fn flexnav(args: &[&str]) -> Output {
         .expect("run flexnav")
 }
 
-pub fn flexnav_stdin(args: &[&str], stdin: &str) -> Output {
+/// The binary started with `args` (any `OsStr`s), every pipe captured, and
+/// `stdin` written from a thread: a child that streams its output while it
+/// reads would otherwise fill the stdout pipe and wait on us forever.
+/// Returns the child (to read its pipes as it runs) and the writer.
+pub fn spawn_streaming<I, S>(args: I, stdin: &str) -> (Child, JoinHandle<()>)
+where
+    I: IntoIterator<Item = S>,
+    S: AsRef<OsStr>,
+{
     use std::io::Write;
     let mut child = Command::new(env!("CARGO_BIN_EXE_flexnav"))
         .args(args)
@@ -29,14 +39,19 @@ pub fn flexnav_stdin(args: &[&str], stdin: &str) -> Output {
         .stderr(Stdio::piped())
         .spawn()
         .expect("spawn flexnav");
-    // Written from a thread: a child that streams its output while it reads
-    // would otherwise fill the stdout pipe and wait on us forever.
     let mut pipe = child.stdin.take().expect("stdin");
     let input = stdin.to_string();
     let writer = std::thread::spawn(move || {
-        // The child may stop reading early (an error): that is its answer, not ours.
+        // The child may stop reading early (an error, or killed): that is
+        // its answer, not ours.
         let _ = pipe.write_all(input.as_bytes());
     });
+    (child, writer)
+}
+
+/// The binary run to its end on `args` with `stdin` streamed in.
+pub fn flexnav_stdin(args: &[&str], stdin: &str) -> Output {
+    let (child, writer) = spawn_streaming(args, stdin);
     let out = child.wait_with_output().expect("wait");
     writer.join().expect("writer thread");
     out
