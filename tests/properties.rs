@@ -44,7 +44,7 @@ proptest! {
     fn mamdani_outputs_stay_in_range(seed in prop::collection::vec(-0.5f64..1.5, 4)) {
         for path in common::shipped_rulesets() {
             let table = common::compile_path(&path);
-            if !(0..table.signature().outputs.len()).all(|o| table.is_integral(o)) {
+            if !table.signature().output_ids().all(|o| table.is_integral(o)) {
                 continue;
             }
             let sig = table.signature();

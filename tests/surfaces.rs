@@ -8,7 +8,7 @@
 
 mod common;
 
-use flexnav_engine::{surface, SurfaceSpec, Table};
+use flexnav_engine::{surface, InputId, OutputId, SurfaceSpec, Table};
 use std::fmt::Write;
 
 const STEPS: usize = 25;
@@ -16,13 +16,13 @@ const STEPS: usize = 25;
 fn render_surfaces(table: &Table) -> String {
     let sig = table.signature();
     let mut out = String::new();
-    for (o, port) in sig.outputs.iter().enumerate() {
+    for (o, port) in sig.output_ids().zip(&sig.outputs) {
         let read = table.inputs_read_by(o);
         let decimals = (6 - (port.max - port.min).log10().floor() as i32).max(0) as usize;
         if read.len() < 2 {
             // One input (or only chained outputs): a curve over each input instead.
             let along = if read.is_empty() {
-                (0..sig.inputs.len()).collect()
+                sig.input_ids().collect()
             } else {
                 read.clone()
             };
@@ -43,9 +43,8 @@ fn render_surfaces(table: &Table) -> String {
                 };
                 let s = surface(table, &spec).expect("surface");
                 let others: Vec<String> = sig
-                    .inputs
-                    .iter()
-                    .enumerate()
+                    .input_ids()
+                    .zip(&sig.inputs)
                     .filter(|(i, _)| *i != x && *i != y)
                     .map(|(_, p)| format!("{}={}", p.name, p.min))
                     .collect();
@@ -53,10 +52,10 @@ fn render_surfaces(table: &Table) -> String {
                     out,
                     "## {} over {} (columns, {}..{}) x {} (rows, {}..{}); {}",
                     port.name,
-                    sig.inputs[x].name,
+                    sig.input_port(x).name,
                     s.xs[0],
                     s.xs[STEPS - 1],
-                    sig.inputs[y].name,
+                    sig.input_port(y).name,
                     s.ys[0],
                     s.ys[STEPS - 1],
                     if others.is_empty() {
@@ -78,22 +77,28 @@ fn render_surfaces(table: &Table) -> String {
 }
 
 /// One output along one input (others at their minimum), 101 points.
-fn render_curve(table: &Table, output: usize, x: usize, decimals: usize) -> String {
+fn render_curve(table: &Table, output: OutputId, x: InputId, decimals: usize) -> String {
     let sig = table.signature();
     let mut inputs: Vec<f64> = sig.inputs.iter().map(|p| p.min).collect();
     let mut outputs = vec![0.0; sig.outputs.len()];
-    let (lo, hi) = (sig.inputs[x].min, sig.inputs[x].max);
+    let (lo, hi) = (sig.input_port(x).min, sig.input_port(x).max);
     let mut out = format!(
         "## {} along {} ({lo}..{hi}), others at their minimum\n",
-        sig.outputs[output].name, sig.inputs[x].name
+        sig.output_port(output).name,
+        sig.input_port(x).name
     );
     for i in 0..=100 {
-        inputs[x] = lo + (hi - lo) * i as f64 / 100.0;
+        inputs[x.index()] = lo + (hi - lo) * i as f64 / 100.0;
         let mut scratch = flexnav_engine::Scratch::new(table);
         table
             .eval(&inputs, &mut outputs, &mut scratch)
             .expect("eval");
-        let _ = writeln!(out, "{:>10.4} | {:.decimals$}", inputs[x], outputs[output]);
+        let _ = writeln!(
+            out,
+            "{:>10.4} | {:.decimals$}",
+            inputs[x.index()],
+            outputs[output.index()]
+        );
     }
     out.push('\n');
     out

@@ -8,15 +8,15 @@ fn eval(table: &Table, omega_t: f64, dax: f64, day: f64, ae: f64) -> (f64, f64) 
     let sig = table.signature();
     let mut inputs = vec![0.0; 4];
     for (name, v) in [("omega_t", omega_t), ("dax", dax), ("day", day), ("ae", ae)] {
-        inputs[sig.input(name).expect("input")] = v;
+        inputs[sig.input(name).expect("input").index()] = v;
     }
     let mut out = vec![0.0; 2];
     table
         .eval(&inputs, &mut out, &mut Scratch::new(table))
         .expect("eval");
     (
-        out[sig.output("phi_tau").expect("phi")],
-        out[sig.output("theta_tau").expect("theta")],
+        out[sig.output("phi_tau").expect("phi").index()],
+        out[sig.output("theta_tau").expect("theta").index()],
     )
 }
 

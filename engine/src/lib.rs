@@ -12,12 +12,25 @@ mod compile;
 mod defuzz;
 mod eval;
 pub mod export;
-pub mod formula;
 mod grid;
 pub mod live;
+// Internals, public only under the `unstable` feature (see Cargo.toml).
+#[cfg(feature = "unstable")]
+pub mod formula;
+#[cfg(not(feature = "unstable"))]
+mod formula;
+#[cfg(feature = "unstable")]
 pub mod model;
+#[cfg(not(feature = "unstable"))]
+mod model;
+#[cfg(feature = "unstable")]
 pub mod ops;
+#[cfg(not(feature = "unstable"))]
+mod ops;
+#[cfg(feature = "unstable")]
 pub mod shape;
+#[cfg(not(feature = "unstable"))]
+mod shape;
 mod smoke;
 mod surface;
 mod table;
@@ -29,7 +42,7 @@ pub use eval::{EvalError, Scratch};
 pub use grid::even_fractions;
 pub use model::Model;
 pub use surface::{surface, Surface, SurfaceSpec};
-pub use table::{describe_defuzz, Port, RuleId, Signature, Table};
+pub use table::{describe_defuzz, InputId, OutputId, Port, RuleId, Signature, Table};
 pub use trace::{OutputTrace, RuleTrace, Trace};
 
 use flexnav_grammar::{has_errors, Diagnostic};

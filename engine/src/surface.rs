@@ -2,17 +2,17 @@
 //! Used by `flexnav surface` and by the snapshot tests that pin rule changes.
 
 use crate::eval::{EvalError, Scratch};
-use crate::table::Table;
+use crate::table::{InputId, OutputId, Table};
 
 /// Which surface to compute.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SurfaceSpec {
-    /// Input index varied along x.
-    pub x: usize,
-    /// Input index varied along y.
-    pub y: usize,
-    /// Output index.
-    pub output: usize,
+    /// The input varied along x.
+    pub x: InputId,
+    /// The input varied along y.
+    pub y: InputId,
+    /// The output.
+    pub output: OutputId,
     /// Grid points per axis, range ends included (at least 2).
     pub steps: usize,
     /// Values of every input; those of `x` and `y` are overwritten.
@@ -41,19 +41,20 @@ fn axis(min: f64, max: f64, steps: usize) -> Vec<f64> {
 /// `hold` outputs do not leak between grid points.
 pub fn surface(table: &Table, spec: &SurfaceSpec) -> Result<Surface, EvalError> {
     let sig = table.signature();
-    let xs = axis(sig.inputs[spec.x].min, sig.inputs[spec.x].max, spec.steps);
-    let ys = axis(sig.inputs[spec.y].min, sig.inputs[spec.y].max, spec.steps);
+    let (px, py) = (sig.input_port(spec.x), sig.input_port(spec.y));
+    let xs = axis(px.min, px.max, spec.steps);
+    let ys = axis(py.min, py.max, spec.steps);
     let mut scratch = Scratch::new(table);
     let mut inputs = spec.fixed.clone();
     let mut outputs = vec![0.0; sig.outputs.len()];
     let mut values = Vec::with_capacity(xs.len() * ys.len());
     for &y in &ys {
         for &x in &xs {
-            inputs[spec.x] = x;
-            inputs[spec.y] = y;
+            inputs[spec.x.index()] = x;
+            inputs[spec.y.index()] = y;
             scratch.reset();
             table.eval(&inputs, &mut outputs, &mut scratch)?;
-            values.push(outputs[spec.output]);
+            values.push(outputs[spec.output.index()]);
         }
     }
     Ok(Surface { xs, ys, values })

@@ -27,6 +27,30 @@ pub struct MembershipId(pub u32);
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct RuleId(pub u32);
 
+/// Position of an input in [`Signature::inputs`] and in the input slice
+/// [`Table::eval`] takes; found by name with [`Signature::input`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub struct InputId(pub u32);
+
+/// Position of an output in [`Signature::outputs`] and in the output slice
+/// [`Table::eval`] fills; found by name with [`Signature::output`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub struct OutputId(pub u32);
+
+impl InputId {
+    /// The position, for indexing the input slice.
+    pub fn index(self) -> usize {
+        self.0 as usize
+    }
+}
+
+impl OutputId {
+    /// The position, for indexing the output slice.
+    pub fn index(self) -> usize {
+        self.0 as usize
+    }
+}
+
 /// One step of an antecedent program (postfix, on a small degree stack).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Instr {
@@ -224,14 +248,36 @@ pub struct Port {
 }
 
 impl Signature {
-    /// Index of the input called `name`.
-    pub fn input(&self, name: &str) -> Option<usize> {
-        self.inputs.iter().position(|p| p.name == name)
+    /// The input called `name`.
+    pub fn input(&self, name: &str) -> Option<InputId> {
+        let i = self.inputs.iter().position(|p| p.name == name)?;
+        Some(InputId(i as u32))
     }
 
-    /// Index of the output called `name`.
-    pub fn output(&self, name: &str) -> Option<usize> {
-        self.outputs.iter().position(|p| p.name == name)
+    /// The output called `name`.
+    pub fn output(&self, name: &str) -> Option<OutputId> {
+        let o = self.outputs.iter().position(|p| p.name == name)?;
+        Some(OutputId(o as u32))
+    }
+
+    /// The input `id` names.
+    pub fn input_port(&self, id: InputId) -> &Port {
+        &self.inputs[id.index()]
+    }
+
+    /// The output `id` names.
+    pub fn output_port(&self, id: OutputId) -> &Port {
+        &self.outputs[id.index()]
+    }
+
+    /// Every input's id, in order.
+    pub fn input_ids(&self) -> impl Iterator<Item = InputId> {
+        (0..self.inputs.len() as u32).map(InputId)
+    }
+
+    /// Every output's id, in order.
+    pub fn output_ids(&self) -> impl Iterator<Item = OutputId> {
+        (0..self.outputs.len() as u32).map(OutputId)
     }
 
     /// A 64-bit hash of every port (order, names, units, ranges, defaults):
@@ -339,8 +385,9 @@ impl Table {
         self.info.rule_spans[rule.0 as usize]
     }
 
-    /// The inputs (by index, ascending) that rules concluding about `output` read.
-    pub fn inputs_read_by(&self, output: usize) -> Vec<usize> {
+    /// The inputs (ascending) that rules concluding about `output` read.
+    pub fn inputs_read_by(&self, output: OutputId) -> Vec<InputId> {
+        let output = output.index();
         let n_in = self.signature.inputs.len();
         let mut read = vec![false; n_in];
         for rule in &self.rules {
@@ -364,22 +411,25 @@ impl Table {
                 }
             }
         }
-        (0..n_in).filter(|&i| read[i]).collect()
+        (0..n_in as u32)
+            .map(InputId)
+            .filter(|i| read[i.index()])
+            .collect()
     }
 
     /// The term names of an output.
-    pub fn output_terms(&self, output: usize) -> &[String] {
-        &self.info.term_names[output]
+    pub fn output_terms(&self, output: OutputId) -> &[String] {
+        &self.info.term_names[output.index()]
     }
 
     /// Whether an output is integrated over its range (centroid family).
-    pub fn is_integral(&self, output: usize) -> bool {
-        matches!(self.outputs[output].defuzz, Defuzz::Integral { .. })
+    pub fn is_integral(&self, output: OutputId) -> bool {
+        matches!(self.outputs[output.index()].defuzz, Defuzz::Integral { .. })
     }
 
     /// The defuzzifier of an output.
-    pub fn defuzzifier(&self, output: usize) -> Defuzz {
-        self.outputs[output].defuzz
+    pub fn defuzzifier(&self, output: OutputId) -> Defuzz {
+        self.outputs[output.index()].defuzz
     }
 }
 

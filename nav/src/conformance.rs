@@ -105,8 +105,8 @@ impl Binding {
         };
         for (col, name) in header.iter().enumerate() {
             match (sig.input(name), sig.output(name)) {
-                (Some(i), _) => b.inputs.push((col, i)),
-                (None, Some(o)) => b.outputs.push((col, o)),
+                (Some(i), _) => b.inputs.push((col, i.index())),
+                (None, Some(o)) => b.outputs.push((col, o.index())),
                 _ => {
                     return Err(format!(
                         "the .fld column `{name}` is neither an input nor an output"

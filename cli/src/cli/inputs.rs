@@ -18,7 +18,8 @@ pub fn apply_sets(
         })?;
         let index = sig
             .input(name.trim())
-            .ok_or_else(|| unknown_input(sig, name.trim()))?;
+            .ok_or_else(|| unknown_input(sig, name.trim()))?
+            .index();
         let v: f64 = value.trim().parse().map_err(|_| {
             CliError::Usage(format!("error: --set {name}: `{value}` is not a number"))
         })?;

@@ -68,7 +68,7 @@ pub fn run(args: &Args) -> Result<u8, CliError> {
 /// A heat map: one cell per grid point, dark = range minimum, light = maximum.
 fn svg(table: &Table, spec: &SurfaceSpec, s: &Surface) -> String {
     let sig = table.signature();
-    let port = &sig.outputs[spec.output];
+    let port = sig.output_port(spec.output);
     let (n, cell, margin) = (s.xs.len(), 12.0, 60.0);
     let size = n as f64 * cell;
     let mut out = format!(
@@ -101,7 +101,7 @@ fn svg(table: &Table, spec: &SurfaceSpec, s: &Surface) -> String {
         out,
         "<text x=\"{margin}\" y=\"{}\">{} [{} .. {}]</text>",
         margin + size + 20.0,
-        sig.inputs[spec.x].name,
+        sig.input_port(spec.x).name,
         number(s.xs[0]),
         number(s.xs[n - 1])
     );
@@ -110,7 +110,7 @@ fn svg(table: &Table, spec: &SurfaceSpec, s: &Surface) -> String {
         "<text x=\"10\" y=\"{}\" transform=\"rotate(-90 10 {})\">{}</text>",
         margin + size / 2.0,
         margin + size / 2.0,
-        sig.inputs[spec.y].name
+        sig.input_port(spec.y).name
     );
     let _ = writeln!(
         out,

@@ -9,15 +9,15 @@
 
 use super::Navigator;
 use crate::error::BindError;
-use flexnav_engine::{Scratch, Signature, Table};
+use flexnav_engine::{InputId, OutputId, Scratch, Signature, Table};
 
 /// How the rules learn about linear acceleration.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum AccelInput {
     /// `ae`: the encoder acceleration of Eq. 11 (needs `odo_dist`).
-    Encoder(usize),
+    Encoder(InputId),
     /// `af`: |‖f‖ − g|, for IMU-only logs (needs `acc_z`).
-    SpecificForce(usize),
+    SpecificForce(InputId),
 }
 
 /// Slots of the FLEXnav inputs and outputs in a table. An input the
@@ -25,26 +25,26 @@ pub enum AccelInput {
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Binding {
     /// `omega_t`, deg/s (Eq. 8).
-    pub omega_t: Option<usize>,
+    pub omega_t: Option<InputId>,
     /// `dax`, m/s² (Eq. 9).
-    pub dax: Option<usize>,
+    pub dax: Option<InputId>,
     /// `day`, m/s² (Eq. 10).
-    pub day: Option<usize>,
+    pub day: Option<InputId>,
     /// `ae` or `af`, m/s².
     pub accel: Option<AccelInput>,
     /// `tilt_gap`, deg: the angle between the gravity the gyro-propagated
     /// attitude predicts and the measured specific force.
-    pub tilt_gap: Option<usize>,
+    pub tilt_gap: Option<InputId>,
     /// `yaw_rate_wheel`, deg/s: |wheel-odometry yaw rate|.
-    pub yaw_rate_wheel: Option<usize>,
+    pub yaw_rate_wheel: Option<InputId>,
     /// `yaw_rate_gap`, deg/s: |gyro yaw rate − wheel yaw rate|.
-    pub yaw_rate_gap: Option<usize>,
+    pub yaw_rate_gap: Option<InputId>,
     /// `phi_tau`.
-    pub phi_tau: usize,
+    pub phi_tau: OutputId,
     /// `theta_tau`.
-    pub theta_tau: usize,
+    pub theta_tau: OutputId,
     /// `bias_tau`, if the ruleset learns the gyro bias from the wheels.
-    pub bias_tau: Option<usize>,
+    pub bias_tau: Option<OutputId>,
     /// [`Signature::stamp`] of the signature these slots index.
     stamp: u64,
 }
@@ -101,7 +101,7 @@ impl Binding {
         };
         let mut output = |name: &str| match sig.output(name) {
             Some(o) => {
-                let port = &sig.outputs[o];
+                let port = &sig.outputs[o.index()];
                 if port.min < 0.0 || port.max > 1.0 {
                     problems.push(format!(
                         "output `{name}` ranges over [{}, {}]; a blending gain lies in [0, 1]",
@@ -112,7 +112,7 @@ impl Binding {
             }
             None => {
                 problems.push(format!("no output `{name}`"));
-                0
+                OutputId(0)
             }
         };
         let (phi_tau, theta_tau) = (output("phi_tau"), output("theta_tau"));

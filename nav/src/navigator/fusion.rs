@@ -5,7 +5,7 @@
 use super::{inputs, AccelInput, Mode, Navigator};
 use crate::attitude::{self, Orientation};
 use crate::log::Sample;
-use flexnav_engine::{Scratch, Table};
+use flexnav_engine::{InputId, Scratch, Table};
 use nalgebra::Vector3;
 
 /// What one sample offers the gain rules.
@@ -113,9 +113,9 @@ impl Navigator {
         self.outputs.resize(sig.outputs.len(), 0.0);
         let inputs = &mut self.inputs[..];
         let (dax, day) = inputs::accel_changes([cues.acc[0], cues.acc[1]], cues.prev_acc);
-        let mut feed = |slot: Option<usize>, value: f64| {
+        let mut feed = |slot: Option<InputId>, value: f64| {
             if let Some(i) = slot {
-                inputs[i] = value;
+                inputs[i.index()] = value;
             }
         };
         feed(b.omega_t, inputs::omega_t_deg_s(cues.w));
@@ -130,11 +130,11 @@ impl Navigator {
         );
         match b.accel {
             Some(AccelInput::Encoder(i)) => {
-                inputs[i] =
+                inputs[i.index()] =
                     inputs::encoder_accel(self.velocity_filtered, self.prev_velocity, cues.dt)
             }
             Some(AccelInput::SpecificForce(i)) => {
-                inputs[i] = cues.f_norm.map_or(0.0, |f| {
+                inputs[i.index()] = cues.f_norm.map_or(0.0, |f| {
                     inputs::specific_force_deviation(f, self.g_ref_m_s2)
                 })
             }
@@ -143,10 +143,14 @@ impl Navigator {
         let outputs = &mut self.outputs[..];
         table.eval(inputs, outputs, scratch).ok()?;
         let bias = match (b.bias_tau, cues.yaw_rate_wheel) {
-            (Some(o), Some(_)) => outputs[o],
+            (Some(o), Some(_)) => outputs[o.index()],
             _ => 0.0,
         };
-        Some([outputs[b.phi_tau], outputs[b.theta_tau], bias])
+        Some([
+            outputs[b.phi_tau.index()],
+            outputs[b.theta_tau.index()],
+            bias,
+        ])
     }
 
     /// The gyro step: the attitude this sample's rates carry the last one
