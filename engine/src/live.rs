@@ -11,7 +11,7 @@
 //! table published with the next generation number. Any failure keeps the
 //! previous table and reports why.
 
-pub use crate::smoke::{smoke_test, SMOKE_MAX_POINTS};
+pub use crate::smoke::{smoke_test, SmokeError, SMOKE_MAX_POINTS};
 use crate::{Signature, Table};
 use arc_swap::{ArcSwap, Guard};
 use notify_debouncer_full::notify::{RecommendedWatcher, RecursiveMode};
@@ -123,11 +123,14 @@ pub fn watch(
     loaded: String,
     live: Arc<LiveTable>,
     policy: Policy,
-) -> Result<Watch, String> {
-    let path = absolute(path)?;
+) -> Result<Watch, WatchError> {
+    let path = std::path::absolute(path).map_err(|error| WatchError::Path {
+        path: path.to_path_buf(),
+        error,
+    })?;
     let dir = path
         .parent()
-        .ok_or_else(|| format!("{}: no parent directory to watch", path.display()))?
+        .ok_or_else(|| WatchError::NoParent { path: path.clone() })?
         .to_path_buf();
     let last = Mutex::new(Some(loaded));
     let target = path.clone();
@@ -143,18 +146,46 @@ pub fn watch(
             attempt(&target, &last, &live, &policy);
         }
     };
-    let mut debouncer = new_debouncer(DEBOUNCE, None, handler)
-        .map_err(|e| format!("{}: cannot watch: {e}", dir.display()))?;
+    let cannot = |error| WatchError::Watch {
+        dir: dir.clone(),
+        error,
+    };
+    let mut debouncer = new_debouncer(DEBOUNCE, None, handler).map_err(cannot)?;
     debouncer
         .watch(&dir, RecursiveMode::NonRecursive)
-        .map_err(|e| format!("{}: cannot watch: {e}", dir.display()))?;
+        .map_err(cannot)?;
     Ok(Watch {
         _debouncer: debouncer,
     })
 }
 
-fn absolute(path: &Path) -> Result<PathBuf, String> {
-    std::path::absolute(path).map_err(|e| format!("{}: {e}", path.display()))
+/// Why a rule file cannot be watched.
+#[derive(Debug, thiserror::Error)]
+pub enum WatchError {
+    /// The path cannot be made absolute.
+    #[error("{}: {error}", .path.display())]
+    Path {
+        /// The path given.
+        path: PathBuf,
+        /// What the OS said.
+        #[source]
+        error: std::io::Error,
+    },
+    /// The path has no directory to watch.
+    #[error("{}: no parent directory to watch", .path.display())]
+    NoParent {
+        /// The path given.
+        path: PathBuf,
+    },
+    /// The file-system watcher refused.
+    #[error("{}: cannot watch: {error}", .dir.display())]
+    Watch {
+        /// The directory.
+        dir: PathBuf,
+        /// What notify said.
+        #[source]
+        error: notify_debouncer_full::notify::Error,
+    },
 }
 
 /// One reload attempt. A missing file (deleted, mid-rename) is not an edit:
@@ -172,7 +203,7 @@ fn attempt(path: &Path, last: &Mutex<Option<String>>, live: &LiveTable, policy: 
     *last = Some(text.clone());
     let result = (policy.compile)(path, text)
         .and_then(|t| (policy.accept)(t.signature()).map(|()| t))
-        .and_then(|t| smoke_test(&t).map(|()| t));
+        .and_then(|t| smoke_test(&t).map(|()| t).map_err(|e| e.to_string()));
     let report = match result {
         Ok(table) => Reload::Reloaded {
             generation: live.publish(table),

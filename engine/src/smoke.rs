@@ -1,7 +1,7 @@
 //! The reload smoke test: a bounded set of input points over every input's
 //! range, each evaluated once; every output must be finite and in range.
 
-use crate::{even_fractions, Scratch, Signature, Table};
+use crate::{even_fractions, EvalError, Scratch, Signature, Table};
 
 /// Most points one smoke test evaluates. A reload runs on the watcher's
 /// thread between a save and the new generation going live: at about half a
@@ -99,7 +99,7 @@ fn splitmix64(x: u64) -> u64 {
 /// Evaluates at most [`SMOKE_MAX_POINTS`] points over every input's range
 /// (a full grid while one fits, else a sampled design that still moves
 /// every input); every output must be finite and inside its range.
-pub fn smoke_test(table: &Table) -> Result<(), String> {
+pub fn smoke_test(table: &Table) -> Result<(), SmokeError> {
     let sig = table.signature();
     let design = Design::for_inputs(sig.inputs.len());
     let fractions = design.fractions();
@@ -110,13 +110,13 @@ pub fn smoke_test(table: &Table) -> Result<(), String> {
         design.fill(k, sig, &fractions, &mut inputs);
         table
             .eval(&inputs, &mut outputs, &mut scratch)
-            .map_err(|e| format!("smoke test: {e:?}"))?;
+            .map_err(SmokeError::Eval)?;
         check_outputs(sig, &inputs, &outputs)?;
     }
     Ok(())
 }
 
-fn check_outputs(sig: &Signature, inputs: &[f64], outputs: &[f64]) -> Result<(), String> {
+fn check_outputs(sig: &Signature, inputs: &[f64], outputs: &[f64]) -> Result<(), SmokeError> {
     let Some((v, port)) = outputs
         .iter()
         .zip(&sig.outputs)
@@ -130,13 +130,35 @@ fn check_outputs(sig: &Signature, inputs: &[f64], outputs: &[f64]) -> Result<(),
         .zip(inputs)
         .map(|(p, x)| format!("{}={x}", p.name))
         .collect();
-    Err(format!(
-        "smoke test: output `{}` is {v} at {}, outside [{}, {}]",
-        port.name,
-        at.join(", "),
-        port.min,
-        port.max
-    ))
+    Err(SmokeError::OutOfRange {
+        output: port.name.clone(),
+        value: *v,
+        at: at.join(", "),
+        min: port.min,
+        max: port.max,
+    })
+}
+
+/// What the smoke test found wrong with a table.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum SmokeError {
+    /// The table could not be evaluated at all.
+    #[error("smoke test: {0}")]
+    Eval(EvalError),
+    /// An output non-finite or outside its range at some input point.
+    #[error("smoke test: output `{output}` is {value} at {at}, outside [{min}, {max}]")]
+    OutOfRange {
+        /// The output's name.
+        output: String,
+        /// What it gave.
+        value: f64,
+        /// The input point, `name=value, ...`.
+        at: String,
+        /// Its range.
+        min: f64,
+        /// Its range.
+        max: f64,
+    },
 }
 
 #[cfg(test)]

@@ -239,6 +239,11 @@ fn the_smoke_test_refuses_outputs_outside_their_range() {
     let bad = source(2, "b").replace("no rule fired => 0", "no rule fired => nan");
     let table = compile(&bad).unwrap();
     let err = live::smoke_test(&table).unwrap_err();
+    assert!(
+        matches!(&err, live::SmokeError::OutOfRange { output, value, .. } if output == "y" && value.is_nan()),
+        "{err:?}"
+    );
+    let err = err.to_string();
     assert!(err.contains("output `y` is NaN"), "{err}");
     assert!(live::smoke_test(&compile(&source(1, "b")).unwrap()).is_ok());
 }

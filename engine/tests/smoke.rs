@@ -26,13 +26,15 @@ fn a_table_with_64_inputs_is_smoke_tested_without_overflow() {
 
 #[test]
 fn a_non_finite_output_is_still_caught_with_64_inputs() {
-    let err = smoke_test(&wide(64, 40, 63, "nan")).unwrap_err();
+    let err = smoke_test(&wide(64, 40, 63, "nan"))
+        .unwrap_err()
+        .to_string();
     assert!(err.contains("output `y` is NaN"), "{err}");
     assert!(err.contains("x40=1") && err.contains("x63=1"), "{err}");
 }
 
 #[test]
 fn a_non_finite_output_is_caught_in_a_full_grid_too() {
-    let err = smoke_test(&wide(8, 2, 7, "nan")).unwrap_err();
+    let err = smoke_test(&wide(8, 2, 7, "nan")).unwrap_err().to_string();
     assert!(err.contains("output `y` is NaN"), "{err}");
 }

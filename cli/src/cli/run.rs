@@ -206,7 +206,7 @@ fn start_watch(
             }
         }),
     };
-    live::watch(path, source, live, policy).map_err(CliError::Usage)
+    live::watch(path, source, live, policy).map_err(|e| CliError::Usage(e.to_string()))
 }
 
 /// The sample loop over a [`Session`], which reads the live table once per
