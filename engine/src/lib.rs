@@ -14,6 +14,7 @@ mod eval;
 pub mod export;
 mod grid;
 pub mod live;
+pub mod load;
 // Internals, public only under the `unstable` feature (see Cargo.toml).
 #[cfg(feature = "unstable")]
 pub mod formula;

@@ -26,7 +26,7 @@ fn mission_log() -> Vec<u8> {
 
 fn table() -> Arc<Table> {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../rulesets/flexnav.fuzz");
-    Arc::new(flexnav_nav::rulefile::load(&path).expect("ruleset").table)
+    Arc::new(flexnav_engine::load::load(&path).expect("ruleset").table)
 }
 
 /// A fresh session per iteration, as a fresh navigator was before: the

@@ -24,7 +24,7 @@ pub struct Report {
 
 /// Loads a model (any rule format) and compares it with the `.fld` beside it.
 pub fn check_model(model: &Path) -> Result<Report, String> {
-    let table = crate::rulefile::load(model)
+    let table = flexnav_engine::load::load(model)
         .map_err(|e| e.to_string())?
         .table;
     let fld_path = model.with_extension("fld");

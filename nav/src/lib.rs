@@ -12,7 +12,7 @@
 //! use std::sync::Arc;
 //!
 //! let rules = concat!(env!("CARGO_MANIFEST_DIR"), "/../rulesets/flexnav.fuzz");
-//! let table = flexnav_nav::rulefile::load(std::path::Path::new(rules))?.table;
+//! let table = flexnav_engine::load::load(std::path::Path::new(rules))?.table;
 //! let robot = Robot::default_for(Platform::Segway);
 //! let mut session = Session::new(robot, Mode::Flexnav, Some(Arc::new(table)))?;
 //! let samples = sim::samples(&Spec::new("carpet", true, Platform::Segway, 1, Noise::Realistic))?;
@@ -34,7 +34,6 @@ pub mod log;
 pub mod navigator;
 pub mod replay;
 pub mod robot;
-pub mod rulefile;
 pub mod session;
 pub mod sim;
 pub mod trajectory;

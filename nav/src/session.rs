@@ -17,7 +17,7 @@
 //! use std::sync::Arc;
 //!
 //! let rules = concat!(env!("CARGO_MANIFEST_DIR"), "/../rulesets/flexnav.fuzz");
-//! let table = flexnav_nav::rulefile::load(std::path::Path::new(rules)).unwrap().table;
+//! let table = flexnav_engine::load::load(std::path::Path::new(rules)).unwrap().table;
 //! let spec = Spec::new("asphalt", true, Platform::Segway, 1, Noise::Realistic);
 //! let samples = sim::samples(&spec).unwrap();
 //! let robot = Robot::default_for(Platform::Segway);

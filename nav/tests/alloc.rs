@@ -23,7 +23,7 @@ fn reading_and_navigating_allocate_nothing_per_sample() {
     let mut log = Vec::new();
     simulate(&spec, &mut log).expect("simulate");
     let rules = Path::new(env!("CARGO_MANIFEST_DIR")).join("../rulesets/flexnav.fuzz");
-    let table = Arc::new(flexnav_nav::rulefile::load(&rules).expect("ruleset").table);
+    let table = Arc::new(flexnav_engine::load::load(&rules).expect("ruleset").table);
     let live = Arc::new(LiveTable::new((*table).clone()));
     let robot = || Robot::default_for(Platform::Segway);
     let sessions = [Mode::Flexnav, Mode::Gyro3d, Mode::Complementary].map(|mode| {

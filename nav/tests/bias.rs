@@ -107,7 +107,7 @@ fn final_heading_error_deg(seed: u64, estimator: bool) -> f64 {
     if !estimator {
         robot.bias = None;
     }
-    let table = flexnav_nav::rulefile::load(&repo("rulesets/flexnav-imu.fuzz"))
+    let table = flexnav_engine::load::load(&repo("rulesets/flexnav-imu.fuzz"))
         .expect("ruleset")
         .table;
     let mut session = Session::new(robot, Mode::Flexnav, Some(Arc::new(table))).expect("bind");

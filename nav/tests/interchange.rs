@@ -3,9 +3,9 @@
 //! must evaluate identically, and import errors that name line and column.
 
 use flexnav_engine::export::{to_fcl, to_fll, ExportOptions};
+use flexnav_engine::load::{parse, Format};
 use flexnav_engine::{compile_file, Model, Scratch, Table};
 use flexnav_nav::conformance::check_model;
-use flexnav_nav::rulefile::{parse, Format};
 use std::path::{Path, PathBuf};
 
 fn fixtures() -> PathBuf {

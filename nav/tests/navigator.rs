@@ -22,7 +22,7 @@ fn ruleset(name: &str) -> Table {
     let path = Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("../rulesets")
         .join(name);
-    flexnav_nav::rulefile::load(&path)
+    flexnav_engine::load::load(&path)
         .unwrap_or_else(|e| panic!("{name}: {e:?}"))
         .table
 }

@@ -67,7 +67,7 @@ fn robot() -> Robot {
 
 fn imu_rules() -> Table {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../rulesets/flexnav-imu.fuzz");
-    flexnav_nav::rulefile::load(&path).expect("ruleset").table
+    flexnav_engine::load::load(&path).expect("ruleset").table
 }
 
 /// Runs the samples; returns the worst and the final angle between the

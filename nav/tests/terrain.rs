@@ -13,7 +13,7 @@ use std::path::Path;
 
 fn table() -> Table {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../rulesets/flexnav.fuzz");
-    flexnav_nav::rulefile::load(&path).expect("ruleset").table
+    flexnav_engine::load::load(&path).expect("ruleset").table
 }
 
 fn observations(scenario: &str, seed: u64, table: &Table) -> Vec<Observation> {

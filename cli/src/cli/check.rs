@@ -1,7 +1,7 @@
 //! `flexnav check`: every diagnostic of every file, exit 1 if any has errors.
 
 use super::CliError;
-use flexnav_nav::rulefile::{load, LoadError};
+use flexnav_engine::load::{load, LoadError};
 use std::path::PathBuf;
 
 pub fn run(files: &[PathBuf]) -> Result<u8, CliError> {

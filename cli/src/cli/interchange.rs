@@ -2,7 +2,7 @@
 
 use super::CliError;
 use flexnav_engine::export::{to_fcl, to_fll, ExportOptions};
-use flexnav_nav::rulefile::{parse, Format};
+use flexnav_engine::load::{parse, Format};
 use std::path::Path;
 
 fn read(path: &Path) -> Result<String, CliError> {

@@ -29,7 +29,7 @@ mod simulate;
 mod surface;
 
 use clap::{Parser, Subcommand};
-use flexnav_nav::rulefile::LoadError;
+use flexnav_engine::load::LoadError;
 use std::fmt as stdfmt;
 use std::path::PathBuf;
 
@@ -298,7 +298,7 @@ pub(crate) fn write_stdout(text: &str) {
 
 /// Loads a rule file, printing its warnings to stderr.
 fn load(path: &std::path::Path) -> Result<flexnav_engine::Table, CliError> {
-    let loaded = flexnav_nav::rulefile::load(path)?;
+    let loaded = flexnav_engine::load::load(path)?;
     eprint!("{}", loaded.warnings);
     Ok(loaded.table)
 }

@@ -77,7 +77,7 @@ pub fn run(args: &Args) -> Result<u8, CliError> {
         }
     });
     let loaded = if mode == Mode::Flexnav {
-        let l = flexnav_nav::rulefile::load(&rules_path)?;
+        let l = flexnav_engine::load::load(&rules_path)?;
         eprint!("{}", l.warnings);
         Some(l)
     } else {
@@ -98,7 +98,7 @@ fn session(
     args: &Args,
     robot: Robot,
     mode: Mode,
-    loaded: Option<flexnav_nav::rulefile::Loaded>,
+    loaded: Option<flexnav_engine::load::Loaded>,
     rules_path: &Path,
     has_encoders: bool,
 ) -> Result<(Session, Option<live::Watch>), CliError> {
@@ -175,7 +175,7 @@ fn start_watch(
     let shown = path.display().to_string();
     let policy = Policy {
         compile: Box::new(|p: &Path, text: String| {
-            flexnav_nav::rulefile::compile_text(p, text)
+            flexnav_engine::load::compile_text(p, text)
                 .map(|l| l.table)
                 .map_err(|e| e.to_string())
         }),

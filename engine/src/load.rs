@@ -1,8 +1,9 @@
-//! Reading a rule file from disk into a compiled table, with its diagnostics
-//! rendered against the file's own text. This is where rule files meet the
-//! file system; the engine itself never touches it.
+//! Loading a rule file of any format (`.fuzz`, `.fll`, `.fcl`, by
+//! extension) into a compiled table, with its diagnostics rendered against
+//! the file's own text. Besides the watcher in `live.rs`, this is the only
+//! place the engine touches the file system.
 
-use flexnav_engine::Table;
+use crate::Table;
 use flexnav_grammar::Diagnostic;
 use std::fmt;
 use std::path::{Path, PathBuf};
@@ -110,8 +111,7 @@ pub fn parse(format: Format, source: &str) -> Result<flexnav_grammar::ast::File,
 /// Compiles rule text that came from `path` (its extension picks the format).
 pub fn compile_text(path: &Path, source: String) -> Result<Loaded, LoadError> {
     let name = path.display().to_string();
-    let compiled =
-        parse(Format::of(path), &source).and_then(|file| flexnav_engine::compile_file(&file));
+    let compiled = parse(Format::of(path), &source).and_then(|file| crate::compile_file(&file));
     match compiled {
         Ok(compiled) => Ok(Loaded {
             warnings: flexnav_grammar::render(&compiled.warnings, &name, &source),
