@@ -4,7 +4,41 @@
 //! into a [`Model`] (collecting every diagnostic); [`compile()`] lowers the
 //! model into an immutable [`Table`]; [`Table::eval`] runs the table on one
 //! input vector with a caller-owned [`Scratch`]. [`compile_source`] does all
-//! of it for a source text. The engine does no I/O.
+//! of it for a source text. The engine does no I/O outside [`live`] (the
+//! hot-reload watcher) and [`load`] (a rule file of any format).
+//!
+//! ```
+//! use flexnav_engine::{compile_source, Scratch};
+//!
+//! let table = compile_source(
+//!     r#"
+//! system fan "a fan from the temperature"
+//! input temperature [0, 40] degC
+//!   COLD = ramp(20, 10)
+//!   HOT  = ramp(20, 30)
+//! output speed [0, 100] %
+//!   SLOW = triangle(0, 0, 50)
+//!   FAST = triangle(50, 100, 100)
+//!   defuzzify centroid
+//! rules (and: min, or: max, implication: min, aggregation: max)
+//!   if temperature is COLD then speed is SLOW
+//!   if temperature is HOT then speed is FAST
+//! "#,
+//! )
+//! .expect("compiles")
+//! .table;
+//! let sig = table.signature();
+//! let (t, speed) = (sig.input("temperature").unwrap(), sig.output("speed").unwrap());
+//! let mut inputs = vec![0.0; sig.inputs.len()];
+//! let mut outputs = vec![0.0; sig.outputs.len()];
+//! let mut scratch = Scratch::new(&table); // once; eval allocates nothing
+//! inputs[t.index()] = 35.0;
+//! table.eval(&inputs, &mut outputs, &mut scratch).unwrap();
+//! let hot = outputs[speed.index()];
+//! inputs[t.index()] = 5.0;
+//! table.eval(&inputs, &mut outputs, &mut scratch).unwrap();
+//! assert!(hot > 50.0 && outputs[speed.index()] < 50.0);
+//! ```
 #![deny(missing_docs)]
 
 mod check;

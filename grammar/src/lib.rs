@@ -5,6 +5,21 @@
 //! resolves names and reports semantic problems with the same [`Diagnostic`]
 //! type, and [`render()`] prints them the way rustc does. pest is an
 //! implementation detail: no pest type appears in this crate's API.
+//!
+//! ```
+//! let source = "system s\ninput x [0, 1]\n  LOW = ramp(1, 0)\noutput y [0, 1]\n  \
+//!               A = triangle(0, 0, 1)\n  defuzzify centroid\nrules (aggregation: max)\n  if x is LOW then y is A\n";
+//! let file = flexnav_grammar::parse(source).expect("parses");
+//! // The canonical layout (comments re-attached from the source) parses back
+//! // to the same tree, spans aside.
+//! let formatted = flexnav_grammar::format(&file, source);
+//! assert_eq!(flexnav_grammar::parse(&formatted).expect("reparses"), file);
+//!
+//! // Errors are data, rendered the way rustc renders them.
+//! let errors = flexnav_grammar::parse("input x [0, 1]\n  LOW = ramp(1 0)\n").unwrap_err();
+//! let text = flexnav_grammar::render(&errors, "bad.fuzz", "input x [0, 1]\n  LOW = ramp(1 0)\n");
+//! assert!(text.contains("bad.fuzz:2:"), "{text}");
+//! ```
 #![deny(missing_docs)]
 
 pub mod ast;
