@@ -18,17 +18,17 @@ pub fn read_all(log: &[u8]) -> Result<Vec<Sample>, LogError> {
 }
 
 /// Runs `samples` through a fresh navigator; `each` sees every sample with
-/// its estimate. The table is needed in `flexnav` mode only (the session
-/// gets its own copy: a table is small beside a log).
+/// its estimate. The table is needed in `flexnav` mode only; the session
+/// shares it (many replays of one table copy nothing).
 pub fn replay(
     samples: &[Sample],
     robot: Robot,
     mode: Mode,
-    table: Option<&Table>,
+    table: Option<&Arc<Table>>,
     mut each: impl FnMut(&Sample, &Estimate),
 ) -> Result<Report, BindError> {
     let table = table.filter(|_| mode == Mode::Flexnav);
-    let mut session = Session::new(robot, mode, table.cloned().map(Arc::new))?;
+    let mut session = Session::new(robot, mode, table.cloned())?;
     let mut summary = Summary::default();
     for s in samples {
         let e = session.step(s);

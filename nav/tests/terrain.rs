@@ -10,13 +10,14 @@ use flexnav_nav::replay::replay;
 use flexnav_nav::robot::{Geometry, Platform, Robot};
 use flexnav_nav::sim::{Noise, Spec, SIM_GEOMETRY};
 use std::path::Path;
+use std::sync::Arc;
 
-fn table() -> Table {
+fn table() -> Arc<Table> {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../rulesets/flexnav.fuzz");
-    flexnav_engine::load::load(&path).expect("ruleset").table
+    Arc::new(flexnav_engine::load::load(&path).expect("ruleset").table)
 }
 
-fn observations(scenario: &str, seed: u64, table: &Table) -> Vec<Observation> {
+fn observations(scenario: &str, seed: u64, table: &Arc<Table>) -> Vec<Observation> {
     let spec = Spec::new(scenario, false, Platform::Segway, seed, Noise::Realistic);
     let samples = flexnav_nav::sim::samples(&spec).expect("simulate");
     let robot = Robot::default_for(Platform::Segway);

@@ -21,6 +21,7 @@ use crate::robot::{Platform, Robot, Terrain};
 use crate::sim::{Noise, Spec};
 use flexnav_engine::Table;
 use serde::Serialize;
+use std::sync::Arc;
 
 /// The figures of one row.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -85,6 +86,7 @@ pub fn run(
     table: &Table,
     mut progress: impl FnMut(&str),
 ) -> Result<Vec<Row>, ExperimentError> {
+    let table = &Arc::new(table.clone());
     let robot = calibrated_robot(c.seed, table)?;
     progress("calibrate-ir");
     let mut rows = Vec::new();
@@ -152,7 +154,7 @@ fn simulated(scenario: &str, ccw: bool, seed: u64) -> Result<Vec<Sample>, SimErr
 }
 
 /// The Segway with its IR geometry solved from a pitch-in-place run.
-fn calibrated_robot(seed: u64, table: &Table) -> Result<Robot, ExperimentError> {
+fn calibrated_robot(seed: u64, table: &Arc<Table>) -> Result<Robot, ExperimentError> {
     let mut robot = Robot::default_for(Platform::Segway);
     let samples = simulated("pitch-in-place", false, seed)?;
     let mut obs = Vec::new();
@@ -204,7 +206,11 @@ fn eq31(errors: &[(f64, f64)], distance_m: f64) -> Figures {
 /// the samples on the incline (true terrain pitch above half the ramp's),
 /// with θ from FLEXnav. A sample where that sensor is out of range holds
 /// its last estimate.
-fn ramp_errors(samples: &[Sample], robot: &Robot, table: &Table) -> Result<[f64; 3], BindError> {
+fn ramp_errors(
+    samples: &[Sample],
+    robot: &Robot,
+    table: &Arc<Table>,
+) -> Result<[f64; 3], BindError> {
     let peak = samples
         .iter()
         .filter_map(|s| s.true_terrain_pitch)
