@@ -3,6 +3,7 @@
 //! evaluation). Rows are evaluated in order on one state, as fuzzylite ran
 //! them, so `hold` outputs see the row before.
 
+use crate::error::ConformanceError;
 use flexnav_engine::{Scratch, Table};
 use std::path::Path;
 
@@ -23,22 +24,20 @@ pub struct Report {
 }
 
 /// Loads a model (any rule format) and compares it with the `.fld` beside it.
-pub fn check_model(model: &Path) -> Result<Report, String> {
-    let table = flexnav_engine::load::load(model)
-        .map_err(|e| e.to_string())?
-        .table;
-    let fld_path = model.with_extension("fld");
+pub fn check_model(model: &Path) -> Result<Report, ConformanceError> {
+    let table = flexnav_engine::load::load(model)?.table;
+    let path = model.with_extension("fld");
     let fld =
-        std::fs::read_to_string(&fld_path).map_err(|e| format!("{}: {e}", fld_path.display()))?;
+        std::fs::read_to_string(&path).map_err(|error| ConformanceError::Io { path, error })?;
     compare(&table, &fld)
 }
 
 /// Compares a table with FLD text.
-pub fn compare(table: &Table, fld: &str) -> Result<Report, String> {
+pub fn compare(table: &Table, fld: &str) -> Result<Report, ConformanceError> {
     let mut lines = fld.lines().filter(|l| !l.trim().is_empty());
     let header: Vec<&str> = lines
         .next()
-        .ok_or("empty .fld")?
+        .ok_or(ConformanceError::Empty)?
         .split_whitespace()
         .collect();
     let binding = Binding::new(table, &header)?;
@@ -52,16 +51,11 @@ pub fn compare(table: &Table, fld: &str) -> Result<Report, String> {
         first_mismatch: None,
     };
     for (n, line) in lines.enumerate() {
-        let cells: Vec<f64> = line
-            .split_whitespace()
-            .map(|c| c.parse().unwrap_or(f64::NAN))
-            .collect();
+        let cells = row_cells(line, n + 2, &header)?;
         for &(col, input) in &binding.inputs {
             inputs[input] = cells.get(col).copied().unwrap_or(f64::NAN);
         }
-        table
-            .eval(&inputs, &mut outputs, &mut scratch)
-            .map_err(|e| e.to_string())?;
+        table.eval(&inputs, &mut outputs, &mut scratch)?;
         report.rows += 1;
         let mut row_ok = true;
         for &(col, output) in &binding.outputs {
@@ -90,6 +84,21 @@ pub fn compare(table: &Table, fld: &str) -> Result<Report, String> {
     Ok(report)
 }
 
+/// One row's numbers; a cell that is not one is an error naming it (it
+/// would otherwise read as NaN and match a NaN output).
+fn row_cells(line: &str, line_no: usize, header: &[&str]) -> Result<Vec<f64>, ConformanceError> {
+    line.split_whitespace()
+        .enumerate()
+        .map(|(col, cell)| {
+            cell.parse().map_err(|_| ConformanceError::BadCell {
+                line: line_no,
+                column: header.get(col).unwrap_or(&"?").to_string(),
+                cell: cell.to_string(),
+            })
+        })
+        .collect()
+}
+
 /// Which FLD column feeds which input, and which holds which output.
 struct Binding {
     inputs: Vec<(usize, usize)>,
@@ -97,7 +106,7 @@ struct Binding {
 }
 
 impl Binding {
-    fn new(table: &Table, header: &[&str]) -> Result<Binding, String> {
+    fn new(table: &Table, header: &[&str]) -> Result<Binding, ConformanceError> {
         let sig = table.signature();
         let mut b = Binding {
             inputs: Vec::new(),
@@ -108,15 +117,40 @@ impl Binding {
                 (Some(i), _) => b.inputs.push((col, i.index())),
                 (None, Some(o)) => b.outputs.push((col, o.index())),
                 _ => {
-                    return Err(format!(
-                        "the .fld column `{name}` is neither an input nor an output"
-                    ))
+                    return Err(ConformanceError::UnknownColumn {
+                        name: name.to_string(),
+                    })
                 }
             }
         }
         if b.inputs.len() != sig.inputs.len() {
-            return Err("the .fld does not give every input".to_string());
+            return Err(ConformanceError::MissingInputs);
         }
         Ok(b)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn table() -> Table {
+        flexnav_engine::compile_source(
+            "system s\ninput x [0, 1]\n  LOW = ramp(1, 0)\noutput y [0, 1]\n  A = triangle(0, 0, 1)\n  defuzzify centroid\nrules (aggregation: max)\n  if x is LOW then y is A\n",
+        )
+        .expect("compiles")
+        .table
+    }
+
+    #[test]
+    fn a_cell_that_is_not_a_number_is_an_error_naming_it_not_a_nan() {
+        let err = compare(&table(), "x y\n0.5 0.3\n0.5 abc\n").unwrap_err();
+        assert!(
+            matches!(&err, ConformanceError::BadCell { line: 3, column, cell } if column == "y" && cell == "abc"),
+            "{err:?}"
+        );
+        // fuzzylite's own spellings of non-finite values are numbers.
+        let report = compare(&table(), "x y\n0.5 nan\n").expect("nan is a number");
+        assert_eq!(report.rows, 1);
     }
 }

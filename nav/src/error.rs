@@ -125,3 +125,45 @@ pub enum CalibrationError {
         condition: f64,
     },
 }
+
+/// Why a model could not be compared with its fuzzylite table.
+#[derive(Debug, thiserror::Error)]
+pub enum ConformanceError {
+    /// The model does not load.
+    #[error(transparent)]
+    Load(#[from] flexnav_engine::load::LoadError),
+    /// The `.fld` cannot be read.
+    #[error("{}: error: cannot read: {error}", .path.display())]
+    Io {
+        /// The `.fld` path.
+        path: PathBuf,
+        /// What the OS said.
+        #[source]
+        error: std::io::Error,
+    },
+    /// The `.fld` has no header line.
+    #[error("empty .fld")]
+    Empty,
+    /// A header column names neither an input nor an output.
+    #[error("the .fld column `{name}` is neither an input nor an output")]
+    UnknownColumn {
+        /// The column's name.
+        name: String,
+    },
+    /// The header leaves an input out.
+    #[error("the .fld does not give every input")]
+    MissingInputs,
+    /// A cell that is not a number (fuzzylite writes `nan`, `inf`, `-inf`).
+    #[error(".fld line {line}: column `{column}`: `{cell}` is not a number")]
+    BadCell {
+        /// 1-based line of the `.fld` (the header is line 1 among the non-empty lines).
+        line: usize,
+        /// The column's name.
+        column: String,
+        /// The text.
+        cell: String,
+    },
+    /// The table could not be evaluated.
+    #[error(transparent)]
+    Eval(#[from] flexnav_engine::EvalError),
+}

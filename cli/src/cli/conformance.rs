@@ -38,7 +38,7 @@ pub fn run(dir: &Path) -> Result<u8, CliError> {
             Err(e) => outln!(
                 "FAIL {}: {}",
                 name.display(),
-                e.lines().next().unwrap_or("")
+                e.to_string().lines().next().unwrap_or("")
             ),
         }
     }
