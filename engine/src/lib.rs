@@ -44,6 +44,7 @@
 mod check;
 mod compile;
 mod defuzz;
+pub mod diff;
 mod eval;
 pub mod export;
 mod grid;

@@ -207,6 +207,37 @@ fn variable_header(v: &Variable) -> String {
     line
 }
 
+/// The canonical one-line text of an item, as `format` writes it (for
+/// tools that compare or show items one by one, like `flexnav diff`).
+pub mod line {
+    use crate::ast::{Property, Rule, RuleBlock, TermDecl, Variable};
+
+    /// `NAME = shape(args)`.
+    pub fn term(t: &TermDecl) -> String {
+        super::term_line(t, 0)
+    }
+
+    /// `input NAME "description" [min, max] unit`.
+    pub fn variable(v: &Variable) -> String {
+        super::variable_header(v)
+    }
+
+    /// A variable's property line (`defuzzify ...`, `no rule fired => ...`).
+    pub fn property(p: &Property) -> String {
+        super::property_line(p).1
+    }
+
+    /// `LABEL: if ... then ... with W`.
+    pub fn rule(r: &Rule) -> String {
+        super::rule_line(r)
+    }
+
+    /// `rules NAME (and: ..., ...)`.
+    pub fn block(b: &RuleBlock) -> String {
+        super::block_header(b)
+    }
+}
+
 fn term_line(t: &TermDecl, width: usize) -> String {
     if let Some(f) = &t.formula {
         let mut line = format!("{:width$} = function({})", t.name.name, formula(f));

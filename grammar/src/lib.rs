@@ -38,7 +38,7 @@ pub use depth::{nesting_errors, MAX_NESTING};
 pub use diagnostic::{did_you_mean, has_errors, Diagnostic, Severity};
 pub use fcl::import_fcl;
 pub use fll::import_fll;
-pub use format::{format, format_f64, formula as format_formula};
+pub use format::{format, format_f64, formula as format_formula, line};
 pub use names::{is_identifier, sanitize_names};
 pub use parser::parse;
 pub use render::{render, render_short};

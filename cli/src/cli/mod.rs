@@ -19,6 +19,7 @@ mod bench;
 mod calibrate_ir;
 mod check;
 mod conformance;
+mod diff;
 mod eval;
 mod experiments;
 mod fmt;
@@ -164,6 +165,9 @@ enum Command {
     /// Solve the IR sensor geometry (H_CR, H_S, R_D, F_D) from a pitch-in-place
     /// log on flat ground (Section 3.2, least squares).
     CalibrateIr(calibrate_ir::Args),
+    /// What changed between two versions of a ruleset: edits by name, and
+    /// how far each output moved over the input space (exit 1 past --tolerance).
+    Diff(diff::Args),
     /// Compare against fuzzylite: evaluate every X.fll under DIR on the inputs of
     /// X.fld and check every output to 1e-6 relative to max(1, |expected|).
     Conformance {
@@ -273,6 +277,7 @@ pub fn run(cli: Cli) -> Result<u8, CliError> {
         Command::Run(args) => run::run(&args),
         Command::Experiments { runs, seed, json } => experiments::run(runs, seed, json),
         Command::CalibrateIr(args) => calibrate_ir::run(&args),
+        Command::Diff(args) => diff::run(&args),
         Command::Import { file, output } => interchange::import(&file, output.as_deref()),
         Command::Export {
             file,

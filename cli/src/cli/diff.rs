@@ -1,0 +1,188 @@
+//! `flexnav diff OLD NEW`: what an edit of a ruleset changed, by name, and
+//! how far each output moved over the input space (and, with logs, each
+//! log's score under both). Exit 0 when no output moves by more than the
+//! tolerance, 1 otherwise: a CI job guards a rule change with it.
+
+use super::inputs::number;
+use super::{load, CliError};
+use flexnav_engine::diff::{
+    changes, default_steps, surfaces, Change, OutputDiff, SurfaceDiffError,
+};
+use flexnav_engine::load::{parse, Format};
+use flexnav_engine::Table;
+use flexnav_nav::log::LogReader;
+use flexnav_nav::navigator::Mode;
+use flexnav_nav::replay::replay;
+use flexnav_nav::robot::Robot;
+use flexnav_nav::trajectory::Report;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+/// `flexnav diff`.
+#[derive(Debug, clap::Args)]
+pub struct Args {
+    /// The ruleset before the edit (.fuzz, .fll or .fcl).
+    pub old: PathBuf,
+    /// The ruleset after it.
+    pub new: PathBuf,
+    /// Grid points per input, range ends included (default: the densest
+    /// grid under a million points, at most 101 per input).
+    #[arg(long)]
+    pub steps: Option<usize>,
+    /// Largest output change that still counts as "no change".
+    #[arg(long, default_value_t = 0.0)]
+    pub tolerance: f64,
+    /// Replay these sensor logs under both rulesets and compare the scores.
+    #[arg(long = "log", value_name = "LOG.csv")]
+    pub logs: Vec<PathBuf>,
+    /// The robot the logs were recorded on (needed with --log).
+    #[arg(long)]
+    pub robot: Option<PathBuf>,
+}
+
+pub fn run(args: &Args) -> Result<u8, CliError> {
+    if args.tolerance.is_nan() || args.tolerance < 0.0 {
+        return Err(CliError::Usage(
+            "error: --tolerance must be a number >= 0".into(),
+        ));
+    }
+    if args.steps.is_some_and(|s| s < 2) {
+        return Err(CliError::Usage("error: --steps must be at least 2".into()));
+    }
+    let robot = match (&args.robot, args.logs.is_empty()) {
+        (Some(p), _) => Some(Robot::load(p)?),
+        (None, true) => None,
+        (None, false) => {
+            return Err(CliError::Usage(
+                "error: --log needs --robot (the robot the log was recorded on)".into(),
+            ))
+        }
+    };
+    let (old, new) = (load(&args.old)?, load(&args.new)?);
+    let edits = changes(&ast(&args.old)?, &ast(&args.new)?);
+    print_changes(&edits);
+    let steps = args
+        .steps
+        .unwrap_or_else(|| default_steps(old.signature().inputs.len()));
+    let moved = match surfaces(&old, &new, steps) {
+        Ok(diffs) => print_surfaces(&diffs, args.tolerance),
+        Err(e @ SurfaceDiffError::Inputs { .. }) => {
+            outln!("outputs: {e}");
+            true
+        }
+    };
+    if let Some(robot) = robot {
+        let (old, new) = (Arc::new(old), Arc::new(new));
+        for log in &args.logs {
+            print_scores(log, &robot, &old, &new)?;
+        }
+    }
+    Ok(u8::from(moved))
+}
+
+/// The file's syntax tree (it loaded, so it parses).
+fn ast(path: &Path) -> Result<flexnav_grammar::ast::File, CliError> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| CliError::Usage(format!("{}: error: cannot read: {e}", path.display())))?;
+    parse(Format::of(path), &text).map_err(|d| {
+        CliError::Invalid(flexnav_grammar::render(
+            &d,
+            &path.display().to_string(),
+            &text,
+        ))
+    })
+}
+
+fn print_changes(edits: &[Change]) {
+    if edits.is_empty() {
+        outln!("changes: none (layout and comments aside)");
+        return;
+    }
+    outln!("changes ({}):", edits.len());
+    for c in edits {
+        match c {
+            Change::Added { what, new } => outln!("  added    {what}: {new}"),
+            Change::Removed { what, old } => outln!("  removed  {what}: {old}"),
+            Change::Changed { what, old, new } => {
+                outln!("  changed  {what}:\n    - {old}\n    + {new}")
+            }
+        }
+    }
+}
+
+/// Prints each output's largest and RMS change; whether any passed `tolerance`.
+fn print_surfaces(diffs: &[OutputDiff], tolerance: f64) -> bool {
+    outln!("outputs (largest |new - old| over the grid, where, and RMS):");
+    let mut moved = false;
+    for d in diffs {
+        let at: Vec<String> =
+            d.at.iter()
+                .map(|(n, v)| format!("{n}={}", short(*v)))
+                .collect();
+        let over = d.max_abs > tolerance;
+        moved |= over;
+        outln!(
+            "  {} {}: {} at {} (old {}, new {}); RMS {}",
+            if over { "MOVED" } else { "same " },
+            d.output,
+            short(d.max_abs),
+            at.join(", "),
+            short(d.values.0),
+            short(d.values.1),
+            short(d.rms)
+        );
+    }
+    moved
+}
+
+fn print_scores(
+    log: &Path,
+    robot: &Robot,
+    old: &Arc<Table>,
+    new: &Arc<Table>,
+) -> Result<(), CliError> {
+    let name = log.display().to_string();
+    let file = std::fs::File::open(log)
+        .map_err(|e| CliError::Usage(format!("{name}: error: cannot read: {e}")))?;
+    let mut reader = LogReader::with_limits(std::io::BufReader::new(file), robot.limits)
+        .map_err(|e| CliError::Invalid(format!("{name}:{e}")))?;
+    let samples: Vec<_> = std::iter::from_fn(|| reader.next_sample(false))
+        .collect::<Result<_, _>>()
+        .map_err(|e| CliError::Invalid(format!("{name}:{e}")))?;
+    let score = |table: &Arc<Table>| {
+        replay(
+            &samples,
+            robot.clone(),
+            Mode::Flexnav,
+            Some(table),
+            |_, _| {},
+        )
+        .map_err(|e| CliError::Invalid(format!("{name}: error: {e}")))
+    };
+    let (a, b) = (score(old)?, score(new)?);
+    outln!("log {name} ({} rows skipped):", reader.rejected);
+    for (label, pick) in SCORES {
+        if let (Some(x), Some(y)) = (pick(&a), pick(&b)) {
+            outln!("  {label}: old {x:.4}, new {y:.4} ({:+.4})", y - x);
+        }
+    }
+    Ok(())
+}
+
+/// Six significant digits: a diff is read, not parsed back.
+fn short(v: f64) -> String {
+    if v.is_finite() && v != 0.0 {
+        number(format!("{v:.5e}").parse().unwrap_or(v))
+    } else {
+        number(v)
+    }
+}
+
+/// The summary scores a log supports, by name.
+type Pick = fn(&Report) -> Option<f64>;
+const SCORES: [(&str, Pick); 4] = [
+    ("tilt_rmse_deg", |r| r.tilt_rmse_deg),
+    ("heading_rmse_deg", |r| r.heading_rmse_deg),
+    ("track_rmse_m", |r| r.track_rmse_m),
+    ("error_pct_of_distance", |r| r.error_pct_of_distance),
+];
