@@ -48,6 +48,7 @@ pub mod diff;
 mod eval;
 pub mod export;
 mod grid;
+pub mod lint;
 pub mod live;
 pub mod load;
 // Internals, public only under the `unstable` feature (see Cargo.toml).

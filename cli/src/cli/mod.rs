@@ -25,6 +25,7 @@ mod experiments;
 mod fmt;
 mod inputs;
 mod interchange;
+mod lint;
 mod run;
 mod simulate;
 mod surface;
@@ -168,6 +169,17 @@ enum Command {
     /// What changed between two versions of a ruleset: edits by name, and
     /// how far each output moved over the input space (exit 1 past --tolerance).
     Diff(diff::Args),
+    /// Holes in a rule base as diagnostics: uncovered input stretches,
+    /// contradicting rules, regions where no rule fires, rules that never
+    /// fire (exit 1 with findings).
+    Lint {
+        /// Rule files (.fuzz, .fll, .fcl).
+        #[arg(required = true)]
+        files: Vec<PathBuf>,
+        /// Grid points per input (default: the densest grid under a million points).
+        #[arg(long)]
+        steps: Option<usize>,
+    },
     /// Compare against fuzzylite: evaluate every X.fll under DIR on the inputs of
     /// X.fld and check every output to 1e-6 relative to max(1, |expected|).
     Conformance {
@@ -278,6 +290,7 @@ pub fn run(cli: Cli) -> Result<u8, CliError> {
         Command::Experiments { runs, seed, json } => experiments::run(runs, seed, json),
         Command::CalibrateIr(args) => calibrate_ir::run(&args),
         Command::Diff(args) => diff::run(&args),
+        Command::Lint { files, steps } => lint::run(&files, steps),
         Command::Import { file, output } => interchange::import(&file, output.as_deref()),
         Command::Export {
             file,
