@@ -74,6 +74,17 @@ fn eval_trace_lists_rules() {
         stdout.contains("R5=1") && stdout.contains("R1=0") && stdout.contains("phi_tau.ACCEL=1"),
         "{stdout}"
     );
+    // The rule viewer's view: each input term's degree, each rule by its text.
+    assert!(
+        stdout.contains("# omega_t = 1\nomega_t.SLOW=1\nomega_t.MED=0\n"),
+        "{stdout}"
+    );
+    assert!(
+        stdout.contains(
+            "R1=0  # R1: if omega_t is not SLOW then phi_tau is GYRO and theta_tau is GYRO\n"
+        ),
+        "{stdout}"
+    );
 }
 
 #[test]

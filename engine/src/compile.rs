@@ -66,6 +66,16 @@ impl<'a> Compiler<'a> {
                     .iter()
                     .map(|o| o.var.terms.iter().map(|t| t.name.clone()).collect())
                     .collect(),
+                input_terms: model
+                    .inputs
+                    .iter()
+                    .map(|v| {
+                        v.terms
+                            .iter()
+                            .map(|t| (t.name.clone(), t.shape.clone()))
+                            .collect()
+                    })
+                    .collect(),
                 ..SideTables::default()
             },
         };

@@ -80,7 +80,7 @@ pub use grid::even_fractions;
 pub use model::Model;
 pub use surface::{surface, Surface, SurfaceSpec};
 pub use table::{describe_defuzz, InputId, OutputId, Port, RuleId, Signature, Table};
-pub use trace::{OutputTrace, RuleTrace, Trace};
+pub use trace::{InputTrace, OutputTrace, RuleTrace, Trace};
 
 use flexnav_grammar::{has_errors, Diagnostic};
 

@@ -338,6 +338,9 @@ pub(crate) struct SideTables {
     pub(crate) rule_spans: Vec<Span>,
     pub(crate) rule_blocks: Vec<u32>,
     pub(crate) term_names: Vec<Vec<String>>,
+    /// Each input's terms with their shapes, for traces (the evaluator
+    /// reads the deduplicated membership slots instead).
+    pub(crate) input_terms: Vec<Vec<(String, crate::shape::Shape)>>,
     pub(crate) stamp: StampCell,
 }
 

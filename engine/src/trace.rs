@@ -10,10 +10,23 @@ use crate::table::{RuleId, Table};
 /// How one evaluation came about.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Trace {
+    /// Every input with each of its terms' degrees (the rule viewer's left side).
+    pub inputs: Vec<InputTrace>,
     /// Every rule, in file order.
     pub rules: Vec<RuleTrace>,
     /// Every output, in signature order.
     pub outputs: Vec<OutputTrace>,
+}
+
+/// One input's value and each of its terms' membership degree there.
+#[derive(Debug, Clone, PartialEq)]
+pub struct InputTrace {
+    /// Input name.
+    pub name: String,
+    /// The value evaluated.
+    pub value: f64,
+    /// `(term, degree)` in declaration order.
+    pub term_degrees: Vec<(String, f64)>,
 }
 
 /// One rule's firing strength.
@@ -54,12 +67,33 @@ impl Table {
                 degree: scratch.rule_degrees[r],
             })
             .collect();
+        // Function and linear terms read the current values: inputs, then outputs.
+        let values: Vec<f64> = inputs.iter().chain(&outputs).copied().collect();
+        let inputs = self
+            .signature
+            .inputs
+            .iter()
+            .zip(&self.info.input_terms)
+            .zip(inputs)
+            .map(|((port, terms), &x)| InputTrace {
+                name: port.name.clone(),
+                value: x,
+                term_degrees: terms
+                    .iter()
+                    .map(|(name, shape)| (name.clone(), shape.membership(x, &values)))
+                    .collect(),
+            })
+            .collect();
         let outputs = outputs
             .iter()
             .enumerate()
             .map(|(o, &value)| self.output_trace(o, value, &scratch))
             .collect();
-        Ok(Trace { rules, outputs })
+        Ok(Trace {
+            inputs,
+            rules,
+            outputs,
+        })
     }
 
     fn output_trace(&self, o: usize, value: f64, s: &Scratch) -> OutputTrace {

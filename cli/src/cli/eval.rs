@@ -1,20 +1,23 @@
 //! `flexnav eval`: one input vector from `--set`, or a CSV of them.
 
 use super::inputs::{apply_sets, number, unknown_input};
-use super::{load, CliError};
+use super::CliError;
 use flexnav_engine::{Scratch, Table};
 use std::io::{Read, Write};
 use std::path::Path;
 
 pub fn run(file: &Path, sets: &[String], csv: Option<&Path>, trace: bool) -> Result<u8, CliError> {
-    let table = load(file)?;
+    let loaded = flexnav_engine::load::load(file)?;
+    eprint!("{}", loaded.warnings);
+    let table = &loaded.table;
     match csv {
-        Some(path) => eval_csv(&table, path),
-        None => eval_set(&table, sets, trace),
+        Some(path) => eval_csv(table, path),
+        None => eval_set(table, sets, trace.then_some(loaded.source.as_str())),
     }
 }
 
-fn eval_set(table: &Table, sets: &[String], trace: bool) -> Result<u8, CliError> {
+/// `trace` holds the rule file's text when the rules are to be explained.
+fn eval_set(table: &Table, sets: &[String], trace: Option<&str>) -> Result<u8, CliError> {
     let sig = table.signature();
     let mut inputs = vec![f64::NAN; sig.inputs.len()];
     let given = apply_sets(sig, sets, &mut inputs)?;
@@ -38,19 +41,31 @@ fn eval_set(table: &Table, sets: &[String], trace: bool) -> Result<u8, CliError>
     for (port, v) in sig.outputs.iter().zip(&outputs) {
         outln!("{}={}", port.name, number(*v));
     }
-    if trace {
-        print_trace(table, &inputs)?;
+    if let Some(source) = trace {
+        print_trace(table, source, &inputs)?;
     }
     Ok(0)
 }
 
-fn print_trace(table: &Table, inputs: &[f64]) -> Result<(), CliError> {
+/// Each input's term degrees, each rule's degree with its text as written,
+/// and each output's term activations: MATLAB's rule viewer, as text.
+fn print_trace(table: &Table, source: &str, inputs: &[f64]) -> Result<(), CliError> {
     let trace = table
         .trace(inputs)
         .map_err(|e| CliError::Usage(format!("error: {e}")))?;
+    for i in &trace.inputs {
+        outln!("# {} = {}", i.name, number(i.value));
+        for (term, degree) in &i.term_degrees {
+            outln!("{}.{}={}", i.name, term, number(*degree));
+        }
+    }
     outln!("# rules");
-    for r in &trace.rules {
-        outln!("{}={}", r.label, number(r.degree));
+    for (k, r) in trace.rules.iter().enumerate() {
+        let span = table.rule_span(flexnav_engine::RuleId(k as u32));
+        // A rule is one line; its span may run on over a comment after it.
+        let text = source.get(span.start..span.end).unwrap_or("");
+        let text = text.lines().next().unwrap_or("").trim();
+        outln!("{}={}  # {text}", r.label, number(r.degree));
     }
     for o in &trace.outputs {
         outln!("# {}", o.name);
