@@ -332,7 +332,8 @@ impl Acc {
             self.sum_sq += d * d;
             self.finite += 1;
         }
-        if d > self.max_abs || (k == 0 && d == 0.0) {
+        // The first point stands until a larger difference replaces it.
+        if k == 0 || d > self.max_abs {
             self.max_abs = d;
             self.argmax = k;
             self.values = (a, b);
@@ -340,12 +341,13 @@ impl Acc {
     }
 }
 
-/// The grid over the union of both tables' input ranges, and where each
-/// input sits in each table's input slice (the order may differ).
+/// The grid over the union of both tables' input ranges, in the old
+/// table's input order (the new one's may differ).
 struct Grid {
+    /// Per input of the old table (its order), the united range.
     axes: Vec<(f64, f64)>,
     steps: usize,
-    to_old: Vec<usize>,
+    /// Where each of the old table's inputs sits in the new one's slice.
     to_new: Vec<usize>,
 }
 
@@ -368,7 +370,6 @@ impl Grid {
         Grid {
             axes,
             steps,
-            to_old: (0..n).collect(),
             to_new,
         }
     }
@@ -386,7 +387,7 @@ impl Grid {
     fn fill(&self, k: usize, old: &mut [f64], new: &mut [f64]) {
         for axis in 0..self.axes.len() {
             let v = self.value(axis, k);
-            old[self.to_old[axis]] = v;
+            old[axis] = v;
             new[self.to_new[axis]] = v;
         }
     }
