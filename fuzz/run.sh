@@ -70,7 +70,11 @@ summary=()
 for t in "${targets[@]}"; do
     echo "== $t for ${seconds}s"
     status=ok
-    cargo +nightly fuzz run "$t" "corpus/$t" -- -max_total_time="$seconds" -jobs=1 -workers=1 \
+    # No sanitizer: the workspace denies unsafe code, so AddressSanitizer
+    # would guard only dependencies' internals, at a third of the speed;
+    # panics, overflow checks (debug assertions stay on) and stack
+    # overflows are caught without it.
+    cargo +nightly fuzz run -s none "$t" "corpus/$t" -- -max_total_time="$seconds" -jobs=1 -workers=1 \
         -timeout=10 -print_final_stats=1 >"logs/$t.log" 2>&1 || status="FOUND (exit $?)"
     # With -jobs, libFuzzer's worker writes its own log here.
     if [ -f fuzz-0.log ]; then mv -f fuzz-0.log "logs/$t.worker.log"; fi

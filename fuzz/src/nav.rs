@@ -5,6 +5,7 @@ use flexnav_nav::log::LogReader;
 use flexnav_nav::navigator::{Estimate, Mode, Navigator};
 use flexnav_nav::robot::{Platform, Robot};
 use std::path::Path;
+use std::sync::OnceLock;
 
 const RULES: &str = include_str!("../../rulesets/flexnav.fuzz");
 const IMU_RULES: &str = include_str!("../../rulesets/flexnav-imu.fuzz");
@@ -17,24 +18,24 @@ pub fn log_reader(data: &[u8]) {
         return;
     };
     // As `flexnav run` picks: the IMU-only ruleset when there are no encoders.
-    let rules = table(if reader.has_encoders() {
-        RULES
+    let rules = if reader.has_encoders() {
+        rules()
     } else {
-        IMU_RULES
-    });
+        imu_rules()
+    };
     let mut navs = [
         (Platform::Rigid, Mode::Flexnav),
         (Platform::Segway, Mode::Flexnav),
         (Platform::Rigid, Mode::Complementary),
     ]
     .map(|(platform, mode)| {
-        let nav = navigator(Robot::default_for(platform), mode, &rules);
-        (nav, Scratch::new(&rules))
+        let nav = navigator(Robot::default_for(platform), mode, rules);
+        (nav, Scratch::new(rules))
     });
     while let Some(next) = reader.next_sample(false) {
         let Ok(sample) = next else { continue };
         for (nav, scratch) in &mut navs {
-            let e = nav.step(&sample, Some((&rules, scratch)));
+            let e = nav.step(&sample, Some((rules, scratch)));
             assert_finite(&e, reader.line());
         }
     }
@@ -49,18 +50,29 @@ pub fn robot(data: &[u8]) {
     let Ok(robot) = Robot::from_toml(text, Path::new("fuzz.toml")) else {
         return;
     };
-    let rules = table(RULES);
-    let log = short_log();
-    let Ok(mut reader) = LogReader::with_limits(log.as_bytes(), robot.limits) else {
+    let rules = rules();
+    let Ok(mut reader) = LogReader::with_limits(short_log().as_bytes(), robot.limits) else {
         return;
     };
-    let mut nav = navigator(robot, Mode::Flexnav, &rules);
-    let mut scratch = Scratch::new(&rules);
+    let mut nav = navigator(robot, Mode::Flexnav, rules);
+    let mut scratch = Scratch::new(rules);
     while let Some(next) = reader.next_sample(false) {
         let Ok(sample) = next else { continue };
-        let e = nav.step(&sample, Some((&rules, &mut scratch)));
+        let e = nav.step(&sample, Some((rules, &mut scratch)));
         assert_finite(&e, reader.line());
     }
+}
+
+/// Compiled once per process: the targets fuzz the log and the robot file,
+/// not the shipped rulesets, and compiling per input cost most of each run.
+fn rules() -> &'static Table {
+    static RULES_TABLE: OnceLock<Table> = OnceLock::new();
+    RULES_TABLE.get_or_init(|| table(RULES))
+}
+
+fn imu_rules() -> &'static Table {
+    static IMU_TABLE: OnceLock<Table> = OnceLock::new();
+    IMU_TABLE.get_or_init(|| table(IMU_RULES))
 }
 
 fn table(source: &str) -> Table {
@@ -74,7 +86,12 @@ fn navigator(robot: Robot, mode: Mode, rules: &Table) -> Navigator {
 }
 
 /// Six seconds at 100 Hz: still, then driving a slow left turn.
-fn short_log() -> String {
+fn short_log() -> &'static str {
+    static LOG: OnceLock<String> = OnceLock::new();
+    LOG.get_or_init(build_short_log)
+}
+
+fn build_short_log() -> String {
     let mut log = String::from("t,gyro_x,gyro_y,gyro_z,acc_x,acc_y,acc_z,odo_dist\n");
     for i in 0..600 {
         let t = f64::from(i) * 0.01;
