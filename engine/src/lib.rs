@@ -51,6 +51,7 @@ mod grid;
 pub mod lint;
 pub mod live;
 pub mod load;
+pub mod tunable;
 // Internals, public only under the `unstable` feature (see Cargo.toml).
 #[cfg(feature = "unstable")]
 pub mod formula;

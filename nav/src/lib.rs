@@ -37,3 +37,4 @@ pub mod robot;
 pub mod session;
 pub mod sim;
 pub mod trajectory;
+pub mod tune;

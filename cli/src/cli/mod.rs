@@ -29,6 +29,7 @@ mod lint;
 mod run;
 mod simulate;
 mod surface;
+mod tune;
 
 use clap::{Parser, Subcommand};
 use flexnav_engine::load::LoadError;
@@ -180,6 +181,10 @@ enum Command {
         #[arg(long)]
         steps: Option<usize>,
     },
+    /// Move the breakpoints of chosen terms to minimise a score over
+    /// recorded logs (CMA-ES), and write the ruleset with only those numbers
+    /// changed; prints each log's score before and after.
+    Tune(tune::Args),
     /// Compare against fuzzylite: evaluate every X.fll under DIR on the inputs of
     /// X.fld and check every output to 1e-6 relative to max(1, |expected|).
     Conformance {
@@ -290,6 +295,7 @@ pub fn run(cli: Cli) -> Result<u8, CliError> {
         Command::Experiments { runs, seed, json } => experiments::run(runs, seed, json),
         Command::CalibrateIr(args) => calibrate_ir::run(&args),
         Command::Diff(args) => diff::run(&args),
+        Command::Tune(args) => tune::run(&args),
         Command::Lint { files, steps } => lint::run(&files, steps),
         Command::Import { file, output } => interchange::import(&file, output.as_deref()),
         Command::Export {
