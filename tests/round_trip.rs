@@ -149,6 +149,45 @@ fn fcl_keeps_fallbacks_and_clamps() {
     }
 }
 
+/// What `flexnav import` writes for every fixture: it checks as `.fuzz`,
+/// and evaluates as the imported file does (fuzzylite's leniencies
+/// included: keyword names, a term declared twice, an empty range, a term
+/// peaking outside its range, an input with no terms).
+#[test]
+fn every_imported_fixture_writes_a_fuzz_that_checks_and_evaluates_alike() {
+    let paths = common::files_under(&["tests/fixtures"], &["fll", "fcl"]);
+    for p in &paths {
+        let lang = if p.extension().is_some_and(|e| e == "fcl") {
+            Lang::Fcl
+        } else {
+            Lang::Fll
+        };
+        let text = std::fs::read_to_string(p).expect("read");
+        let mut file = parse(lang, &text);
+        flexnav_grammar::sanitize_names(&mut file, "fixture");
+        let fuzz = flexnav_grammar::format(&file, "");
+        let written = flexnav_engine::compile_source(&fuzz).unwrap_or_else(|d| {
+            panic!(
+                "{}: import writes a .fuzz that fails check:\n{}",
+                p.display(),
+                flexnav_grammar::render(&d, "import.fuzz", &fuzz)
+            )
+        });
+        let imported = outputs(&table(lang, &text));
+        if let Err(e) = same(&imported, &outputs(&written.table)) {
+            panic!(
+                "{}: the .fuzz import writes evaluates differently: {e}\n{fuzz}",
+                p.display()
+            );
+        }
+    }
+    let lenient = paths
+        .iter()
+        .filter(|p| p.display().to_string().contains("lenient-"))
+        .count();
+    assert_eq!(lenient, 5, "{paths:?}");
+}
+
 #[test]
 fn imported_names_that_fuzz_cannot_spell_are_renamed() {
     let fll = "Engine: my engine\nInputVariable: in:1\n  range: 0 1\n  term: low:x Ramp 1 0\n  term: 2hi Ramp 0 1\n\
@@ -166,13 +205,15 @@ fn imported_names_that_fuzz_cannot_spell_are_renamed() {
         "odd.fll:2:16: warning: variable `in:1` is not a .fuzz name; written as `in_1_2`",
         "term `low:x` of `in_1_2` is not a .fuzz name; written as `low_x`",
         "term `2hi` of `in_1_2` is not a .fuzz name; written as `_2hi`",
-        "variable `if` is not a .fuzz name; written as `if_`",
     ] {
         assert!(
             rendered.contains(expected),
             "missing {expected}:\n{rendered}"
         );
     }
+    // A keyword is a name `.fuzz` can spell, as a raw identifier.
+    assert!(!rendered.contains("`if`"), "{rendered}");
+    assert!(text.contains("input r#if [0, 1]"), "{text}");
     let checked = flexnav_engine::check(&parse(Lang::Fuzz, &text));
     assert!(checked.model.is_some(), "{text}\n{:?}", checked.diagnostics);
 }

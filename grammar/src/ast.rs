@@ -10,10 +10,28 @@ use crate::span::Span;
 /// A name as written, with where it was written.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Ident {
-    /// The name.
+    /// The name (without the `r#` of a raw identifier).
     pub name: String,
     /// Where it stands in the source.
     pub span: Span,
+}
+
+impl Ident {
+    /// The name as `.fuzz` spells it: `r#input` for a name that is a
+    /// keyword (a variable fuzzylite calls `input`), the name itself
+    /// otherwise.
+    pub fn spelled(&self) -> std::borrow::Cow<'_, str> {
+        spell(&self.name)
+    }
+}
+
+/// [`Ident::spelled`] for a bare name.
+pub fn spell(name: &str) -> std::borrow::Cow<'_, str> {
+    if crate::parser::KEYWORDS.contains(&name) {
+        format!("r#{name}").into()
+    } else {
+        name.into()
+    }
 }
 
 /// A number literal: its value and where it was written.
@@ -26,12 +44,36 @@ pub struct Number {
 }
 
 /// A whole `.fuzz` file.
-#[derive(Debug, Clone, PartialEq, Default)]
+#[derive(Debug, Clone, Default)]
 pub struct File {
     /// The optional `system NAME "description"` header.
     pub system: Option<System>,
     /// Variables and rule blocks in source order (order matters for blocks).
     pub items: Vec<Item>,
+    /// Which language the text was written in, so the checker can be as
+    /// lenient as the tool that wrote it. Not part of equality: an imported
+    /// file and its `.fuzz` rendering are the same model.
+    pub dialect: Dialect,
+}
+
+impl PartialEq for File {
+    fn eq(&self, other: &Self) -> bool {
+        self.system == other.system && self.items == other.items
+    }
+}
+
+/// The language a [`File`] was read from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Dialect {
+    /// `.fuzz`: every suspicious construct is an error.
+    #[default]
+    Fuzz,
+    /// Written by a tool this project reads (fuzzylite's FLL, FCL, MATLAB
+    /// FIS): what that tool accepts is accepted. The one difference from
+    /// `.fuzz`: two terms of one variable with the same name are a warning
+    /// (rules read the last, as fuzzylite 8 does), not an error; `import`
+    /// renames the earlier ones.
+    Imported,
 }
 
 /// The `system` header.

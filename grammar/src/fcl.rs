@@ -6,7 +6,7 @@
 //! text prints the parentheses it implies. Spans point into the FCL text.
 
 use crate::ast::{
-    BlockOp, Conclusion, Expr, Fallback, File, Hedge, Ident, Item, Number, OpArg, OpValue,
+    BlockOp, Conclusion, Dialect, Expr, Fallback, File, Hedge, Ident, Item, Number, OpArg, OpValue,
     Property, Proposition, Rule, RuleBlock, ShapeArg, System, TermDecl, VarKind, Variable,
 };
 use crate::diagnostic::Diagnostic;
@@ -102,7 +102,10 @@ pub fn import_fcl(source: &str) -> Result<File, Vec<Diagnostic>> {
         end: source.len(),
         vars: Vec::new(),
         unaggregated: Vec::new(),
-        file: File::default(),
+        file: File {
+            dialect: Dialect::Imported,
+            ..File::default()
+        },
     };
     p.file_().map_err(|d| vec![d])?;
     Ok(p.file)

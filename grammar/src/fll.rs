@@ -6,8 +6,8 @@
 //! silently dropped.
 
 use crate::ast::{
-    BlockOp, Fallback, File, Ident, Item, Number, OpArg, OpValue, Property, RuleBlock, ShapeArg,
-    System, TermDecl, VarKind, Variable,
+    BlockOp, Dialect, Fallback, File, Ident, Item, Number, OpArg, OpValue, Property, RuleBlock,
+    ShapeArg, System, TermDecl, VarKind, Variable,
 };
 use crate::diagnostic::Diagnostic;
 use crate::span::Span;
@@ -88,7 +88,10 @@ struct Line<'a> {
 /// Imports an FLL text.
 pub fn import_fll(source: &str) -> Result<File, Vec<Diagnostic>> {
     let mut cx = Importer {
-        file: File::default(),
+        file: File {
+            dialect: Dialect::Imported,
+            ..File::default()
+        },
         errors: Vec::new(),
         section: Section::None,
     };
@@ -427,7 +430,9 @@ impl Importer {
             "activation" => "activation",
             "rule" => {
                 let offset = l.value_span.start;
-                match crate::parser::parse_rule_at(l.value, offset) {
+                let (text, inserted) = escape_keywords(l.value);
+                let map = |p: usize| offset + unescaped(&inserted, p);
+                match crate::parser::parse_rule_mapped(&text, &map) {
                     Ok(rule) => b.rules.push(cumulative_hedges(rule)),
                     Err(d) => self.errors.push(d),
                 }
@@ -488,6 +493,72 @@ impl Importer {
             .collect();
         Some(op_value(name, l.value_span, args))
     }
+}
+
+/// Words FLL's rules use as their own keywords; every other `.fuzz` keyword
+/// in a rule is a name (fuzzylite models call variables `input`, `output`).
+const FLL_RULE_WORDS: &[&str] = &[
+    "if",
+    "then",
+    "is",
+    "and",
+    "or",
+    "with",
+    "not",
+    "very",
+    "somewhat",
+    "extremely",
+    "seldom",
+    "any",
+];
+
+/// The rule text with each name that is a `.fuzz` keyword written as a raw
+/// identifier (`r#input`), and the byte positions (in the original text)
+/// where an `r#` went in.
+fn escape_keywords(rule: &str) -> (String, Vec<usize>) {
+    let mut out = String::with_capacity(rule.len() + 8);
+    let mut inserted = Vec::new();
+    let bytes = rule.as_bytes();
+    let is_word = |b: u8| b.is_ascii_alphanumeric() || b == b'_';
+    let mut i = 0;
+    while i < bytes.len() {
+        if is_word(bytes[i]) {
+            let start = i;
+            while i < bytes.len() && is_word(bytes[i]) {
+                i += 1;
+            }
+            let word = &rule[start..i];
+            let name = !FLL_RULE_WORDS.contains(&word) && crate::parser::KEYWORDS.contains(&word);
+            if name {
+                out.push_str("r#");
+                inserted.push(start);
+            }
+            out.push_str(word);
+        } else {
+            let c = rule[i..].chars().next().expect("in bounds");
+            out.push(c);
+            i += c.len_utf8();
+        }
+    }
+    (out, inserted)
+}
+
+/// Where byte `p` of the escaped text was in the original: each `r#`
+/// inserted before it moves it two bytes on; a byte of an `r#` itself
+/// belongs to the name it introduces.
+fn unescaped(inserted: &[usize], p: usize) -> usize {
+    let mut shift = 0;
+    for &at in inserted {
+        let escaped_at = at + shift;
+        if p < escaped_at {
+            break;
+        }
+        if p < escaped_at + 2 {
+            return at;
+        }
+        shift += 2;
+    }
+    p - shift
 }
 
 /// fuzzylite applies a rule's conclusion hedges to one running degree, so each

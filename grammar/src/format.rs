@@ -7,8 +7,8 @@
 //! the line it trailed. Parsing the output gives an equal AST.
 
 use crate::ast::{
-    BinaryOp, Conclusion, Expr, Fallback, File, Formula, Item, Number, OpArg, OpValue, Property,
-    Proposition, Rule, RuleBlock, ShapeArg, TermDecl, VarKind, Variable,
+    BinaryOp, Conclusion, Expr, Fallback, File, Formula, Ident, Item, Number, OpArg, OpValue,
+    Property, Proposition, Rule, RuleBlock, ShapeArg, TermDecl, VarKind, Variable,
 };
 use crate::span::Span;
 
@@ -29,7 +29,7 @@ pub fn format(file: &File, source: &str) -> String {
 }
 
 fn system_line(system: &crate::ast::System) -> String {
-    let mut line = format!("system {}", system.name.name);
+    let mut line = format!("system {}", system.name.spelled());
     if let Some(d) = &system.description {
         line.push_str(&format!(" \"{d}\""));
     }
@@ -137,7 +137,12 @@ impl<'a> Printer<'a> {
         let head_end = v.terms.first().map_or(v.span.end, |t| t.span.start);
         let header = Span::new(v.span.start, v.range_span.end.min(head_end));
         self.node(header, 0, variable_header(v));
-        let width = v.terms.iter().map(|t| t.name.name.len()).max().unwrap_or(0);
+        let width = v
+            .terms
+            .iter()
+            .map(|t| t.name.spelled().len())
+            .max()
+            .unwrap_or(0);
         for t in &v.terms {
             self.node(t.span, 1, term_line(t, width));
         }
@@ -192,7 +197,7 @@ fn variable_header(v: &Variable) -> String {
         VarKind::Input => "input",
         VarKind::Output => "output",
     };
-    let mut line = format!("{kind} {}", v.name.name);
+    let mut line = format!("{kind} {}", v.name.spelled());
     if let Some(d) = &v.description {
         line.push_str(&format!(" \"{d}\""));
     }
@@ -240,7 +245,7 @@ pub mod line {
 
 fn term_line(t: &TermDecl, width: usize) -> String {
     if let Some(f) = &t.formula {
-        let mut line = format!("{:width$} = function({})", t.name.name, formula(f));
+        let mut line = format!("{:width$} = function({})", t.name.spelled(), formula(f));
         if let Some(h) = &t.height {
             line.push_str(&format!(" height {}", num(h)));
         }
@@ -256,7 +261,7 @@ fn term_line(t: &TermDecl, width: usize) -> String {
         .collect();
     let mut line = format!(
         "{:width$} = {}({})",
-        t.name.name,
+        t.name.spelled(),
         t.shape.name,
         args.join(", ")
     );
@@ -274,7 +279,7 @@ pub fn formula(f: &Formula) -> String {
 fn formula_in(f: &Formula, outer: u8) -> String {
     match f {
         Formula::Number(v, _) => formula_number(*v),
-        Formula::Var(v) => v.name.clone(),
+        Formula::Var(v) => v.spelled().into_owned(),
         Formula::Neg(inner, _) => {
             let s = format!("-{}", formula_in(inner, 3));
             if outer > 3 {
@@ -383,7 +388,7 @@ fn op_value(v: &OpValue) -> String {
 fn block_header(b: &RuleBlock) -> String {
     let mut line = "rules".to_string();
     if let Some(n) = &b.name {
-        line.push_str(&format!(" {}", n.name));
+        line.push_str(&format!(" {}", n.spelled()));
     }
     if !b.ops.is_empty() {
         let ops: Vec<String> = b
@@ -399,7 +404,7 @@ fn block_header(b: &RuleBlock) -> String {
 fn rule_line(r: &Rule) -> String {
     let mut line = String::new();
     if let Some(l) = &r.label {
-        line.push_str(&format!("{}: ", l.name));
+        line.push_str(&format!("{}: ", l.spelled()));
     }
     line.push_str("if ");
     line.push_str(&expr(&r.antecedent, false));
@@ -441,12 +446,17 @@ fn hedges(list: &[crate::ast::Hedge]) -> String {
 }
 
 fn proposition(p: &Proposition) -> String {
-    let term = p.term.as_ref().map_or("any", |t| t.name.as_str());
-    format!("{} is {}{term}", p.var.name, hedges(&p.hedges))
+    let term = p.term.as_ref().map_or("any".into(), Ident::spelled);
+    format!("{} is {}{term}", p.var.spelled(), hedges(&p.hedges))
 }
 
 fn conclusion(c: &Conclusion) -> String {
-    format!("{} is {}{}", c.var.name, hedges(&c.hedges), c.term.name)
+    format!(
+        "{} is {}{}",
+        c.var.spelled(),
+        hedges(&c.hedges),
+        c.term.spelled()
+    )
 }
 
 /// A formula number: formulas have no `inf` literal (`inf` there is a

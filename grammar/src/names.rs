@@ -1,19 +1,19 @@
 //! Names from FLL and FCL that `.fuzz` cannot spell: an engine called
-//! `my engine`, a term `a:b`, FCL's numbered rules read as `R-0`, a name
-//! that is a `.fuzz` keyword. The importers keep such names as written (so
+//! `my engine`, a term `a:b`, FCL's numbered rules read as `R-0`, a second
+//! term of one variable with an earlier term's name. (A name that is a
+//! `.fuzz` keyword needs no renaming: it is written `r#input`.) The
+//! importers keep such names as written (so
 //! their diagnostics quote the source), and `flexnav import` renames them
 //! here before writing `.fuzz`, so that what it writes parses and checks.
 //!
 //! The renaming is deterministic: every character other than an ASCII
-//! letter, digit or `_` becomes `_`, a leading digit gets a `_` before it, a
-//! keyword gets a `_` after it, an empty name becomes the fallback, and a
+//! letter, digit or `_` becomes `_`, a leading digit gets a `_` before it, an
+//! empty name becomes the fallback, and a
 //! result that collides with another name of its kind gets `_2`, `_3`, ...
 
 use crate::ast::{Expr, File, Formula, Ident, Item};
 use crate::Diagnostic;
 use std::collections::{HashMap, HashSet};
-
-use crate::parser::KEYWORDS;
 
 /// Whether `name` is a `.fuzz` identifier as written.
 pub fn is_identifier(name: &str) -> bool {
@@ -21,9 +21,7 @@ pub fn is_identifier(name: &str) -> bool {
     let first_ok = chars
         .next()
         .is_some_and(|c| c.is_ascii_alphabetic() || c == '_');
-    first_ok
-        && name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_')
-        && !KEYWORDS.contains(&name)
+    first_ok && name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_')
 }
 
 /// The spelling of `name` as an identifier (before making it unique).
@@ -43,9 +41,6 @@ fn spelled(name: &str, fallback: &str) -> String {
     }
     if out.starts_with(|c: char| c.is_ascii_digit()) {
         out.insert(0, '_');
-    }
-    if KEYWORDS.contains(&out.as_str()) {
-        out.push('_');
     }
     out
 }
@@ -89,13 +84,7 @@ impl Scope {
             ident.name = done.clone();
             return;
         }
-        let base = spelled(&ident.name, fallback);
-        let mut name = base.clone();
-        let mut k = 2;
-        while self.taken.contains(&name) {
-            name = format!("{base}_{k}");
-            k += 1;
-        }
+        let name = self.unique(&spelled(&ident.name, fallback));
         out.push(Diagnostic::warning(
             ident.span,
             format!(
@@ -104,8 +93,34 @@ impl Scope {
                 owner.map_or(String::new(), |o| format!(" of `{o}`"))
             ),
         ));
-        self.taken.insert(name.clone());
         self.renamed.insert(ident.name.clone(), name.clone());
+        ident.name = name;
+    }
+
+    /// `base`, or `base_2`, `base_3`, ... whichever is free first; taken.
+    fn unique(&mut self, base: &str) -> String {
+        let mut name = base.to_string();
+        let mut k = 2;
+        while self.taken.contains(&name) {
+            name = format!("{base}_{k}");
+            k += 1;
+        }
+        self.taken.insert(name.clone());
+        name
+    }
+
+    /// A declaration shadowed by a later one of the same name: renamed, and
+    /// not entered in `renamed`, so references keep meaning the last (the
+    /// one fuzzylite 8's rules resolve to).
+    fn fix_duplicate(&mut self, ident: &mut Ident, owner: &str, out: &mut Vec<Diagnostic>) {
+        let name = self.unique(&spelled(&ident.name, "term"));
+        out.push(Diagnostic::warning(
+            ident.span,
+            format!(
+                "term `{}` of `{owner}` is declared again later, and rules read the last, as in fuzzylite 8; this one is written as `{name}`",
+                ident.name
+            ),
+        ));
         ident.name = name;
     }
 
@@ -186,8 +201,14 @@ fn declarations(
         vars.fix(&mut v.name, "variable", "variable", warnings);
         v.description = v.description.take().map(|d| string(&d));
         let mut scope = Scope::new(v.terms.iter().map(|t| t.name.name.as_str()));
-        for t in &mut v.terms {
-            scope.fix_of(&mut t.name, "term", Some(&v.name.name), "term", warnings);
+        let names: Vec<String> = v.terms.iter().map(|t| t.name.name.clone()).collect();
+        for (i, t) in v.terms.iter_mut().enumerate() {
+            let shadowed = names[i + 1..].contains(&t.name.name);
+            if shadowed {
+                scope.fix_duplicate(&mut t.name, &v.name.name, warnings);
+            } else {
+                scope.fix_of(&mut t.name, "term", Some(&v.name.name), "term", warnings);
+            }
         }
         terms.entry(imported).or_insert(scope);
     }

@@ -55,17 +55,28 @@ fn parse_chunk(
     FuzzParser::parse(entry, chunk).map_err(|e| syntax_diagnostic(&e, chunk, offset))
 }
 
-/// Parses one rule written in `.fuzz`/FLL syntax that starts at byte `offset`
-/// of its file, so spans point into that file.
-pub(crate) fn parse_rule_at(text: &str, offset: usize) -> Result<Rule_, Diagnostic> {
-    let mut pairs = parse_chunk(Rule::rule_only, text, offset)?;
+/// Parses one rule written in `.fuzz`/FLL syntax whose text may have been
+/// rewritten before parsing (the FLL reader escapes keyword names): `map` takes a byte of `text` to
+/// its place in the file, for the tree's spans and for a syntax error's.
+pub(crate) fn parse_rule_mapped(
+    text: &str,
+    map: crate::shift::Map<'_>,
+) -> Result<Rule_, Diagnostic> {
+    let moved = |mut d: Diagnostic| {
+        d.span = Span::new(map(d.span.start), map(d.span.end));
+        d
+    };
+    let mut pairs = parse_chunk(Rule::rule_only, text, 0).map_err(moved)?;
     let rule = pairs
         .next()
         .and_then(|p| p.into_inner().find(|p| p.as_rule() == Rule::rule));
-    let mut rule = rule
-        .map(lower_rule)
-        .ok_or_else(|| Diagnostic::error(Span::new(0, text.len()), "expected a rule"))?;
-    shift_rule(&mut rule, offset);
+    let mut rule = rule.map(lower_rule).ok_or_else(|| {
+        moved(Diagnostic::error(
+            Span::new(0, text.len()),
+            "expected a rule",
+        ))
+    })?;
+    crate::shift::rule_mapped(&mut rule, map);
     Ok(rule)
 }
 
@@ -80,10 +91,6 @@ pub(crate) fn parse_formula_at(text: &str, offset: usize) -> Result<Formula, Dia
         .ok_or_else(|| Diagnostic::error(Span::new(0, text.len()), "expected a formula"))?;
     crate::shift::formula(&mut f, offset);
     Ok(f)
-}
-
-fn shift_rule(rule: &mut Rule_, offset: usize) {
-    crate::shift::rule(rule, offset);
 }
 
 fn recover_item_errors(source: &str) -> Vec<Diagnostic> {
@@ -192,7 +199,7 @@ pub(crate) const KEYWORDS: &[&str] = &[
 fn hint_for(found: &str) -> Option<String> {
     KEYWORDS
         .contains(&found)
-        .then(|| format!("`{found}` is a keyword and cannot be used as a name"))
+        .then(|| format!("`{found}` is a keyword; write `r#{found}` to use it as a name"))
 }
 
 fn describe_expected(positives: &[Rule]) -> String {
@@ -263,8 +270,9 @@ fn span_of(pair: &Pair<Rule>) -> Span {
 }
 
 fn ident(pair: Pair<Rule>) -> Ident {
+    let text = pair.as_str();
     Ident {
-        name: pair.as_str().to_string(),
+        name: text.strip_prefix("r#").unwrap_or(text).to_string(),
         span: span_of(&pair),
     }
 }
@@ -776,5 +784,36 @@ mod tests {
                 "{kw}: {errors:?}"
             );
         }
+    }
+
+    #[test]
+    fn every_keyword_is_a_name_written_raw_and_formats_back_raw() {
+        for kw in KEYWORDS {
+            let src = format!(
+                "input r#{kw} [0, 1]\n  r#{kw} = ramp(0, 1)\n\noutput y [0, 1]\n  A = ramp(0, 1)\n\n\
+                 rules\n  r#{kw}: if r#{kw} is r#{kw} then y is A\n"
+            );
+            let file = parse(&src).unwrap_or_else(|e| panic!("{kw}: {e:?}"));
+            let v = file.variables().next().expect("input");
+            assert_eq!(v.name.name, *kw, "the name is stored without its r#");
+            let printed = crate::format(&file, &src);
+            assert!(
+                printed.contains(&format!("if r#{kw} is r#{kw} then")),
+                "{printed}"
+            );
+            assert_eq!(parse(&printed).expect("reparses"), file);
+        }
+        // The first rule of an unnamed block may have a label.
+        let labelled = "input a [0, 1]\n  A = ramp(0, 1)\n\nrules\n  R1: if a is A then a is A\n";
+        let file = parse(labelled).expect("a label is not the block's name");
+        let block = file.blocks().next().expect("block");
+        assert!(block.name.is_none());
+        assert_eq!(
+            block.rules[0].label.as_ref().map(|l| l.name.as_str()),
+            Some("R1")
+        );
+        // A raw name that is no keyword is the name itself.
+        let file = parse("input r#speed [0, 1]\n  A = ramp(0, 1)\n").expect("parses");
+        assert!(crate::format(&file, "").starts_with("input speed [0, 1]"));
     }
 }

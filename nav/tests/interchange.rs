@@ -84,7 +84,10 @@ fn fll_to_fuzz_to_fll_evaluates_identically() {
     for path in models("fll", "fll") {
         let fll = std::fs::read_to_string(&path).expect("read");
         let original = table_of(Format::Fll, &fll);
-        let fuzz = flexnav_grammar::format(&parse(Format::Fll, &fll).expect("parses"), "");
+        // As `flexnav import` writes it: names `.fuzz` cannot take renamed.
+        let mut file = parse(Format::Fll, &fll).expect("parses");
+        flexnav_grammar::sanitize_names(&mut file, "fixture");
+        let fuzz = flexnav_grammar::format(&file, "");
         let via_fuzz = table_of(Format::Fuzz, &fuzz);
         assert_eq!(
             evaluate(&via_fuzz),

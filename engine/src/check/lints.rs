@@ -2,7 +2,7 @@
 
 use super::Context;
 use crate::model::{BlockModel, Condition, VarRef};
-use flexnav_grammar::ast::{File, VarKind, Variable};
+use flexnav_grammar::ast::{File, Formula, ShapeArg, VarKind, Variable};
 use flexnav_grammar::Diagnostic;
 use std::collections::HashSet;
 
@@ -21,8 +21,10 @@ pub(crate) fn warn_unused(cx: &mut Context, file: &File, blocks: &[BlockModel]) 
             VarKind::Output => post_inc(&mut n_out),
         };
         let is_read = read.iter().any(|&(k, i, _)| k == v.kind && i == index);
+        let feeds_consequent =
+            v.kind == VarKind::Input && read_by_consequents(file, index, &v.name.name);
         match v.kind {
-            VarKind::Input if !is_read => cx.push(Diagnostic::warning(
+            VarKind::Input if !is_read && !feeds_consequent => cx.push(Diagnostic::warning(
                 v.name.span,
                 format!("input `{}` is not used by any rule", v.name.name),
             )),
@@ -36,6 +38,41 @@ pub(crate) fn warn_unused(cx: &mut Context, file: &File, blocks: &[BlockModel]) 
             _ => warn_unused_terms(cx, v, index, is_read, &read, &written),
         }
     }
+}
+
+/// Whether a Takagi-Sugeno consequent reads input `index` (named `name`):
+/// a `linear` term with a nonzero coefficient for it, or a `function` term
+/// whose formula names it. Such an input needs no rule of its own.
+fn read_by_consequents(file: &File, index: usize, name: &str) -> bool {
+    file.variables()
+        .filter(|v| v.kind == VarKind::Output)
+        .flat_map(|v| &v.terms)
+        .any(|t| match &t.formula {
+            Some(f) => formula_names(f, name),
+            None if t.shape.name == "linear" => t
+                .args
+                .get(index)
+                .is_some_and(|a| matches!(a, ShapeArg::Number(n) if n.value != 0.0)),
+            None => false,
+        })
+}
+
+fn formula_names(f: &Formula, name: &str) -> bool {
+    let mut stack = vec![f];
+    while let Some(f) = stack.pop() {
+        match f {
+            Formula::Var(v) if v.name == name => return true,
+            Formula::Var(_) | Formula::Number(..) => {}
+            Formula::Neg(a, _) => stack.push(a),
+            Formula::Binary(_, a, b, _) => stack.extend([&**a, &**b]),
+            Formula::Call(_, args, _) => stack.extend(args),
+            Formula::Chain(first, rest, _) => {
+                stack.push(first);
+                stack.extend(rest.iter().map(|(_, r)| r));
+            }
+        }
+    }
+    false
 }
 
 fn post_inc(n: &mut usize) -> usize {

@@ -10,7 +10,7 @@ mod rules;
 mod vars;
 
 use crate::model::Model;
-use flexnav_grammar::ast::{File, VarKind};
+use flexnav_grammar::ast::{Dialect, File, VarKind};
 use flexnav_grammar::{has_errors, Diagnostic};
 use std::collections::HashMap;
 
@@ -34,7 +34,10 @@ pub fn check(file: &File) -> Checked {
             diagnostics: too_deep,
         };
     }
-    let mut cx = Context::default();
+    let mut cx = Context {
+        lenient: file.dialect == Dialect::Imported,
+        ..Context::default()
+    };
     let (inputs, outputs) = vars::check_variables(&mut cx, file);
     let names = Names::new(file);
     let blocks = rules::check_blocks(&mut cx, file, &names);
@@ -75,11 +78,27 @@ fn range_points(min: f64, max: f64) -> impl Iterator<Item = f64> {
 #[derive(Debug, Default)]
 pub(crate) struct Context {
     pub(crate) diagnostics: Vec<Diagnostic>,
+    /// The file comes from another tool (see [`Dialect::Imported`]): two
+    /// terms of one name are a warning, the rules reading the last.
+    pub(crate) lenient: bool,
 }
 
 impl Context {
     pub(crate) fn push(&mut self, d: Diagnostic) {
         self.diagnostics.push(d);
+    }
+
+    /// Suspicious but well defined, and accepted by the tools this project
+    /// imports from (fuzzylite writes such models, MATLAB more so): a
+    /// warning, and the model is evaluated as written. So an imported file
+    /// and the `.fuzz` that `import` writes from it check alike.
+    pub(crate) fn suspicious(&mut self, d: Diagnostic) {
+        let hint = d.hint.clone().map_or(String::new(), |h| format!("{h}; "));
+        let mut w = Diagnostic::warning(d.span, d.message);
+        w.hint = Some(format!(
+            "{hint}accepted and evaluated as written, as fuzzylite does"
+        ));
+        self.diagnostics.push(w);
     }
 }
 

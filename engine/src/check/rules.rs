@@ -331,7 +331,10 @@ fn resolve_term(
     term: &flexnav_grammar::ast::Ident,
 ) -> Option<usize> {
     let terms = reader.names.terms_of(reader.file, var);
-    if let Some(i) = terms.iter().position(|t| *t == term.name) {
+    // The last term of the name: two are an error in `.fuzz`, and an
+    // imported file means what fuzzylite 8 makes of it (its rules look terms
+    // up in a name -> term map, where the last declaration wins).
+    if let Some(i) = terms.iter().rposition(|t| *t == term.name) {
         return Some(i);
     }
     let kind = match kind {

@@ -89,21 +89,25 @@ fn check_variable(
             format!("the range of `{}` must be finite", v.name.name),
         ));
     } else if min >= max {
-        cx.push(
-            Diagnostic::error(
-                v.range_span,
-                format!(
-                    "empty range [{}, {}] for `{}`",
-                    format_f64(min),
-                    format_f64(max),
-                    v.name.name
-                ),
-            )
-            .with_hint("write the range as [min, max] with min < max"),
+        let d = Diagnostic::error(
+            v.range_span,
+            format!(
+                "empty range [{}, {}] for `{}`",
+                format_f64(min),
+                format_f64(max),
+                v.name.name
+            ),
         );
+        if min == max {
+            // A point: an input is read as it comes, an output has no
+            // width to defuzzify over.
+            cx.suspicious(d.with_hint("an output over it defuzzifies to NaN"));
+        } else {
+            cx.push(d.with_hint("write the range as [min, max] with min < max"));
+        }
     }
     if v.terms.is_empty() {
-        cx.push(Diagnostic::error(
+        cx.suspicious(Diagnostic::error(
             v.name.span,
             format!("`{}` has no terms", v.name.name),
         ));
@@ -112,11 +116,20 @@ fn check_variable(
     let mut terms = Vec::new();
     for t in &v.terms {
         if seen.contains_key(t.name.name.as_str()) {
-            cx.push(duplicate(
+            let d = duplicate(
                 t.name.span,
                 &format!("term in `{}`", v.name.name),
                 &t.name.name,
-            ));
+            );
+            if cx.lenient {
+                cx.push(
+                    Diagnostic::warning(d.span, d.message).with_hint(
+                        "rules read this one, the last of the name, as fuzzylite 8 does",
+                    ),
+                );
+            } else {
+                cx.push(d);
+            }
         } else {
             seen.insert(&t.name.name, t.name.span);
         }
@@ -369,7 +382,7 @@ fn check_in_range(cx: &mut Context, v: &Variable, t: &TermDecl, shape: &Shape) {
     let range = format!("[{}, {}]", format_f64(min), format_f64(max));
     if let Some((lo, hi)) = shape.kind.core() {
         if hi < min || lo > max {
-            cx.push(
+            cx.suspicious(
                 Diagnostic::error(
                     t.args_span,
                     format!(
@@ -384,7 +397,7 @@ fn check_in_range(cx: &mut Context, v: &Variable, t: &TermDecl, shape: &Shape) {
     }
     let all_zero = super::range_points(min, max).all(|x| shape.kind.membership(x, &[]) == 0.0);
     if all_zero {
-        cx.push(Diagnostic::error(
+        cx.suspicious(Diagnostic::error(
             t.args_span,
             format!(
                 "term `{}` is zero over the whole range {range} of `{}`",
