@@ -123,6 +123,9 @@ impl<'a> Compiler<'a> {
             });
             self.table.info.rule_labels.push(rule.label.clone());
             self.table.info.rule_spans.push(rule.span);
+            let mut premises = Vec::new();
+            crate::view::collect_premises(&rule.antecedent, &mut premises);
+            self.table.info.rule_premises.push(premises);
             self.table.info.rule_blocks.push(index as u32);
         }
         let literal_rules = self.literal_rules(block.and, rules_start as usize);

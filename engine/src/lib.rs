@@ -72,6 +72,7 @@ mod smoke;
 mod surface;
 mod table;
 mod trace;
+pub mod view;
 
 pub use check::{check, Checked};
 pub use compile::compile;

@@ -341,6 +341,9 @@ pub(crate) struct SideTables {
     /// Each input's terms with their shapes, for traces (the evaluator
     /// reads the deduplicated membership slots instead).
     pub(crate) input_terms: Vec<Vec<(String, crate::shape::Shape)>>,
+    /// Per rule, the input terms its antecedent reads, for the rule viewer
+    /// (the program only holds deduplicated membership slots).
+    pub(crate) rule_premises: Vec<Vec<crate::view::Premise>>,
     pub(crate) stamp: StampCell,
 }
 
