@@ -26,6 +26,7 @@ mod fmt;
 mod inputs;
 mod interchange;
 mod lint;
+mod plot;
 mod run;
 mod simulate;
 mod surface;
@@ -186,6 +187,9 @@ enum Command {
         /// Directory searched recursively for X.fll / X.fld pairs.
         dir: PathBuf,
     },
+    /// Pictures as SVG: membership functions, the rule viewer, a run's trajectory.
+    #[command(subcommand)]
+    Plot(plot::Command),
     /// Measure in-process evaluation speed: ns per evaluation, median of repeats.
     Bench {
         /// Rule file.
@@ -291,6 +295,7 @@ pub fn run(cli: Cli) -> Result<u8, CliError> {
         Command::CalibrateIr(args) => calibrate_ir::run(&args),
         Command::Diff(args) => diff::run(&args),
         Command::Lint { files, steps } => lint::run(&files, steps),
+        Command::Plot(command) => plot::run(&command),
         Command::Import { file, output } => interchange::import(&file, output.as_deref()),
         Command::Export {
             file,

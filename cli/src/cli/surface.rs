@@ -1,6 +1,8 @@
 //! `flexnav surface`: one output over two inputs, as CSV (and optionally SVG).
 
 use super::inputs::{apply_sets, number};
+use super::plot::heatmap::{self, Heat, Scale};
+use super::plot::{label, render, Target};
 use super::{load, CliError};
 use flexnav_engine::{surface, Surface, SurfaceSpec, Table};
 use std::fmt::Write as _;
@@ -18,6 +20,8 @@ pub struct Args {
 }
 
 pub fn run(args: &Args) -> Result<u8, CliError> {
+    // An unwritable picture path is refused before any work.
+    let target = args.svg.as_deref().map(Target::create).transpose()?;
     let table = load(&args.file)?;
     let sig = table.signature();
     let x = sig
@@ -57,68 +61,49 @@ pub fn run(args: &Args) -> Result<u8, CliError> {
     std::io::stdout()
         .write_all(text.as_bytes())
         .map_err(|e| CliError::Usage(format!("<stdout>: error: {e}")))?;
-    if let Some(path) = &args.svg {
-        std::fs::write(path, svg(&table, &spec, &s)).map_err(|e| {
-            CliError::Usage(format!("{}: error: cannot write: {e}", path.display()))
-        })?;
+    match target {
+        Some(target) => target.finish(&svg(&table, &spec, &s)?),
+        None => Ok(0),
     }
-    Ok(0)
 }
 
-/// A heat map: one cell per grid point, dark = range minimum, light = maximum.
-fn svg(table: &Table, spec: &SurfaceSpec, s: &Surface) -> String {
+/// The surface as a heat map over the two inputs, coloured over the
+/// output's range, with a colour bar in the output's unit.
+fn svg(table: &Table, spec: &SurfaceSpec, s: &Surface) -> Result<String, CliError> {
     let sig = table.signature();
-    let port = sig.output_port(spec.output);
-    let (n, cell, margin) = (s.xs.len(), 12.0, 60.0);
-    let size = n as f64 * cell;
-    let mut out = format!(
-        "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{w}\" height=\"{w}\" font-family=\"sans-serif\" font-size=\"11\">\n",
-        w = size + 2.0 * margin
+    let (px, py, port) = (
+        sig.input_port(spec.x),
+        sig.input_port(spec.y),
+        sig.output_port(spec.output),
     );
-    for (j, _) in s.ys.iter().enumerate() {
-        for (i, _) in s.xs.iter().enumerate() {
-            let v = s.values[j * n + i];
-            let t = if v.is_nan() {
-                0.0
-            } else {
-                ((v - port.min) / (port.max - port.min)).clamp(0.0, 1.0)
-            };
-            let shade = (40.0 + 215.0 * t) as u8;
-            let fill = if v.is_nan() {
-                "#c00".to_string()
-            } else {
-                format!("rgb({shade},{shade},{})", 255 - shade / 2)
-            };
-            let _ = writeln!(
-                out,
-                "<rect x=\"{:.1}\" y=\"{:.1}\" width=\"{cell}\" height=\"{cell}\" fill=\"{fill}\"/>",
-                margin + i as f64 * cell,
-                margin + size - (j + 1) as f64 * cell
-            );
-        }
-    }
-    let _ = writeln!(
-        out,
-        "<text x=\"{margin}\" y=\"{}\">{} [{} .. {}]</text>",
-        margin + size + 20.0,
-        sig.input_port(spec.x).name,
-        number(s.xs[0]),
-        number(s.xs[n - 1])
-    );
-    let _ = writeln!(
-        out,
-        "<text x=\"10\" y=\"{}\" transform=\"rotate(-90 10 {})\">{}</text>",
-        margin + size / 2.0,
-        margin + size / 2.0,
-        sig.input_port(spec.y).name
-    );
-    let _ = writeln!(
-        out,
-        "<text x=\"{margin}\" y=\"30\">{} (dark {} .. light {}; red: NaN)</text>",
-        port.name,
-        number(port.min),
-        number(port.max)
-    );
-    out.push_str("</svg>\n");
-    out
+    let fixed: Vec<String> = sig
+        .input_ids()
+        .filter(|&i| i != spec.x && i != spec.y)
+        .map(|i| {
+            format!(
+                "{}={}",
+                sig.input_port(i).name,
+                number(spec.fixed[i.index()])
+            )
+        })
+        .collect();
+    let title = if fixed.is_empty() {
+        port.name.clone()
+    } else {
+        format!("{} at {}", port.name, fixed.join(", "))
+    };
+    let heat = Heat {
+        title,
+        x_label: label(&px.name, px.unit.as_deref()),
+        y_label: label(&py.name, py.unit.as_deref()),
+        xs: &s.xs,
+        ys: &s.ys,
+        values: &s.values,
+        bar_label: label(&port.name, port.unit.as_deref()),
+        scale: Scale::Sequential {
+            lo: port.min,
+            hi: port.max,
+        },
+    };
+    render((640, 520), |area| heatmap::draw(area, &heat))
 }
