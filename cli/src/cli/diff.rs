@@ -4,6 +4,7 @@
 //! tolerance, 1 otherwise: a CI job guards a rule change with it.
 
 use super::inputs::number;
+use super::plot::{self, Target};
 use super::{load, CliError};
 use flexnav_engine::diff::{
     changes, default_steps, surfaces, Change, OutputDiff, SurfaceDiffError,
@@ -38,6 +39,10 @@ pub struct Args {
     /// The robot the logs were recorded on (needed with --log).
     #[arg(long)]
     pub robot: Option<PathBuf>,
+    /// Also draw each output's difference surface (new - old) as an SVG heat
+    /// map, over the two inputs along which it changes most.
+    #[arg(long, value_name = "PATH")]
+    pub svg: Option<PathBuf>,
 }
 
 pub fn run(args: &Args) -> Result<u8, CliError> {
@@ -58,6 +63,8 @@ pub fn run(args: &Args) -> Result<u8, CliError> {
             ))
         }
     };
+    // An unwritable picture path is refused before any work.
+    let target = args.svg.as_deref().map(Target::create).transpose()?;
     let (old, new) = (load(&args.old)?, load(&args.new)?);
     let edits = changes(&ast(&args.old)?, &ast(&args.new)?);
     print_changes(&edits);
@@ -65,8 +72,16 @@ pub fn run(args: &Args) -> Result<u8, CliError> {
         .steps
         .unwrap_or_else(|| default_steps(old.signature().inputs.len()));
     let moved = match surfaces(&old, &new, steps) {
-        Ok(diffs) => print_surfaces(&diffs, args.tolerance),
+        Ok(diffs) => {
+            if let Some(target) = target {
+                target.finish(&plot::diff::draw(&old, &new, &diffs)?)?;
+            }
+            print_surfaces(&diffs, args.tolerance)
+        }
         Err(e @ SurfaceDiffError::Inputs { .. }) => {
+            if let Some(path) = &args.svg {
+                eprintln!("{}: warning: no picture drawn: {e}", path.display());
+            }
             outln!("outputs: {e}");
             true
         }

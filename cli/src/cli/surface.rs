@@ -2,7 +2,7 @@
 
 use super::inputs::{apply_sets, number};
 use super::plot::heatmap::{self, Heat, Scale};
-use super::plot::{label, render, Target};
+use super::plot::{label, render, short, Target};
 use super::{load, CliError};
 use flexnav_engine::{surface, Surface, SurfaceSpec, Table};
 use std::fmt::Write as _;
@@ -83,7 +83,7 @@ fn svg(table: &Table, spec: &SurfaceSpec, s: &Surface) -> Result<String, CliErro
             format!(
                 "{}={}",
                 sig.input_port(i).name,
-                number(spec.fixed[i.index()])
+                short(spec.fixed[i.index()])
             )
         })
         .collect();

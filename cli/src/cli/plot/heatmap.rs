@@ -111,14 +111,7 @@ fn draw_map(area: &Area, heat: &Heat) -> Result<(), String> {
         .y_label_area_size(60)
         .build_cartesian_2d(span(xs[0], xs[xs.len() - 1]), span(ys[0], ys[ys.len() - 1]))
         .map_err(err)?;
-    let cells = ys.iter().enumerate().flat_map(|(j, &y)| {
-        xs.iter().enumerate().map(move |(i, &x)| {
-            let v = heat.values[j * xs.len() + i];
-            let (x0, x1) = cell_edges(xs, i, x);
-            let (y0, y1) = cell_edges(ys, j, y);
-            Rectangle::new([(x0, y0), (x1, y1)], heat.scale.colour(v).filled())
-        })
-    });
+    let cells = (0..ys.len()).flat_map(|j| row_runs(heat, j));
     chart.draw_series(cells).map_err(err)?;
     chart
         .configure_mesh()
@@ -128,6 +121,28 @@ fn draw_map(area: &Area, heat: &Heat) -> Result<(), String> {
         .label_style(("sans-serif", 12))
         .draw()
         .map_err(err)
+}
+
+/// Row `j` as rectangles, one per run of cells of one colour: the same
+/// picture in far fewer elements where the surface is flat.
+fn row_runs(heat: &Heat, j: usize) -> Vec<Rectangle<(f64, f64)>> {
+    let (xs, ys) = (heat.xs, heat.ys);
+    let colour_at = |i: usize| heat.scale.colour(heat.values[j * xs.len() + i]);
+    let (y0, y1) = cell_edges(ys, j, ys[j]);
+    let mut runs = Vec::new();
+    let mut start = 0;
+    for i in 1..=xs.len() {
+        if i == xs.len() || colour_at(i) != colour_at(start) {
+            let (x0, _) = cell_edges(xs, start, xs[start]);
+            let (_, x1) = cell_edges(xs, i - 1, xs[i - 1]);
+            runs.push(Rectangle::new(
+                [(x0, y0), (x1, y1)],
+                colour_at(start).filled(),
+            ));
+            start = i;
+        }
+    }
+    runs
 }
 
 /// The stretch of grid point `i` (half-way to its neighbours, clipped to

@@ -224,3 +224,12 @@ pub fn simplify(points: impl IntoIterator<Item = (f64, f64)>) -> Vec<(f64, f64)>
         .map(|i| points[i])
         .collect()
 }
+
+/// A value for reading in a picture: four significant digits.
+pub fn short(v: f64) -> String {
+    if v.is_finite() && v != 0.0 {
+        super::inputs::number(format!("{v:.3e}").parse().unwrap_or(v))
+    } else {
+        super::inputs::number(v)
+    }
+}

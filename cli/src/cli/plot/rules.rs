@@ -5,8 +5,8 @@
 //! outputs) or the rule's vote as a stem as tall as its weight (weighted
 //! outputs); a last row with each output's aggregate and its value.
 
-use super::{colour, err, label, linspace, render, simplify, span, Area};
-use crate::cli::inputs::{apply_sets, number};
+use super::{colour, err, label, linspace, render, short, simplify, span, Area};
+use crate::cli::inputs::apply_sets;
 use crate::cli::CliError;
 use flexnav_engine::view::{Implied, Premise};
 use flexnav_engine::{InputId, OutputId, Port, RuleId, Table, Trace};
@@ -343,13 +343,4 @@ fn legend(area: &Area, y: i32) -> Result<(), String> {
             .map_err(err)?;
     }
     Ok(())
-}
-
-/// A value for reading: four significant digits.
-fn short(v: f64) -> String {
-    if v.is_finite() && v != 0.0 {
-        number(format!("{v:.4e}").parse().unwrap_or(v))
-    } else {
-        number(v)
-    }
 }
