@@ -303,7 +303,7 @@ fn surface_svg_is_a_heat_map_with_a_colour_bar_in_the_output_range() {
     let port = table(TABLE_II).signature().outputs[0].clone();
     // The colour bar's ticks span the output's range.
     let ticks: Vec<f64> = texts(&svg).iter().filter_map(|t| t.parse().ok()).collect();
-    assert!(ticks.iter().any(|&v| v == port.min) && ticks.iter().any(|&v| v == port.max));
+    assert!(ticks.contains(&port.min) && ticks.contains(&port.max));
     assert!(count(&svg, "rect") > 9, "cells and colour bands");
 }
 

@@ -75,62 +75,58 @@ impl<'a> Pair<'a> {
         }
     }
 
-    /// The picture of `d` over the pair of inputs with the largest change.
+    /// The picture of `d` over the two inputs along which the change
+    /// itself varies most (the spread of new - old on a line through the
+    /// point of the largest change): the inputs an edit made matter.
     fn picture(&self, d: &OutputDiff) -> Option<Picture> {
-        let o_old = self.old.signature().output(&d.output)?;
-        let o_new = self.new.signature().output(&d.output)?;
+        let o_old = self.old.signature().output(&d.output)?.index();
+        let o_new = self.new.signature().output(&d.output)?.index();
+        let mut probe = Probe::new(self, (o_old, o_new));
         let fixed: Vec<f64> = d.at.iter().map(|(_, v)| *v).collect();
-        let n = self.ranges.len();
-        let pairs = (0..n).flat_map(|a| (a + 1..n).map(move |b| (a, b)));
-        let mut best: Option<(f64, Picture)> = None;
-        for axes in pairs {
-            let p = self.grid(axes, &fixed, (o_old.index(), o_new.index()), &d.output);
-            let largest = p
-                .values
-                .iter()
-                .map(|v| if v.is_nan() { f64::INFINITY } else { v.abs() })
-                .fold(0.0, f64::max);
-            if best.as_ref().is_none_or(|(b, _)| largest > *b) {
-                best = Some((largest, p));
+        let spread = |k: usize, probe: &mut Probe| {
+            let (lo, hi) = self.ranges[k];
+            let mut point = fixed.clone();
+            // The line passes through the largest change itself.
+            let line: Vec<f64> = linspace(lo, hi, STEPS)
+                .chain(std::iter::once(fixed[k]))
+                .map(|v| {
+                    point[k] = v;
+                    probe.at(&point)
+                })
+                .collect();
+            if line.iter().any(|v| v.is_nan()) {
+                return f64::INFINITY;
             }
-        }
-        best.map(|(_, p)| p)
+            let max = line.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+            max - line.iter().copied().fold(f64::INFINITY, f64::min)
+        };
+        let spreads: Vec<f64> = (0..self.ranges.len())
+            .map(|k| spread(k, &mut probe))
+            .collect();
+        let mut order: Vec<usize> = (0..spreads.len()).collect();
+        // Stable: on a tie the input declared first wins.
+        order.sort_by(|&a, &b| spreads[b].total_cmp(&spreads[a]));
+        let (a, b) = (order[0].min(order[1]), order[0].max(order[1]));
+        Some(self.grid((a, b), &fixed, &mut probe, &d.output))
     }
 
-    /// new - old over inputs `axes`, the others at `fixed`; NaN where only
-    /// one side is NaN. Each point starts from a fresh state, as
-    /// `flexnav surface` does.
+    /// new - old over inputs `axes`, the others at `fixed`.
     fn grid(
         &self,
         (a, b): (usize, usize),
         fixed: &[f64],
-        (o_old, o_new): (usize, usize),
+        probe: &mut Probe,
         output: &str,
     ) -> Picture {
         let xs: Vec<f64> = linspace(self.ranges[a].0, self.ranges[a].1, STEPS).collect();
         let ys: Vec<f64> = linspace(self.ranges[b].0, self.ranges[b].1, STEPS).collect();
-        let (mut s_old, mut s_new) = (Scratch::new(self.old), Scratch::new(self.new));
-        let mut in_old = fixed.to_vec();
-        let mut in_new = vec![0.0; self.new.signature().inputs.len()];
-        let mut out_old = vec![0.0; self.old.signature().outputs.len()];
-        let mut out_new = vec![0.0; self.new.signature().outputs.len()];
+        let mut point = fixed.to_vec();
         let mut values = Vec::with_capacity(xs.len() * ys.len());
         for &y in &ys {
             for &x in &xs {
-                in_old[a] = x;
-                in_old[b] = y;
-                for (k, &j) in self.to_new.iter().enumerate() {
-                    in_new[j] = in_old[k];
-                }
-                s_old.reset();
-                s_new.reset();
-                let ok_old = self.old.eval(&in_old, &mut out_old, &mut s_old).is_ok();
-                let ok_new = self.new.eval(&in_new, &mut out_new, &mut s_new).is_ok();
-                values.push(match (ok_old && ok_new, out_old[o_old], out_new[o_new]) {
-                    (true, u, v) if u.is_nan() && v.is_nan() => 0.0,
-                    (true, u, v) => v - u,
-                    (false, _, _) => f64::NAN,
-                });
+                point[a] = x;
+                point[b] = y;
+                values.push(probe.at(&point));
             }
         }
         Picture {
@@ -140,6 +136,55 @@ impl<'a> Pair<'a> {
             ys,
             values,
             fixed: fixed.to_vec(),
+        }
+    }
+}
+
+/// Evaluates one output of both tables at a point.
+struct Probe<'p, 'a> {
+    pair: &'p Pair<'a>,
+    outputs: (usize, usize),
+    scratch: (Scratch, Scratch),
+    in_new: Vec<f64>,
+    out: (Vec<f64>, Vec<f64>),
+}
+
+impl<'p, 'a> Probe<'p, 'a> {
+    fn new(pair: &'p Pair<'a>, outputs: (usize, usize)) -> Self {
+        let (so, sn) = (pair.old.signature(), pair.new.signature());
+        Probe {
+            pair,
+            outputs,
+            scratch: (Scratch::new(pair.old), Scratch::new(pair.new)),
+            in_new: vec![0.0; sn.inputs.len()],
+            out: (vec![0.0; so.outputs.len()], vec![0.0; sn.outputs.len()]),
+        }
+    }
+
+    /// new - old at `point` (the old table's input order); 0 where both
+    /// are NaN, NaN where one is. Each point starts from a fresh state, as
+    /// `flexnav surface` does.
+    fn at(&mut self, point: &[f64]) -> f64 {
+        for (k, &j) in self.pair.to_new.iter().enumerate() {
+            self.in_new[j] = point[k];
+        }
+        self.scratch.0.reset();
+        self.scratch.1.reset();
+        let ok_old = self
+            .pair
+            .old
+            .eval(point, &mut self.out.0, &mut self.scratch.0)
+            .is_ok();
+        let ok_new = self
+            .pair
+            .new
+            .eval(&self.in_new, &mut self.out.1, &mut self.scratch.1)
+            .is_ok();
+        let (u, v) = (self.out.0[self.outputs.0], self.out.1[self.outputs.1]);
+        match (ok_old && ok_new, u.is_nan(), v.is_nan()) {
+            (true, true, true) => 0.0,
+            (true, false, false) => v - u,
+            _ => f64::NAN,
         }
     }
 }
