@@ -365,7 +365,11 @@ fn diff_svg_draws_each_outputs_change_with_a_diverging_colour_bar() {
         assert!(has_text(&svg, &format!("change of {o} [1]")));
     }
     // Only ae's term was edited: both pictures run along ae.
-    assert_eq!(all.iter().filter(|t| *t == "ae [m/s^2]").count(), 2, "{all:?}");
+    assert_eq!(
+        all.iter().filter(|t| *t == "ae [m/s^2]").count(),
+        2,
+        "{all:?}"
+    );
     // Diverging: ticks on both sides of zero.
     let ticks: Vec<f64> = all.iter().filter_map(|t| t.parse().ok()).collect();
     let (lo, hi) = ticks
