@@ -27,13 +27,25 @@ pub fn replay(
     table: Option<&Arc<Table>>,
     mut each: impl FnMut(&Sample, &Estimate),
 ) -> Result<Report, BindError> {
+    replay_watched(samples, robot, mode, table, |s, e, _| each(s, e))
+}
+
+/// [`replay`], with `each` also seeing the session after every step, for
+/// callers that watch the rules at work (e.g. [`Session::table_inputs`]).
+pub fn replay_watched(
+    samples: &[Sample],
+    robot: Robot,
+    mode: Mode,
+    table: Option<&Arc<Table>>,
+    mut each: impl FnMut(&Sample, &Estimate, &Session),
+) -> Result<Report, BindError> {
     let table = table.filter(|_| mode == Mode::Flexnav);
     let mut session = Session::new(robot, mode, table.cloned())?;
     let mut summary = Summary::default();
     for s in samples {
         let e = session.step(s);
         summary.add(s, &e);
-        each(s, &e);
+        each(s, &e, &session);
     }
     summary.note_calibration(session.navigator());
     Ok(summary.report())

@@ -239,6 +239,13 @@ impl Session {
         self.rules.as_ref().map_or(1, |r| r.generation)
     }
 
+    /// The inputs the last [`Session::step`] fed to the table (signature
+    /// order), or `None` if it evaluated none: the hook for tools that
+    /// watch what the rules saw, see [`Navigator::table_inputs`].
+    pub fn table_inputs(&self) -> Option<&[f64]> {
+        self.nav.table_inputs()
+    }
+
     /// The table running, if any.
     pub fn table(&self) -> Option<&Table> {
         self.rules.as_ref().map(|r| r.current.table())

@@ -243,3 +243,38 @@ fn a_table_passed_without_rebind_counts_as_no_table_instead_of_stale_slots() {
     // Every sample but the first, which only starts the navigator.
     assert_eq!(nav.stale_table_samples(), samples.len() as u64 - 1);
 }
+
+#[test]
+fn the_table_inputs_a_session_exposes_are_the_ones_its_gains_came_from() {
+    let table = rules(&["dax", "omega_t"]);
+    let samples = samples();
+    let mut session = Session::new(robot(), Mode::Flexnav, Some(table.clone())).expect("binds");
+    let mut scratch = flexnav_engine::Scratch::new(&table);
+    let mut outputs = vec![0.0; table.signature().outputs.len()];
+    let phi = table
+        .signature()
+        .output("phi_tau")
+        .expect("phi_tau")
+        .index();
+    let mut fed = 0;
+    for (i, s) in samples.iter().enumerate() {
+        let e = session.step(s);
+        let Some(inputs) = session.table_inputs() else {
+            // Only the first sample (which only levels the navigator) has none.
+            assert_eq!(i, 0, "no table inputs at sample {i}");
+            continue;
+        };
+        fed += 1;
+        table
+            .eval(inputs, &mut outputs, &mut scratch)
+            .expect("evaluates");
+        assert_eq!(outputs[phi].to_bits(), e.phi_tau.to_bits(), "sample {i}");
+    }
+    assert_eq!(fed, samples.len() - 1);
+    // Without a table in the loop there is nothing to expose.
+    let mut gyro = Session::new(robot(), Mode::Gyro3d, Some(table)).expect("gyro3d");
+    for s in &samples[..10] {
+        gyro.step(s);
+        assert!(gyro.table_inputs().is_none());
+    }
+}

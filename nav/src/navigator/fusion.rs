@@ -140,6 +140,7 @@ impl Navigator {
             }
             None => {}
         }
+        self.fed = true;
         let outputs = &mut self.outputs[..];
         table.eval(inputs, outputs, scratch).ok()?;
         let bias = match (b.bias_tau, cues.yaw_rate_wheel) {

@@ -52,6 +52,8 @@ pub struct Navigator {
     prev_velocity: f64,
     inputs: Vec<f64>,
     outputs: Vec<f64>,
+    /// Whether this sample fed `inputs` to the table (see [`Navigator::table_inputs`]).
+    fed: bool,
     /// β_IR as last chosen; `None` until an IR sensor first reads.
     ir_beta: Option<f64>,
     /// The ranges `est.ir` was computed from.
@@ -133,6 +135,7 @@ impl Navigator {
             prev_velocity: 0.0,
             inputs: Vec::new(),
             outputs: Vec::new(),
+            fed: false,
             last_odo: None,
             ir_beta: None,
             ir_ranges: None,
@@ -154,6 +157,15 @@ impl Navigator {
             self.binding = Some(Binding::new(signature)?);
         }
         Ok(())
+    }
+
+    /// The inputs the last sample fed to the table, in its signature's
+    /// order, or `None` when that sample evaluated no table (the first
+    /// sample, another mode, a stale table). Tools that ask what the rules
+    /// saw on a log (`flexnav lint --log`: which rules never fire) read it
+    /// after each step instead of recomputing Eq. 8-11 themselves.
+    pub fn table_inputs(&self) -> Option<&[f64]> {
+        self.fed.then_some(&self.inputs[..])
     }
 
     /// The mode it navigates in.
@@ -189,6 +201,7 @@ impl Navigator {
     /// any other counts as no table (gyro-only gains, and one more
     /// [`Navigator::stale_table_samples`]), never as wrong slots.
     pub fn step(&mut self, s: &Sample, rules: Option<(&Table, &mut Scratch)>) -> Estimate {
+        self.fed = false;
         let g = self.g_ref_m_s2;
         let acc = [
             s.acc[0].unwrap_or(0.0),
