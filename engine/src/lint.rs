@@ -168,6 +168,74 @@ fn grid_findings(
     }
 }
 
+/// Each rule's largest firing strength over points shown one after another,
+/// such as the inputs a navigator fed to the table over a log: the grid
+/// says what a rule base can do, a log what it did on the robot. The
+/// points run in sequence on one state, as they did in the navigator.
+#[derive(Debug)]
+pub struct Firing<'a> {
+    table: &'a Table,
+    scratch: Scratch,
+    outputs: Vec<f64>,
+    peak: Vec<f64>,
+    points: usize,
+}
+
+impl<'a> Firing<'a> {
+    /// No points seen yet.
+    pub fn new(table: &'a Table) -> Firing<'a> {
+        Firing {
+            table,
+            scratch: Scratch::new(table),
+            outputs: vec![0.0; table.signature().outputs.len()],
+            peak: vec![0.0; table.rule_count()],
+            points: 0,
+        }
+    }
+
+    /// Evaluates one point (the table's inputs in signature order); a point
+    /// of the wrong length is not counted.
+    pub fn add(&mut self, inputs: &[f64]) {
+        if self
+            .table
+            .eval(inputs, &mut self.outputs, &mut self.scratch)
+            .is_err()
+        {
+            return;
+        }
+        self.points += 1;
+        for (p, d) in self.peak.iter_mut().zip(self.scratch.rule_degrees()) {
+            // `f64::max` drops a NaN degree: a NaN rule does not fire.
+            *p = p.max(*d);
+        }
+    }
+
+    /// The points evaluated.
+    pub fn points(&self) -> usize {
+        self.points
+    }
+
+    /// A warning at each rule that never fired, its hint naming `source`
+    /// (the log), so the expert knows which recording never reached it.
+    pub fn never_fired(&self, source: &str) -> Vec<Diagnostic> {
+        let table = self.table;
+        (0..table.rule_count())
+            .filter(|&r| self.peak[r] <= 0.0)
+            .map(|r| {
+                let id = RuleId(r as u32);
+                Diagnostic::warning(
+                    table.rule_span(id),
+                    format!("rule {} never fires over {source}", table.rule_label(id)),
+                )
+                .with_hint(format!(
+                    "its firing strength is 0 at all {} samples the navigator fed the rules from {source}",
+                    self.points
+                ))
+            })
+            .collect()
+    }
+}
+
 /// The grid points where no rule concluding an output fired.
 struct Hole {
     count: usize,
@@ -269,6 +337,38 @@ mod tests {
             )),
             "{f:?}"
         );
+    }
+
+    #[test]
+    fn rules_the_points_shown_never_reach_are_named_and_the_others_not() {
+        let src = COVERED.replace(
+            "  R2: if x is HIGH then y is B\n",
+            "  R2: if x is HIGH then y is B\n  R3: if x is very HIGH then y is A\n",
+        );
+        let table = crate::compile_source(&src).expect("compiles").table;
+        let mut firing = Firing::new(&table);
+        // x stays at or below 2, where HIGH (and so R2 and R3) is 0.
+        for x in [0.0, 1.0, 2.0] {
+            firing.add(&[x]);
+        }
+        firing.add(&[1.0, 2.0]); // wrong length: not a point
+        assert_eq!(firing.points(), 3);
+        let found: Vec<String> = firing
+            .never_fired("a.csv")
+            .into_iter()
+            .map(|d| format!("{} | {}", d.message, d.hint.unwrap_or_default()))
+            .collect();
+        assert_eq!(found.len(), 2, "{found:?}");
+        assert!(
+            found[0].starts_with("rule R2 never fires over a.csv |"),
+            "{found:?}"
+        );
+        assert!(found[1].starts_with("rule R3 never fires"), "{found:?}");
+        assert!(found
+            .iter()
+            .all(|f| f.contains("3 samples") && f.contains("a.csv")));
+        firing.add(&[10.0]);
+        assert!(firing.never_fired("a.csv").is_empty());
     }
 
     #[test]

@@ -4,17 +4,14 @@
 //! tolerance, 1 otherwise: a CI job guards a rule change with it.
 
 use super::inputs::number;
+use super::scores::{read_log, replay, robot_for_logs, SCORES};
 use super::{load, CliError};
 use flexnav_engine::diff::{
     changes, default_steps, surfaces, Change, OutputDiff, SurfaceDiffError,
 };
 use flexnav_engine::load::{parse, Format};
 use flexnav_engine::Table;
-use flexnav_nav::log::LogReader;
-use flexnav_nav::navigator::Mode;
-use flexnav_nav::replay::replay;
 use flexnav_nav::robot::Robot;
-use flexnav_nav::trajectory::Report;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
@@ -49,15 +46,7 @@ pub fn run(args: &Args) -> Result<u8, CliError> {
     if args.steps.is_some_and(|s| s < 2) {
         return Err(CliError::Usage("error: --steps must be at least 2".into()));
     }
-    let robot = match (&args.robot, args.logs.is_empty()) {
-        (Some(p), _) => Some(Robot::load(p)?),
-        (None, true) => None,
-        (None, false) => {
-            return Err(CliError::Usage(
-                "error: --log needs --robot (the robot the log was recorded on)".into(),
-            ))
-        }
-    };
+    let robot = robot_for_logs(args.robot.as_deref(), &args.logs)?;
     let (old, new) = (load(&args.old)?, load(&args.new)?);
     let edits = changes(&ast(&args.old)?, &ast(&args.new)?);
     print_changes(&edits);
@@ -141,26 +130,13 @@ fn print_scores(
     old: &Arc<Table>,
     new: &Arc<Table>,
 ) -> Result<(), CliError> {
-    let name = log.display().to_string();
-    let file = std::fs::File::open(log)
-        .map_err(|e| CliError::Usage(format!("{name}: error: cannot read: {e}")))?;
-    let mut reader = LogReader::with_limits(std::io::BufReader::new(file), robot.limits)
-        .map_err(|e| CliError::Invalid(format!("{name}:{e}")))?;
-    let samples: Vec<_> = std::iter::from_fn(|| reader.next_sample(false))
-        .collect::<Result<_, _>>()
-        .map_err(|e| CliError::Invalid(format!("{name}:{e}")))?;
-    let score = |table: &Arc<Table>| {
-        replay(
-            &samples,
-            robot.clone(),
-            Mode::Flexnav,
-            Some(table),
-            |_, _| {},
-        )
-        .map_err(|e| CliError::Invalid(format!("{name}: error: {e}")))
-    };
-    let (a, b) = (score(old)?, score(new)?);
-    outln!("log {name} ({} rows skipped):", reader.rejected);
+    let log = read_log(log, robot)?;
+    let (a, b) = (
+        replay(&log, robot, old, |_| {})?,
+        replay(&log, robot, new, |_| {})?,
+    );
+    let name = &log.name;
+    outln!("log {name} ({} rows skipped):", log.rejected);
     for (label, pick) in SCORES {
         if let (Some(x), Some(y)) = (pick(&a), pick(&b)) {
             outln!("  {label}: old {x:.4}, new {y:.4} ({:+.4})", y - x);
@@ -177,12 +153,3 @@ fn short(v: f64) -> String {
         number(v)
     }
 }
-
-/// The summary scores a log supports, by name.
-type Pick = fn(&Report) -> Option<f64>;
-const SCORES: [(&str, Pick); 4] = [
-    ("tilt_rmse_deg", |r| r.tilt_rmse_deg),
-    ("heading_rmse_deg", |r| r.heading_rmse_deg),
-    ("track_rmse_m", |r| r.track_rmse_m),
-    ("error_pct_of_distance", |r| r.error_pct_of_distance),
-];

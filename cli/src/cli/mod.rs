@@ -27,6 +27,7 @@ mod inputs;
 mod interchange;
 mod lint;
 mod run;
+mod scores;
 mod simulate;
 mod surface;
 
@@ -171,7 +172,7 @@ enum Command {
     Diff(diff::Args),
     /// Holes in a rule base as diagnostics: uncovered input stretches,
     /// contradicting rules, regions where no rule fires, rules that never
-    /// fire (exit 1 with findings).
+    /// fire over the grid or the logs (exit 1 with findings).
     Lint {
         /// Rule files (.fuzz, .fll, .fcl).
         #[arg(required = true)]
@@ -179,6 +180,12 @@ enum Command {
         /// Grid points per input (default: the densest grid under a million points).
         #[arg(long)]
         steps: Option<usize>,
+        /// Replay these sensor logs and report rules that never fire on them.
+        #[arg(long = "log", value_name = "LOG.csv")]
+        logs: Vec<PathBuf>,
+        /// The robot the logs were recorded on (needed with --log).
+        #[arg(long, value_name = "ROBOT.toml")]
+        robot: Option<PathBuf>,
     },
     /// Compare against fuzzylite: evaluate every X.fll under DIR on the inputs of
     /// X.fld and check every output to 1e-6 relative to max(1, |expected|).
@@ -290,7 +297,12 @@ pub fn run(cli: Cli) -> Result<u8, CliError> {
         Command::Experiments { runs, seed, json } => experiments::run(runs, seed, json),
         Command::CalibrateIr(args) => calibrate_ir::run(&args),
         Command::Diff(args) => diff::run(&args),
-        Command::Lint { files, steps } => lint::run(&files, steps),
+        Command::Lint {
+            files,
+            steps,
+            logs,
+            robot,
+        } => lint::run(&files, steps, &logs, robot.as_deref()),
         Command::Import { file, output } => interchange::import(&file, output.as_deref()),
         Command::Export {
             file,

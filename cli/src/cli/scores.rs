@@ -1,0 +1,86 @@
+//! Logs replayed under a ruleset: the scores `flexnav diff --log` compares
+//! and `flexnav snapshot` records, and the table inputs `flexnav lint --log`
+//! watches. One reader and one replay, so every command scores a log alike.
+
+use super::CliError;
+use flexnav_engine::Table;
+use flexnav_nav::log::{LogReader, Sample};
+use flexnav_nav::navigator::Mode;
+use flexnav_nav::replay::replay_watched;
+use flexnav_nav::robot::Robot;
+use flexnav_nav::session::Session;
+use flexnav_nav::trajectory::Report;
+use std::path::Path;
+use std::sync::Arc;
+
+/// A log's good rows, parsed once with the robot's plausibility limits.
+pub struct Log {
+    /// The path as given, for messages.
+    pub name: String,
+    /// The accepted samples.
+    pub samples: Vec<Sample>,
+    /// Rows the reader rejected.
+    pub rejected: usize,
+}
+
+/// Reads a whole log; an unreadable file is an I/O error, a bad header a
+/// data error naming the file.
+pub fn read_log(path: &Path, robot: &Robot) -> Result<Log, CliError> {
+    let name = path.display().to_string();
+    let file = std::fs::File::open(path)
+        .map_err(|e| CliError::Usage(format!("{name}: error: cannot read: {e}")))?;
+    let mut reader = LogReader::with_limits(std::io::BufReader::new(file), robot.limits)
+        .map_err(|e| CliError::Invalid(format!("{name}:{e}")))?;
+    let samples: Vec<_> = std::iter::from_fn(|| reader.next_sample(false))
+        .collect::<Result<_, _>>()
+        .map_err(|e| CliError::Invalid(format!("{name}:{e}")))?;
+    Ok(Log {
+        name,
+        samples,
+        rejected: reader.rejected,
+    })
+}
+
+/// Replays `log` in `flexnav` mode under `table`; `each` sees the session
+/// after every sample.
+pub fn replay(
+    log: &Log,
+    robot: &Robot,
+    table: &Arc<Table>,
+    each: impl FnMut(&Session),
+) -> Result<Report, CliError> {
+    let mut each = each;
+    replay_watched(
+        &log.samples,
+        robot.clone(),
+        Mode::Flexnav,
+        Some(table),
+        |_, _, session| each(session),
+    )
+    .map_err(|e| CliError::Invalid(format!("{}: error: {e}", log.name)))
+}
+
+/// The summary scores a log supports, by name.
+pub type Pick = fn(&Report) -> Option<f64>;
+
+/// Every score, in the order they are printed.
+pub const SCORES: [(&str, Pick); 4] = [
+    ("tilt_rmse_deg", |r| r.tilt_rmse_deg),
+    ("heading_rmse_deg", |r| r.heading_rmse_deg),
+    ("track_rmse_m", |r| r.track_rmse_m),
+    ("error_pct_of_distance", |r| r.error_pct_of_distance),
+];
+
+/// The robot `--log` needs, or a usage error saying so.
+pub fn robot_for_logs(
+    robot: Option<&Path>,
+    logs: &[impl AsRef<Path>],
+) -> Result<Option<Robot>, CliError> {
+    match (robot, logs.is_empty()) {
+        (Some(p), _) => Ok(Some(Robot::load(p)?)),
+        (None, true) => Ok(None),
+        (None, false) => Err(CliError::Usage(
+            "error: --log needs --robot (the robot the log was recorded on)".into(),
+        )),
+    }
+}
