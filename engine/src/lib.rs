@@ -69,6 +69,7 @@ pub mod shape;
 #[cfg(not(feature = "unstable"))]
 mod shape;
 mod smoke;
+pub mod snapshot;
 mod surface;
 mod table;
 mod trace;
