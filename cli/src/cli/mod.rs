@@ -29,6 +29,7 @@ mod lint;
 mod run;
 mod scores;
 mod simulate;
+mod snapshot;
 mod surface;
 
 use clap::{Parser, Subcommand};
@@ -187,6 +188,10 @@ enum Command {
         #[arg(long, value_name = "ROBOT.toml")]
         robot: Option<PathBuf>,
     },
+    /// Record what a ruleset does (output slices, lint findings, log scores)
+    /// in a .snap file for version control; --check FILE.snap re-evaluates it
+    /// (exit 1 with a diff when anything moved), --accept rewrites it.
+    Snapshot(snapshot::Args),
     /// Compare against fuzzylite: evaluate every X.fll under DIR on the inputs of
     /// X.fld and check every output to 1e-6 relative to max(1, |expected|).
     Conformance {
@@ -303,6 +308,7 @@ pub fn run(cli: Cli) -> Result<u8, CliError> {
             logs,
             robot,
         } => lint::run(&files, steps, &logs, robot.as_deref()),
+        Command::Snapshot(args) => snapshot::run(&args),
         Command::Import { file, output } => interchange::import(&file, output.as_deref()),
         Command::Export {
             file,

@@ -71,6 +71,14 @@ pub const SCORES: [(&str, Pick); 4] = [
     ("error_pct_of_distance", |r| r.error_pct_of_distance),
 ];
 
+/// The scores `report` has (a log without truth has none), by name.
+pub fn scores(report: &Report) -> Vec<(String, f64)> {
+    SCORES
+        .iter()
+        .filter_map(|(name, pick)| pick(report).map(|v| (name.to_string(), v)))
+        .collect()
+}
+
 /// The robot `--log` needs, or a usage error saying so.
 pub fn robot_for_logs(
     robot: Option<&Path>,
