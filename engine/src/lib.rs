@@ -70,6 +70,7 @@ pub mod shape;
 #[cfg(not(feature = "unstable"))]
 mod shape;
 mod smoke;
+pub mod snapshot;
 mod surface;
 mod table;
 mod trace;

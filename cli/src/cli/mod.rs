@@ -28,7 +28,9 @@ mod interchange;
 mod lint;
 mod plot;
 mod run;
+mod scores;
 mod simulate;
+mod snapshot;
 mod surface;
 mod tune;
 
@@ -173,7 +175,7 @@ enum Command {
     Diff(diff::Args),
     /// Holes in a rule base as diagnostics: uncovered input stretches,
     /// contradicting rules, regions where no rule fires, rules that never
-    /// fire (exit 1 with findings).
+    /// fire over the grid or the logs (exit 1 with findings).
     Lint {
         /// Rule files (.fuzz, .fll, .fcl).
         #[arg(required = true)]
@@ -181,11 +183,21 @@ enum Command {
         /// Grid points per input (default: the densest grid under a million points).
         #[arg(long)]
         steps: Option<usize>,
+        /// Replay these sensor logs and report rules that never fire on them.
+        #[arg(long = "log", value_name = "LOG.csv")]
+        logs: Vec<PathBuf>,
+        /// The robot the logs were recorded on (needed with --log).
+        #[arg(long, value_name = "ROBOT.toml")]
+        robot: Option<PathBuf>,
     },
     /// Move the breakpoints of chosen terms to minimise a score over
     /// recorded logs (CMA-ES), and write the ruleset with only those numbers
     /// changed; prints each log's score before and after.
     Tune(tune::Args),
+    /// Record what a ruleset does (output slices, lint findings, log scores)
+    /// in a .snap file for version control; --check FILE.snap re-evaluates it
+    /// (exit 1 with a diff when anything moved), --accept rewrites it.
+    Snapshot(snapshot::Args),
     /// Compare against fuzzylite: evaluate every X.fll under DIR on the inputs of
     /// X.fld and check every output to 1e-6 relative to max(1, |expected|).
     Conformance {
@@ -300,8 +312,14 @@ pub fn run(cli: Cli) -> Result<u8, CliError> {
         Command::CalibrateIr(args) => calibrate_ir::run(&args),
         Command::Diff(args) => diff::run(&args),
         Command::Tune(args) => tune::run(&args),
-        Command::Lint { files, steps } => lint::run(&files, steps),
         Command::Plot(command) => plot::run(&command),
+        Command::Lint {
+            files,
+            steps,
+            logs,
+            robot,
+        } => lint::run(&files, steps, &logs, robot.as_deref()),
+        Command::Snapshot(args) => snapshot::run(&args),
         Command::Import { file, output } => interchange::import(&file, output.as_deref()),
         Command::Export {
             file,
