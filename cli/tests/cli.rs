@@ -140,8 +140,9 @@ fn eval_csv_reports_bad_cells_with_line_and_column() {
         &["eval", "rulesets/flexnav.fuzz", "--csv", "-"],
         "omega_t,dx,day,ae\n",
     );
+    assert_eq!(unknown.status.code(), Some(1));
     assert!(
-        text(&unknown.stderr).contains("unknown input `dx`"),
+        text(&unknown.stderr).contains("no column for input `dax` (is `dx` it, misspelt?)"),
         "{}",
         text(&unknown.stderr)
     );

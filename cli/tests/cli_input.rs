@@ -108,7 +108,8 @@ fn a_robot_file_with_bad_values_names_each_file_line_and_key() {
     .unwrap();
     let robot = robot.display().to_string();
     let out = flexnav_stdin(&["run", "-", "--robot", &robot], &log_of(&rows()));
-    assert_eq!(out.status.code(), Some(2));
+    // A robot file that says something wrong is a data error.
+    assert_eq!(out.status.code(), Some(1));
     let err = text(&out.stderr);
     assert!(
         err.contains(&format!(

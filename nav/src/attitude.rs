@@ -1,5 +1,5 @@
-//! The attitude equations of the paper, in the conventions of DESIGN.md
-//! section 4: nav x east, y north, z up; body x right, y forward, z up;
+//! The attitude equations of the paper, in the conventions of
+//! docs/conventions.md: nav x east, y north, z up; body x right, y forward, z up;
 //! roll φ about body y, pitch θ about body x, yaw ψ about z, and
 //! body -> nav rotation R = Rz(ψ)·Rx(θ)·Ry(φ).
 //!
@@ -65,7 +65,7 @@ pub fn specific_force_at_rest(att: Euler, g: f64) -> [f64; 3] {
     [f.x, f.y, f.z]
 }
 
-/// Eq. 16-17 (Eq. 4-5 with the signs of DESIGN.md): tilt from specific force.
+/// Eq. 16-17 (Eq. 4-5 with the signs of docs/conventions.md): tilt from specific force.
 /// `pitch_prev` is θ[k-1], as Eq. 17 uses; the arguments are clamped so a
 /// jolt beyond 1 g never yields NaN.
 pub fn accel_tilt(f_x: f64, f_y: f64, g: f64, pitch_prev: f64) -> (f64, f64) {

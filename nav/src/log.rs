@@ -1,4 +1,4 @@
-//! The sensor log (DESIGN.md section 5), read as a stream: one row at a time,
+//! The sensor log (its columns: README.md, "Sensor log"), read as a stream: one row at a time,
 //! never the whole file. Empty cells are "no reading"; bad rows are rejected
 //! with their line number and counted (or end the run under `strict`), and
 //! never reach the estimator.
@@ -161,6 +161,11 @@ impl<R: Read> LogReader<R> {
             rejections: Vec::new(),
             unlisted: Vec::new(),
         })
+    }
+
+    /// Whether the header has a column of this name.
+    pub fn has_column(&self, name: &str) -> bool {
+        self.names.iter().any(|n| n == name)
     }
 
     /// Whether the log has encoder distances.

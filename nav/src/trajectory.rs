@@ -1,4 +1,4 @@
-//! The trajectory CSV and the run summary (DESIGN.md sections 5 and 8).
+//! The trajectory CSV and the run summary (their columns and fields are in README.md).
 
 use crate::attitude::{angle_difference, inclination_error};
 use crate::log::Sample;

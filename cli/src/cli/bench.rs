@@ -13,8 +13,10 @@ const REPEATS: usize = 7;
 const VECTORS: usize = 1024;
 
 pub fn run(file: &Path, evals: usize) -> Result<u8, CliError> {
+    if evals == 0 {
+        return Err(CliError::Usage("error: --evals must be at least 1".into()));
+    }
     let table = load(file)?;
-    let evals = evals.max(1);
     let vectors = input_vectors(&table);
     let n_in = table.signature().inputs.len();
     let mut outputs = vec![0.0; table.signature().outputs.len()];

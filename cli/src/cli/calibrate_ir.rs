@@ -4,7 +4,6 @@ use super::CliError;
 use flexnav_nav::calibrate_ir::{observation, solve, IrCalibration};
 use flexnav_nav::log::LogReader;
 use flexnav_nav::navigator::{Calibrated, Mode};
-use flexnav_nav::robot::Robot;
 use flexnav_nav::session::Session;
 use std::path::{Path, PathBuf};
 
@@ -25,7 +24,7 @@ pub struct Args {
 }
 
 pub fn run(args: &Args) -> Result<u8, CliError> {
-    let robot = Robot::load(&args.robot)?;
+    let robot = super::builtin::load_robot(&args.robot)?;
     let rules = args
         .rules
         .clone()

@@ -86,12 +86,11 @@ pub fn run(args: &Args) -> Result<u8, CliError> {
 
 /// The file's syntax tree (it loaded, so it parses).
 fn ast(path: &Path) -> Result<flexnav_grammar::ast::File, CliError> {
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| CliError::Usage(format!("{}: error: cannot read: {e}", path.display())))?;
-    parse(Format::of(path), &text).map_err(|d| {
+    let (shown, text) = super::builtin::rule_text(path)?;
+    parse(Format::of(&shown), &text).map_err(|d| {
         CliError::Invalid(flexnav_grammar::render(
             &d,
-            &path.display().to_string(),
+            &shown.display().to_string(),
             &text,
         ))
     })

@@ -1,18 +1,45 @@
 //! `flexnav eval`: one input vector from `--set`, or a CSV of them.
 
-use super::inputs::{apply_sets, number, unknown_input};
+use super::inputs::{apply_sets, number};
 use super::CliError;
 use flexnav_engine::{Scratch, Table};
 use std::io::{Read, Write};
 use std::path::Path;
 
 pub fn run(file: &Path, sets: &[String], csv: Option<&Path>, trace: bool) -> Result<u8, CliError> {
-    let loaded = flexnav_engine::load::load(file)?;
-    eprint!("{}", loaded.warnings);
+    let loaded = super::builtin::load_rules(file)?;
     let table = &loaded.table;
     match csv {
         Some(path) => eval_csv(table, path),
         None => eval_set(table, sets, trace.then_some(loaded.source.as_str())),
+    }
+}
+
+/// Says which `--set` values lie outside their input's range, and what
+/// the evaluation does with them.
+fn warn_out_of_range(table: &Table, inputs: &[f64], given: &[bool]) {
+    let sig = table.signature();
+    for ((p, &x), _) in sig
+        .inputs
+        .iter()
+        .zip(inputs)
+        .zip(given)
+        .filter(|(_, g)| **g)
+    {
+        if x < p.min || x > p.max {
+            let what = if p.clamp {
+                format!("clamped to {}", number(x.clamp(p.min, p.max)))
+            } else {
+                "evaluated as given (the input does not clamp)".to_string()
+            };
+            eprintln!(
+                "warning: --set {}={} is outside its range [{}, {}]; {what}",
+                p.name,
+                number(x),
+                number(p.min),
+                number(p.max)
+            );
+        }
     }
 }
 
@@ -21,6 +48,7 @@ fn eval_set(table: &Table, sets: &[String], trace: Option<&str>) -> Result<u8, C
     let sig = table.signature();
     let mut inputs = vec![f64::NAN; sig.inputs.len()];
     let given = apply_sets(sig, sets, &mut inputs)?;
+    warn_out_of_range(table, &inputs, &given);
     let missing: Vec<&str> = sig
         .inputs
         .iter()
@@ -155,19 +183,28 @@ fn prefix(name: &str, line: usize, e: CliError) -> CliError {
 }
 
 /// For each input, the CSV column holding it. Every column must be an input.
+/// Each input's column. Columns that are no input are passed through to
+/// the output as they are (a log's other columns stay beside the results),
+/// and named on stderr, so a misspelt input is not silently ignored.
 fn bind_columns(table: &Table, header: &csv::StringRecord) -> Result<Vec<usize>, CliError> {
     let sig = table.signature();
-    for h in header.iter() {
-        if sig.input(h).is_none() {
-            return Err(unknown_input(sig, h));
-        }
+    let extra: Vec<&str> = header.iter().filter(|h| sig.input(h).is_none()).collect();
+    if !extra.is_empty() {
+        let inputs: Vec<&str> = sig.inputs.iter().map(|p| p.name.as_str()).collect();
+        eprintln!(
+            "note: column(s) {} are no input ({}); passed through unevaluated",
+            extra.join(", "),
+            inputs.join(", ")
+        );
     }
     sig.inputs
         .iter()
         .map(|p| {
             header.iter().position(|h| h == p.name).ok_or_else(|| {
+                let hint = flexnav_grammar::did_you_mean(&p.name, extra.iter().copied())
+                    .map_or(String::new(), |s| format!(" (is `{s}` it, misspelt?)"));
                 CliError::Invalid(format!(
-                    "error: the header has no column for input `{}`",
+                    "error: the header has no column for input `{}`{hint}",
                     p.name
                 ))
             })

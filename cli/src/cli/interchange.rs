@@ -5,11 +5,6 @@ use flexnav_engine::export::{to_fcl, to_fll, ExportOptions};
 use flexnav_engine::load::{parse, Format};
 use std::path::Path;
 
-fn read(path: &Path) -> Result<String, CliError> {
-    std::fs::read_to_string(path)
-        .map_err(|e| CliError::Usage(format!("{}: error: cannot read: {e}", path.display())))
-}
-
 fn write(output: Option<&Path>, text: &str) -> Result<(), CliError> {
     match output {
         Some(p) => std::fs::write(p, text)
@@ -34,9 +29,9 @@ fn checked_with(
     path: &Path,
     prepare: impl FnOnce(&mut flexnav_grammar::ast::File) -> Vec<flexnav_grammar::Diagnostic>,
 ) -> Result<(flexnav_grammar::ast::File, flexnav_engine::Model, String), CliError> {
-    let source = read(path)?;
-    let name = path.display().to_string();
-    let mut file = parse(Format::of(path), &source)
+    let (shown, source) = super::builtin::rule_text(path)?;
+    let name = shown.display().to_string();
+    let mut file = parse(Format::of(&shown), &source)
         .map_err(|d| CliError::Invalid(flexnav_grammar::render(&d, &name, &source)))?;
     let mut warnings = prepare(&mut file);
     let checked = flexnav_engine::check(&file);

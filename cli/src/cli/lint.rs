@@ -54,10 +54,9 @@ pub fn run(
 
 /// Prints one file's findings; how many.
 fn lint_file(path: &Path, steps: Option<usize>, logs: Option<&Logs>) -> Result<usize, CliError> {
-    let name = path.display().to_string();
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| CliError::Usage(format!("{name}: error: cannot read: {e}")))?;
-    let (table, mut all) = match findings(path, &text, steps) {
+    let (shown, text) = super::builtin::rule_text(path)?;
+    let name = shown.display().to_string();
+    let (table, mut all) = match findings(&shown, &text, steps) {
         Ok(found) => found,
         Err(diagnostics) => {
             outln!(

@@ -16,6 +16,7 @@ macro_rules! outln {
 }
 
 mod bench;
+mod builtin;
 mod calibrate_ir;
 mod check;
 mod conformance;
@@ -79,8 +80,9 @@ enum Command {
         /// CSV whose header names the inputs (`-` for stdin); writes inputs and outputs as CSV.
         #[arg(long, value_name = "PATH", conflicts_with = "set")]
         csv: Option<PathBuf>,
-        /// Also print each rule's firing strength and each output's term degrees.
-        #[arg(long)]
+        /// Also print each rule's firing strength and each output's term degrees
+        /// (one input vector: with --set only).
+        #[arg(long, conflicts_with = "csv")]
         trace: bool,
     },
     /// Print one output over a grid of two inputs as CSV (x, y, value).
@@ -207,6 +209,12 @@ enum Command {
     /// Pictures as SVG: membership functions, the rule viewer, a run's trajectory.
     #[command(subcommand)]
     Plot(plot::Command),
+    /// The built-in rulesets and robot files (usable by name, from any directory).
+    List {
+        /// Write this built-in's text to stdout (to read it, or to start an edit from it).
+        #[arg(long, value_name = "NAME")]
+        print: Option<String>,
+    },
     /// Measure in-process evaluation speed: ns per evaluation, median of repeats.
     Bench {
         /// Rule file.
@@ -227,6 +235,14 @@ pub enum CliError {
 }
 
 impl CliError {
+    /// The same error with a `note:` line after it (where a path came from).
+    pub fn with_note(self, note: &str) -> CliError {
+        match self {
+            CliError::Usage(m) => CliError::Usage(format!("{}\nnote: {note}", m.trim_end())),
+            CliError::Invalid(m) => CliError::Invalid(format!("{}\nnote: {note}", m.trim_end())),
+        }
+    }
+
     /// The process exit status.
     pub fn exit_code(&self) -> u8 {
         match self {
@@ -244,10 +260,14 @@ impl stdfmt::Display for CliError {
     }
 }
 
-/// A robot file that cannot be used is, as before, a usage error.
+/// A robot file that cannot be read is an I/O error (2); one that says
+/// something wrong is a data error (1), like any other bad input file.
 impl From<flexnav_nav::error::RobotError> for CliError {
     fn from(e: flexnav_nav::error::RobotError) -> Self {
-        CliError::Usage(e.to_string())
+        match e {
+            flexnav_nav::error::RobotError::Io { .. } => CliError::Usage(e.to_string()),
+            _ => CliError::Invalid(e.to_string()),
+        }
     }
 }
 
@@ -312,6 +332,7 @@ pub fn run(cli: Cli) -> Result<u8, CliError> {
         Command::CalibrateIr(args) => calibrate_ir::run(&args),
         Command::Diff(args) => diff::run(&args),
         Command::Tune(args) => tune::run(&args),
+        Command::List { print } => builtin::list(print.as_deref()),
         Command::Plot(command) => plot::run(&command),
         Command::Lint {
             files,
@@ -344,8 +365,7 @@ pub(crate) fn write_stdout(text: &str) {
 }
 
 /// Loads a rule file, printing its warnings to stderr.
+/// A rule file or built-in ruleset (see `builtin.rs`), its warnings on stderr.
 fn load(path: &std::path::Path) -> Result<flexnav_engine::Table, CliError> {
-    let loaded = flexnav_engine::load::load(path)?;
-    eprint!("{}", loaded.warnings);
-    Ok(loaded.table)
+    Ok(builtin::load_rules(path)?.table)
 }

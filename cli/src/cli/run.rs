@@ -1,7 +1,7 @@
 //! `flexnav run`: replay a sensor log through the navigator; with `--watch`
 //! the ruleset is reloaded while it runs.
 
-use super::CliError;
+use super::{builtin, CliError};
 use flexnav_engine::live::{self, LiveTable, Policy, Reload};
 use flexnav_nav::limits::Limits;
 use flexnav_nav::log::{LogReader, Sample};
@@ -19,10 +19,11 @@ use std::time::{Duration, Instant};
 pub struct Args {
     /// The sensor log.
     pub log: PathBuf,
-    /// Ruleset (default: the robot's, else rulesets/flexnav.fuzz).
+    /// Ruleset: a file, or a built-in by name (default: the robot's, else
+    /// the built-in `flexnav`, or `flexnav-imu` for a log without encoders).
     #[arg(long)]
     pub rules: Option<PathBuf>,
-    /// Robot configuration (TOML).
+    /// Robot configuration: a TOML file, or a built-in by name (`flexnav list`).
     #[arg(long)]
     pub robot: Option<PathBuf>,
     /// Estimator.
@@ -48,9 +49,10 @@ pub struct Args {
     pub realtime: bool,
 }
 
-pub const DEFAULT_RULES: &str = "rulesets/flexnav.fuzz";
-/// The default for logs without encoders (its acceleration input is `af`).
-pub const DEFAULT_IMU_RULES: &str = "rulesets/flexnav-imu.fuzz";
+/// The built-in Table II ruleset.
+pub const DEFAULT_RULES: &str = "flexnav";
+/// The built-in default for logs without encoders (its acceleration input is `af`).
+pub const DEFAULT_IMU_RULES: &str = "flexnav-imu";
 
 pub fn run(args: &Args) -> Result<u8, CliError> {
     let robot = robot(args)?;
@@ -67,18 +69,35 @@ pub fn run(args: &Args) -> Result<u8, CliError> {
         args.log.display().to_string()
     };
     let reader = open_log(&args.log, &name, robot.limits)?;
+    let robot = fit_to_log(args, robot, mode, &name, &reader)?;
     let has_encoders = reader.has_encoders();
+    let from_robot = args.rules.is_none() && robot.rules.is_some();
     let rules_path = args.rules.clone().or_else(|| robot.rules.clone()).unwrap_or_else(|| {
         if has_encoders || mode != Mode::Flexnav {
             PathBuf::from(DEFAULT_RULES)
         } else {
-            eprintln!("{name}: note: no `odo_dist` column, so the IMU-only ruleset {DEFAULT_IMU_RULES}");
+            eprintln!("{name}: note: no `odo_dist` column, so the built-in IMU-only ruleset `{DEFAULT_IMU_RULES}`");
             PathBuf::from(DEFAULT_IMU_RULES)
         }
     });
+    if args.watch && builtin::is_name(&rules_path) {
+        return Err(CliError::Usage(format!(
+            "error: --watch reloads a rule file, and `{}` is built in; write it out with `flexnav list --print {0} > {0}.fuzz` and watch that",
+            rules_path.display()
+        )));
+    }
     let loaded = if mode == Mode::Flexnav {
-        let l = flexnav_engine::load::load(&rules_path)?;
-        eprint!("{}", l.warnings);
+        let l = builtin::load_rules(&rules_path).map_err(|e| {
+            if from_robot {
+                e.with_note(&format!(
+                    "the ruleset {} is the `rules` key of {}",
+                    rules_path.display(),
+                    args.robot.as_deref().unwrap_or(Path::new("?")).display()
+                ))
+            } else {
+                e
+            }
+        })?;
         Some(l)
     } else {
         None
@@ -141,8 +160,15 @@ fn refusal_report(path: &Path) -> SwapReport {
 
 fn robot(args: &Args) -> Result<Robot, CliError> {
     let mut robot = match &args.robot {
-        Some(p) => Robot::load(p)?,
-        None => Robot::default_for(Platform::Segway),
+        Some(p) => builtin::load_robot(p)?,
+        // The shipped Segway RMP, IR geometry and all: a robot made of
+        // defaults would read the IR ranges with a geometry nobody measured.
+        // Its ruleset is not implied: the default follows the log (Table II
+        // with encoders, the IMU ruleset without).
+        None => Robot {
+            rules: None,
+            ..builtin::load_robot(Path::new("segway-rmp"))?
+        },
     };
     if let Some(t) = &args.terrain {
         robot.terrain = Some(match t.as_str() {
@@ -150,6 +176,47 @@ fn robot(args: &Args) -> Result<Robot, CliError> {
             "platform" => Terrain::Platform,
             _ => Terrain::Ir,
         });
+    }
+    Ok(robot)
+}
+
+/// Refuses a mode or terrain the log has no columns for, when the user or
+/// the robot file asked for it; the implicit default robot's IR terrain
+/// falls back to the platform pitch on a log without IR ranges, with a note.
+fn fit_to_log<R: Read>(
+    args: &Args,
+    mut robot: Robot,
+    mode: Mode,
+    name: &str,
+    reader: &LogReader<R>,
+) -> Result<Robot, CliError> {
+    if mode == Mode::Wheel && !reader.has_column("wheel_yaw_rate") {
+        return Err(CliError::Invalid(format!(
+            "{name}: error: --mode wheel integrates the wheels' yaw rate, and the log has no `wheel_yaw_rate` column"
+        )));
+    }
+    let ir = robot.terrain.unwrap_or(match robot.platform {
+        Platform::Segway => Terrain::Ir,
+        Platform::Rigid => Terrain::Platform,
+    }) == Terrain::Ir;
+    let has_ir = reader.has_column("ir_front") || reader.has_column("ir_rear");
+    if ir && !has_ir {
+        let asked = match (&args.terrain, &args.robot) {
+            (Some(_), _) => Some("--terrain ir".to_string()),
+            (None, Some(p)) => Some(format!("the robot file {}", p.display())),
+            (None, None) => None,
+        };
+        match asked {
+            Some(by) => {
+                return Err(CliError::Invalid(format!(
+                    "{name}: error: {by} asks for the IR terrain pitch, and the log has no `ir_front` or `ir_rear` column; use --terrain platform (or flat)"
+                )))
+            }
+            None => {
+                eprintln!("{name}: note: no IR ranges in the log, so the terrain pitch is the platform's (--terrain platform)");
+                robot.terrain = Some(Terrain::Platform);
+            }
+        }
     }
     Ok(robot)
 }
@@ -226,7 +293,15 @@ fn replay(
     summary.reloads = session.generation() as usize - 1;
     summary.rows_rejected = reader.rejected;
     summary.note_calibration(session.navigator());
-    print_summary(&args.summary, name, &summary)
+    if summary.report().samples == 0 {
+        eprintln!(
+            "{name}: warning: the log has a header and no usable rows; nothing was navigated"
+        );
+    }
+    // With the trajectory on stdout the summary goes to stderr, so the pipe
+    // carries one clean CSV table.
+    let to_stderr = args.output.as_deref().is_some_and(|p| p.as_os_str() == "-");
+    print_summary(&args.summary, name, &summary, to_stderr)
 }
 
 /// Every sample through the session (and the trajectory).
@@ -280,19 +355,29 @@ pub(super) fn report_rejections<R: Read>(name: &str, reader: &LogReader<R>) {
     }
 }
 
-fn print_summary(format: &str, name: &str, summary: &Summary) -> Result<u8, CliError> {
+fn print_summary(
+    format: &str,
+    name: &str,
+    summary: &Summary,
+    to_stderr: bool,
+) -> Result<u8, CliError> {
     let report = summary.report();
     if let Some((field, v)) = report.non_finite_field() {
         return Err(CliError::Invalid(format!(
             "{name}: error: the summary's `{field}` is {v}; refusing to print a non-finite summary"
         )));
     }
-    if format == "json" {
+    let text = if format == "json" {
         let json =
             serde_json::to_string(&report).map_err(|e| CliError::Usage(format!("error: {e}")))?;
-        outln!("{json}");
+        format!("{json}\n")
     } else {
-        out!("{}", report.text());
+        report.text()
+    };
+    if to_stderr {
+        eprint!("{text}");
+    } else {
+        out!("{text}");
     }
     Ok(0)
 }

@@ -85,7 +85,7 @@ pub fn robot_for_logs(
     logs: &[impl AsRef<Path>],
 ) -> Result<Option<Robot>, CliError> {
     match (robot, logs.is_empty()) {
-        (Some(p), _) => Ok(Some(Robot::load(p)?)),
+        (Some(p), _) => Ok(Some(super::builtin::load_robot(p)?)),
         (None, true) => Ok(None),
         (None, false) => Err(CliError::Usage(
             "error: --log needs --robot (the robot the log was recorded on)".into(),

@@ -36,8 +36,22 @@ pub fn run(args: &Args) -> Result<u8, CliError> {
     if args.steps < 2 {
         return Err(CliError::Usage("error: --steps must be at least 2".into()));
     }
+    if x == y {
+        return Err(CliError::Usage(format!(
+            "error: --x and --y are both `{}`; a surface needs two different inputs",
+            args.x
+        )));
+    }
     let mut fixed: Vec<f64> = sig.inputs.iter().map(|p| p.min).collect();
-    apply_sets(sig, &args.set, &mut fixed)?;
+    let given = apply_sets(sig, &args.set, &mut fixed)?;
+    for axis in [x, y] {
+        if given[axis.index()] {
+            return Err(CliError::Usage(format!(
+                "error: --set {}: that input is an axis of the surface, so it takes every value along it",
+                sig.input_port(axis).name
+            )));
+        }
+    }
     let spec = SurfaceSpec {
         x,
         y,

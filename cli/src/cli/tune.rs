@@ -71,7 +71,7 @@ pub fn run(args: &Args) -> Result<u8, CliError> {
         .collect::<Result<Vec<_>, _>>()?;
     let tunable = Tunable::new(&file, &terms)
         .map_err(|e| CliError::Usage(format!("{}: error: {e}", args.rules.display())))?;
-    let robot = Robot::load(&args.robot)?;
+    let robot = super::builtin::load_robot(&args.robot)?;
     let train = read_logs(&args.logs, &robot)?;
     let validate = read_logs(&args.validate, &robot)?;
     let before = table_of(&source, &args.rules)?;
@@ -133,18 +133,17 @@ pub fn run(args: &Args) -> Result<u8, CliError> {
 }
 
 fn read_rules(path: &Path) -> Result<(String, flexnav_grammar::ast::File), CliError> {
-    if path.extension().and_then(|e| e.to_str()) != Some("fuzz") {
+    let (shown, source) = super::builtin::rule_text(path)?;
+    if shown.extension().and_then(|e| e.to_str()) != Some("fuzz") {
         return Err(CliError::Usage(format!(
             "{}: error: tune edits .fuzz files (convert with `flexnav import` first)",
             path.display()
         )));
     }
-    let source = std::fs::read_to_string(path)
-        .map_err(|e| CliError::Usage(format!("{}: error: cannot read: {e}", path.display())))?;
     let file = flexnav_grammar::parse(&source).map_err(|d| {
         CliError::Invalid(flexnav_grammar::render(
             &d,
-            &path.display().to_string(),
+            &shown.display().to_string(),
             &source,
         ))
     })?;

@@ -1,5 +1,5 @@
 //! The simulator: seeded sensor logs with ground truth for the paper's
-//! experiments (DESIGN.md section 6), in the sensor-log schema.
+//! experiments, in the sensor-log schema (README.md, "Sensor log").
 //!
 //! Truth is generated sample by sample: the plan gives along-path distance,
 //! heading and terrain pitch; the platform adds its balancing pitch; body

@@ -34,7 +34,7 @@ struct Viewer<'a> {
 
 /// The SVG of the rule viewer of `file` at the `--set` values.
 pub fn draw(file: &Path, sets: &[String]) -> Result<String, CliError> {
-    let loaded = flexnav_engine::load::load(file)?;
+    let loaded = super::super::builtin::load_rules(file)?;
     eprint!("{}", loaded.warnings);
     let table = &loaded.table;
     let inputs = input_vector(table, sets)?;

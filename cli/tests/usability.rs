@@ -1,0 +1,300 @@
+//! The command line as users meet it: clean pipes, built-in rulesets and
+//! robots usable from any directory, refusals of what cannot work, and
+//! warnings about what is suspicious.
+
+mod support;
+
+use std::path::Path;
+use std::process::{Command, Output};
+use support::{flexnav, flexnav_stdin, text};
+
+/// The binary run in `dir` (not the repository root).
+fn flexnav_in(dir: &Path, args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_flexnav"))
+        .args(args)
+        .current_dir(dir)
+        .output()
+        .expect("run flexnav")
+}
+
+fn simulated(dir: &Path, scenario: &str) -> String {
+    let log = dir.join(format!("{scenario}.csv")).display().to_string();
+    let out = flexnav(&["simulate", "--scenario", scenario, "-o", &log]);
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    log
+}
+
+#[test]
+fn run_to_stdout_pipes_one_csv_table_and_the_summary_goes_to_stderr() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let log = simulated(dir.path(), "carpet");
+    let csv = std::fs::read_to_string(&log).expect("log");
+    for summary in ["text", "json"] {
+        let out = flexnav_stdin(&["run", "-", "-o", "-", "--summary", summary], &csv);
+        assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+        let stdout = text(&out.stdout);
+        let mut lines = stdout.lines();
+        let header = lines.next().expect("header");
+        assert!(header.starts_with("t,x,y,z,"), "{header}");
+        let width = header.split(',').count();
+        let rows: Vec<&str> = lines.collect();
+        assert!(rows.len() > 1000);
+        for row in &rows {
+            assert_eq!(row.split(',').count(), width, "not a CSV row: {row}");
+            assert!(row.split(',').all(|c| c.parse::<f64>().is_ok()), "{row}");
+        }
+        let stderr = text(&out.stderr);
+        let expected = if summary == "json" {
+            "\"samples\":"
+        } else {
+            "samples "
+        };
+        assert!(stderr.contains(expected), "summary not on stderr: {stderr}");
+    }
+}
+
+#[test]
+fn built_in_rulesets_and_robots_work_from_an_empty_directory() {
+    let logs = tempfile::tempdir().expect("tempdir");
+    let log = simulated(logs.path(), "carpet");
+    let empty = tempfile::tempdir().expect("tempdir");
+    let list = flexnav_in(empty.path(), &["list"]);
+    assert_eq!(list.status.code(), Some(0));
+    for name in [
+        "flexnav",
+        "flexnav-imu",
+        "segway-rmp",
+        "rigid-mems",
+        "husky",
+    ] {
+        assert!(text(&list.stdout).contains(name), "{}", text(&list.stdout));
+    }
+    let printed = flexnav_in(empty.path(), &["list", "--print", "flexnav"]);
+    let shipped =
+        std::fs::read_to_string(support::root().join("rulesets/flexnav.fuzz")).expect("shipped");
+    assert_eq!(text(&printed.stdout), shipped);
+
+    let defaults = flexnav_in(empty.path(), &["run", &log, "--summary", "json"]);
+    let named = flexnav_in(
+        empty.path(),
+        &[
+            "run",
+            &log,
+            "--rules",
+            "flexnav",
+            "--robot",
+            "segway-rmp",
+            "--summary",
+            "json",
+        ],
+    );
+    let from_files = flexnav(&[
+        "run",
+        &log,
+        "--rules",
+        "rulesets/flexnav.fuzz",
+        "--robot",
+        "robots/segway-rmp.toml",
+        "--summary",
+        "json",
+    ]);
+    for out in [&defaults, &named, &from_files] {
+        assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    }
+    // The same robot and rules, by name or by file: the same navigation.
+    assert_eq!(text(&named.stdout), text(&from_files.stdout));
+    assert_eq!(text(&defaults.stdout), text(&from_files.stdout));
+    assert_eq!(
+        flexnav_in(empty.path(), &["check", "flexnav-imu"])
+            .status
+            .code(),
+        Some(0)
+    );
+
+    let unknown = flexnav_in(empty.path(), &["run", &log, "--robot", "segway"]);
+    assert_eq!(unknown.status.code(), Some(2));
+    let message = text(&unknown.stderr);
+    assert!(message.contains("no built-in robot `segway`"), "{message}");
+    assert!(message.contains("segway-rmp"), "{message}");
+    let watched = flexnav_in(
+        empty.path(),
+        &["run", &log, "--rules", "flexnav", "--watch"],
+    );
+    assert_eq!(watched.status.code(), Some(2));
+    assert!(text(&watched.stderr).contains("list --print flexnav"));
+}
+
+#[test]
+fn a_rules_key_error_says_which_robot_file_it_came_from() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let log = simulated(dir.path(), "carpet");
+    let robot = std::fs::read_to_string(support::root().join("robots/segway-rmp.toml"))
+        .expect("robot")
+        .replace("../rulesets/flexnav.fuzz", "missing.fuzz");
+    let path = dir.path().join("robot.toml");
+    std::fs::write(&path, robot).expect("write");
+    let out = flexnav(&["run", &log, "--robot", &path.display().to_string()]);
+    let stderr = text(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{stderr}");
+    assert!(
+        stderr.contains("missing.fuzz: error: cannot read"),
+        "{stderr}"
+    );
+    assert!(stderr.contains("is the `rules` key of"), "{stderr}");
+}
+
+#[test]
+fn what_cannot_work_is_refused_with_its_reason() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let log = simulated(dir.path(), "carpet");
+    let refused = |args: &[&str], code: i32, says: &str| {
+        let out = flexnav(args);
+        let stderr = text(&out.stderr);
+        assert_eq!(out.status.code(), Some(code), "{args:?}: {stderr}");
+        assert!(stderr.contains(says), "{args:?}: {stderr}");
+    };
+    refused(
+        &["run", &log, "--mode", "wheel"],
+        1,
+        "no `wheel_yaw_rate` column",
+    );
+
+    // A log without IR columns, and a robot file asking for IR terrain.
+    let csv = std::fs::read_to_string(&log).expect("log");
+    let header: Vec<&str> = csv.lines().next().expect("header").split(',').collect();
+    let keep: Vec<usize> = (0..header.len())
+        .filter(|&i| !header[i].starts_with("ir_"))
+        .collect();
+    let no_ir: String = csv
+        .lines()
+        .map(|l| {
+            let cells: Vec<&str> = l.split(',').collect();
+            keep.iter().map(|&i| cells[i]).collect::<Vec<_>>().join(",") + "\n"
+        })
+        .collect();
+    let no_ir_log = dir.path().join("no-ir.csv").display().to_string();
+    std::fs::write(&no_ir_log, no_ir).expect("write");
+    refused(
+        &["run", &no_ir_log, "--terrain", "ir"],
+        1,
+        "--terrain ir asks for the IR terrain pitch",
+    );
+    refused(
+        &["run", &no_ir_log, "--robot", "robots/segway-rmp.toml"],
+        1,
+        "no `ir_front` or `ir_rear`",
+    );
+    let implicit = flexnav(&["run", &no_ir_log]);
+    assert_eq!(
+        implicit.status.code(),
+        Some(0),
+        "{}",
+        text(&implicit.stderr)
+    );
+    assert!(text(&implicit.stderr).contains("terrain pitch is the platform's"));
+
+    let segway = "platform = \"segway\"\nterrain = \"ir\"\n";
+    let robot = dir.path().join("bare-segway.toml");
+    std::fs::write(&robot, segway).expect("write");
+    refused(
+        &["run", &log, "--robot", &robot.display().to_string()],
+        1,
+        "needs their geometry",
+    );
+
+    refused(
+        &[
+            "surface",
+            "rulesets/flexnav.fuzz",
+            "--x",
+            "dax",
+            "--y",
+            "dax",
+            "--output",
+            "phi_tau",
+        ],
+        2,
+        "both `dax`",
+    );
+    refused(
+        &[
+            "surface",
+            "rulesets/flexnav.fuzz",
+            "--x",
+            "dax",
+            "--y",
+            "day",
+            "--output",
+            "phi_tau",
+            "--set",
+            "dax=0.1",
+        ],
+        2,
+        "is an axis of the surface",
+    );
+    refused(
+        &["bench", "rulesets/flexnav.fuzz", "--evals", "0"],
+        2,
+        "--evals must be at least 1",
+    );
+    refused(
+        &["eval", "rulesets/flexnav.fuzz", "--csv", "-", "--trace"],
+        2,
+        "cannot be used with",
+    );
+}
+
+#[test]
+fn what_is_suspicious_is_said() {
+    let set = flexnav(&[
+        "eval",
+        "rulesets/flexnav.fuzz",
+        "--set",
+        "omega_t=500",
+        "--set",
+        "dax=0",
+        "--set",
+        "day=0",
+        "--set",
+        "ae=0",
+    ]);
+    assert_eq!(set.status.code(), Some(0));
+    let stderr = text(&set.stderr);
+    assert!(
+        stderr.contains("omega_t=500 is outside its range [0, 60]"),
+        "{stderr}"
+    );
+    assert!(stderr.contains("evaluated as given"), "{stderr}");
+
+    let csv = "omega_t,dax,day,ae,note\n1,0,0,0,first\n";
+    let out = flexnav_stdin(&["eval", "rulesets/flexnav.fuzz", "--csv", "-"], csv);
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    assert!(text(&out.stderr).contains("note"), "{}", text(&out.stderr));
+    let stdout = text(&out.stdout);
+    assert!(
+        stdout.starts_with("omega_t,dax,day,ae,note,phi_tau,theta_tau\n"),
+        "{stdout}"
+    );
+    assert!(
+        stdout.lines().nth(1).expect("row").contains(",first,"),
+        "{stdout}"
+    );
+
+    let dir = tempfile::tempdir().expect("tempdir");
+    let log = simulated(dir.path(), "carpet");
+    let rigid = dir.path().join("rigid.toml");
+    std::fs::write(&rigid, "platform = \"rigid\"\n").expect("write");
+    let out = flexnav(&["run", &log, "--robot", &rigid.display().to_string()]);
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    let stderr = text(&out.stderr);
+    assert!(stderr.contains("no [calibration] section"), "{stderr}");
+    assert!(stderr.contains("no [site] section"), "{stderr}");
+
+    let header_only = "t,gyro_x,gyro_y,gyro_z,acc_x,acc_y,acc_z,odo_dist\n";
+    let out = flexnav_stdin(&["run", "-"], header_only);
+    assert!(
+        text(&out.stderr).contains("header and no usable rows"),
+        "{}",
+        text(&out.stderr)
+    );
+}
