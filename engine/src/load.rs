@@ -1,10 +1,11 @@
-//! Loading a rule file of any format (`.fuzz`, `.fll`, `.fcl`, by
+//! Loading a rule file of any format (`.fuzz`, `.fll`, `.fcl`, `.fis`, by
 //! extension) into a compiled table, with its diagnostics rendered against
 //! the file's own text. Besides the watcher in `live.rs`, this is the only
 //! place the engine touches the file system.
 
 use crate::Table;
 use flexnav_grammar::Diagnostic;
+pub use flexnav_grammar::FisReading;
 use std::fmt;
 use std::path::{Path, PathBuf};
 
@@ -72,6 +73,15 @@ pub fn load(path: &Path) -> Result<Loaded, LoadError> {
     compile_text(path, source)
 }
 
+/// [`load`] in a chosen format (a `.fis` file read as fuzzylite does, say).
+pub fn load_as(path: &Path, format: Format) -> Result<Loaded, LoadError> {
+    let source = std::fs::read_to_string(path).map_err(|error| LoadError::Io {
+        path: path.to_path_buf(),
+        error,
+    })?;
+    compile_text_as(path, source, format)
+}
+
 /// The rule-file formats, chosen by extension.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Format {
@@ -81,6 +91,8 @@ pub enum Format {
     Fll,
     /// `.fcl`, IEC 61131-7 Fuzzy Control Language.
     Fcl,
+    /// `.fis`, MATLAB's Fuzzy Inference System, in one of its two readings.
+    Fis(FisReading),
 }
 
 impl Format {
@@ -94,24 +106,61 @@ impl Format {
         {
             Some("fll") => Format::Fll,
             Some("fcl") => Format::Fcl,
+            Some("fis") => Format::Fis(FisReading::Matlab),
             _ => Format::Fuzz,
+        }
+    }
+
+    /// The same format, a `.fis` one read in `reading` (others unchanged).
+    pub fn with_fis_reading(self, reading: FisReading) -> Format {
+        match self {
+            Format::Fis(_) => Format::Fis(reading),
+            other => other,
         }
     }
 }
 
-/// Parses rule text in the given format into the `.fuzz` syntax tree.
+/// Parses rule text in the given format into the `.fuzz` syntax tree. An
+/// importer's warnings (only the FIS one has any) are left out; see
+/// [`parse_warned`].
 pub fn parse(format: Format, source: &str) -> Result<flexnav_grammar::ast::File, Vec<Diagnostic>> {
+    parse_warned(format, source).map(|(file, _)| file)
+}
+
+/// [`parse`], with the importer's warnings.
+pub fn parse_warned(
+    format: Format,
+    source: &str,
+) -> Result<(flexnav_grammar::ast::File, Vec<Diagnostic>), Vec<Diagnostic>> {
     match format {
-        Format::Fuzz => flexnav_grammar::parse(source),
-        Format::Fll => flexnav_grammar::import_fll(source),
-        Format::Fcl => flexnav_grammar::import_fcl(source),
+        Format::Fuzz => flexnav_grammar::parse(source).map(|f| (f, Vec::new())),
+        Format::Fll => flexnav_grammar::import_fll(source).map(|f| (f, Vec::new())),
+        Format::Fcl => flexnav_grammar::import_fcl(source).map(|f| (f, Vec::new())),
+        Format::Fis(reading) => {
+            flexnav_grammar::import_fis(source, reading).map(|i| (i.file, i.warnings))
+        }
     }
 }
 
 /// Compiles rule text that came from `path` (its extension picks the format).
 pub fn compile_text(path: &Path, source: String) -> Result<Loaded, LoadError> {
+    compile_text_as(path, source, Format::of(path))
+}
+
+/// [`compile_text`] in a chosen format.
+pub fn compile_text_as(path: &Path, source: String, format: Format) -> Result<Loaded, LoadError> {
     let name = path.display().to_string();
-    let compiled = parse(Format::of(path), &source).and_then(|file| crate::compile_file(&file));
+    let compiled = parse_warned(format, &source).and_then(|(file, mut warnings)| {
+        let mut compiled = crate::compile_file(&file).map_err(|mut errors| {
+            errors.extend(warnings.iter().cloned());
+            errors.sort_by_key(|d| d.span.start);
+            errors
+        })?;
+        warnings.append(&mut compiled.warnings);
+        warnings.sort_by_key(|d| d.span.start);
+        compiled.warnings = warnings;
+        Ok(compiled)
+    });
     match compiled {
         Ok(compiled) => Ok(Loaded {
             warnings: flexnav_grammar::render(&compiled.warnings, &name, &source),

@@ -4,6 +4,7 @@
 //! them, so `hold` outputs see the row before.
 
 use crate::error::ConformanceError;
+use flexnav_engine::load::{FisReading, Format};
 use flexnav_engine::{Scratch, Table};
 use std::path::Path;
 
@@ -24,8 +25,16 @@ pub struct Report {
 }
 
 /// Loads a model (any rule format) and compares it with the `.fld` beside it.
+/// A `.fis` model is read as fuzzylite reads it, since FLD tables are
+/// fuzzylite's.
 pub fn check_model(model: &Path) -> Result<Report, ConformanceError> {
-    let table = flexnav_engine::load::load(model)?.table;
+    check_model_as(model, FisReading::Fuzzylite)
+}
+
+/// [`check_model`], a `.fis` model read in `reading`.
+pub fn check_model_as(model: &Path, reading: FisReading) -> Result<Report, ConformanceError> {
+    let format = Format::of(model).with_fis_reading(reading);
+    let table = flexnav_engine::load::load_as(model, format)?.table;
     let path = model.with_extension("fld");
     let fld =
         std::fs::read_to_string(&path).map_err(|error| ConformanceError::Io { path, error })?;

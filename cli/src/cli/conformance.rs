@@ -1,25 +1,28 @@
-//! `flexnav conformance DIR`: every X.fll evaluated on its X.fld inputs, rows
-//! in order with one state (as fuzzylite ran them), every output compared.
+//! `flexnav conformance DIR`: every X.fll (X.fcl, X.fis) evaluated on its
+//! X.fld inputs, rows in order with one state (as fuzzylite ran them), every
+//! output compared.
 
 use super::CliError;
-use flexnav_nav::conformance::check_model;
+use flexnav_engine::load::FisReading;
+use flexnav_nav::conformance::check_model_as;
 use std::path::{Path, PathBuf};
 
-pub fn run(dir: &Path) -> Result<u8, CliError> {
+/// `reading` is how `.fis` models are read (fuzzylite's, for fuzzylite's tables).
+pub fn run(dir: &Path, reading: FisReading) -> Result<u8, CliError> {
     let mut models = Vec::new();
     collect(dir, &mut models)
         .map_err(|e| CliError::Usage(format!("{}: error: {e}", dir.display())))?;
     models.sort();
     if models.is_empty() {
         return Err(CliError::Usage(format!(
-            "{}: error: no .fll files with a .fld beside them",
+            "{}: error: no .fll, .fcl or .fis files with a .fld beside them",
             dir.display()
         )));
     }
     let mut passed = 0;
     for fll in &models {
         let name = fll.strip_prefix(dir).unwrap_or(fll).with_extension("");
-        match check_model(fll) {
+        match check_model_as(fll, reading) {
             Ok(r) => {
                 let ok = r.matched == r.rows;
                 passed += usize::from(ok);
@@ -58,8 +61,11 @@ fn collect(dir: &Path, out: &mut Vec<PathBuf>) -> std::io::Result<()> {
     Ok(())
 }
 
-/// An `.fll` or `.fcl` model (a `*.twin.fll` only serves to compute a table).
+/// An `.fll`, `.fcl` or `.fis` model (a `*.twin.fll` only serves to compute a table).
 fn is_model(path: &Path) -> bool {
     let twin = path.to_string_lossy().ends_with(".twin.fll");
-    !twin && path.extension().is_some_and(|e| e == "fll" || e == "fcl")
+    !twin
+        && path
+            .extension()
+            .is_some_and(|e| e == "fll" || e == "fcl" || e == "fis")
 }

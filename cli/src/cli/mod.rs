@@ -22,6 +22,7 @@ mod conformance;
 mod diff;
 mod eval;
 mod experiments;
+mod fis;
 mod fmt;
 mod inputs;
 mod interchange;
@@ -185,11 +186,14 @@ enum Command {
     /// recorded logs (CMA-ES), and write the ruleset with only those numbers
     /// changed; prints each log's score before and after.
     Tune(tune::Args),
-    /// Compare against fuzzylite: evaluate every X.fll under DIR on the inputs of
-    /// X.fld and check every output to 1e-6 relative to max(1, |expected|).
+    /// Compare against fuzzylite: evaluate every X.fll (X.fcl, X.fis) under DIR on
+    /// the inputs of X.fld and check every output to 1e-6 relative to max(1, |expected|).
     Conformance {
-        /// Directory searched recursively for X.fll / X.fld pairs.
+        /// Directory searched recursively for X.fll / X.fcl / X.fis beside X.fld.
         dir: PathBuf,
+        /// How .fis models are read (fuzzylite's, since FLD tables are fuzzylite's).
+        #[arg(long, value_name = "READING", default_value = "fuzzylite", value_parser = fis::READINGS)]
+        fis_reading: String,
     },
     /// Measure in-process evaluation speed: ns per evaluation, median of repeats.
     Bench {
@@ -273,7 +277,9 @@ pub fn run(cli: Cli) -> Result<u8, CliError> {
             svg,
         }),
         Command::Bench { file, evals } => bench::run(&file, evals),
-        Command::Conformance { dir } => conformance::run(&dir),
+        Command::Conformance { dir, fis_reading } => {
+            conformance::run(&dir, fis::reading(&fis_reading))
+        }
         Command::Simulate {
             scenario,
             direction,
