@@ -361,7 +361,7 @@ impl Importer {
             return None;
         };
         let parsed = lex::bracketed(r, "a range").and_then(lex::numbers);
-        match parsed.map(|v| <[Number; 2]>::try_from(v)) {
+        match parsed.map(<[Number; 2]>::try_from) {
             Ok(Ok([lo, hi])) => Some((lo, hi, r.span)),
             Ok(Err(_)) => {
                 self.errors.push(Diagnostic::error(

@@ -1,13 +1,14 @@
 //! `flexnav check`: every diagnostic of every file, exit 1 if any has errors.
 
 use super::CliError;
-use flexnav_engine::load::{load, LoadError};
+use flexnav_engine::load::{load_as, FisReading, Format, LoadError};
 use std::path::PathBuf;
 
-pub fn run(files: &[PathBuf]) -> Result<u8, CliError> {
+/// `reading` is how `.fis` files are read.
+pub fn run(files: &[PathBuf], reading: FisReading) -> Result<u8, CliError> {
     let mut status = 0;
     for path in files {
-        match load(path) {
+        match load_as(path, Format::of(path).with_fis_reading(reading)) {
             Ok(loaded) => eprint!("{}", loaded.warnings),
             Err(e @ LoadError::Invalid { .. }) => {
                 eprintln!("{e}");

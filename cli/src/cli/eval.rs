@@ -2,12 +2,19 @@
 
 use super::inputs::{apply_sets, number, unknown_input};
 use super::CliError;
+use flexnav_engine::load::{load_as, FisReading, Format};
 use flexnav_engine::{Scratch, Table};
 use std::io::{Read, Write};
 use std::path::Path;
 
-pub fn run(file: &Path, sets: &[String], csv: Option<&Path>, trace: bool) -> Result<u8, CliError> {
-    let loaded = flexnav_engine::load::load(file)?;
+pub fn run(
+    file: &Path,
+    sets: &[String],
+    csv: Option<&Path>,
+    trace: bool,
+    reading: FisReading,
+) -> Result<u8, CliError> {
+    let loaded = load_as(file, Format::of(file).with_fis_reading(reading))?;
     eprint!("{}", loaded.warnings);
     let table = &loaded.table;
     match csv {

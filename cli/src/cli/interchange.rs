@@ -1,8 +1,8 @@
-//! `flexnav import` and `flexnav export`: FLL and FCL to and from `.fuzz`.
+//! `flexnav import` and `flexnav export`: FLL, FCL and FIS to and from `.fuzz`.
 
 use super::CliError;
-use flexnav_engine::export::{to_fcl, to_fll, ExportOptions};
-use flexnav_engine::load::{parse, Format};
+use flexnav_engine::export::{to_fcl, to_fis, to_fll, ExportOptions};
+use flexnav_engine::load::{parse_warned, FisReading, Format};
 use std::path::Path;
 
 fn read(path: &Path) -> Result<String, CliError> {
@@ -24,21 +24,23 @@ fn write(output: Option<&Path>, text: &str) -> Result<(), CliError> {
 /// Parses and checks a rule file in any format; errors are rendered against it.
 fn checked(
     path: &Path,
+    format: Format,
 ) -> Result<(flexnav_grammar::ast::File, flexnav_engine::Model, String), CliError> {
-    checked_with(path, |_| Vec::new())
+    checked_with(path, format, |_| Vec::new())
 }
 
 /// [`checked`], with `prepare` changing the tree before the check; its
 /// warnings are rendered with the checker's.
 fn checked_with(
     path: &Path,
+    format: Format,
     prepare: impl FnOnce(&mut flexnav_grammar::ast::File) -> Vec<flexnav_grammar::Diagnostic>,
 ) -> Result<(flexnav_grammar::ast::File, flexnav_engine::Model, String), CliError> {
     let source = read(path)?;
     let name = path.display().to_string();
-    let mut file = parse(Format::of(path), &source)
+    let (mut file, mut warnings) = parse_warned(format, &source)
         .map_err(|d| CliError::Invalid(flexnav_grammar::render(&d, &name, &source)))?;
-    let mut warnings = prepare(&mut file);
+    warnings.extend(prepare(&mut file));
     let checked = flexnav_engine::check(&file);
     warnings.extend(
         checked
@@ -61,10 +63,12 @@ fn checked_with(
     }
 }
 
-pub fn import(path: &Path, output: Option<&Path>) -> Result<u8, CliError> {
-    if Format::of(path) == Format::Fuzz {
+/// `reading` is how a `.fis` file is read.
+pub fn import(path: &Path, output: Option<&Path>, reading: FisReading) -> Result<u8, CliError> {
+    let format = Format::of(path).with_fis_reading(reading);
+    if format == Format::Fuzz {
         return Err(CliError::Usage(format!(
-            "{}: error: import reads .fll or .fcl files",
+            "{}: error: import reads .fll, .fcl or .fis files",
             path.display()
         )));
     }
@@ -73,8 +77,9 @@ pub fn import(path: &Path, output: Option<&Path>) -> Result<u8, CliError> {
     let stem = path
         .file_stem()
         .map_or("engine".into(), |s| s.to_string_lossy().into_owned());
-    let (file, _, source) =
-        checked_with(path, |file| flexnav_grammar::sanitize_names(file, &stem))?;
+    let (file, _, source) = checked_with(path, format, |file| {
+        flexnav_grammar::sanitize_names(file, &stem)
+    })?;
     // Comments in the source (`#` in FLL) are carried over by position.
     let text = if Format::of(path) == Format::Fll {
         flexnav_grammar::format(&file, &source)
@@ -85,19 +90,45 @@ pub fn import(path: &Path, output: Option<&Path>) -> Result<u8, CliError> {
     Ok(0)
 }
 
+/// `reading` is how a `.fis` source is read and, for `--to fis`, the
+/// reading the written file is for.
 pub fn export(
     path: &Path,
     to: &str,
     output: Option<&Path>,
     resolution: Option<usize>,
+    reading: FisReading,
 ) -> Result<u8, CliError> {
-    let (_, model, _) = checked(path)?;
+    let (_, model, source) = checked(path, Format::of(path).with_fis_reading(reading))?;
     let options = ExportOptions { resolution };
     let text = match to {
         "fll" => to_fll(&model, options),
+        "fis" => return export_fis(path, &model, &source, output, reading),
         _ => to_fcl(&model, options),
     }
     .map_err(|e| CliError::Invalid(format!("{}: error: {e}", path.display())))?;
+    write(output, &text)?;
+    Ok(0)
+}
+
+/// A refusal that concerns one rule is rendered at that rule's line.
+fn export_fis(
+    path: &Path,
+    model: &flexnav_engine::Model,
+    source: &str,
+    output: Option<&Path>,
+    reading: FisReading,
+) -> Result<u8, CliError> {
+    let text = to_fis(model, reading).map_err(|e| {
+        let name = path.display().to_string();
+        CliError::Invalid(match e.span {
+            Some(span) => {
+                let d = flexnav_grammar::Diagnostic::error(span, e.message);
+                flexnav_grammar::render(&[d], &name, source)
+            }
+            None => format!("{name}: error: {}", e.message),
+        })
+    })?;
     write(output, &text)?;
     Ok(0)
 }

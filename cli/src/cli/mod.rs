@@ -23,6 +23,7 @@ mod diff;
 mod eval;
 mod experiments;
 mod fis;
+mod fld;
 mod fmt;
 mod inputs;
 mod interchange;
@@ -54,9 +55,12 @@ pub struct Cli {
 enum Command {
     /// Check rule files; warnings go to stderr, exit 1 on any error.
     Check {
-        /// Rule files (.fuzz).
+        /// Rule files (.fuzz, .fll, .fcl, .fis).
         #[arg(required = true)]
         files: Vec<PathBuf>,
+        /// How .fis files are read: as MATLAB's evalfis or fuzzylite's FIS importer does.
+        #[arg(long, value_name = "READING", default_value = "matlab", value_parser = fis::READINGS)]
+        fis_reading: String,
     },
     /// Print rule files in canonical form (rewrites them in place; `-` is stdin to stdout).
     Fmt {
@@ -80,6 +84,16 @@ enum Command {
         /// Also print each rule's firing strength and each output's term degrees.
         #[arg(long)]
         trace: bool,
+        /// Write fuzzylite's FLD table over a grid of about N points: floor(N^(1/inputs))
+        /// values per input, range ends included (N = 1024 is the shared suites' grid).
+        #[arg(long, value_name = "N", conflicts_with_all = ["set", "csv", "trace"])]
+        grid: Option<usize>,
+        /// With --grid: where to write the FLD table (default: stdout).
+        #[arg(short, long, value_name = "OUT.fld", requires = "grid")]
+        output: Option<PathBuf>,
+        /// How a .fis file is read: as MATLAB's evalfis or fuzzylite's FIS importer does.
+        #[arg(long, value_name = "READING", default_value = "matlab", value_parser = fis::READINGS)]
+        fis_reading: String,
     },
     /// Print one output over a grid of two inputs as CSV (x, y, value).
     Surface {
@@ -104,20 +118,23 @@ enum Command {
         #[arg(long, value_name = "PATH")]
         svg: Option<PathBuf>,
     },
-    /// Convert an FLL or FCL file to .fuzz (checked, canonically formatted).
+    /// Convert an FLL, FCL or FIS file to .fuzz (checked, canonically formatted).
     Import {
-        /// The .fll or .fcl file.
+        /// The .fll, .fcl or .fis file.
         file: PathBuf,
         /// Where to write the .fuzz (default: stdout).
         #[arg(short, long, value_name = "OUT.fuzz")]
         output: Option<PathBuf>,
+        /// How a .fis file is read: as MATLAB's evalfis or fuzzylite's FIS importer does.
+        #[arg(long, value_name = "READING", default_value = "matlab", value_parser = fis::READINGS)]
+        fis_reading: String,
     },
-    /// Write a rule file (.fuzz, .fll or .fcl) as FLL or FCL.
+    /// Write a rule file (.fuzz, .fll, .fcl or .fis) as FLL, FCL or FIS.
     Export {
         /// The rule file.
         file: PathBuf,
         /// Target language.
-        #[arg(long, value_parser = ["fll", "fcl"])]
+        #[arg(long, value_parser = ["fll", "fcl", "fis"])]
         to: String,
         /// Where to write (default: stdout).
         #[arg(short, long, value_name = "OUT")]
@@ -125,6 +142,9 @@ enum Command {
         /// Write exact or endpoint integration as midpoint sampling at N (FLL knows only that).
         #[arg(long, value_name = "N")]
         resolution: Option<usize>,
+        /// How a .fis source is read, and with --to fis which reading the .fis is written for.
+        #[arg(long, value_name = "READING", default_value = "matlab", value_parser = fis::READINGS)]
+        fis_reading: String,
     },
     /// Write a simulated sensor log with ground truth (CSV).
     Simulate {
@@ -251,14 +271,26 @@ impl From<LoadError> for CliError {
 /// Runs a parsed command line; returns the exit status.
 pub fn run(cli: Cli) -> Result<u8, CliError> {
     match cli.command {
-        Command::Check { files } => check::run(&files),
+        Command::Check { files, fis_reading } => check::run(&files, fis::reading(&fis_reading)),
         Command::Fmt { files, check } => fmt::run(&files, check),
         Command::Eval {
             file,
             set,
             csv,
             trace,
-        } => eval::run(&file, &set, csv.as_deref(), trace),
+            grid,
+            output,
+            fis_reading,
+        } => match grid {
+            Some(n) => fld::run(&file, n, output.as_deref(), fis::reading(&fis_reading)),
+            None => eval::run(
+                &file,
+                &set,
+                csv.as_deref(),
+                trace,
+                fis::reading(&fis_reading),
+            ),
+        },
         Command::Surface {
             file,
             x,
@@ -303,13 +335,24 @@ pub fn run(cli: Cli) -> Result<u8, CliError> {
         Command::Diff(args) => diff::run(&args),
         Command::Tune(args) => tune::run(&args),
         Command::Lint { files, steps } => lint::run(&files, steps),
-        Command::Import { file, output } => interchange::import(&file, output.as_deref()),
+        Command::Import {
+            file,
+            output,
+            fis_reading,
+        } => interchange::import(&file, output.as_deref(), fis::reading(&fis_reading)),
         Command::Export {
             file,
             to,
             output,
             resolution,
-        } => interchange::export(&file, &to, output.as_deref(), resolution),
+            fis_reading,
+        } => interchange::export(
+            &file,
+            &to,
+            output.as_deref(),
+            resolution,
+            fis::reading(&fis_reading),
+        ),
     }
 }
 

@@ -1,12 +1,14 @@
-//! Checked model -> other rule languages (FLL, FCL). Exporting from the model
+//! Checked model -> other rule languages (FLL, FCL, FIS). Exporting from the model
 //! rather than the syntax tree means every setting is already decided (an
 //! output's aggregation, a block's defaults, a weighted defuzzifier's kind).
 //! What the target cannot say is an error naming it.
 
 mod fcl;
+mod fis;
 mod fll;
 
 pub use fcl::to_fcl;
+pub use fis::{to_fis, FisExportError};
 pub use fll::to_fll;
 
 use crate::model::{Condition, Model, VarRef};

@@ -64,8 +64,8 @@ pub(super) fn rule(
 fn connection_is_or(t: Text<'_>) -> Result<bool, Diagnostic> {
     let n = number(t)?;
     match n.value {
-        v if v == 1.0 => Ok(false),
-        v if v == 2.0 => Ok(true),
+        1.0 => Ok(false),
+        2.0 => Ok(true),
         _ => Err(Diagnostic::error(
             t.span,
             format!("unknown connection `{}` (1 is and, 2 is or)", t.text),

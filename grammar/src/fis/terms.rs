@@ -148,9 +148,7 @@ fn split(value: Text<'_>) -> Result<(Text<'_>, Text<'_>, Text<'_>), Diagnostic> 
         .ok_or_else(bad)?
         .trim_start();
     let rest_unquoted = rest.strip_prefix('\'').unwrap_or(rest);
-    let end = rest_unquoted
-        .find(|c| c == '\'' || c == ',')
-        .ok_or_else(bad)?;
+    let end = rest_unquoted.find(['\'', ',']).ok_or_else(bad)?;
     let class = rest_unquoted[..end].trim();
     let after = rest_unquoted[end..]
         .strip_prefix('\'')
