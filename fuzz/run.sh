@@ -14,7 +14,7 @@ seconds=${1:-60}
 shift || true
 targets=("$@")
 if [ ${#targets[@]} -eq 0 ]; then
-    targets=(fuzz_source fll fcl formula log_reader robot round_trip)
+    targets=(fuzz_source fll fcl fis formula log_reader robot round_trip)
 fi
 
 seed() { # seed TARGET FILE...
@@ -28,10 +28,11 @@ seed() { # seed TARGET FILE...
 }
 
 seed_all() {
-    local fuzz fll fcl robots
+    local fuzz fll fcl fis robots
     fuzz=$(find "$root/tests" "$root/rulesets" -name '*.fuzz' -not -path '*/fuzz-regressions/*')
     fll=$(find "$root/tests" "$root/rulesets" -name '*.fll' -not -path '*/fuzz-regressions/*')
     fcl=$(find "$root/tests" "$root/rulesets" -name '*.fcl' -not -path '*/fuzz-regressions/*')
+    fis=$(find "$root/tests" "$root/rulesets" -name '*.fis' -not -path '*/fuzz-regressions/*')
     robots=$(find "$root/robots" -name '*.toml')
     # shellcheck disable=SC2086
     {
@@ -39,6 +40,7 @@ seed_all() {
         seed round_trip $fuzz
         seed fll $fll
         seed fcl $fcl
+        seed fis $fis
         seed robot $robots
     }
     mkdir -p "$here/corpus/formula"

@@ -89,6 +89,7 @@ fn the_repositorys_own_files_pass_every_target() {
         ("round_trip", "fuzz"),
         ("fll", "fll"),
         ("fcl", "fcl"),
+        ("fis", "fis"),
         ("robot", "toml"),
     ] {
         replay(name, target(name), &seeds(ext), &mut failed);

@@ -6,9 +6,11 @@
 
 #![deny(missing_docs)]
 
+mod fis;
 mod nav;
 mod rules;
 
+pub use fis::fis;
 pub use nav::{log_reader, robot};
 pub use rules::{fcl, fll, formula, fuzz_source, round_trip};
 
@@ -20,6 +22,7 @@ pub const TARGETS: &[(&str, Target)] = &[
     ("fuzz_source", fuzz_source),
     ("fll", fll),
     ("fcl", fcl),
+    ("fis", fis),
     ("formula", formula),
     ("log_reader", log_reader),
     ("robot", robot),

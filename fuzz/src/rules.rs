@@ -110,7 +110,7 @@ fn format_round_trip(file: &File, text: &str) {
     );
 }
 
-fn table_of(file: &File) -> Option<Table> {
+pub(crate) fn table_of(file: &File) -> Option<Table> {
     compile_file(file).ok().map(|c| c.table)
 }
 
@@ -136,7 +136,7 @@ fn reimport(
 /// Every output at a few points: each input's range ends, middle, a point
 /// past each end, NaN, and points picked by the input's bytes, walked in
 /// sequence on one scratch (so `hold` is exercised).
-fn outputs(table: &Table, data: &[u8]) -> Vec<f64> {
+pub(crate) fn outputs(table: &Table, data: &[u8]) -> Vec<f64> {
     let sig = table.signature();
     let mut scratch = Scratch::new(table);
     let mut out = vec![0.0; sig.outputs.len()];
@@ -171,7 +171,7 @@ fn fractions(data: &[u8]) -> Vec<f64> {
     f
 }
 
-fn same(a: &[f64], b: &[f64]) -> Result<(), String> {
+pub(crate) fn same(a: &[f64], b: &[f64]) -> Result<(), String> {
     if a.len() != b.len() {
         return Err(format!("{} outputs vs {}", a.len(), b.len()));
     }
