@@ -141,9 +141,15 @@ fn system(
         &model.name
     };
     let first = model.outputs.first();
+    for o in &model.outputs {
+        weighted_aggregation(model, o, reading)?;
+    }
     let aggregation = match first.and_then(|o| o.aggregation) {
         Some(s) => snorm(s, "aggregation", reading)?,
-        None => "sum",
+        // Only weighted outputs have none; MATLAB ignores the name then, and
+        // fuzzylite's max of one activation is that activation.
+        None if reading == FisReading::Matlab => "sum",
+        None => "max",
     };
     let defuzz = first.map_or(Ok("centroid"), |o| defuzzifier(o, reading))?;
     for o in &model.outputs {
@@ -180,6 +186,52 @@ fn system(
     );
     let _ = writeln!(out, "AggMethod='{aggregation}'\nDefuzzMethod='{defuzz}'\n");
     Ok(())
+}
+
+/// A weighted output's repeated conclusions of one term: MATLAB counts each
+/// rule on its own (no aggregation), fuzzylite always aggregates them by
+/// AggMethod. Either is faithful only when no term is concluded twice, or
+/// when the model already does what the reading does.
+fn weighted_aggregation(
+    model: &Model,
+    o: &OutputModel,
+    reading: FisReading,
+) -> Result<(), FisExportError> {
+    if matches!(o.defuzz, Defuzz::Integral { .. }) {
+        return Ok(());
+    }
+    let as_reading = match reading {
+        FisReading::Matlab => o.aggregation.is_none(),
+        FisReading::Fuzzylite => o.aggregation.is_some(),
+    };
+    let Some(index) = model.outputs.iter().position(|x| std::ptr::eq(x, o)) else {
+        return Ok(());
+    };
+    let mut seen = vec![0usize; o.var.terms.len()];
+    for c in model
+        .blocks
+        .iter()
+        .flat_map(|b| &b.rules)
+        .flat_map(|r| &r.conclusions)
+    {
+        if c.output == index {
+            seen[c.term] += 1;
+        }
+    }
+    match seen.iter().position(|&n| n > 1) {
+        Some(t) if !as_reading => Err(refuse(format!(
+            "output `{}`: term `{}` is concluded by several rules, which {} (aggregation {})",
+            o.var.name,
+            o.var.terms[t].name,
+            if reading == FisReading::Matlab {
+                "MATLAB counts one by one, never aggregated"
+            } else {
+                "fuzzylite always aggregates by AggMethod"
+            },
+            o.aggregation.map_or("none", SNorm::name)
+        ))),
+        _ => Ok(()),
+    }
 }
 
 fn tnorm(t: TNorm, what: &str, reading: FisReading) -> Result<&'static str, FisExportError> {
