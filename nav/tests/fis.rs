@@ -99,8 +99,8 @@ fn fis_round_trips_through_fuzz_and_back_evaluate_identically() {
                 continue;
             }
             matlab_trips += usize::from(reading == FisReading::Matlab);
-            let original = table(format, &fis);
-            let fuzz = flexnav_grammar::format(&parse(format, &fis).expect("imports"), "");
+            let original = table(format, fis);
+            let fuzz = flexnav_grammar::format(&parse(format, fis).expect("imports"), "");
             let model = flexnav_engine::check(&parse(Format::Fuzz, &fuzz).expect("parses"))
                 .model
                 .expect("checks");
