@@ -7,7 +7,7 @@
 //! called `flexnav`, and a file is never shadowed by a built-in.
 
 use super::CliError;
-use flexnav_engine::load::{compile_text, Loaded};
+use flexnav_engine::load::{compile_text, load_as, FisReading, Format, Loaded};
 use flexnav_nav::robot::{Platform, Robot, Terrain};
 use std::path::{Path, PathBuf};
 
@@ -113,11 +113,16 @@ pub fn rule_text(path: &Path) -> Result<(PathBuf, String), CliError> {
 
 /// A rule file or built-in ruleset, compiled; its warnings on stderr.
 pub fn load_rules(path: &Path) -> Result<Loaded, CliError> {
+    load_rules_as(path, FisReading::default())
+}
+
+/// [`load_rules`] with a `.fis` file read as `reading` says.
+pub fn load_rules_as(path: &Path, reading: FisReading) -> Result<Loaded, CliError> {
     let loaded = if is_name(path) {
         let (shown, text) = rule_text(path)?;
         compile_text(&shown, text)?
     } else {
-        flexnav_engine::load::load(path)?
+        load_as(path, Format::of(path).with_fis_reading(reading))?
     };
     eprint!("{}", loaded.warnings);
     Ok(loaded)

@@ -2,12 +2,19 @@
 
 use super::inputs::{apply_sets, number};
 use super::CliError;
+use flexnav_engine::load::FisReading;
 use flexnav_engine::{Scratch, Table};
 use std::io::{Read, Write};
 use std::path::Path;
 
-pub fn run(file: &Path, sets: &[String], csv: Option<&Path>, trace: bool) -> Result<u8, CliError> {
-    let loaded = super::builtin::load_rules(file)?;
+pub fn run(
+    file: &Path,
+    sets: &[String],
+    csv: Option<&Path>,
+    trace: bool,
+    reading: FisReading,
+) -> Result<u8, CliError> {
+    let loaded = super::builtin::load_rules_as(file, reading)?;
     let table = &loaded.table;
     match csv {
         Some(path) => eval_csv(table, path),

@@ -23,6 +23,8 @@ mod conformance;
 mod diff;
 mod eval;
 mod experiments;
+mod fis;
+mod fld;
 mod fmt;
 mod inputs;
 mod interchange;
@@ -57,9 +59,12 @@ pub struct Cli {
 enum Command {
     /// Check rule files; warnings go to stderr, exit 1 on any error.
     Check {
-        /// Rule files (.fuzz).
+        /// Rule files (.fuzz, .fll, .fcl, .fis).
         #[arg(required = true)]
         files: Vec<PathBuf>,
+        /// How .fis files are read: as MATLAB's evalfis or fuzzylite's FIS importer does.
+        #[arg(long, value_name = "READING", default_value = "matlab", value_parser = fis::READINGS)]
+        fis_reading: String,
     },
     /// Print rule files in canonical form (rewrites them in place; `-` is stdin to stdout).
     Fmt {
@@ -84,6 +89,16 @@ enum Command {
         /// (one input vector: with --set only).
         #[arg(long, conflicts_with = "csv")]
         trace: bool,
+        /// Write fuzzylite's FLD table over a grid of about N points: floor(N^(1/inputs))
+        /// values per input, range ends included (N = 1024 is the shared suites' grid).
+        #[arg(long, value_name = "N", conflicts_with_all = ["set", "csv", "trace"])]
+        grid: Option<usize>,
+        /// With --grid: where to write the FLD table (default: stdout).
+        #[arg(short, long, value_name = "OUT.fld", requires = "grid")]
+        output: Option<PathBuf>,
+        /// How a .fis file is read: as MATLAB's evalfis or fuzzylite's FIS importer does.
+        #[arg(long, value_name = "READING", default_value = "matlab", value_parser = fis::READINGS)]
+        fis_reading: String,
     },
     /// Print one output over a grid of two inputs as CSV (x, y, value).
     Surface {
@@ -108,20 +123,23 @@ enum Command {
         #[arg(long, value_name = "PATH")]
         svg: Option<PathBuf>,
     },
-    /// Convert an FLL or FCL file to .fuzz (checked, canonically formatted).
+    /// Convert an FLL, FCL or FIS file to .fuzz (checked, canonically formatted).
     Import {
-        /// The .fll or .fcl file.
+        /// The .fll, .fcl or .fis file.
         file: PathBuf,
         /// Where to write the .fuzz (default: stdout).
         #[arg(short, long, value_name = "OUT.fuzz")]
         output: Option<PathBuf>,
+        /// How a .fis file is read: as MATLAB's evalfis or fuzzylite's FIS importer does.
+        #[arg(long, value_name = "READING", default_value = "matlab", value_parser = fis::READINGS)]
+        fis_reading: String,
     },
-    /// Write a rule file (.fuzz, .fll or .fcl) as FLL or FCL.
+    /// Write a rule file (.fuzz, .fll, .fcl or .fis) as FLL, FCL or FIS.
     Export {
         /// The rule file.
         file: PathBuf,
         /// Target language.
-        #[arg(long, value_parser = ["fll", "fcl"])]
+        #[arg(long, value_parser = ["fll", "fcl", "fis"])]
         to: String,
         /// Where to write (default: stdout).
         #[arg(short, long, value_name = "OUT")]
@@ -129,6 +147,9 @@ enum Command {
         /// Write exact or endpoint integration as midpoint sampling at N (FLL knows only that).
         #[arg(long, value_name = "N")]
         resolution: Option<usize>,
+        /// How a .fis source is read, and with --to fis which reading the .fis is written for.
+        #[arg(long, value_name = "READING", default_value = "matlab", value_parser = fis::READINGS)]
+        fis_reading: String,
     },
     /// Write a simulated sensor log with ground truth (CSV).
     Simulate {
@@ -200,11 +221,14 @@ enum Command {
     /// in a .snap file for version control; --check FILE.snap re-evaluates it
     /// (exit 1 with a diff when anything moved), --accept rewrites it.
     Snapshot(snapshot::Args),
-    /// Compare against fuzzylite: evaluate every X.fll under DIR on the inputs of
-    /// X.fld and check every output to 1e-6 relative to max(1, |expected|).
+    /// Compare against fuzzylite: evaluate every X.fll (X.fcl, X.fis) under DIR on
+    /// the inputs of X.fld and check every output to 1e-6 relative to max(1, |expected|).
     Conformance {
-        /// Directory searched recursively for X.fll / X.fld pairs.
+        /// Directory searched recursively for X.fll / X.fcl / X.fis beside X.fld.
         dir: PathBuf,
+        /// How .fis models are read (fuzzylite's, since FLD tables are fuzzylite's).
+        #[arg(long, value_name = "READING", default_value = "fuzzylite", value_parser = fis::READINGS)]
+        fis_reading: String,
     },
     /// Pictures as SVG: membership functions, the rule viewer, a run's trajectory.
     #[command(subcommand)]
@@ -283,14 +307,26 @@ impl From<LoadError> for CliError {
 /// Runs a parsed command line; returns the exit status.
 pub fn run(cli: Cli) -> Result<u8, CliError> {
     match cli.command {
-        Command::Check { files } => check::run(&files),
+        Command::Check { files, fis_reading } => check::run(&files, fis::reading(&fis_reading)),
         Command::Fmt { files, check } => fmt::run(&files, check),
         Command::Eval {
             file,
             set,
             csv,
             trace,
-        } => eval::run(&file, &set, csv.as_deref(), trace),
+            grid,
+            output,
+            fis_reading,
+        } => match grid {
+            Some(n) => fld::run(&file, n, output.as_deref(), fis::reading(&fis_reading)),
+            None => eval::run(
+                &file,
+                &set,
+                csv.as_deref(),
+                trace,
+                fis::reading(&fis_reading),
+            ),
+        },
         Command::Surface {
             file,
             x,
@@ -309,7 +345,9 @@ pub fn run(cli: Cli) -> Result<u8, CliError> {
             svg,
         }),
         Command::Bench { file, evals } => bench::run(&file, evals),
-        Command::Conformance { dir } => conformance::run(&dir),
+        Command::Conformance { dir, fis_reading } => {
+            conformance::run(&dir, fis::reading(&fis_reading))
+        }
         Command::Simulate {
             scenario,
             direction,
@@ -341,13 +379,24 @@ pub fn run(cli: Cli) -> Result<u8, CliError> {
             robot,
         } => lint::run(&files, steps, &logs, robot.as_deref()),
         Command::Snapshot(args) => snapshot::run(&args),
-        Command::Import { file, output } => interchange::import(&file, output.as_deref()),
+        Command::Import {
+            file,
+            output,
+            fis_reading,
+        } => interchange::import(&file, output.as_deref(), fis::reading(&fis_reading)),
         Command::Export {
             file,
             to,
             output,
             resolution,
-        } => interchange::export(&file, &to, output.as_deref(), resolution),
+            fis_reading,
+        } => interchange::export(
+            &file,
+            &to,
+            output.as_deref(),
+            resolution,
+            fis::reading(&fis_reading),
+        ),
     }
 }
 
@@ -364,7 +413,6 @@ pub(crate) fn write_stdout(text: &str) {
     }
 }
 
-/// Loads a rule file, printing its warnings to stderr.
 /// A rule file or built-in ruleset (see `builtin.rs`), its warnings on stderr.
 fn load(path: &std::path::Path) -> Result<flexnav_engine::Table, CliError> {
     Ok(builtin::load_rules(path)?.table)
