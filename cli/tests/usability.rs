@@ -101,9 +101,24 @@ fn built_in_rulesets_and_robots_work_from_an_empty_directory() {
     for out in [&defaults, &named, &from_files] {
         assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
     }
-    // The same robot and rules, by name or by file: the same navigation.
-    assert_eq!(text(&named.stdout), text(&from_files.stdout));
-    assert_eq!(text(&defaults.stdout), text(&from_files.stdout));
+    // The same robot and rules, by name or by file: the same navigation,
+    // and the same ruleset by content; only the names differ.
+    let summary = |out: &Output| -> serde_json::Value {
+        serde_json::from_slice(&out.stdout).expect("summary JSON")
+    };
+    let without_names = |mut v: serde_json::Value| {
+        let map = v.as_object_mut().expect("object");
+        map.remove("ruleset");
+        map.remove("robot");
+        v
+    };
+    let (d, n, f) = (summary(&defaults), summary(&named), summary(&from_files));
+    assert_eq!(n["ruleset"], "built-in flexnav");
+    assert_eq!(f["ruleset"], "rulesets/flexnav.fuzz");
+    assert_eq!(d["robot"], "built-in segway-rmp (default)");
+    assert_eq!(n["ruleset_fnv1a"], f["ruleset_fnv1a"]);
+    assert_eq!(without_names(n), without_names(f.clone()));
+    assert_eq!(without_names(d), without_names(f));
     assert_eq!(
         flexnav_in(empty.path(), &["check", "flexnav-imu"])
             .status
@@ -297,4 +312,70 @@ fn what_is_suspicious_is_said() {
         "{}",
         text(&out.stderr)
     );
+}
+
+#[test]
+fn a_summary_holds_what_the_log_supports_and_says_what_made_it() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let log = simulated(dir.path(), "carpet");
+    let csv = std::fs::read_to_string(&log).expect("log");
+    let json = |csv: &str, extra: &[&str]| -> serde_json::Value {
+        let mut args = vec!["run", "-", "--summary", "json"];
+        args.extend_from_slice(extra);
+        let out = flexnav_stdin(&args, csv);
+        assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+        serde_json::from_slice(&out.stdout).expect("summary JSON")
+    };
+    let full = json(&csv, &[]);
+    for key in [
+        "distance_m",
+        "return_error",
+        "error_pct_of_distance",
+        "mode",
+        "ruleset_fnv1a",
+        "version",
+    ] {
+        assert!(full.get(key).is_some(), "{key}: {full}");
+    }
+    assert!(full.get("final_error").is_none());
+
+    // Cut the loop short: the truth no longer returns to its start.
+    let half: String = csv
+        .lines()
+        .take(csv.lines().count() / 3)
+        .map(|l| format!("{l}\n"))
+        .collect();
+    let open = json(&half, &[]);
+    assert!(open.get("return_error").is_none(), "{open}");
+    assert!(open.get("error_pct_of_distance").is_none(), "{open}");
+    assert!(open.get("final_error").is_some(), "{open}");
+    let out = flexnav_stdin(&["run", "-"], &half);
+    assert!(
+        text(&out.stdout).contains("does not return to its start"),
+        "{}",
+        text(&out.stdout)
+    );
+
+    // Without encoders there is no distance.
+    let header: Vec<&str> = csv.lines().next().expect("header").split(',').collect();
+    let odo = header
+        .iter()
+        .position(|h| *h == "odo_dist")
+        .expect("odo_dist");
+    let no_odo: String = csv
+        .lines()
+        .map(|l| {
+            let mut cells: Vec<&str> = l.split(',').collect();
+            cells.remove(odo);
+            cells.join(",") + "\n"
+        })
+        .collect();
+    let imu = json(&no_odo, &["--mode", "gyro3d"]);
+    assert!(imu.get("distance_m").is_none(), "{imu}");
+    assert_eq!(imu["mode"], "gyro3d");
+    assert!(imu.get("ruleset").is_none(), "gyro3d reads no rules: {imu}");
+    let out = flexnav_stdin(&["run", "-", "--mode", "gyro3d"], &no_odo);
+    let summary = text(&out.stdout);
+    assert!(!summary.contains("distance"), "{summary}");
+    assert!(!summary.contains(" mm"), "one unit system: {summary}");
 }

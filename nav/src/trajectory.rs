@@ -58,6 +58,8 @@ pub struct Summary {
     first_t: Option<f64>,
     last: Estimate,
     last_truth: Option<[f64; 3]>,
+    first_truth: Option<[f64; 3]>,
+    encoders: bool,
     tilt_sq: f64,
     tilt_n: usize,
     heading_sq: f64,
@@ -109,6 +111,14 @@ pub struct Report {
     /// RMS horizontal track error after the best 2-D rigid alignment, m.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub track_rmse_m: Option<f64>,
+    /// Whether the log had encoder distances (else `distance_m` is no
+    /// measurement, and a summary leaves it out).
+    #[serde(skip)]
+    pub has_encoders: bool,
+    /// Whether the truth returns to its start (`None` without truth
+    /// positions): else the final error is no return error.
+    #[serde(skip)]
+    pub returns: Option<bool>,
 }
 
 /// A point.
@@ -137,9 +147,11 @@ impl Summary {
         self.samples += 1;
         self.first_t.get_or_insert(s.t);
         self.last = *e;
+        self.encoders |= s.odo_dist.is_some();
         let scored = s.movement.unwrap_or(true);
         if let Some(p) = s.true_pos {
             self.last_truth = Some(p);
+            self.first_truth.get_or_insert(p);
             self.track
                 .push(([e.position[0], e.position[1]], [p[0], p[1]]));
         }
@@ -190,7 +202,20 @@ impl Summary {
             tilt_rmse_deg: rms(self.tilt_sq, self.tilt_n),
             heading_rmse_deg: rms(self.heading_sq, self.heading_n),
             track_rmse_m: aligned_track_rmse(&self.track),
+            has_encoders: self.encoders,
+            returns: self.returns(),
         }
+    }
+
+    /// Whether the truth ends where it started, so the final error is a
+    /// return error (Eq. 31). "Where it started" is within 1 m, or 1 % of
+    /// the distance driven on a long drive: an operator parks a robot back
+    /// on its start mark to well under a metre, and a drive that ends
+    /// farther away was not meant to return.
+    fn returns(&self) -> Option<bool> {
+        let (a, b) = (self.first_truth?, self.last_truth?);
+        let gap_m = (b[0] - a[0]).hypot(b[1] - a[1]);
+        Some(gap_m <= 1.0_f64.max(0.01 * self.last.distance))
     }
 }
 
@@ -247,22 +272,39 @@ impl Report {
         .find_map(|(name, v)| v.filter(|v| !v.is_finite()).map(|v| (name, v)))
     }
 
-    /// Human-readable lines.
+    /// Human-readable lines, in m and deg throughout; only what the log
+    /// supports (no distance without encoders, no return error on a drive
+    /// that does not return, no track error without truth positions).
     pub fn text(&self) -> String {
         let mut out = format!(
-            "samples {}  duration {:.2} s  distance {:.3} m  rejected rows {}  reloads {}\nfinal position x {:.4} m  y {:.4} m  z {:.4} m\n",
-            self.samples, self.duration_s, self.distance_m, self.rows_rejected, self.reloads, self.final_position.x, self.final_position.y, self.final_position.z
+            "samples {}  duration {:.2} s  rejected rows {}  reloads {}\n",
+            self.samples, self.duration_s, self.rows_rejected, self.reloads
         );
+        if self.has_encoders {
+            out.push_str(&format!("distance {:.3} m (encoders)\n", self.distance_m));
+        }
+        let f = &self.final_position;
+        out.push_str(&format!(
+            "final position x {:.4} m  y {:.4} m  z {:.4} m\n",
+            f.x, f.y, f.z
+        ));
         out.push_str(&format!(
             "gyro bias: {}; Rule 2 updates {}\n",
             self.calibration, self.bias_updates
         ));
-        if let (Some(r), Some(p)) = (self.return_error, self.error_pct_of_distance) {
-            out.push_str(&format!(
-                "return error x {:.1} mm  y {:.1} mm  ({p:.3} % of distance)\n",
-                r.x * 1e3,
-                r.y * 1e3
-            ));
+        if let Some(r) = self.return_error {
+            let what = if self.returns == Some(true) {
+                "return error"
+            } else {
+                "final position error (the drive does not return to its start)"
+            };
+            out.push_str(&format!("{what} x {:.4} m  y {:.4} m", r.x, r.y));
+            match self.error_pct_of_distance.filter(|_| self.has_encoders) {
+                Some(p) if self.returns == Some(true) => {
+                    out.push_str(&format!("  ({p:.3} % of distance)\n"))
+                }
+                _ => out.push('\n'),
+            }
         }
         if let Some(t) = self.tilt_rmse_deg {
             out.push_str(&format!("tilt RMS error {t:.3} deg\n"));

@@ -103,13 +103,30 @@ pub fn run(args: &Args) -> Result<u8, CliError> {
         None
     };
     // `_watch` keeps the watcher alive while the loop runs.
+    let identity = Identity {
+        mode: args.mode.clone(),
+        ruleset: loaded.as_ref().map(|l| {
+            let shown = if builtin::is_name(&rules_path) {
+                format!("built-in {}", rules_path.display())
+            } else {
+                rules_path.display().to_string()
+            };
+            let hash = flexnav_engine::snapshot::content_hash(l.source.as_bytes());
+            (shown, format!("{hash:016x}"))
+        }),
+        robot: match &args.robot {
+            Some(p) if builtin::is_name(p) => format!("built-in {}", p.display()),
+            Some(p) => p.display().to_string(),
+            None => "built-in segway-rmp (default)".to_string(),
+        },
+    };
     let (session, _watch) = session(args, robot, mode, loaded, &rules_path, has_encoders)?;
     if session.navigator().needs_encoders() && !reader.has_encoders() {
         return Err(CliError::Invalid(format!(
             "{name}: error: the ruleset reads `ae` (encoder acceleration) but the log has no `odo_dist`; use an IMU-only ruleset such as rulesets/flexnav-imu.fuzz"
         )));
     }
-    replay(args, &name, reader, session)
+    replay(args, &name, reader, session, &identity)
 }
 
 /// The session, on a live table watched on disk with `--watch`.
@@ -285,6 +302,7 @@ fn replay(
     name: &str,
     mut reader: LogReader<Box<dyn Read>>,
     mut session: Session,
+    identity: &Identity,
 ) -> Result<u8, CliError> {
     let mut summary = Summary::default();
     let looped = sample_loop(args, name, &mut reader, &mut session, &mut summary);
@@ -301,7 +319,7 @@ fn replay(
     // With the trajectory on stdout the summary goes to stderr, so the pipe
     // carries one clean CSV table.
     let to_stderr = args.output.as_deref().is_some_and(|p| p.as_os_str() == "-");
-    print_summary(&args.summary, name, &summary, to_stderr)
+    print_summary(&args.summary, name, &summary, identity, to_stderr)
 }
 
 /// Every sample through the session (and the trajectory).
@@ -355,10 +373,66 @@ pub(super) fn report_rejections<R: Read>(name: &str, reader: &LogReader<R>) {
     }
 }
 
+/// What produced a summary: so a number read later can be traced to the
+/// mode, the exact ruleset (its content hash: FNV-1a 64 of the text), the
+/// robot file and the binary.
+struct Identity {
+    mode: String,
+    ruleset: Option<(String, String)>,
+    robot: String,
+}
+
+impl Identity {
+    fn text(&self) -> String {
+        let rules = self
+            .ruleset
+            .as_ref()
+            .map_or(String::new(), |(shown, hash)| {
+                format!("  ruleset {shown} (fnv1a {hash})")
+            });
+        format!(
+            "mode {}{rules}  robot {}  flexnav {}\n",
+            self.mode,
+            self.robot,
+            env!("CARGO_PKG_VERSION")
+        )
+    }
+
+    /// The summary as JSON, with only the fields the log supports: no
+    /// distance without encoders, and the final error named a return
+    /// error only when the truth returns to its start.
+    fn json(&self, report: &flexnav_nav::trajectory::Report) -> Result<String, CliError> {
+        let mut value =
+            serde_json::to_value(report).map_err(|e| CliError::Usage(format!("error: {e}")))?;
+        let map = value
+            .as_object_mut()
+            .ok_or_else(|| CliError::Usage("error: the summary is not an object".into()))?;
+        if !report.has_encoders {
+            map.remove("distance_m");
+            map.remove("error_pct_of_distance");
+        }
+        if report.returns != Some(true) {
+            if let Some(e) = map.remove("return_error") {
+                map.insert("final_error".into(), e);
+            }
+            map.remove("error_pct_of_distance");
+        }
+        map.insert("mode".into(), self.mode.clone().into());
+        if let Some((shown, hash)) = &self.ruleset {
+            map.insert("ruleset".into(), shown.clone().into());
+            map.insert("ruleset_fnv1a".into(), hash.clone().into());
+        }
+        map.insert("robot".into(), self.robot.clone().into());
+        map.insert("version".into(), env!("CARGO_PKG_VERSION").into());
+        serde_json::to_string(&value).map_err(|e| CliError::Usage(format!("error: {e}")))
+    }
+}
+
 fn print_summary(
     format: &str,
     name: &str,
     summary: &Summary,
+    identity: &Identity,
     to_stderr: bool,
 ) -> Result<u8, CliError> {
     let report = summary.report();
@@ -368,11 +442,9 @@ fn print_summary(
         )));
     }
     let text = if format == "json" {
-        let json =
-            serde_json::to_string(&report).map_err(|e| CliError::Usage(format!("error: {e}")))?;
-        format!("{json}\n")
+        format!("{}\n", identity.json(&report)?)
     } else {
-        report.text()
+        report.text() + &identity.text()
     };
     if to_stderr {
         eprint!("{text}");
