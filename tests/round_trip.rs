@@ -355,3 +355,25 @@ fn fcl_keeps_unaggregated_weighted_outputs_and_labels_across_blocks() {
     assert!(fcl.contains("RULE 3 :"), "{fcl}");
     assert_eq!(round_trip(Lang::Fuzz, src, "weighted"), 2);
 }
+
+#[test]
+fn fcl_refuses_an_implication_its_act_cannot_say() {
+    // ACT is MIN or PROD; `ACT : BDIF` was written and then refused on import.
+    let src = "input a [0, 1]\n  ON = ramp(0, 1)\n\noutput y [0, 1]\n  HI = ramp(0, 1)\n  \
+               defuzzify centroid(midpoint, 100)\n  aggregation max\n\n\
+               rules (implication: bounded_difference)\n  if a is ON then y is HI\n";
+    let err = to_fcl(
+        &model(Lang::Fuzz, src).expect("checks"),
+        ExportOptions::default(),
+    )
+    .expect_err("FCL has no bounded_difference ACT");
+    assert!(
+        err.message.contains("`bounded_difference` implication"),
+        "{err}"
+    );
+    // FLL says it, and reads back equal.
+    assert_eq!(
+        round_trip(Lang::Fuzz, src, "bounded_difference implication"),
+        1
+    );
+}

@@ -265,6 +265,19 @@ fn tnorm(t: TNorm, what: &str) -> Result<&'static str, ExportError> {
     })
 }
 
+/// IEC 61131-7 activates by MIN or PROD only (so do jFuzzyLogic and this
+/// project's reader): any other implication would not read back.
+fn implication(t: TNorm) -> Result<&'static str, ExportError> {
+    match t {
+        TNorm::Minimum => Ok("MIN"),
+        TNorm::Product => Ok("PROD"),
+        other => Err(unsupported(format!(
+            "FCL has no `{}` implication (ACT is MIN or PROD)",
+            other.name()
+        ))),
+    }
+}
+
 fn block(
     out: &mut String,
     model: &Model,
@@ -295,7 +308,7 @@ fn block(
     let _ = writeln!(out, "RULEBLOCK {name}");
     let _ = writeln!(out, "  AND : {};", tnorm(b.and, "conjunction")?);
     let _ = writeln!(out, "  OR : {or};");
-    let _ = writeln!(out, "  ACT : {};", tnorm(b.implication, "implication")?);
+    let _ = writeln!(out, "  ACT : {};", implication(b.implication)?);
     for (k, r) in b.rules.iter().enumerate() {
         check_hedges(model, r)?;
         let mut cond = String::new();
