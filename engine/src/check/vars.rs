@@ -713,6 +713,9 @@ fn finish_output(
         }
     };
     let integral = matches!(defuzz, Defuzz::Integral { .. });
+    if integral {
+        check_one_implication(cx, name, p.name_span, &writers, blocks);
+    }
     if integral && aggregation.is_none() {
         cx.push(
             Diagnostic::error(p.name_span, format!("output `{name}` has no aggregation"))
@@ -727,6 +730,35 @@ fn finish_output(
         aggregation,
         no_fire: p.no_fire,
         clamp: p.clamp,
+    }
+}
+
+/// An integrated output's sets are cut by one implication (the table keeps
+/// one per output), so blocks that would cut them differently are refused
+/// rather than evaluated with the last block's for all of them.
+fn check_one_implication(
+    cx: &mut Context,
+    name: &str,
+    span: Span,
+    writers: &[usize],
+    blocks: &[BlockModel],
+) {
+    let mut implications = writers.iter().map(|&b| blocks[b].implication);
+    let Some(first) = implications.next() else {
+        return;
+    };
+    if let Some(other) = implications.find(|&t| t != first) {
+        cx.push(
+            Diagnostic::error(
+                span,
+                format!(
+                    "the blocks writing `{name}` disagree on its implication (`{}` and `{}`)",
+                    first.name(),
+                    other.name()
+                ),
+            )
+            .with_hint("give every block that concludes this output the same `implication`"),
+        );
     }
 }
 
