@@ -167,18 +167,11 @@ impl Table {
     }
 
     fn run_block(&self, block: &BlockEntry, s: &mut Scratch) {
-        let n_in = self.signature.inputs.len();
         let (m0, m1) = (
             block.memberships.start as usize,
             block.memberships.end as usize,
         );
-        compute_memberships(
-            &self.memberships,
-            m0..m1,
-            &s.values,
-            n_in,
-            &mut s.memberships,
-        );
+        compute_memberships(&self.memberships, m0..m1, &s.values, &mut s.memberships);
         let rules = block.rules.start as usize..block.rules.end as usize;
         match &block.literal_rules {
             Some(lr) => fire_literal_rules(
@@ -226,18 +219,11 @@ impl Table {
     /// Fires a general block's rules one by one, recording each rule's
     /// conclusions before the next rule reads output terms.
     fn run_block_sequentially(&self, block: &BlockEntry, s: &mut Scratch) {
-        let n_in = self.signature.inputs.len();
         let (m0, m1) = (
             block.memberships.start as usize,
             block.memberships.end as usize,
         );
-        compute_memberships(
-            &self.memberships,
-            m0..m1,
-            &s.values,
-            n_in,
-            &mut s.memberships,
-        );
+        compute_memberships(&self.memberships, m0..m1, &s.values, &mut s.memberships);
         for r in block.rules.start as usize..block.rules.end as usize {
             let rule = &self.rules[r];
             let program = &self.program[rule.program.start as usize..rule.program.end as usize];
@@ -314,10 +300,11 @@ fn compute_memberships(
     slots: &[MembershipSlot],
     range: std::ops::Range<usize>,
     values: &[f64],
-    n_in: usize,
     out: &mut [f64],
 ) {
-    let inputs = &values[..n_in];
+    // A formula term may read any variable: the inputs, and the outputs'
+    // values from the previous evaluation (they are defuzzified after every
+    // block, as in fuzzylite).
     for i in range {
         out[i] = match &slots[i] {
             MembershipSlot::Trapezoid {
@@ -326,7 +313,7 @@ fn compute_memberships(
                 height,
             } => height * crate::shape::trapezoid(values[value.0 as usize], *a, *b, *c, *d),
             MembershipSlot::Shape { value, shape } => {
-                shape.membership(values[value.0 as usize], inputs)
+                shape.membership(values[value.0 as usize], values)
             }
             // The negated slot always comes after its source (possibly in an earlier block).
             MembershipSlot::Not(m) => 1.0 - out[m.0 as usize],
