@@ -2,7 +2,7 @@
 
 use super::CliError;
 use flexnav_nav::experiments::{jobs, render, run as run_all, Config};
-use std::io::{IsTerminal, Write};
+use std::io::IsTerminal;
 use std::path::Path;
 
 pub fn run(runs: usize, seed: u64, json: bool) -> Result<u8, CliError> {
@@ -26,45 +26,33 @@ pub fn run(runs: usize, seed: u64, json: bool) -> Result<u8, CliError> {
     Ok(0)
 }
 
-/// A one-line progress bar on stderr, drawn only when stderr is a terminal.
-struct Progress {
-    done: usize,
-    total: usize,
-    enabled: bool,
+/// A progress bar on stderr, drawn only when stderr is a terminal (pipes
+/// and CI logs get the table alone).
+pub(super) struct Progress {
+    bar: indicatif::ProgressBar,
 }
 
 impl Progress {
-    fn new(total: usize) -> Progress {
-        Progress {
-            done: 0,
-            total,
-            enabled: std::io::stderr().is_terminal(),
-        }
+    pub(super) fn new(total: usize) -> Progress {
+        let bar = if std::io::stderr().is_terminal() {
+            let bar = indicatif::ProgressBar::new(total as u64);
+            let style =
+                indicatif::ProgressStyle::with_template("[{bar:30}] {pos}/{len} {msg} ({eta})")
+                    .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar());
+            bar.set_style(style);
+            bar
+        } else {
+            indicatif::ProgressBar::hidden()
+        };
+        Progress { bar }
     }
 
-    fn tick(&mut self, label: &str) {
-        self.done += 1;
-        if !self.enabled {
-            return;
-        }
-        const WIDTH: usize = 30;
-        let filled = WIDTH * self.done / self.total.max(1);
-        let mut err = std::io::stderr().lock();
-        // Ignored: a progress bar that cannot be drawn is no reason to stop.
-        let _ = write!(
-            err,
-            "\r[{}{}] {}/{} {label:<24}",
-            "#".repeat(filled),
-            " ".repeat(WIDTH - filled),
-            self.done,
-            self.total
-        );
-        let _ = err.flush();
+    pub(super) fn tick(&mut self, label: &str) {
+        self.bar.set_message(label.to_string());
+        self.bar.inc(1);
     }
 
-    fn finish(&self) {
-        if self.enabled {
-            eprintln!();
-        }
+    pub(super) fn finish(&self) {
+        self.bar.finish_and_clear();
     }
 }

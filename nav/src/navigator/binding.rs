@@ -62,6 +62,37 @@ const FED: [(&str, &str); 8] = [
     ("yaw_rate_gap", "deg/s"),
 ];
 
+/// A unit's canonical spelling: `deg/s`, `deg/sec`, `°/s` and `degree/s`
+/// are one unit, as are `m/s^2`, `m/s2`, `m/s²` and `m s^-2`. Units are
+/// compared after this, so an expert's spelling is not a misfit.
+pub fn normalise_unit(unit: &str) -> String {
+    let compact: String = unit.chars().filter(|c| !c.is_whitespace()).collect();
+    let lower = compact.to_lowercase();
+    let lower = lower
+        .replace('°', "deg")
+        .replace("degrees", "deg")
+        .replace("degree", "deg")
+        .replace("sec", "s")
+        .replace('²', "^2")
+        .replace("s-2", "/s^2")
+        .replace("m/s2", "m/s^2");
+    match lower.as_str() {
+        "ms^-2" | "m/s/s" => "m/s^2".to_string(),
+        "deg/s" | "deg.s^-1" | "degs^-1" => "deg/s".to_string(),
+        _ => lower,
+    }
+}
+
+/// Other accepted spellings of a canonical unit, for a message.
+fn spellings(unit: &str) -> &'static str {
+    match unit {
+        "deg/s" => "`deg/sec`, `°/s`, `degree/s`",
+        "deg" => "`°`, `degree`, `degrees`",
+        "m/s^2" => "`m/s2`, `m/s²`, `m s^-2`",
+        _ => "no other way",
+    }
+}
+
 impl Binding {
     /// Binds a signature, or says everything that does not fit.
     pub fn new(sig: &Signature) -> Result<Binding, BindError> {
@@ -77,9 +108,10 @@ impl Binding {
                 continue;
             };
             let found = port.unit.as_deref().unwrap_or("");
-            if found != *unit {
+            if normalise_unit(found) != normalise_unit(unit) {
                 problems.push(format!(
-                    "input `{name}` is in `{found}`, the navigator feeds `{unit}`"
+                    "input `{name}` is in `{found}`, the navigator feeds `{unit}` (also spelt {})",
+                    spellings(unit)
                 ));
             }
             // Every input is a magnitude: its range must start at zero.
@@ -175,5 +207,25 @@ impl Navigator {
     /// which rebinds before it swaps.
     pub fn stale_table_samples(&self) -> u64 {
         self.stale_table_samples
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::normalise_unit;
+
+    #[test]
+    fn spellings_of_one_unit_are_one_unit() {
+        for u in ["deg/s", "deg/sec", "°/s", "degree/s", "degrees/s", "Deg/S"] {
+            assert_eq!(normalise_unit(u), "deg/s", "{u}");
+        }
+        for u in ["m/s^2", "m/s2", "m/s²", "m s^-2", "m/s/s"] {
+            assert_eq!(normalise_unit(u), "m/s^2", "{u}");
+        }
+        for u in ["deg", "°", "degrees"] {
+            assert_eq!(normalise_unit(u), "deg", "{u}");
+        }
+        assert_ne!(normalise_unit("rad/s"), "deg/s");
+        assert_ne!(normalise_unit("m/s"), "m/s^2");
     }
 }
