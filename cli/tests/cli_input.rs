@@ -113,13 +113,13 @@ fn a_robot_file_with_bad_values_names_each_file_line_and_key() {
     let err = text(&out.stderr);
     assert!(
         err.contains(&format!(
-            "{robot}:4: error: [geometry] H_CR = nan: must be a finite number > 0"
+            "{robot}:4:8: error: [geometry] H_CR = nan: must be a finite number > 0"
         )),
         "{err}"
     );
     assert!(
         err.contains(&format!(
-            "{robot}:7: error: [calibration] still_window_s = -5: must be a finite number > 0"
+            "{robot}:7:18: error: [calibration] still_window_s = -5: must be a finite number > 0"
         )),
         "{err}"
     );

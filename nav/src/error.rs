@@ -39,7 +39,7 @@ pub enum RobotError {
         error: std::io::Error,
     },
     /// Not TOML, an unknown key, or a value of the wrong type.
-    #[error("{}:{line}:{column}: error: {message}", .path.display())]
+    #[error("{}:{line}:{column}: error: {message}{}", .path.display(), if .snippet.is_empty() { String::new() } else { format!("\n{}", .snippet) })]
     Syntax {
         /// Which file.
         path: PathBuf,
@@ -49,6 +49,9 @@ pub enum RobotError {
         column: usize,
         /// The TOML reader's message.
         message: String,
+        /// The offending line with a caret under the place (empty when
+        /// the reader gave no position).
+        snippet: String,
     },
     /// Keys outside their ranges: every one, in file order, each already
     /// `FILE:LINE: error: [section] key = value: must be ...`.

@@ -165,11 +165,26 @@ impl Robot {
     pub fn from_toml(text: &str, path: &Path) -> Result<Robot, RobotError> {
         let robot: Robot = toml::from_str(text).map_err(|e| {
             let (line, column) = e.span().map_or((0, 0), |s| line_col(text, s.start));
+            let snippet = e.span().map_or(String::new(), |s| {
+                let d = flexnav_grammar::Diagnostic::error(
+                    flexnav_grammar::Span::new(
+                        s.start,
+                        s.end.max(s.start + 1).min(text.len().max(s.start)),
+                    ),
+                    e.message().trim().to_string(),
+                );
+                let rendered = flexnav_grammar::render(&[d], &path.display().to_string(), text);
+                // The rendered head repeats the first line; keep the snippet.
+                rendered
+                    .split_once('\n')
+                    .map_or(String::new(), |(_, rest)| rest.trim_end().to_string())
+            });
             RobotError::Syntax {
                 path: path.to_path_buf(),
                 line,
                 column,
-                message: e.message().to_string(),
+                message: e.message().trim().to_string(),
+                snippet,
             }
         })?;
         let violations = ranges::violations(&robot, text, path);

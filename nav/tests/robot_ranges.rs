@@ -46,7 +46,9 @@ fn every_numeric_key_refuses_nan_inf_negative_and_zero_naming_file_line_and_key(
             let err = Robot::from_toml(&text, Path::new("robots/x.toml"))
                 .expect_err(&format!("[{section}] {key} = {value} refused"))
                 .to_string();
-            let want = format!("robots/x.toml:4: error: [{section}] {key} = {value}: must be");
+            let column = key.len() + 4;
+            let want =
+                format!("robots/x.toml:4:{column}: error: [{section}] {key} = {value}: must be");
             assert!(err.starts_with(&want), "{err}\nwanted {want}");
         }
     }
@@ -68,22 +70,24 @@ fn every_violation_is_reported_not_only_the_first() {
     };
     assert_eq!(violations.len(), 4, "{err}");
     let err = err.to_string();
-    let lines: Vec<&str> = err.lines().collect();
+    // Each violation is a diagnostic with its line and a caret under the value.
+    let lines: Vec<&str> = err.lines().filter(|l| l.starts_with("bot.toml:")).collect();
     assert_eq!(lines.len(), 4, "{err}");
+    assert_eq!(err.matches("^^^").count(), 3, "{err}");
     assert!(
-        lines[0].starts_with("bot.toml:3: error: [geometry] H_CR = nan"),
+        lines[0].starts_with("bot.toml:3:8: error: [geometry] H_CR = nan"),
         "{err}"
     );
     assert!(
-        lines[1].starts_with("bot.toml:4: error: [geometry] R_D = -0.3"),
+        lines[1].starts_with("bot.toml:4:7: error: [geometry] R_D = -0.3"),
         "{err}"
     );
     assert!(
-        lines[2].starts_with("bot.toml:6: error: [site] gain_rate_hz = 0"),
+        lines[2].starts_with("bot.toml:6:16: error: [site] gain_rate_hz = 0"),
         "{err}"
     );
     assert!(
-        lines[3].starts_with("bot.toml:8: error: [limits] gyro_rad_s = inf"),
+        lines[3].starts_with("bot.toml:8:14: error: [limits] gyro_rad_s = inf"),
         "{err}"
     );
 }
@@ -108,7 +112,11 @@ fn the_bias_model_refuses_non_physical_values_naming_the_key() {
             let err = Robot::from_toml(&text, Path::new("m.toml"))
                 .expect_err(&format!("[bias] {key} = {value} refused"))
                 .to_string();
-            let want = format!("m.toml:{}: error: [bias] {key} = {value}: must be", k + 3);
+            let want = format!(
+                "m.toml:{}:{}: error: [bias] {key} = {value}: must be",
+                k + 3,
+                key.len() + 4
+            );
             assert!(err.starts_with(&want), "{err}\nwanted {want}");
         }
     }

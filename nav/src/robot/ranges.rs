@@ -122,20 +122,30 @@ pub(super) fn violations(robot: &Robot, text: &str, path: &Path) -> Vec<String> 
         .filter(|(_, _, v, range)| !range.admits(*v))
         .map(|(section, key, v, range)| {
             let span = doc.as_ref().and_then(|d| d.get(section)?.get(key)?.span());
-            let (line, shown) = match span {
-                Some(s) => (super::line_col(text, s.start).0, text[s].trim().to_string()),
-                None => (0, v.to_string()),
-            };
-            let at = if line > 0 {
-                format!("{}:{line}", path.display())
-            } else {
-                path.display().to_string()
-            };
-            let message = format!(
-                "{at}: error: [{section}] {key} = {shown}: must be {}",
-                range.describe()
-            );
-            (line, message)
+            match span {
+                // Rendered like every other diagnostic: file:line:col, the
+                // line itself and a caret under the value.
+                Some(s) => {
+                    let shown = text[s.clone()].trim().to_string();
+                    let d = flexnav_grammar::Diagnostic::error(
+                        flexnav_grammar::Span::new(s.start, s.end),
+                        format!("[{section}] {key} = {shown}: must be {}", range.describe()),
+                    );
+                    let rendered = flexnav_grammar::render(&[d], &path.display().to_string(), text);
+                    (
+                        super::line_col(text, s.start).0,
+                        rendered.trim_end().to_string(),
+                    )
+                }
+                None => (
+                    0,
+                    format!(
+                        "{}: error: [{section}] {key} = {v}: must be {}",
+                        path.display(),
+                        range.describe()
+                    ),
+                ),
+            }
         })
         .collect();
     found.sort_by_key(|(line, _)| *line);
