@@ -168,6 +168,11 @@ impl Summary {
         }
     }
 
+    /// Samples added so far.
+    pub fn samples(&self) -> usize {
+        self.samples
+    }
+
     /// Records how the navigator's gyro bias was obtained, at the end of a run.
     pub fn note_calibration(&mut self, nav: &crate::navigator::Navigator) {
         self.calibration = nav.calibration().to_string();

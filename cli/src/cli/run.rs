@@ -339,6 +339,7 @@ fn sample_loop(
         let sample = sample.map_err(|e| CliError::Invalid(format!("{name}:{e}")))?;
         pace.wait(&sample);
         let estimate = session.step(&sample);
+        pace.show(&sample, summary, session.generation());
         if let Some((field, v)) = non_finite_field(&estimate) {
             return Err(CliError::Invalid(format!(
                 "{name}:line {}: error: the estimate's `{field}` is {v} at t = {}; stopping rather than writing a non-finite trajectory",
@@ -454,18 +455,51 @@ fn print_summary(
     Ok(0)
 }
 
-/// `--realtime`: holds each sample until its time has come, relative to the first.
+/// `--realtime`: holds each sample until its time has come, relative to
+/// the first, and on a terminal shows where the replay is (log time,
+/// samples, the ruleset generation running) on one status line.
 struct Pacer {
     start: Option<(Instant, f64)>,
     enabled: bool,
+    status: indicatif::ProgressBar,
+    shown_at: Option<Instant>,
 }
 
 impl Pacer {
     fn new(enabled: bool) -> Pacer {
+        use std::io::IsTerminal;
+        let status = if enabled && std::io::stderr().is_terminal() {
+            indicatif::ProgressBar::new_spinner()
+        } else {
+            indicatif::ProgressBar::hidden()
+        };
         Pacer {
             start: None,
             enabled,
+            status,
+            shown_at: None,
         }
+    }
+
+    /// Redraws the status line at most ten times a second.
+    fn show(&mut self, s: &Sample, summary: &Summary, generation: u64) {
+        if self.status.is_hidden() {
+            return;
+        }
+        let now = Instant::now();
+        if self
+            .shown_at
+            .is_some_and(|t| now - t < Duration::from_millis(100))
+        {
+            return;
+        }
+        self.shown_at = Some(now);
+        self.status.set_message(format!(
+            "log t {:.1} s  samples {}  generation {generation}",
+            s.t,
+            summary.samples()
+        ));
+        self.status.tick();
     }
 
     fn wait(&mut self, s: &Sample) {
@@ -477,6 +511,13 @@ impl Pacer {
         if let Some(ahead) = due.checked_duration_since(Instant::now()) {
             std::thread::sleep(ahead);
         }
+    }
+}
+
+impl Drop for Pacer {
+    /// The summary follows on a clean line.
+    fn drop(&mut self) {
+        self.status.finish_and_clear();
     }
 }
 
