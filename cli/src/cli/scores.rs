@@ -23,8 +23,10 @@ pub struct Log {
     pub rejected: usize,
 }
 
-/// Reads a whole log; an unreadable file is an I/O error, a bad header a
-/// data error naming the file.
+/// Reads a whole log; an unreadable file is an I/O error, a bad header or
+/// a log without one usable row a data error naming the file. Bad rows are
+/// reported and skipped, as `flexnav run` does, so every command scores a
+/// log on the same samples.
 pub fn read_log(path: &Path, robot: &Robot) -> Result<Log, CliError> {
     let name = path.display().to_string();
     let file = std::fs::File::open(path)
@@ -32,8 +34,12 @@ pub fn read_log(path: &Path, robot: &Robot) -> Result<Log, CliError> {
     let mut reader = LogReader::with_limits(std::io::BufReader::new(file), robot.limits)
         .map_err(|e| CliError::Invalid(format!("{name}:{e}")))?;
     let samples: Vec<_> = std::iter::from_fn(|| reader.next_sample(false))
-        .collect::<Result<_, _>>()
-        .map_err(|e| CliError::Invalid(format!("{name}:{e}")))?;
+        .filter_map(Result::ok)
+        .collect();
+    super::run::report_rejections(&name, &reader);
+    if samples.is_empty() {
+        return Err(CliError::Invalid(format!("{name}: error: no usable rows")));
+    }
     Ok(Log {
         name,
         samples,

@@ -5,12 +5,10 @@
 //! training score alone proves nothing, so the validation one is what to
 //! report.
 
-use super::run::report_rejections;
 use super::CliError;
 use flexnav_engine::compile_source;
 use flexnav_engine::tunable::{TermRef, Tunable};
 use flexnav_engine::Table;
-use flexnav_nav::log::LogReader;
 use flexnav_nav::robot::Robot;
 use flexnav_nav::tune::{score, tune, Objective, Options, Outcome, Problem, Progress, TuneLog};
 use indicatif::{ProgressBar, ProgressStyle};
@@ -162,24 +160,16 @@ fn table_of(source: &str, path: &Path) -> Result<Arc<Table>, CliError> {
         })
 }
 
-/// Every log read once, its bad rows reported and skipped as `run` does.
+/// Every log read once (bad rows reported and skipped, as `run` does).
 fn read_logs(paths: &[PathBuf], robot: &Robot) -> Result<Vec<TuneLog>, CliError> {
     paths
         .iter()
         .map(|path| {
-            let name = path.display().to_string();
-            let file = std::fs::File::open(path)
-                .map_err(|e| CliError::Usage(format!("{name}: error: cannot read: {e}")))?;
-            let mut reader = LogReader::with_limits(std::io::BufReader::new(file), robot.limits)
-                .map_err(|e| CliError::Invalid(format!("{name}:{e}")))?;
-            let samples: Vec<_> = std::iter::from_fn(|| reader.next_sample(false))
-                .filter_map(Result::ok)
-                .collect();
-            report_rejections(&name, &reader);
-            if samples.is_empty() {
-                return Err(CliError::Invalid(format!("{name}: error: no usable rows")));
-            }
-            Ok(TuneLog { name, samples })
+            let log = super::scores::read_log(path, robot)?;
+            Ok(TuneLog {
+                name: log.name,
+                samples: log.samples,
+            })
         })
         .collect()
 }
