@@ -17,6 +17,13 @@ pub(crate) struct Work {
 }
 
 impl Work {
+    /// Replaces the activations the exact routines read (the batch
+    /// evaluator's way in, one lane at a time).
+    pub(crate) fn set_entries(&mut self, entries: impl Iterator<Item = (usize, f64)>) {
+        self.entries.clear();
+        self.entries.extend(entries);
+    }
+
     pub(crate) fn new(curve: usize, breaks: usize, segments: usize, terms: usize) -> Self {
         Work {
             curve: vec![0.0; curve],
@@ -39,10 +46,10 @@ struct Segment {
 
 /// A term's line on one interval, with its activation degree.
 #[derive(Debug, Clone, Copy)]
-struct Activated {
-    degree: f64,
-    left: f64,
-    right: f64,
+pub(crate) struct Activated {
+    pub(crate) degree: f64,
+    pub(crate) left: f64,
+    pub(crate) right: f64,
 }
 
 /// Defuzzifies an integral output from its (term, degree) activations.
@@ -58,7 +65,12 @@ pub(crate) fn integral(
             let curve = &mut work.curve[..n];
             let (lo, hi) = sample_curve(grid, plan.implication, plan.combine, activations, curve);
             if method == IntegralMethod::Centroid {
-                // Outside the active terms' supports the curve is zero.
+                // Outside the active terms' supports the curve is zero. The
+                // range is widened to multiples of 4, so every sample lands in
+                // the partial sum of its index mod 4 whatever the supports:
+                // the batch evaluator (`batch/defuzz.rs`) then sums the same
+                // numbers in the same order and agrees to the last bit.
+                let (lo, hi) = aligned(lo, hi, n);
                 grid_statistic(method, &grid.xs[lo..hi], &curve[lo..hi])
             } else {
                 grid_statistic(method, &grid.xs, curve)
@@ -69,13 +81,22 @@ pub(crate) fn integral(
     }
 }
 
+/// `lo..hi` widened to multiples of 4 (the end clipped at `n`).
+pub(crate) fn aligned(lo: usize, hi: usize, n: usize) -> (usize, usize) {
+    if lo >= hi {
+        return (0, 0);
+    }
+    let up = (hi + 3) & !3;
+    (lo & !3, if up > n { n } else { up })
+}
+
 /// False for zero, negatives and NaN: "is there any area (or height) at all".
 fn is_positive(v: f64) -> bool {
     v > 0.0
 }
 
 #[inline]
-fn max(a: f64, b: f64) -> f64 {
+pub(crate) fn max(a: f64, b: f64) -> f64 {
     if a > b {
         a
     } else {
@@ -84,7 +105,7 @@ fn max(a: f64, b: f64) -> f64 {
 }
 
 #[inline]
-fn min(a: f64, b: f64) -> f64 {
+pub(crate) fn min(a: f64, b: f64) -> f64 {
     if a < b {
         a
     } else {
@@ -136,7 +157,7 @@ fn sample_curve(
 }
 
 /// fuzzylite's statistics of a sampled set (see pyfuzzylite's defuzzifiers).
-fn grid_statistic(method: IntegralMethod, xs: &[f64], ys: &[f64]) -> f64 {
+pub(crate) fn grid_statistic(method: IntegralMethod, xs: &[f64], ys: &[f64]) -> f64 {
     match method {
         IntegralMethod::Centroid => {
             // Four independent partial sums: the adds pipeline instead of
@@ -304,6 +325,20 @@ fn exact_centroid(plan: &OutputPlan, pieces: &Pieces, work: &mut Work) -> f64 {
             moment += dm;
         }
     }
+    let (area, moment) = shared_moments(plan, pieces, work, (area, moment));
+    moment / area
+}
+
+/// Adds the intervals several terms share to `(area, moment)` (the terms
+/// are `work`'s entries): the general break-point routine, continuing the
+/// caller's sums so that every path adds in one order.
+pub(crate) fn shared_moments(
+    plan: &OutputPlan,
+    pieces: &Pieces,
+    work: &mut Work,
+    (mut area, mut moment): (f64, f64),
+) -> (f64, f64) {
+    let terms = plan.terms.len();
     for &j in &pieces.shared_list {
         let j = j as usize;
         let (xa, xb) = (pieces.knots[j], pieces.knots[j + 1]);
@@ -347,7 +382,7 @@ fn exact_centroid(plan: &OutputPlan, pieces: &Pieces, work: &mut Work) -> f64 {
         area += da;
         moment += dm;
     }
-    moment / area
+    (area, moment)
 }
 
 /// Area and first moment under the line from `(x0, y0)` to `(x1, y1)`.
@@ -362,7 +397,12 @@ fn trapezoid_moments(x0: f64, x1: f64, y0: f64, y1: f64) -> (f64, f64) {
 
 /// Area and first moment of one activated term alone on `[xa, xb]`.
 #[inline]
-fn single_term_moments(a: &Activated, implication: TNorm, xa: f64, xb: f64) -> (f64, f64) {
+pub(crate) fn single_term_moments(
+    a: &Activated,
+    implication: TNorm,
+    xa: f64,
+    xb: f64,
+) -> (f64, f64) {
     let trapezoid = |x0: f64, x1: f64, y0: f64, y1: f64| {
         let h = x1 - x0;
         (

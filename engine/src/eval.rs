@@ -68,7 +68,7 @@ fn max_terms(table: &Table) -> usize {
         .unwrap_or(0)
 }
 
-fn key(table: &Table) -> (usize, usize, usize, usize) {
+pub(crate) fn key(table: &Table) -> (usize, usize, usize, usize) {
     (
         table.memberships.len(),
         table.rules.len(),
@@ -94,6 +94,16 @@ pub enum EvalError {
         /// What was passed.
         found: usize,
     },
+    /// A batch's input and output slices do not hold the same number of
+    /// whole rows.
+    Rows {
+        /// Input values passed.
+        inputs: usize,
+        /// Output slots passed.
+        outputs: usize,
+        /// Inputs and outputs per row.
+        per_row: (usize, usize),
+    },
 }
 
 impl fmt::Display for EvalError {
@@ -105,6 +115,14 @@ impl fmt::Display for EvalError {
             EvalError::OutputCount { expected, found } => {
                 write!(f, "expected {expected} outputs, got {found}")
             }
+            EvalError::Rows {
+                inputs,
+                outputs,
+                per_row: (n_in, n_out),
+            } => write!(
+                f,
+                "{inputs} input values and {outputs} output slots are not the same number of rows of {n_in} inputs and {n_out} outputs"
+            ),
         }
     }
 }
@@ -283,7 +301,7 @@ impl Table {
         s.values[self.signature.inputs.len() + o] = v;
     }
 
-    fn defuzzify(&self, o: usize, plan: &OutputPlan, s: &mut Scratch) -> f64 {
+    pub(crate) fn defuzzify(&self, o: usize, plan: &OutputPlan, s: &mut Scratch) -> f64 {
         let offset = plan.degree_offset as usize;
         let degrees = &s.term_degrees[offset..offset + plan.terms.len()];
         match plan.defuzz {
@@ -384,7 +402,7 @@ fn fire_rules(
 /// `min` that keeps a NaN membership (f64::min would drop it and let the
 /// rule fire fully); `fired` then turns the NaN into "does not fire".
 #[inline]
-fn nan_min(acc: f64, v: f64) -> f64 {
+pub(crate) fn nan_min(acc: f64, v: f64) -> f64 {
     if v < acc || v.is_nan() {
         v
     } else {
@@ -494,7 +512,7 @@ fn fold(stack: &mut Vec<f64>, n: usize, op: impl Fn(f64, f64) -> f64) {
 }
 
 /// Applies a block's activation method to its rules' degrees in place.
-fn activate(activation: Activation, degrees: &mut [f64], selected: &mut [bool]) {
+pub(crate) fn activate(activation: Activation, degrees: &mut [f64], selected: &mut [bool]) {
     match activation {
         Activation::General => {}
         Activation::Proportional => {

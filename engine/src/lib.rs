@@ -41,6 +41,7 @@
 //! ```
 #![deny(missing_docs)]
 
+mod batch;
 mod check;
 mod compile;
 mod defuzz;
@@ -76,6 +77,7 @@ mod table;
 mod trace;
 pub mod view;
 
+pub use batch::{BatchScratch, LANES};
 pub use check::{check, Checked};
 pub use compile::compile;
 pub use eval::{EvalError, Scratch};

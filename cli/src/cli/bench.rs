@@ -2,9 +2,11 @@
 //!
 //! Inputs are drawn uniformly from each input's range by a fixed-seed
 //! generator, so runs are comparable; the figure is the median over repeats.
+//! With `--batch N` the same vectors also go through `eval_batch`, N rows
+//! per call, and the last line is that figure (ns per row).
 
 use super::{load, CliError};
-use flexnav_engine::{Scratch, Table};
+use flexnav_engine::{BatchScratch, Scratch, Table};
 use std::hint::black_box;
 use std::path::Path;
 use std::time::Instant;
@@ -12,13 +14,21 @@ use std::time::Instant;
 const REPEATS: usize = 7;
 const VECTORS: usize = 1024;
 
-pub fn run(file: &Path, evals: usize) -> Result<u8, CliError> {
+pub fn run(file: &Path, evals: usize, batch: Option<usize>) -> Result<u8, CliError> {
     let table = load(file)?;
     let evals = evals.max(1);
     let vectors = input_vectors(&table);
+    scalar(file, &table, &vectors, evals)?;
+    if let Some(rows) = batch {
+        batched(file, &table, &vectors, evals, rows.clamp(1, VECTORS))?;
+    }
+    Ok(0)
+}
+
+fn scalar(file: &Path, table: &Table, vectors: &[f64], evals: usize) -> Result<(), CliError> {
     let n_in = table.signature().inputs.len();
     let mut outputs = vec![0.0; table.signature().outputs.len()];
-    let mut scratch = Scratch::new(&table);
+    let mut scratch = Scratch::new(table);
     let mut per_eval_ns = Vec::with_capacity(REPEATS);
     for _ in 0..REPEATS {
         let start = Instant::now();
@@ -31,15 +41,52 @@ pub fn run(file: &Path, evals: usize) -> Result<u8, CliError> {
         }
         per_eval_ns.push(start.elapsed().as_nanos() as f64 / evals as f64);
     }
+    report(file, "", &mut per_eval_ns, evals);
+    Ok(())
+}
+
+/// `eval_batch` over `rows` of the vectors at a time, cycling through them.
+fn batched(
+    file: &Path,
+    table: &Table,
+    vectors: &[f64],
+    evals: usize,
+    rows: usize,
+) -> Result<(), CliError> {
+    let (n_in, n_out) = (
+        table.signature().inputs.len(),
+        table.signature().outputs.len(),
+    );
+    let calls = evals.div_ceil(rows);
+    let mut outputs = vec![0.0; rows * n_out];
+    let mut scratch = BatchScratch::new(table);
+    let mut per_eval_ns = Vec::with_capacity(REPEATS);
+    for _ in 0..REPEATS {
+        let start = Instant::now();
+        for k in 0..calls {
+            let first = (k * rows) % (VECTORS - rows + 1);
+            let v = &vectors[first * n_in..(first + rows) * n_in];
+            table
+                .eval_batch(black_box(v), &mut outputs, &mut scratch)
+                .map_err(|e| CliError::Usage(format!("error: {e}")))?;
+            black_box(&outputs);
+        }
+        per_eval_ns.push(start.elapsed().as_nanos() as f64 / (calls * rows) as f64);
+    }
+    let how = format!(" in batches of {rows}");
+    report(file, &how, &mut per_eval_ns, calls * rows);
+    Ok(())
+}
+
+fn report(file: &Path, how: &str, per_eval_ns: &mut [f64], evals: usize) {
     per_eval_ns.sort_by(f64::total_cmp);
     let median = per_eval_ns[REPEATS / 2];
     outln!(
-        "{}: {median:.1} ns per evaluation (median of {REPEATS} runs of {evals}; min {:.1}, max {:.1})",
+        "{}: {median:.1} ns per evaluation{how} (median of {REPEATS} runs of {evals}; min {:.1}, max {:.1})",
         file.display(),
         per_eval_ns[0],
         per_eval_ns[REPEATS - 1]
     );
-    Ok(0)
 }
 
 /// `VECTORS` input vectors spread over the ranges (xorshift, fixed seed).

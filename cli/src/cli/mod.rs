@@ -214,6 +214,9 @@ enum Command {
         /// Evaluations per repeat.
         #[arg(long, default_value_t = 200_000)]
         evals: usize,
+        /// Also time `eval_batch` over N rows at a time (last line: its ns per evaluation).
+        #[arg(long, value_name = "N")]
+        batch: Option<usize>,
     },
 }
 
@@ -288,7 +291,7 @@ pub fn run(cli: Cli) -> Result<u8, CliError> {
             set,
             svg,
         }),
-        Command::Bench { file, evals } => bench::run(&file, evals),
+        Command::Bench { file, evals, batch } => bench::run(&file, evals, batch),
         Command::Conformance { dir } => conformance::run(&dir),
         Command::Simulate {
             scenario,

@@ -1,0 +1,162 @@
+//! The integral defuzzifiers over lane groups: the grid curve and the exact
+//! centroid's single-term intervals for all lanes at once, each lane adding
+//! its numbers in the order `crate::defuzz` adds them for one row.
+
+use super::{group, group_mut, Lanes, LANES};
+use crate::defuzz::{
+    aligned, grid_statistic, max, min, shared_moments, single_term_moments, Activated, Work,
+};
+use crate::model::IntegralMethod;
+use crate::ops::{SNorm, TNorm};
+use crate::table::{Grid, OutputPlan, Pieces};
+
+/// A grid output under max aggregation. `degrees` are the per-term lane
+/// groups, `curve` holds a lane group per sample.
+pub(super) fn grid(
+    plan: &OutputPlan,
+    grid: &Grid,
+    method: IntegralMethod,
+    degrees: &[f64],
+    curve: &mut [f64],
+    column: &mut [f64],
+    raw: &mut Lanes,
+) {
+    let n = grid.xs.len();
+    let offset = plan.degree_offset as usize;
+    let active = |t: usize| group(degrees, offset + t).iter().any(|&d| d != 0.0);
+    let (mut lo_all, mut hi_all) = (n, 0);
+    for t in (0..plan.terms.len()).filter(|&t| active(t)) {
+        lo_all = lo_all.min(grid.support[t].0 as usize);
+        hi_all = hi_all.max(grid.support[t].1 as usize);
+    }
+    let centroid = method == IntegralMethod::Centroid;
+    let (lo, hi) = if centroid {
+        aligned(lo_all, hi_all, n)
+    } else {
+        (0, n)
+    };
+    curve[lo * LANES..hi * LANES].fill(0.0);
+    for t in (0..plan.terms.len()).filter(|&t| active(t)) {
+        let d = *group(degrees, offset + t);
+        let (t_lo, t_hi) = (grid.support[t].0 as usize, grid.support[t].1 as usize);
+        let m = &grid.memberships[t * n + t_lo..t * n + t_hi];
+        for (i, &mu) in (t_lo..t_hi).zip(m) {
+            add_term(group_mut(curve, i), &d, mu, plan.implication, plan.combine);
+        }
+    }
+    if centroid {
+        centroid_sums(&grid.xs, curve, lo, hi, raw);
+        return;
+    }
+    for (l, r) in raw.iter_mut().enumerate() {
+        for (i, y) in column[..n].iter_mut().enumerate() {
+            *y = curve[i * LANES + l];
+        }
+        *r = grid_statistic(method, &grid.xs, &column[..n]);
+    }
+}
+
+/// One term's implied set added to one sample, in the lanes where it fired.
+#[inline(always)]
+fn add_term(y: &mut Lanes, d: &Lanes, mu: f64, implication: TNorm, combine: SNorm) {
+    match (implication, combine) {
+        (TNorm::Minimum, SNorm::Maximum) => {
+            for l in 0..LANES {
+                let v = max(y[l], min(d[l], mu));
+                y[l] = if d[l] == 0.0 { y[l] } else { v };
+            }
+        }
+        (TNorm::Product, SNorm::Maximum) => {
+            for l in 0..LANES {
+                let v = max(y[l], d[l] * mu);
+                y[l] = if d[l] == 0.0 { y[l] } else { v };
+            }
+        }
+        _ => {
+            for l in 0..LANES {
+                if d[l] != 0.0 {
+                    y[l] = combine.apply(y[l], implication.apply(d[l], mu));
+                }
+            }
+        }
+    }
+}
+
+/// `crate::defuzz`'s centroid sums (four partial sums by sample index mod
+/// 4, the tail in the first) over `lo..hi`, for every lane.
+#[inline(always)]
+fn centroid_sums(xs: &[f64], curve: &[f64], lo: usize, hi: usize, raw: &mut Lanes) {
+    let (mut area, mut moment) = ([[0.0; LANES]; 4], [[0.0; LANES]; 4]);
+    let full = lo + (hi - lo) / 4 * 4;
+    for c in (lo..full).step_by(4) {
+        for k in 0..4 {
+            let (x, y) = (xs[c + k], group(curve, c + k));
+            for l in 0..LANES {
+                area[k][l] += y[l];
+                moment[k][l] += x * y[l];
+            }
+        }
+    }
+    for (i, &x) in xs.iter().enumerate().take(hi).skip(full) {
+        let y = group(curve, i);
+        for l in 0..LANES {
+            area[0][l] += y[l];
+            moment[0][l] += x * y[l];
+        }
+    }
+    for l in 0..LANES {
+        raw[l] = (moment[0][l] + moment[1][l] + moment[2][l] + moment[3][l])
+            / (area[0][l] + area[1][l] + area[2][l] + area[3][l]);
+    }
+}
+
+/// The exact centroid under max aggregation: the intervals where a term is
+/// alone for all lanes at once, the shared ones lane by lane.
+pub(super) fn exact_centroid(
+    plan: &OutputPlan,
+    pieces: &Pieces,
+    degrees: &[f64],
+    work: &mut Work,
+    raw: &mut Lanes,
+) {
+    let terms = plan.terms.len();
+    let offset = plan.degree_offset as usize;
+    let (mut area, mut moment) = ([0.0; LANES], [0.0; LANES]);
+    let mut fired = [false; LANES];
+    for t in 0..terms {
+        let d = *group(degrees, offset + t);
+        if d.iter().all(|&d| d <= 0.0) {
+            continue;
+        }
+        for l in 0..LANES {
+            fired[l] |= d[l] > 0.0;
+        }
+        let (j0, j1) = pieces.spans[t];
+        for j in (j0 as usize..j1 as usize).filter(|&j| !pieces.shared[j]) {
+            let (left, right) = pieces.lines[j * terms + t];
+            let (xa, xb) = (pieces.knots[j], pieces.knots[j + 1]);
+            for l in 0..LANES {
+                let a = Activated {
+                    degree: d[l],
+                    left,
+                    right,
+                };
+                let (da, dm) = single_term_moments(&a, plan.implication, xa, xb);
+                if d[l] > 0.0 {
+                    area[l] += da;
+                    moment[l] += dm;
+                }
+            }
+        }
+    }
+    for l in 0..LANES {
+        if !fired[l] {
+            raw[l] = f64::NAN;
+            continue;
+        }
+        let lane_degree = |t: usize| (t, degrees[(offset + t) * LANES + l]);
+        work.set_entries((0..terms).map(lane_degree).filter(|&(_, d)| d > 0.0));
+        let (a, m) = shared_moments(plan, pieces, work, (area[l], moment[l]));
+        raw[l] = m / a;
+    }
+}

@@ -1,0 +1,510 @@
+//! Batch evaluation: many input rows through one table, [`LANES`] at a time.
+//!
+//! Each stage of the scalar evaluator (`eval.rs`) runs here over a group of
+//! rows at once. Every per-row quantity is stored as a lane group
+//! (`buf[slot * LANES + lane]`), so the inner loops are fixed-width loops
+//! over `[f64; LANES]` that the compiler turns into vector instructions (and
+//! `kernel.rs` compiles them once more for AVX2 and AVX-512, picked at run
+//! time). Every lane does the scalar evaluator's arithmetic in the scalar
+//! evaluator's order, so both agree to the last bit (`tests/batch.rs` holds
+//! them to it). Where a lane form would not pay (stack programs, activation
+//! other than general, weighted and non-centroid defuzzifiers) each lane is
+//! handed to the scalar routines in turn.
+//!
+//! Rows are independent only when nothing is carried from one evaluation to
+//! the next: a `hold` output, or an output term formula reading an output,
+//! sees the previous row's result, and a general block whose rules read
+//! output terms runs rule by rule. Such tables are evaluated row after row
+//! through [`Table::eval`], in order, exactly as a loop of `eval` calls.
+
+mod defuzz;
+mod kernel;
+
+use crate::eval::{activate, key, nan_min, EvalError, Scratch};
+use crate::model::{Defuzz, IntegralMethod};
+use crate::ops::{apply_hedge, fired, Activation, SNorm, TNorm};
+use crate::shape::ShapeKind;
+use crate::table::{BlockEntry, Instr, MembershipSlot, Table};
+
+/// Rows evaluated together: eight `f64`s fill an AVX-512 register, two AVX2
+/// ones or four SSE2 ones, so one width serves every machine.
+pub const LANES: usize = 8;
+
+/// One `f64` per lane.
+type Lanes = [f64; LANES];
+
+/// Working memory for [`Table::eval_batch`], sized from the table once.
+#[derive(Debug, Clone)]
+pub struct BatchScratch {
+    key: (usize, usize, usize, usize),
+    /// Rows depend on earlier rows: evaluate them in order, one by one.
+    in_order: bool,
+    values: Vec<f64>,
+    /// The clamped input rows, row after row (what formula terms read).
+    rows: Vec<f64>,
+    memberships: Vec<f64>,
+    rule_degrees: Vec<f64>,
+    conclusion_degrees: Vec<f64>,
+    term_degrees: Vec<f64>,
+    /// The sampled aggregate of a grid output, one lane group per sample.
+    curve: Vec<f64>,
+    /// One lane's sampled aggregate, for the scalar statistics.
+    column: Vec<f64>,
+    stack: Vec<f64>,
+    /// The scalar evaluator's scratch: for one lane at a time, and for
+    /// tables evaluated in order.
+    lane: Scratch,
+}
+
+impl BatchScratch {
+    /// Working memory sized for `table`.
+    pub fn new(table: &Table) -> Self {
+        let n_in = table.signature.inputs.len();
+        let n_values = n_in + table.signature.outputs.len();
+        let samples = table
+            .outputs
+            .iter()
+            .filter_map(|o| o.grid.as_ref().map(|g| g.xs.len()))
+            .max()
+            .unwrap_or(0);
+        BatchScratch {
+            key: key(table),
+            in_order: carries_state(table),
+            values: vec![f64::NAN; n_values * LANES],
+            rows: vec![f64::NAN; n_in * LANES],
+            memberships: vec![0.0; table.memberships.len() * LANES],
+            rule_degrees: vec![0.0; table.rules.len() * LANES],
+            conclusion_degrees: vec![0.0; table.conclusions.len() * LANES],
+            term_degrees: vec![0.0; table.sizes.degrees * LANES],
+            curve: vec![0.0; samples * LANES],
+            column: vec![0.0; samples],
+            stack: Vec::with_capacity(table.sizes.stack),
+            lane: Scratch::new(table),
+        }
+    }
+
+    /// Whether this table's rows are evaluated in order, one at a time
+    /// (module docs): the tables whose results depend on the rows before.
+    pub fn in_order(&self) -> bool {
+        self.in_order
+    }
+
+    /// Forgets the previous outputs (for `hold`), as after a restart.
+    pub fn reset(&mut self) {
+        self.lane.reset();
+    }
+}
+
+/// Whether an evaluation can see the one before it (module docs).
+fn carries_state(table: &Table) -> bool {
+    let n_in = table.signature.inputs.len();
+    let reads_outputs = |kind: &ShapeKind| match kind {
+        ShapeKind::Function { code, .. } => crate::formula::reads_variables(code),
+        ShapeKind::Linear { coefficients, .. } => coefficients.len() > n_in,
+        _ => false,
+    };
+    table.outputs.iter().any(|o| o.no_fire.hold)
+        || table.blocks.iter().any(|b| b.sequential)
+        || table.outputs.iter().any(|o| {
+            !matches!(o.defuzz, Defuzz::Integral { .. })
+                && o.terms.iter().any(|t| reads_outputs(&t.kind))
+        })
+        || table.memberships.iter().any(|m| match m {
+            MembershipSlot::Shape { value, .. } | MembershipSlot::Trapezoid { value, .. } => {
+                value.0 as usize >= n_in
+            }
+            MembershipSlot::Not(_) => false,
+        })
+}
+
+#[inline(always)]
+fn group(v: &[f64], slot: usize) -> &Lanes {
+    v[slot * LANES..][..LANES]
+        .try_into()
+        .expect("a lane group is LANES long")
+}
+
+#[inline(always)]
+fn group_mut(v: &mut [f64], slot: usize) -> &mut Lanes {
+    (&mut v[slot * LANES..][..LANES])
+        .try_into()
+        .expect("a lane group is LANES long")
+}
+
+impl Table {
+    /// Evaluates many input rows: `inputs` holds the rows one after another
+    /// (each in signature order), `outputs` receives theirs the same way.
+    ///
+    /// Equal to calling [`Table::eval`] on each row in order with one
+    /// scratch, to the last bit, several times faster on tables whose rows
+    /// are independent (see [`BatchScratch::in_order`]). Allocation-free once
+    /// `scratch` was made for this table; one made for another table is
+    /// rebuilt first.
+    pub fn eval_batch(
+        &self,
+        inputs: &[f64],
+        outputs: &mut [f64],
+        scratch: &mut BatchScratch,
+    ) -> Result<(), EvalError> {
+        let (n_in, n_out) = (self.signature.inputs.len(), self.signature.outputs.len());
+        let rows = if n_in > 0 {
+            inputs.len() / n_in
+        } else {
+            outputs.len() / n_out.max(1)
+        };
+        if rows * n_in != inputs.len() || rows * n_out != outputs.len() {
+            return Err(EvalError::Rows {
+                inputs: inputs.len(),
+                outputs: outputs.len(),
+                per_row: (n_in, n_out),
+            });
+        }
+        if scratch.key != key(self) {
+            *scratch = BatchScratch::new(self);
+        }
+        if scratch.in_order {
+            for r in 0..rows {
+                let row_out = &mut outputs[r * n_out..(r + 1) * n_out];
+                self.eval(
+                    &inputs[r * n_in..(r + 1) * n_in],
+                    row_out,
+                    &mut scratch.lane,
+                )?;
+            }
+            return Ok(());
+        }
+        for first in (0..rows).step_by(LANES) {
+            let count = LANES.min(rows - first);
+            let chunk_in = &inputs[first * n_in..(first + count) * n_in];
+            let chunk_out = &mut outputs[first * n_out..(first + count) * n_out];
+            kernel::eval_group(self, chunk_in, count, chunk_out, scratch);
+        }
+        Ok(())
+    }
+
+    /// One group of up to [`LANES`] rows (padded with copies of its last row).
+    #[inline(always)]
+    fn eval_group(&self, inputs: &[f64], count: usize, outputs: &mut [f64], s: &mut BatchScratch) {
+        let (n_in, n_out) = (self.signature.inputs.len(), self.signature.outputs.len());
+        for l in 0..LANES {
+            let row = l.min(count - 1);
+            for (i, port) in self.signature.inputs.iter().enumerate() {
+                let mut v = inputs[row * n_in + i];
+                if port.clamp {
+                    v = v.clamp(port.min, port.max);
+                }
+                s.values[i * LANES + l] = v;
+                s.rows[l * n_in + i] = v;
+            }
+        }
+        s.values[n_in * LANES..].fill(f64::NAN);
+        s.term_degrees.fill(0.0);
+        for block in &self.blocks {
+            self.run_block_lanes(block, s);
+        }
+        for o in 0..n_out {
+            self.finish_output_lanes(o, s);
+        }
+        for l in 0..count {
+            for o in 0..n_out {
+                outputs[l * n_out + o] = s.values[(n_in + o) * LANES + l];
+            }
+        }
+    }
+
+    #[inline(always)]
+    fn run_block_lanes(&self, block: &BlockEntry, s: &mut BatchScratch) {
+        self.memberships_lanes(block, s);
+        let rules = block.rules.start as usize..block.rules.end as usize;
+        match &block.literal_rules {
+            Some(lr) => {
+                let literals = &self.literals[lr.literals.start as usize..lr.literals.end as usize];
+                let mut start = 0;
+                for (r, (&end, &weight)) in rules.clone().zip(lr.ends.iter().zip(&lr.weights)) {
+                    let mut acc = [1.0; LANES];
+                    for m in &literals[start..end as usize] {
+                        let g = group(&s.memberships, m.0 as usize);
+                        for l in 0..LANES {
+                            acc[l] = nan_min(acc[l], g[l]);
+                        }
+                    }
+                    let d = group_mut(&mut s.rule_degrees, r);
+                    for l in 0..LANES {
+                        d[l] = fired(weight * acc[l]);
+                    }
+                    start = end as usize;
+                }
+            }
+            None => {
+                for r in rules.clone() {
+                    self.fire_rule_lanes(block, r, s);
+                }
+            }
+        }
+        if block.activation != Activation::General {
+            let lane = &mut s.lane;
+            for l in 0..LANES {
+                for r in rules.clone() {
+                    lane.rule_degrees[r] = s.rule_degrees[r * LANES + l];
+                }
+                activate(
+                    block.activation,
+                    &mut lane.rule_degrees[rules.clone()],
+                    &mut lane.selected[rules.clone()],
+                );
+                for r in rules.clone() {
+                    s.rule_degrees[r * LANES + l] = lane.rule_degrees[r];
+                }
+            }
+        }
+        self.record_lanes(block, s);
+    }
+
+    #[inline(always)]
+    fn memberships_lanes(&self, block: &BlockEntry, s: &mut BatchScratch) {
+        let n_in = self.signature.inputs.len();
+        for i in block.memberships.start as usize..block.memberships.end as usize {
+            match &self.memberships[i] {
+                MembershipSlot::Trapezoid {
+                    value,
+                    points: [a, b, c, d],
+                    height,
+                } => {
+                    let x = *group(&s.values, value.0 as usize);
+                    let out = group_mut(&mut s.memberships, i);
+                    for l in 0..LANES {
+                        out[l] = height * trapezoid(x[l], *a, *b, *c, *d);
+                    }
+                }
+                MembershipSlot::Shape { value, shape } => {
+                    for l in 0..LANES {
+                        let x = s.values[value.0 as usize * LANES + l];
+                        let row = &s.rows[l * n_in..(l + 1) * n_in];
+                        s.memberships[i * LANES + l] = shape.membership(x, row);
+                    }
+                }
+                MembershipSlot::Not(m) => {
+                    let source = *group(&s.memberships, m.0 as usize);
+                    let out = group_mut(&mut s.memberships, i);
+                    for l in 0..LANES {
+                        out[l] = 1.0 - source[l];
+                    }
+                }
+            }
+        }
+    }
+
+    /// A rule of a block that is not all plain conjunctions.
+    #[inline(always)]
+    fn fire_rule_lanes(&self, block: &BlockEntry, r: usize, s: &mut BatchScratch) {
+        let rule = &self.rules[r];
+        let mut acc = [1.0; LANES];
+        match &rule.literals {
+            Some(lits) => {
+                for m in &self.literals[lits.start as usize..lits.end as usize] {
+                    let g = group(&s.memberships, m.0 as usize);
+                    for l in 0..LANES {
+                        acc[l] = match block.and {
+                            TNorm::Minimum => nan_min(acc[l], g[l]),
+                            and => and.apply(acc[l], g[l]),
+                        };
+                    }
+                }
+            }
+            None => {
+                let program = &self.program[rule.program.start as usize..rule.program.end as usize];
+                for (l, a) in acc.iter_mut().enumerate() {
+                    *a = run_program_lane(program, block, s, l);
+                }
+            }
+        }
+        let d = group_mut(&mut s.rule_degrees, r);
+        for l in 0..LANES {
+            d[l] = fired(rule.weight * acc[l]);
+        }
+    }
+
+    /// Records a block's conclusions into the per-term degrees.
+    #[inline(always)]
+    fn record_lanes(&self, block: &BlockEntry, s: &mut BatchScratch) {
+        for c in block.conclusions.start as usize..block.conclusions.end as usize {
+            let entry = &self.conclusions[c];
+            let mut d = *group(&s.rule_degrees, entry.rule as usize);
+            let slot = group_mut(&mut s.term_degrees, entry.degree_slot as usize);
+            if block.plain_max {
+                for l in 0..LANES {
+                    if d[l] > slot[l] {
+                        slot[l] = d[l];
+                    }
+                }
+                continue;
+            }
+            if !entry.hedges.is_empty() {
+                let hedges = &self.hedges[entry.hedges.start as usize..entry.hedges.end as usize];
+                for v in &mut d {
+                    *v = hedges.iter().fold(*v, |v, h| apply_hedge(*h, v));
+                }
+            }
+            for l in 0..LANES {
+                slot[l] = match entry.combine {
+                    SNorm::Maximum => {
+                        if d[l] > slot[l] {
+                            d[l]
+                        } else {
+                            slot[l]
+                        }
+                    }
+                    other => other.apply(slot[l], d[l]),
+                };
+            }
+            *group_mut(&mut s.conclusion_degrees, c) = d;
+        }
+    }
+
+    #[inline(always)]
+    fn finish_output_lanes(&self, o: usize, s: &mut BatchScratch) {
+        let plan = &self.outputs[o];
+        let mut raw = [f64::NAN; LANES];
+        let degrees = &s.term_degrees;
+        match (plan.defuzz, &plan.grid, &plan.pieces) {
+            (Defuzz::Integral { method, .. }, Some(grid), _) if plan.combine == SNorm::Maximum => {
+                defuzz::grid(
+                    plan,
+                    grid,
+                    method,
+                    degrees,
+                    &mut s.curve,
+                    &mut s.column,
+                    &mut raw,
+                )
+            }
+            (Defuzz::Integral { method, .. }, None, Some(pieces))
+                if plan.combine == SNorm::Maximum && method == IntegralMethod::Centroid =>
+            {
+                defuzz::exact_centroid(plan, pieces, degrees, &mut s.lane.work, &mut raw)
+            }
+            _ => {
+                for (l, r) in raw.iter_mut().enumerate() {
+                    *r = self.defuzzify_lane(o, l, s);
+                }
+            }
+        }
+        let n_in = self.signature.inputs.len();
+        let out = group_mut(&mut s.values, n_in + o);
+        for l in 0..LANES {
+            let mut v = raw[l];
+            if v.is_nan() {
+                v = plan.no_fire.value;
+            }
+            if plan.clamp && !v.is_nan() {
+                v = v.clamp(plan.min, plan.max);
+            }
+            out[l] = v;
+        }
+    }
+
+    /// One lane's output through the scalar defuzzifier.
+    fn defuzzify_lane(&self, o: usize, l: usize, s: &mut BatchScratch) -> f64 {
+        let plan = &self.outputs[o];
+        let lane = &mut s.lane;
+        for (k, v) in lane.values.iter_mut().enumerate() {
+            *v = s.values[k * LANES + l];
+        }
+        let offset = plan.degree_offset as usize;
+        for t in offset..offset + plan.terms.len() {
+            lane.term_degrees[t] = s.term_degrees[t * LANES + l];
+        }
+        for &c in &self.output_conclusions[o] {
+            let c = c as usize;
+            lane.conclusion_degrees[c] = s.conclusion_degrees[c * LANES + l];
+        }
+        self.defuzzify(o, plan, lane)
+    }
+}
+
+/// `crate::shape::trapezoid` with every case computed and one chosen, so a
+/// lane loop of it has no branches; the same numbers in every case.
+#[inline(always)]
+fn trapezoid(x: f64, a: f64, b: f64, c: f64, d: f64) -> f64 {
+    let rise = if a == f64::NEG_INFINITY {
+        1.0
+    } else {
+        (x - a) / (b - a)
+    };
+    let fall = if d == f64::INFINITY {
+        1.0
+    } else {
+        (d - x) / (d - c)
+    };
+    let at_d = if d < f64::INFINITY { 0.0 } else { 1.0 };
+    let inner = if x < d { fall } else { at_d };
+    let inner = if x <= c { 1.0 } else { inner };
+    let inner = if x < b { rise } else { inner };
+    let v = if x < a || x > d { 0.0 } else { inner };
+    if x.is_nan() {
+        f64::NAN
+    } else {
+        v
+    }
+}
+
+/// The scalar evaluator's antecedent program, reading lane `l`.
+fn run_program_lane(program: &[Instr], block: &BlockEntry, s: &mut BatchScratch, l: usize) -> f64 {
+    let stack = &mut s.stack;
+    stack.clear();
+    for instr in program {
+        match *instr {
+            Instr::Load(m) => stack.push(s.memberships[m.0 as usize * LANES + l]),
+            Instr::LoadDegree(slot) => stack.push(s.term_degrees[slot as usize * LANES + l]),
+            Instr::One => stack.push(1.0),
+            Instr::Hedge(h) => {
+                if let Some(top) = stack.last_mut() {
+                    *top = apply_hedge(h, *top);
+                }
+            }
+            Instr::And(n) => fold(stack, n as usize, |a, b| block.and.apply(a, b)),
+            Instr::Or(n) => fold(stack, n as usize, |a, b| block.or.apply(a, b)),
+        }
+    }
+    stack.pop().unwrap_or(0.0)
+}
+
+fn fold(stack: &mut Vec<f64>, n: usize, op: impl Fn(f64, f64) -> f64) {
+    let start = stack.len() - n;
+    let folded = stack[start + 1..]
+        .iter()
+        .fold(stack[start], |acc, &x| op(acc, x));
+    stack.truncate(start);
+    stack.push(folded);
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn lane_trapezoid_is_the_scalar_one_everywhere() {
+        let shapes = [
+            [0.0, 1.0, 2.0, 3.0],
+            [0.0, 0.0, 2.0, 3.0],
+            [0.0, 1.0, 3.0, 3.0],
+            [f64::NEG_INFINITY, f64::NEG_INFINITY, 2.0, 3.0],
+            [0.0, 1.0, f64::INFINITY, f64::INFINITY],
+            [1.0, 1.0, 1.0, 1.0],
+        ];
+        let mut xs: Vec<f64> = (-10..=40).map(|k| k as f64 / 10.0).collect();
+        xs.extend([f64::NAN, f64::INFINITY, f64::NEG_INFINITY, 1.0 - 1e-16, 3.0]);
+        for [a, b, c, d] in shapes {
+            for &x in &xs {
+                let (lane, scalar) = (
+                    trapezoid(x, a, b, c, d),
+                    crate::shape::trapezoid(x, a, b, c, d),
+                );
+                assert!(
+                    lane.to_bits() == scalar.to_bits() || (lane.is_nan() && scalar.is_nan()),
+                    "trapezoid({x}; {a}, {b}, {c}, {d}): lane {lane}, scalar {scalar}"
+                );
+            }
+        }
+    }
+}
