@@ -387,7 +387,7 @@ pub(crate) fn shared_moments(
 
 /// Area and first moment under the line from `(x0, y0)` to `(x1, y1)`.
 #[inline]
-fn trapezoid_moments(x0: f64, x1: f64, y0: f64, y1: f64) -> (f64, f64) {
+pub(crate) fn trapezoid_moments(x0: f64, x1: f64, y0: f64, y1: f64) -> (f64, f64) {
     let h = x1 - x0;
     (
         0.5 * (y0 + y1) * h,

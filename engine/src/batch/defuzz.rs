@@ -3,15 +3,14 @@
 //! its numbers in the order `crate::defuzz` adds them for one row.
 
 use super::{group, group_mut, Lanes, LANES};
-use crate::defuzz::{
-    aligned, grid_statistic, max, min, shared_moments, single_term_moments, Activated, Work,
-};
+use crate::defuzz::{aligned, grid_statistic, max, min, shared_moments, trapezoid_moments, Work};
 use crate::model::IntegralMethod;
 use crate::ops::{SNorm, TNorm};
 use crate::table::{Grid, OutputPlan, Pieces};
 
 /// A grid output under max aggregation. `degrees` are the per-term lane
 /// groups, `curve` holds a lane group per sample.
+#[inline(always)]
 pub(super) fn grid(
     plan: &OutputPlan,
     grid: &Grid,
@@ -112,6 +111,7 @@ fn centroid_sums(xs: &[f64], curve: &[f64], lo: usize, hi: usize, raw: &mut Lane
 
 /// The exact centroid under max aggregation: the intervals where a term is
 /// alone for all lanes at once, the shared ones lane by lane.
+#[inline(always)]
 pub(super) fn exact_centroid(
     plan: &OutputPlan,
     pieces: &Pieces,
@@ -136,16 +136,10 @@ pub(super) fn exact_centroid(
             let (left, right) = pieces.lines[j * terms + t];
             let (xa, xb) = (pieces.knots[j], pieces.knots[j + 1]);
             for l in 0..LANES {
-                let a = Activated {
-                    degree: d[l],
-                    left,
-                    right,
-                };
-                let (da, dm) = single_term_moments(&a, plan.implication, xa, xb);
-                if d[l] > 0.0 {
-                    area[l] += da;
-                    moment[l] += dm;
-                }
+                let (da, dm) = single_term(d[l], left, right, plan.implication, xa, xb);
+                // The sums are never -0, so adding +0 leaves them as they are.
+                area[l] += if d[l] > 0.0 { da } else { 0.0 };
+                moment[l] += if d[l] > 0.0 { dm } else { 0.0 };
             }
         }
     }
@@ -158,5 +152,24 @@ pub(super) fn exact_centroid(
         work.set_entries((0..terms).map(lane_degree).filter(|&(_, d)| d > 0.0));
         let (a, m) = shared_moments(plan, pieces, work, (area[l], moment[l]));
         raw[l] = m / a;
+    }
+}
+
+/// `crate::defuzz::single_term_moments` with both cases computed and one
+/// chosen, so a lane loop of it has no branches; the same numbers.
+#[inline(always)]
+fn single_term(d: f64, l: f64, r: f64, implication: TNorm, xa: f64, xb: f64) -> (f64, f64) {
+    if implication == TNorm::Product {
+        return trapezoid_moments(xa, xb, d * l, d * r);
+    }
+    let crossing = (l - d) * (r - d) < 0.0;
+    let xc = xa + (xb - xa) * (d - l) / (r - l);
+    let (a0, m0) = trapezoid_moments(xa, xc, min(d, l), d);
+    let (a1, m1) = trapezoid_moments(xc, xb, d, min(d, r));
+    let (a, m) = trapezoid_moments(xa, xb, min(d, l), min(d, r));
+    if crossing {
+        (a0 + a1, m0 + m1)
+    } else {
+        (a, m)
     }
 }

@@ -1,9 +1,13 @@
-//! The lane loops' entry point.
+//! The lane loops' entry point, compiled once per instruction set and
+//! picked at run time: every lane loop below it is `#[inline(always)]`, so
+//! each copy is built for its target's vector width.
 
 use super::BatchScratch;
 use crate::table::Table;
+use multiversion::multiversion;
 
 /// One group of rows (see [`Table::eval_group`]).
+#[multiversion(targets("x86_64+avx512f+avx512vl", "x86_64+avx2+fma", "aarch64+neon"))]
 pub(super) fn eval_group(
     table: &Table,
     inputs: &[f64],

@@ -20,7 +20,7 @@
 mod defuzz;
 mod kernel;
 
-use crate::eval::{activate, key, nan_min, EvalError, Scratch};
+use crate::eval::{activate, key, EvalError, Scratch};
 use crate::model::{Defuzz, IntegralMethod};
 use crate::ops::{apply_hedge, fired, Activation, SNorm, TNorm};
 use crate::shape::ShapeKind;
@@ -225,7 +225,7 @@ impl Table {
                     for m in &literals[start..end as usize] {
                         let g = group(&s.memberships, m.0 as usize);
                         for l in 0..LANES {
-                            acc[l] = nan_min(acc[l], g[l]);
+                            acc[l] = lane_min(acc[l], g[l]);
                         }
                     }
                     let d = group_mut(&mut s.rule_degrees, r);
@@ -305,7 +305,7 @@ impl Table {
                     let g = group(&s.memberships, m.0 as usize);
                     for l in 0..LANES {
                         acc[l] = match block.and {
-                            TNorm::Minimum => nan_min(acc[l], g[l]),
+                            TNorm::Minimum => lane_min(acc[l], g[l]),
                             and => and.apply(acc[l], g[l]),
                         };
                     }
@@ -422,6 +422,16 @@ impl Table {
     }
 }
 
+/// `crate::eval::nan_min` without the short circuit, so it vectorises.
+#[inline(always)]
+fn lane_min(acc: f64, v: f64) -> f64 {
+    if (v < acc) | v.is_nan() {
+        v
+    } else {
+        acc
+    }
+}
+
 /// `crate::shape::trapezoid` with every case computed and one chosen, so a
 /// lane loop of it has no branches; the same numbers in every case.
 #[inline(always)]
@@ -440,7 +450,7 @@ fn trapezoid(x: f64, a: f64, b: f64, c: f64, d: f64) -> f64 {
     let inner = if x < d { fall } else { at_d };
     let inner = if x <= c { 1.0 } else { inner };
     let inner = if x < b { rise } else { inner };
-    let v = if x < a || x > d { 0.0 } else { inner };
+    let v = if (x < a) | (x > d) { 0.0 } else { inner };
     if x.is_nan() {
         f64::NAN
     } else {
