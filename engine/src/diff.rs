@@ -5,7 +5,7 @@
 //! status.
 
 use crate::table::{InputId, Port};
-use crate::{Scratch, Table};
+use crate::{BatchScratch, Table};
 use flexnav_grammar::ast::{File, RuleBlock, VarKind, Variable};
 use flexnav_grammar::line;
 
@@ -286,16 +286,39 @@ pub fn surfaces(
         })
         .collect();
     let mut acc: Vec<Acc> = pairs.iter().map(|_| Acc::default()).collect();
-    let (mut s_old, mut s_new) = (Scratch::new(old), Scratch::new(new));
-    let (mut in_old, mut in_new) = (vec![0.0; so.inputs.len()], vec![0.0; sn.inputs.len()]);
-    let (mut out_old, mut out_new) = (vec![0.0; so.outputs.len()], vec![0.0; sn.outputs.len()]);
-    for k in 0..grid.points() {
-        grid.fill(k, &mut in_old, &mut in_new);
-        let ok_old = old.eval(&in_old, &mut out_old, &mut s_old).is_ok();
-        let ok_new = new.eval(&in_new, &mut out_new, &mut s_new).is_ok();
+    // Points go through in batches; `eval_batch` keeps the sequence (and so
+    // `hold` across points) exactly as one `eval` after another.
+    const CHUNK: usize = 256;
+    let (mut s_old, mut s_new) = (BatchScratch::new(old), BatchScratch::new(new));
+    let (n_old, n_new) = (so.inputs.len(), sn.inputs.len());
+    let (mut in_old, mut in_new) = (vec![0.0; CHUNK * n_old], vec![0.0; CHUNK * n_new]);
+    let mut out_old = vec![0.0; CHUNK * so.outputs.len()];
+    let mut out_new = vec![0.0; CHUNK * sn.outputs.len()];
+    for first in (0..grid.points()).step_by(CHUNK) {
+        let count = CHUNK.min(grid.points() - first);
+        for r in 0..count {
+            grid.fill(
+                first + r,
+                &mut in_old[r * n_old..(r + 1) * n_old],
+                &mut in_new[r * n_new..(r + 1) * n_new],
+            );
+        }
+        let (oo, on) = (
+            &mut out_old[..count * so.outputs.len()],
+            &mut out_new[..count * sn.outputs.len()],
+        );
+        let ok_old = old
+            .eval_batch(&in_old[..count * n_old], oo, &mut s_old)
+            .is_ok();
+        let ok_new = new
+            .eval_batch(&in_new[..count * n_new], on, &mut s_new)
+            .is_ok();
         debug_assert!(ok_old && ok_new, "slices sized by the signatures");
-        for (a, &(i, j)) in acc.iter_mut().zip(&pairs) {
-            a.add(k, out_old[i], out_new[j]);
+        for r in 0..count {
+            let (row_old, row_new) = (&oo[r * so.outputs.len()..], &on[r * sn.outputs.len()..]);
+            for (a, &(i, j)) in acc.iter_mut().zip(&pairs) {
+                a.add(first + r, row_old[i], row_new[j]);
+            }
         }
     }
     Ok(acc

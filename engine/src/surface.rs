@@ -1,6 +1,7 @@
 //! Output surfaces: one output over a grid of two inputs, the others fixed.
 //! Used by `flexnav surface` and by the snapshot tests that pin rule changes.
 
+use crate::batch::BatchScratch;
 use crate::eval::{EvalError, Scratch};
 use crate::table::{InputId, OutputId, Table};
 
@@ -44,6 +45,27 @@ pub fn surface(table: &Table, spec: &SurfaceSpec) -> Result<Surface, EvalError> 
     let (px, py) = (sig.input_port(spec.x), sig.input_port(spec.y));
     let xs = axis(px.min, px.max, spec.steps);
     let ys = axis(py.min, py.max, spec.steps);
+    let mut batch = BatchScratch::new(table);
+    if !batch.in_order() {
+        // No state between points: every point is as fresh as after a reset.
+        let (n_in, n_out) = (sig.inputs.len(), sig.outputs.len());
+        let mut rows = Vec::with_capacity(xs.len() * ys.len() * n_in);
+        for &y in &ys {
+            for &x in &xs {
+                let start = rows.len();
+                rows.extend_from_slice(&spec.fixed);
+                rows[start + spec.x.index()] = x;
+                rows[start + spec.y.index()] = y;
+            }
+        }
+        let mut outputs = vec![0.0; xs.len() * ys.len() * n_out];
+        table.eval_batch(&rows, &mut outputs, &mut batch)?;
+        let values = outputs
+            .chunks(n_out)
+            .map(|o| o[spec.output.index()])
+            .collect();
+        return Ok(Surface { xs, ys, values });
+    }
     let mut scratch = Scratch::new(table);
     let mut inputs = spec.fixed.clone();
     let mut outputs = vec![0.0; sig.outputs.len()];

@@ -1,10 +1,11 @@
 //! Comparing a model's outputs with a table that fuzzylite computed (FLD:
 //! a header of input then output names, then one space-separated row per
 //! evaluation). Rows are evaluated in order on one state, as fuzzylite ran
-//! them, so `hold` outputs see the row before.
+//! them, so `hold` outputs see the row before (`eval_batch` keeps that
+//! order, and batches the rows of tables that carry no state).
 
 use crate::error::ConformanceError;
-use flexnav_engine::{Scratch, Table};
+use flexnav_engine::{BatchScratch, Table};
 use std::path::Path;
 
 /// Relative tolerance: |got - expected| <= TOLERANCE * max(1, |expected|).
@@ -41,21 +42,30 @@ pub fn compare(table: &Table, fld: &str) -> Result<Report, ConformanceError> {
         .split_whitespace()
         .collect();
     let binding = Binding::new(table, &header)?;
-    let mut scratch = Scratch::new(table);
-    let mut inputs = vec![0.0; table.signature().inputs.len()];
-    let mut outputs = vec![0.0; table.signature().outputs.len()];
+    let rows: Vec<Vec<f64>> = lines
+        .enumerate()
+        .map(|(n, line)| row_cells(line, n + 2, &header))
+        .collect::<Result<_, _>>()?;
+    let (n_in, n_out) = (
+        table.signature().inputs.len(),
+        table.signature().outputs.len(),
+    );
+    let mut inputs = vec![0.0; rows.len() * n_in];
+    for (cells, row) in rows.iter().zip(inputs.chunks_mut(n_in.max(1))) {
+        for &(col, input) in &binding.inputs {
+            row[input] = cells.get(col).copied().unwrap_or(f64::NAN);
+        }
+    }
+    let mut all_outputs = vec![0.0; rows.len() * n_out];
+    table.eval_batch(&inputs, &mut all_outputs, &mut BatchScratch::new(table))?;
     let mut report = Report {
         rows: 0,
         matched: 0,
         largest_error: 0.0,
         first_mismatch: None,
     };
-    for (n, line) in lines.enumerate() {
-        let cells = row_cells(line, n + 2, &header)?;
-        for &(col, input) in &binding.inputs {
-            inputs[input] = cells.get(col).copied().unwrap_or(f64::NAN);
-        }
-        table.eval(&inputs, &mut outputs, &mut scratch)?;
+    for (n, cells) in rows.iter().enumerate() {
+        let outputs = &all_outputs[n * n_out..(n + 1) * n_out];
         report.rows += 1;
         let mut row_ok = true;
         for &(col, output) in &binding.outputs {

@@ -32,6 +32,7 @@ pub mod ir;
 pub mod limits;
 pub mod log;
 pub mod navigator;
+pub mod number;
 pub mod replay;
 pub mod robot;
 pub mod session;

@@ -422,9 +422,8 @@ impl<R: Read> LogReader<R> {
             column: Some(self.names[col].clone()),
             message,
         };
-        let v: f64 = text
-            .parse()
-            .map_err(|_| bad(format!("`{text}` is not a number")))?;
+        let v = crate::number::parse_f64(text)
+            .ok_or_else(|| bad(format!("`{text}` is not a number")))?;
         if !v.is_finite() {
             return Err(bad(format!("`{text}` is not finite")));
         }

@@ -3,6 +3,7 @@
 use crate::attitude::{angle_difference, inclination_error};
 use crate::log::Sample;
 use crate::navigator::Estimate;
+use crate::number::write_f64;
 use serde::Serialize;
 use std::io::Write;
 
@@ -44,11 +45,38 @@ pub fn write_row(out: &mut impl Write, e: &Estimate, generation: u64) -> std::io
     }
     let [x, y, z] = e.position;
     let [r, p, yaw] = e.attitude;
-    writeln!(
-        out,
-        "{},{x},{y},{z},{r},{p},{yaw},{},{},{},{},{generation}",
-        e.t, e.terrain_pitch, e.phi_tau, e.theta_tau, e.distance
-    )
+    // Field by field through `number::write_f64` (the text `{v}` gives, at
+    // a fraction of the cost of `write!`).
+    let fields = [
+        e.t,
+        x,
+        y,
+        z,
+        r,
+        p,
+        yaw,
+        e.terrain_pitch,
+        e.phi_tau,
+        e.theta_tau,
+        e.distance,
+    ];
+    for v in fields {
+        write_f64(out, v)?;
+        out.write_all(b",")?;
+    }
+    let mut digits = [0u8; 20];
+    let mut k = digits.len();
+    let mut g = generation;
+    loop {
+        k -= 1;
+        digits[k] = b'0' + (g % 10) as u8;
+        g /= 10;
+        if g == 0 {
+            break;
+        }
+    }
+    out.write_all(&digits[k..])?;
+    out.write_all(b"\n")
 }
 
 /// Accumulates the summary while a run goes.

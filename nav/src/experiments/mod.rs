@@ -20,8 +20,9 @@ use crate::replay::replay;
 use crate::robot::{Platform, Robot, Terrain};
 use crate::sim::{Noise, Spec};
 use flexnav_engine::Table;
+use rayon::prelude::*;
 use serde::Serialize;
-use std::sync::Arc;
+use std::sync::{Arc, Mutex};
 
 /// The figures of one row.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -80,36 +81,102 @@ pub fn jobs(c: &Config) -> usize {
     1 + c.runs * (LOOPS.len() * 2 + RAMPS.len())
 }
 
-/// Runs everything; `progress` is called after each simulated run with a label.
+/// Runs everything; `progress` is called after each simulated run with a
+/// label. The runs go on all cores (rayon); their results are summed in
+/// the order of a sequential run, so the figures do not depend on the
+/// number of threads.
 pub fn run(
     c: &Config,
     table: &Table,
-    mut progress: impl FnMut(&str),
+    mut progress: impl FnMut(&str) + Send,
 ) -> Result<Vec<Row>, ExperimentError> {
     let table = &Arc::new(table.clone());
     let robot = calibrated_robot(c.seed, table)?;
     progress("calibrate-ir");
+    let progress = Mutex::new(progress);
+    let tick = |label: String| {
+        if let Ok(mut p) = progress.lock() {
+            p(&label);
+        }
+    };
+    let loops: Vec<(&str, bool, usize)> = LOOPS
+        .iter()
+        .flat_map(|&e| [true, false].map(|ccw| (e, ccw)))
+        .flat_map(|(e, ccw)| (0..c.runs).map(move |i| (e, ccw, i)))
+        .collect();
+    let loop_results = loops
+        .par_iter()
+        .map(|&(experiment, ccw, i)| {
+            let result = loop_run(experiment, ccw, c.seed + i as u64, &robot, table);
+            let dir = if ccw { "ccw" } else { "cw" };
+            tick(format!("{experiment} {dir} run {}", i + 1));
+            result
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    let ramps: Vec<(&str, usize)> = RAMPS
+        .iter()
+        .flat_map(|&e| (0..c.runs).map(move |i| (e, i)))
+        .collect();
+    let ramp_results = ramps
+        .par_iter()
+        .map(|&(experiment, i)| {
+            let samples = simulated(experiment, false, c.seed + i as u64)?;
+            let e = ramp_errors(&samples, &robot, table)?;
+            tick(format!("{experiment} run {}", i + 1));
+            Ok::<_, ExperimentError>(e)
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    let mut rows = loop_rows(c, &loop_results);
+    rows.extend(ramp_rows(c, &ramp_results));
+    Ok(rows)
+}
+
+/// One simulated loop replayed by every position method: each method's
+/// |return error| (x, y) and its share of the mean encoder distance.
+fn loop_run(
+    experiment: &str,
+    ccw: bool,
+    seed: u64,
+    robot: &Robot,
+    table: &Arc<Table>,
+) -> Result<LoopRun, ExperimentError> {
+    let samples = simulated(experiment, ccw, seed)?;
+    let mut errors = Vec::with_capacity(POSITION_METHODS.len());
+    let mut distance = Vec::with_capacity(POSITION_METHODS.len());
+    for method in POSITION_METHODS {
+        let report = replay(
+            &samples,
+            with_terrain(robot, method),
+            mode(method),
+            Some(table),
+            |_, _| {},
+        )?;
+        let e = report.return_error.ok_or(ExperimentError::NoTruth)?;
+        errors.push((e.x.abs(), e.y.abs()));
+        distance.push(report.distance_m / POSITION_METHODS.len() as f64);
+    }
+    Ok((errors, distance))
+}
+
+/// Per method of one loop run: |return error| (x, y), and its share of the
+/// mean distance (added up in order by `loop_rows`).
+type LoopRun = (Vec<(f64, f64)>, Vec<f64>);
+
+/// The loop rows, from the runs in `run`'s order (experiment, direction, run).
+fn loop_rows(c: &Config, results: &[LoopRun]) -> Vec<Row> {
     let mut rows = Vec::new();
+    let mut runs = results.chunks(c.runs);
     for experiment in LOOPS {
         for ccw in [true, false] {
             let dir = if ccw { "ccw" } else { "cw" };
+            let chunk = runs.next().unwrap_or_default();
             let mut errors = vec![Vec::new(); POSITION_METHODS.len()];
             let mut distance = 0.0;
-            for i in 0..c.runs {
-                let samples = simulated(experiment, ccw, c.seed + i as u64)?;
-                for (m, method) in POSITION_METHODS.iter().enumerate() {
-                    let report = replay(
-                        &samples,
-                        with_terrain(&robot, method),
-                        mode(method),
-                        Some(table),
-                        |_, _| {},
-                    )?;
-                    let e = report.return_error.ok_or(ExperimentError::NoTruth)?;
-                    errors[m].push((e.x.abs(), e.y.abs()));
-                    distance += report.distance_m / POSITION_METHODS.len() as f64;
+            for (run_errors, shares) in chunk {
+                for (m, (e, d)) in run_errors.iter().zip(shares).enumerate() {
+                    errors[m].push(*e);
+                    distance += d;
                 }
-                progress(&format!("{experiment} {dir} run {}", i + 1));
             }
             let distance = distance / c.runs as f64;
             for (m, method) in POSITION_METHODS.iter().enumerate() {
@@ -124,15 +191,18 @@ pub fn run(
             }
         }
     }
-    for experiment in RAMPS {
+    rows
+}
+
+/// The ramp rows, from the runs in `run`'s order (experiment, run).
+fn ramp_rows(c: &Config, results: &[[f64; 3]]) -> Vec<Row> {
+    let mut rows = Vec::new();
+    for (experiment, chunk) in RAMPS.into_iter().zip(results.chunks(c.runs)) {
         let mut sums = [0.0; 3];
-        for i in 0..c.runs {
-            let samples = simulated(experiment, false, c.seed + i as u64)?;
-            let e = ramp_errors(&samples, &robot, table)?;
+        for e in chunk {
             for k in 0..3 {
                 sums[k] += e[k] / c.runs as f64;
             }
-            progress(&format!("{experiment} run {}", i + 1));
         }
         for (k, method) in ["rear", "front", "both"].into_iter().enumerate() {
             rows.push(Row {
@@ -145,7 +215,7 @@ pub fn run(
             });
         }
     }
-    Ok(rows)
+    rows
 }
 
 fn simulated(scenario: &str, ccw: bool, seed: u64) -> Result<Vec<Sample>, SimError> {

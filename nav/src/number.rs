@@ -1,0 +1,205 @@
+//! Numbers in and out of the CSV files, fast: `fast-float2` parses a cell,
+//! `ryu` finds the shortest digits that read back to the same `f64`.
+//!
+//! The text written is laid out as `format!("{v}")` lays it out (fixed
+//! notation, no exponent, `-0` and `1` rather than `-0.0` and `1.0`), with
+//! as many digits, and reads back to the same `f64`. Where two spellings of
+//! that length both read back (a tie in the last digit, about one number in
+//! 10^4), ryu may pick the other one.
+
+use std::io::{self, Write};
+
+/// Parses a trimmed cell as Rust's `str::parse::<f64>` does (the same
+/// spellings, `inf` and `nan` included), only faster.
+pub fn parse_f64(text: &str) -> Option<f64> {
+    fast_float2::parse::<f64, _>(text).ok()
+}
+
+const ZEROS: &[u8; 64] = &[b'0'; 64];
+
+fn zeros(out: &mut impl Write, mut n: usize) -> io::Result<()> {
+    while n > 0 {
+        let k = n.min(ZEROS.len());
+        out.write_all(&ZEROS[..k])?;
+        n -= k;
+    }
+    Ok(())
+}
+
+/// Writes a finite `v` as `{v}` would (module docs), without allocating. A non-finite one
+/// is written as `{v}` writes it too (`NaN`, `inf`).
+pub fn write_f64(out: &mut impl Write, v: f64) -> io::Result<()> {
+    if !v.is_finite() {
+        return write!(out, "{v}");
+    }
+    let mut buffer = ryu::Buffer::new();
+    let text = buffer.format_finite(v).as_bytes();
+    let (negative, text) = match text.split_first() {
+        Some((b'-', rest)) => (true, rest),
+        _ => (false, text),
+    };
+    // ryu writes `D.DDD`, `D.DDDeX` or `DDDD.0`: split into the significant
+    // digits and the position of the decimal point among them.
+    let (mantissa, exponent) = match text.iter().position(|&b| b == b'e') {
+        Some(e) => (&text[..e], parse_exponent(&text[e + 1..])),
+        None => (text, 0),
+    };
+    let dot = mantissa
+        .iter()
+        .position(|&b| b == b'.')
+        .unwrap_or(mantissa.len());
+    let mut digits = [0u8; 32];
+    let mut n = 0;
+    for &b in mantissa.iter().filter(|&&b| b != b'.') {
+        digits[n] = b;
+        n += 1;
+    }
+    // Leading and trailing zeros carry no digits (`0.5`, `100.0`).
+    let lead = digits[..n].iter().take_while(|&&b| b == b'0').count();
+    let trail = digits[lead..n]
+        .iter()
+        .rev()
+        .take_while(|&&b| b == b'0')
+        .count();
+    let significant = &digits[lead..n - trail];
+    let point = dot as i64 - lead as i64 + exponent;
+    if negative {
+        out.write_all(b"-")?;
+    }
+    if significant.is_empty() {
+        return out.write_all(b"0");
+    }
+    let len = significant.len() as i64;
+    if point <= 0 {
+        out.write_all(b"0.")?;
+        zeros(out, (-point) as usize)?;
+        out.write_all(significant)
+    } else if point >= len {
+        out.write_all(significant)?;
+        zeros(out, (point - len) as usize)
+    } else {
+        let (int, frac) = significant.split_at(point as usize);
+        out.write_all(int)?;
+        out.write_all(b".")?;
+        out.write_all(frac)
+    }
+}
+
+fn parse_exponent(text: &[u8]) -> i64 {
+    let (sign, digits) = match text.split_first() {
+        Some((b'-', rest)) => (-1, rest),
+        _ => (1, text),
+    };
+    sign * digits
+        .iter()
+        .fold(0i64, |acc, &b| acc * 10 + i64::from(b - b'0'))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn written(v: f64) -> String {
+        let mut out = Vec::new();
+        write_f64(&mut out, v).expect("write to a Vec");
+        String::from_utf8(out).expect("ascii")
+    }
+
+    #[test]
+    fn numbers_are_written_as_display_writes_them_and_read_back_exactly() {
+        let mut values = vec![
+            0.0,
+            -0.0,
+            1.0,
+            -1.0,
+            0.5,
+            100.0,
+            0.01,
+            1e-7,
+            9.878612425890005e-8,
+            123456789.125,
+            1e20,
+            1e21,
+            1e-300,
+            5e-324,
+            f64::MAX,
+            f64::MIN_POSITIVE,
+            f64::EPSILON,
+            0.1 + 0.2,
+            f64::NAN,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+        ];
+        // Bit patterns spread over every exponent.
+        let mut state: u64 = 0x9E37_79B9_7F4A_7C15;
+        for _ in 0..20_000 {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            values.push(f64::from_bits(state));
+        }
+        let mut ties = 0;
+        for v in values {
+            let (ours, std) = (written(v), format!("{v}"));
+            if ours == std {
+                continue;
+            }
+            // A tie: the same length, the same text up to the last digit,
+            // and the same number read back.
+            let back: f64 = ours.parse().expect("a number");
+            assert!(
+                ours.len() == std.len()
+                    && ours[..ours.len() - 1] == std[..std.len() - 1]
+                    && back.to_bits() == v.to_bits(),
+                "bits {:#x}: {ours} vs {std}",
+                v.to_bits()
+            );
+            ties += 1;
+        }
+        assert!(ties < 20, "{ties} ties in 20000");
+    }
+
+    #[test]
+    fn cells_parse_as_str_parse_does() {
+        let cells = [
+            "0",
+            "-0",
+            "1",
+            "+1",
+            "1.",
+            ".5",
+            "-.5",
+            "1e5",
+            "1E-5",
+            "1e+5",
+            "0.0100",
+            "inf",
+            "-inf",
+            "infinity",
+            "NaN",
+            "nan",
+            "1e400",
+            "1e-400",
+            "",
+            "-",
+            ".",
+            "e5",
+            "1e",
+            "1.2.3",
+            "0x10",
+            "1,5",
+            "1_000",
+            "abc",
+            "1 2",
+            "9007199254740993",
+        ];
+        for cell in cells {
+            let ours = parse_f64(cell);
+            let std = cell.parse::<f64>().ok();
+            assert!(
+                ours == std || ours.is_some_and(|o| o.is_nan() && std.is_some_and(f64::is_nan)),
+                "`{cell}`: {ours:?} vs {std:?}"
+            );
+        }
+    }
+}
