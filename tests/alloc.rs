@@ -63,3 +63,37 @@ fn evaluation_allocates_nothing() {
         }
     }
 }
+
+#[test]
+fn batch_evaluation_allocates_nothing() {
+    for path in common::shipped_rulesets() {
+        let source = std::fs::read_to_string(&path).expect("read");
+        for variant in variants(&source) {
+            let table = common::compile_text(&variant, &path.display().to_string());
+            let sig = table.signature();
+            let mut scratch = flexnav_engine::BatchScratch::new(&table);
+            // 37 rows: whole lane groups and a partial one.
+            let rows = 37;
+            let inputs: Vec<f64> = (0..rows * sig.inputs.len())
+                .map(|k| {
+                    let p = &sig.inputs[k % sig.inputs.len()];
+                    p.min + (p.max - p.min) * ((k * 7 % 17) as f64 / 16.0)
+                })
+                .collect();
+            let mut outputs = vec![0.0; rows * sig.outputs.len()];
+            let before = allocations();
+            for _ in 0..4 {
+                table
+                    .eval_batch(&inputs, &mut outputs, &mut scratch)
+                    .expect("eval_batch");
+            }
+            let after = allocations();
+            assert_eq!(
+                after - before,
+                0,
+                "{} allocated during batch evaluation",
+                path.display()
+            );
+        }
+    }
+}

@@ -181,7 +181,7 @@ fn engine(seed: &[u32]) -> String {
     for _ in 0..(1 + pick(2)) {
         s += &block(&mut pick);
         for _ in 0..(2 + pick(5)) {
-            let mut prop = |p: &mut dyn FnMut(u32) -> u32| {
+            let prop = |p: &mut dyn FnMut(u32) -> u32| {
                 let hedge = hedges[p(hedges.len() as u32) as usize];
                 format!("i{} is {hedge}T{}", p(n_in as u32), p(3))
             };
@@ -270,7 +270,9 @@ fn the_random_engines_mostly_compile_and_reach_the_lane_path() {
     // the checker refuses, or tables that all take the in-order path.
     let (mut compiled, mut lanes) = (0, 0);
     for k in 0..200u32 {
-        let seed: Vec<u32> = (0..8).map(|i| k.wrapping_mul(7919) ^ i * 104729).collect();
+        let seed: Vec<u32> = (0..8)
+            .map(|i| k.wrapping_mul(7919) ^ (i * 104729))
+            .collect();
         if let Ok(c) = compile_source(&engine(&seed)) {
             compiled += 1;
             lanes += usize::from(!BatchScratch::new(&c.table).in_order());

@@ -1,12 +1,13 @@
 //! Evaluation speed of the shipped Table II ruleset and of the performance
 //! anchor model (the `.fuzz` twin of shared/bench/flexnav-anchor.fll), at
 //! centroid resolution 100 (fuzzylite's midpoint rule) and exact; plus the
-//! compile time of rulesets/flexnav.fuzz.
+//! compile time of rulesets/flexnav.fuzz; and `eval_batch` over the same
+//! vectors (per-row time is the reported time / 1024).
 //!
 //! Run: `cargo bench -p flexnav-engine --bench eval`.
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
-use flexnav_engine::{compile_source, Scratch, Table};
+use flexnav_engine::{compile_source, BatchScratch, Scratch, Table};
 use std::hint::black_box;
 
 const FLEXNAV: &str = include_str!("../../rulesets/flexnav.fuzz");
@@ -79,11 +80,35 @@ fn bench_eval(c: &mut Criterion) {
     group.finish();
 }
 
+/// `eval_batch` over all 1024 vectors per iteration (throughput: rows).
+fn bench_eval_batch(c: &mut Criterion) {
+    let mut group = c.benchmark_group("eval_batch");
+    group.throughput(criterion::Throughput::Elements(1024));
+    for (name, source) in [("flexnav", FLEXNAV), ("anchor", ANCHOR)] {
+        for (scheme, defuzzify) in [
+            ("midpoint100", "centroid(midpoint, 100)"),
+            ("exact", "centroid(exact)"),
+        ] {
+            let table = table(&with_defuzzifier(source, defuzzify));
+            let rows: Vec<f64> = vectors(&table).concat();
+            let mut scratch = BatchScratch::new(&table);
+            let mut outputs = vec![0.0; 1024 * table.signature().outputs.len()];
+            group.bench_function(BenchmarkId::new(name, scheme), |b| {
+                b.iter(|| {
+                    let _ = table.eval_batch(black_box(&rows), &mut outputs, &mut scratch);
+                    black_box(&outputs);
+                })
+            });
+        }
+    }
+    group.finish();
+}
+
 fn bench_compile(c: &mut Criterion) {
     c.bench_function("compile/flexnav.fuzz", |b| {
         b.iter(|| compile_source(black_box(FLEXNAV)))
     });
 }
 
-criterion_group!(benches, bench_eval, bench_compile);
+criterion_group!(benches, bench_eval, bench_eval_batch, bench_compile);
 criterion_main!(benches);

@@ -62,6 +62,33 @@ fn bench(c: &mut Criterion) {
             })
         });
     }
+    // The text I/O alone (issue 13 item 3): the reader with every rejection
+    // rule, and the trajectory writer, on the same mission.
+    group.bench_function("log_read", |b| {
+        b.iter(|| {
+            let mut reader = LogReader::new(log.as_slice()).unwrap();
+            let mut n = 0usize;
+            while let Some(s) = reader.next_sample(true) {
+                black_box(s.unwrap());
+                n += 1;
+            }
+            n
+        })
+    });
+    let estimates: Vec<_> = {
+        let mut session = session(&table, Mode::Flexnav);
+        samples.iter().map(|s| session.step(s)).collect()
+    };
+    group.bench_function("trajectory_write", |b| {
+        let mut out = Vec::with_capacity(log.len());
+        b.iter(|| {
+            out.clear();
+            for e in &estimates {
+                write_row(&mut out, e, 1).unwrap();
+            }
+            black_box(out.len())
+        })
+    });
     group.bench_function("csv_in_navigator_csv_out", |b| {
         let mut out = Vec::with_capacity(log.len() * 2);
         b.iter(|| {

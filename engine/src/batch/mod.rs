@@ -147,11 +147,10 @@ impl Table {
         scratch: &mut BatchScratch,
     ) -> Result<(), EvalError> {
         let (n_in, n_out) = (self.signature.inputs.len(), self.signature.outputs.len());
-        let rows = if n_in > 0 {
-            inputs.len() / n_in
-        } else {
-            outputs.len() / n_out.max(1)
-        };
+        let rows = inputs
+            .len()
+            .checked_div(n_in)
+            .unwrap_or(outputs.len() / n_out.max(1));
         if rows * n_in != inputs.len() || rows * n_out != outputs.len() {
             return Err(EvalError::Rows {
                 inputs: inputs.len(),
