@@ -34,6 +34,7 @@ pub mod log;
 pub mod navigator;
 pub mod replay;
 pub mod robot;
+pub mod ros;
 pub mod session;
 pub mod sim;
 pub mod trajectory;

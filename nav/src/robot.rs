@@ -61,6 +61,8 @@ pub struct Robot {
     /// Plausibility limits for the sensor log's columns (`[limits]`).
     #[serde(default)]
     pub limits: Limits,
+    /// Which topics of a ROS 2 bag play which part (`[ros]`, see `ros/config.rs`).
+    pub ros: Option<crate::ros::RosConfig>,
 }
 
 /// Downward IR sensor geometry (Eq. 18-24).
@@ -211,6 +213,7 @@ impl Robot {
             site: Site::default(),
             bias: None,
             limits: Limits::default(),
+            ros: None,
         }
     }
 

@@ -24,9 +24,11 @@ mod eval;
 mod experiments;
 mod fmt;
 mod inputs;
+mod inspect;
 mod interchange;
 mod lint;
 mod plot;
+mod ros;
 mod run;
 mod scores;
 mod simulate;
@@ -215,6 +217,11 @@ enum Command {
         #[arg(long, default_value_t = 200_000)]
         evals: usize,
     },
+    /// List a ROS 2 bag's topics: message type, encoding, count, rate and time span.
+    Inspect {
+        /// The bag (.mcap).
+        bag: PathBuf,
+    },
 }
 
 /// A failure that ends the command.
@@ -327,6 +334,7 @@ pub fn run(cli: Cli) -> Result<u8, CliError> {
             output,
             resolution,
         } => interchange::export(&file, &to, output.as_deref(), resolution),
+        Command::Inspect { bag } => inspect::run(&bag),
     }
 }
 

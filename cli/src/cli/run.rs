@@ -53,6 +53,9 @@ pub const DEFAULT_RULES: &str = "rulesets/flexnav.fuzz";
 pub const DEFAULT_IMU_RULES: &str = "rulesets/flexnav-imu.fuzz";
 
 pub fn run(args: &Args) -> Result<u8, CliError> {
+    if super::ros::wants(args) {
+        return super::ros::run(args);
+    }
     let robot = robot(args)?;
     let mode = Mode::parse(&args.mode)
         .ok_or_else(|| CliError::Usage(format!("error: unknown mode `{}`", args.mode)))?;
@@ -94,7 +97,7 @@ pub fn run(args: &Args) -> Result<u8, CliError> {
 }
 
 /// The session, on a live table watched on disk with `--watch`.
-fn session(
+pub(super) fn session(
     args: &Args,
     robot: Robot,
     mode: Mode,
@@ -139,7 +142,7 @@ fn refusal_report(path: &Path) -> SwapReport {
     })
 }
 
-fn robot(args: &Args) -> Result<Robot, CliError> {
+pub(super) fn robot(args: &Args) -> Result<Robot, CliError> {
     let mut robot = match &args.robot {
         Some(p) => Robot::load(p)?,
         None => Robot::default_for(Platform::Segway),
@@ -154,7 +157,11 @@ fn robot(args: &Args) -> Result<Robot, CliError> {
     Ok(robot)
 }
 
-fn open_log(path: &Path, name: &str, limits: Limits) -> Result<LogReader<Box<dyn Read>>, CliError> {
+pub(super) fn open_log(
+    path: &Path,
+    name: &str,
+    limits: Limits,
+) -> Result<LogReader<Box<dyn Read>>, CliError> {
     let input: Box<dyn Read> = if path.as_os_str() == "-" {
         Box::new(std::io::BufReader::new(std::io::stdin()))
     } else {
@@ -280,7 +287,7 @@ pub(super) fn report_rejections<R: Read>(name: &str, reader: &LogReader<R>) {
     }
 }
 
-fn print_summary(format: &str, name: &str, summary: &Summary) -> Result<u8, CliError> {
+pub(super) fn print_summary(format: &str, name: &str, summary: &Summary) -> Result<u8, CliError> {
     let report = summary.report();
     if let Some((field, v)) = report.non_finite_field() {
         return Err(CliError::Invalid(format!(
@@ -298,20 +305,20 @@ fn print_summary(format: &str, name: &str, summary: &Summary) -> Result<u8, CliE
 }
 
 /// `--realtime`: holds each sample until its time has come, relative to the first.
-struct Pacer {
+pub(super) struct Pacer {
     start: Option<(Instant, f64)>,
     enabled: bool,
 }
 
 impl Pacer {
-    fn new(enabled: bool) -> Pacer {
+    pub(super) fn new(enabled: bool) -> Pacer {
         Pacer {
             start: None,
             enabled,
         }
     }
 
-    fn wait(&mut self, s: &Sample) {
+    pub(super) fn wait(&mut self, s: &Sample) {
         if !self.enabled {
             return;
         }
@@ -323,14 +330,14 @@ impl Pacer {
     }
 }
 
-fn write_err(e: std::io::Error) -> CliError {
+pub(super) fn write_err(e: std::io::Error) -> CliError {
     if e.kind() == std::io::ErrorKind::BrokenPipe {
         std::process::exit(0);
     }
     CliError::Usage(format!("<trajectory>: error: {e}"))
 }
 
-fn open_output(path: Option<&Path>) -> Result<Option<Box<dyn Write>>, CliError> {
+pub(super) fn open_output(path: Option<&Path>) -> Result<Option<Box<dyn Write>>, CliError> {
     Ok(match path {
         None => None,
         Some(p) if p.as_os_str() == "-" => Some(Box::new(BufWriter::new(std::io::stdout()))),

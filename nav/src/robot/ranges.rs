@@ -85,6 +85,10 @@ fn keys(r: &Robot) -> Vec<(&'static str, &'static str, f64, Range)> {
         keys.push(("geometry", "H_S_F", front, Positive));
     }
     keys.extend(limit_keys(&r.limits));
+    if let Some(ros) = &r.ros {
+        keys.push(("ros", "odometry_gap_s", ros.odometry_gap_s, Positive));
+        keys.push(("ros", "max_lag_s", ros.max_lag_s, Positive));
+    }
     if let Some(b) = &r.bias {
         keys.extend([
             ("bias", "initial_deg_s", b.initial_deg_s, Positive),

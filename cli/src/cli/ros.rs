@@ -1,0 +1,254 @@
+//! `flexnav run` on a ROS 2 bag (`BAG.mcap`, by extension) or into one
+//! (`-o TRAJ.mcap`): the same session and summary as a CSV log, with the
+//! bag read through `flexnav_nav::ros` and refused messages reported by
+//! topic, number and log time.
+
+use super::run::{self, Args, Pacer, DEFAULT_IMU_RULES, DEFAULT_RULES};
+use super::CliError;
+use flexnav_nav::log::{LogReader, Sample};
+use flexnav_nav::navigator::Mode;
+use flexnav_nav::robot::Robot;
+use flexnav_nav::ros::output::TrajectoryBag;
+use flexnav_nav::ros::{BagError, BagReader};
+use flexnav_nav::session::Session;
+use flexnav_nav::trajectory::{non_finite_field, write_row, Summary, HEADER};
+use std::fs::File;
+use std::io::{BufReader, BufWriter, Read, Write};
+use std::path::{Path, PathBuf};
+
+/// Whether this run reads or writes a bag.
+pub(super) fn wants(args: &Args) -> bool {
+    is_mcap(&args.log) || args.output.as_deref().is_some_and(is_mcap)
+}
+
+fn is_mcap(p: &Path) -> bool {
+    p.extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("mcap"))
+}
+
+/// Where the samples come from.
+enum Source {
+    Csv(LogReader<Box<dyn Read>>),
+    Bag(BagReader<BufReader<File>>),
+}
+
+impl Source {
+    fn open(args: &Args, name: &str, robot: &Robot) -> Result<Source, CliError> {
+        if !is_mcap(&args.log) {
+            return run::open_log(&args.log, name, robot.limits).map(Source::Csv);
+        }
+        let robot_name = args
+            .robot
+            .as_ref()
+            .map_or("the default robot".to_string(), |p| p.display().to_string());
+        let Some(config) = robot.ros.clone() else {
+            return Err(CliError::Usage(format!(
+                "{robot_name}: error: no [ros] section: a bag needs `[ros] imu_topic` (and `odometry_topic`, `fix_topic`, `imu_mounting`) to say which topic is which; `flexnav inspect {name}` lists them"
+            )));
+        };
+        flexnav_nav::ros::open(&args.log, config, robot.limits)
+            .map(Source::Bag)
+            .map_err(|e| bag_error(name, e))
+    }
+
+    fn has_encoders(&self) -> bool {
+        match self {
+            Source::Csv(r) => r.has_encoders(),
+            Source::Bag(r) => r.has_encoders(),
+        }
+    }
+
+    fn next(&mut self, name: &str, strict: bool) -> Option<Result<Sample, CliError>> {
+        Some(match self {
+            Source::Csv(r) => r
+                .next_sample(strict)?
+                .map_err(|e| CliError::Invalid(format!("{name}:{e}"))),
+            Source::Bag(r) => r.next_sample(strict)?.map_err(|e| bag_error(name, e)),
+        })
+    }
+
+    /// Where the last sample came from, for an error about it.
+    fn position(&self) -> String {
+        match self {
+            Source::Csv(r) => format!("line {}", r.line()),
+            Source::Bag(r) => format!("after message {}", r.messages_read()),
+        }
+    }
+
+    fn rejected(&self) -> usize {
+        match self {
+            Source::Csv(r) => r.rejected,
+            Source::Bag(r) => r.rejected,
+        }
+    }
+
+    /// The refused rows or messages, then the count of the rest.
+    fn report(&self, name: &str) {
+        let Source::Bag(r) = self else {
+            if let Source::Csv(r) = self {
+                run::report_rejections(name, r);
+            }
+            return;
+        };
+        for rejection in &r.rejections {
+            eprintln!("{name}:{rejection}: message skipped");
+        }
+        if let Some(more) = r.unlisted_summary() {
+            eprintln!("{name}: {more}");
+        }
+        if let Some(why) = &r.truncated {
+            eprintln!("{name}: warning: {why}");
+        }
+    }
+}
+
+fn bag_error(name: &str, e: BagError) -> CliError {
+    match e {
+        BagError::Io(_) => CliError::Usage(format!("{name}: error: {e}")),
+        _ => CliError::Invalid(format!("{name}: error: {e}")),
+    }
+}
+
+/// Where the estimates go.
+enum Sink {
+    Nowhere,
+    Csv(Box<dyn Write>),
+    Bag(Box<TrajectoryBag<BufWriter<File>>>, PathBuf),
+}
+
+impl Sink {
+    fn open(path: Option<&Path>) -> Result<Sink, CliError> {
+        let Some(p) = path.filter(|p| is_mcap(p)) else {
+            let mut out = run::open_output(path)?;
+            if let Some(o) = out.as_mut() {
+                writeln!(o, "{HEADER}").map_err(run::write_err)?;
+            }
+            return Ok(out.map_or(Sink::Nowhere, Sink::Csv));
+        };
+        let shown = p.display();
+        let file = File::create(p)
+            .map_err(|e| CliError::Usage(format!("{shown}: error: cannot write: {e}")))?;
+        let bag = TrajectoryBag::new(BufWriter::new(file))
+            .map_err(|e| CliError::Usage(format!("{shown}: error: {e}")))?;
+        Ok(Sink::Bag(Box::new(bag), p.to_path_buf()))
+    }
+
+    fn write(
+        &mut self,
+        e: &flexnav_nav::navigator::Estimate,
+        generation: u64,
+        live: bool,
+    ) -> Result<(), CliError> {
+        match self {
+            Sink::Nowhere => Ok(()),
+            Sink::Csv(o) => {
+                write_row(o, e, generation).map_err(run::write_err)?;
+                if live {
+                    o.flush().map_err(run::write_err)?;
+                }
+                Ok(())
+            }
+            Sink::Bag(bag, p) => bag
+                .write(e)
+                .map_err(|err| CliError::Usage(format!("{}: error: {err}", p.display()))),
+        }
+    }
+
+    fn finish(self) -> Result<(), CliError> {
+        match self {
+            Sink::Nowhere => Ok(()),
+            Sink::Csv(mut o) => o.flush().map_err(run::write_err),
+            Sink::Bag(bag, p) => bag
+                .finish()
+                .map_err(|err| CliError::Usage(format!("{}: error: {err}", p.display()))),
+        }
+    }
+}
+
+/// `flexnav run` when a bag is read or written.
+pub(super) fn run(args: &Args) -> Result<u8, CliError> {
+    let robot = run::robot(args)?;
+    let mode = Mode::parse(&args.mode)
+        .ok_or_else(|| CliError::Usage(format!("error: unknown mode `{}`", args.mode)))?;
+    if args.watch && mode != Mode::Flexnav {
+        return Err(CliError::Usage(
+            "error: --watch reloads the rules, which only --mode flexnav uses".into(),
+        ));
+    }
+    let name = if args.log.as_os_str() == "-" {
+        "<stdin>".to_string()
+    } else {
+        args.log.display().to_string()
+    };
+    let source = Source::open(args, &name, &robot)?;
+    let has_encoders = source.has_encoders();
+    let rules_path = rules_path(args, &robot, mode, has_encoders, &name);
+    let loaded = if mode == Mode::Flexnav {
+        let l = flexnav_engine::load::load(&rules_path)?;
+        eprint!("{}", l.warnings);
+        Some(l)
+    } else {
+        None
+    };
+    let (session, _watch) = run::session(args, robot, mode, loaded, &rules_path, has_encoders)?;
+    if session.navigator().needs_encoders() && !has_encoders {
+        return Err(CliError::Invalid(format!(
+            "{name}: error: the ruleset reads `ae` (encoder acceleration) but the log has no encoder distance (no `odo_dist`, or no [ros] odometry_topic); use an IMU-only ruleset such as {DEFAULT_IMU_RULES}"
+        )));
+    }
+    replay(args, &name, source, session)
+}
+
+fn rules_path(args: &Args, robot: &Robot, mode: Mode, has_encoders: bool, name: &str) -> PathBuf {
+    args.rules.clone().or_else(|| robot.rules.clone()).unwrap_or_else(|| {
+        if has_encoders || mode != Mode::Flexnav {
+            PathBuf::from(DEFAULT_RULES)
+        } else {
+            eprintln!("{name}: note: no encoder distance, so the IMU-only ruleset {DEFAULT_IMU_RULES}");
+            PathBuf::from(DEFAULT_IMU_RULES)
+        }
+    })
+}
+
+fn replay(
+    args: &Args,
+    name: &str,
+    mut source: Source,
+    mut session: Session,
+) -> Result<u8, CliError> {
+    let mut summary = Summary::default();
+    let looped = sample_loop(args, name, &mut source, &mut session, &mut summary);
+    source.report(name);
+    looped?;
+    summary.reloads = session.generation() as usize - 1;
+    summary.rows_rejected = source.rejected();
+    summary.note_calibration(session.navigator());
+    run::print_summary(&args.summary, name, &summary)
+}
+
+fn sample_loop(
+    args: &Args,
+    name: &str,
+    source: &mut Source,
+    session: &mut Session,
+    summary: &mut Summary,
+) -> Result<(), CliError> {
+    let mut sink = Sink::open(args.output.as_deref())?;
+    let mut pace = Pacer::new(args.realtime);
+    let live = args.watch || args.realtime;
+    while let Some(sample) = source.next(name, args.strict) {
+        let sample = sample?;
+        pace.wait(&sample);
+        let estimate = session.step(&sample);
+        if let Some((field, v)) = non_finite_field(&estimate) {
+            return Err(CliError::Invalid(format!(
+                "{name}:{}: error: the estimate's `{field}` is {v} at t = {}; stopping rather than writing a non-finite trajectory",
+                source.position(),
+                sample.t
+            )));
+        }
+        summary.add(&sample, &estimate);
+        sink.write(&estimate, session.generation(), live)?;
+    }
+    sink.finish()
+}
