@@ -1,4 +1,6 @@
-//! What the nav tests share: CSV text built from rows.
+//! What the nav tests share: CSV text built from rows, and small bags.
+
+pub mod bag;
 
 /// A CSV text: the header line, then each row's cells joined by commas.
 pub fn csv(header: &str, rows: &[Vec<String>]) -> String {
