@@ -62,8 +62,10 @@ fn every_message_type_round_trips_and_big_endian_decodes() {
     let back: Imu = msgs::decode(&msgs::encode(&imu).unwrap()).unwrap();
     assert_eq!(back, imu);
 
-    let mut odom = Odometry::default();
-    odom.child_frame_id = "base_link".into();
+    let mut odom = Odometry {
+        child_frame_id: "base_link".into(),
+        ..Odometry::default()
+    };
     odom.pose.covariance.0[35] = 7.0;
     odom.twist.twist.linear.x = 1.5;
     let back: Odometry = msgs::decode(&msgs::encode(&odom).unwrap()).unwrap();
