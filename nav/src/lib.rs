@@ -35,6 +35,7 @@ pub mod navigator;
 pub mod number;
 pub mod replay;
 pub mod robot;
+pub mod ros;
 pub mod session;
 pub mod sim;
 pub mod trajectory;

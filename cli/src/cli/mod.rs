@@ -27,9 +27,11 @@ mod fis;
 mod fld;
 mod fmt;
 mod inputs;
+mod inspect;
 mod interchange;
 mod lint;
 mod plot;
+mod ros;
 mod run;
 mod scores;
 mod simulate;
@@ -250,6 +252,11 @@ enum Command {
         #[arg(long, value_name = "N")]
         batch: Option<usize>,
     },
+    /// List a ROS 2 bag's topics: message type, encoding, count, rate and time span.
+    Inspect {
+        /// The bag (.mcap).
+        bag: PathBuf,
+    },
 }
 
 /// A failure that ends the command.
@@ -400,6 +407,7 @@ pub fn run(cli: Cli) -> Result<u8, CliError> {
             resolution,
             fis::reading(&fis_reading),
         ),
+        Command::Inspect { bag } => inspect::run(&bag),
     }
 }
 

@@ -55,6 +55,9 @@ pub const DEFAULT_RULES: &str = "flexnav";
 pub const DEFAULT_IMU_RULES: &str = "flexnav-imu";
 
 pub fn run(args: &Args) -> Result<u8, CliError> {
+    if super::ros::wants(args) {
+        return super::ros::run(args);
+    }
     let robot = robot(args)?;
     let mode = Mode::parse(&args.mode)
         .ok_or_else(|| CliError::Usage(format!("error: unknown mode `{}`", args.mode)))?;
@@ -103,23 +106,7 @@ pub fn run(args: &Args) -> Result<u8, CliError> {
         None
     };
     // `_watch` keeps the watcher alive while the loop runs.
-    let identity = Identity {
-        mode: args.mode.clone(),
-        ruleset: loaded.as_ref().map(|l| {
-            let shown = if builtin::is_name(&rules_path) {
-                format!("built-in {}", rules_path.display())
-            } else {
-                rules_path.display().to_string()
-            };
-            let hash = flexnav_engine::snapshot::content_hash(l.source.as_bytes());
-            (shown, format!("{hash:016x}"))
-        }),
-        robot: match &args.robot {
-            Some(p) if builtin::is_name(p) => format!("built-in {}", p.display()),
-            Some(p) => p.display().to_string(),
-            None => "built-in segway-rmp (default)".to_string(),
-        },
-    };
+    let identity = Identity::new(args, loaded.as_ref(), &rules_path);
     let (session, _watch) = session(args, robot, mode, loaded, &rules_path, has_encoders)?;
     if session.navigator().needs_encoders() && !reader.has_encoders() {
         return Err(CliError::Invalid(format!(
@@ -130,7 +117,7 @@ pub fn run(args: &Args) -> Result<u8, CliError> {
 }
 
 /// The session, on a live table watched on disk with `--watch`.
-fn session(
+pub(super) fn session(
     args: &Args,
     robot: Robot,
     mode: Mode,
@@ -175,7 +162,7 @@ fn refusal_report(path: &Path) -> SwapReport {
     })
 }
 
-fn robot(args: &Args) -> Result<Robot, CliError> {
+pub(super) fn robot(args: &Args) -> Result<Robot, CliError> {
     let mut robot = match &args.robot {
         Some(p) => builtin::load_robot(p)?,
         // The shipped Segway RMP, IR geometry and all: a robot made of
@@ -238,7 +225,11 @@ fn fit_to_log<R: Read>(
     Ok(robot)
 }
 
-fn open_log(path: &Path, name: &str, limits: Limits) -> Result<LogReader<Box<dyn Read>>, CliError> {
+pub(super) fn open_log(
+    path: &Path,
+    name: &str,
+    limits: Limits,
+) -> Result<LogReader<Box<dyn Read>>, CliError> {
     let input: Box<dyn Read> = if path.as_os_str() == "-" {
         Box::new(std::io::BufReader::new(std::io::stdin()))
     } else {
@@ -377,13 +368,37 @@ pub(super) fn report_rejections<R: Read>(name: &str, reader: &LogReader<R>) {
 /// What produced a summary: so a number read later can be traced to the
 /// mode, the exact ruleset (its content hash: FNV-1a 64 of the text), the
 /// robot file and the binary.
-struct Identity {
+pub(super) struct Identity {
     mode: String,
     ruleset: Option<(String, String)>,
     robot: String,
 }
 
 impl Identity {
+    pub(super) fn new(
+        args: &Args,
+        loaded: Option<&flexnav_engine::load::Loaded>,
+        rules_path: &Path,
+    ) -> Identity {
+        Identity {
+            mode: args.mode.clone(),
+            ruleset: loaded.map(|l| {
+                let shown = if builtin::is_name(rules_path) {
+                    format!("built-in {}", rules_path.display())
+                } else {
+                    rules_path.display().to_string()
+                };
+                let hash = flexnav_engine::snapshot::content_hash(l.source.as_bytes());
+                (shown, format!("{hash:016x}"))
+            }),
+            robot: match &args.robot {
+                Some(p) if builtin::is_name(p) => format!("built-in {}", p.display()),
+                Some(p) => p.display().to_string(),
+                None => "built-in segway-rmp (default)".to_string(),
+            },
+        }
+    }
+
     fn text(&self) -> String {
         let rules = self
             .ruleset
@@ -429,7 +444,7 @@ impl Identity {
     }
 }
 
-fn print_summary(
+pub(super) fn print_summary(
     format: &str,
     name: &str,
     summary: &Summary,
@@ -458,7 +473,7 @@ fn print_summary(
 /// `--realtime`: holds each sample until its time has come, relative to
 /// the first, and on a terminal shows where the replay is (log time,
 /// samples, the ruleset generation running) on one status line.
-struct Pacer {
+pub(super) struct Pacer {
     start: Option<(Instant, f64)>,
     enabled: bool,
     status: indicatif::ProgressBar,
@@ -466,7 +481,7 @@ struct Pacer {
 }
 
 impl Pacer {
-    fn new(enabled: bool) -> Pacer {
+    pub(super) fn new(enabled: bool) -> Pacer {
         use std::io::IsTerminal;
         let status = if enabled && std::io::stderr().is_terminal() {
             indicatif::ProgressBar::new_spinner()
@@ -502,7 +517,7 @@ impl Pacer {
         self.status.tick();
     }
 
-    fn wait(&mut self, s: &Sample) {
+    pub(super) fn wait(&mut self, s: &Sample) {
         if !self.enabled {
             return;
         }
@@ -521,14 +536,14 @@ impl Drop for Pacer {
     }
 }
 
-fn write_err(e: std::io::Error) -> CliError {
+pub(super) fn write_err(e: std::io::Error) -> CliError {
     if e.kind() == std::io::ErrorKind::BrokenPipe {
         std::process::exit(0);
     }
     CliError::Usage(format!("<trajectory>: error: {e}"))
 }
 
-fn open_output(path: Option<&Path>) -> Result<Option<Box<dyn Write>>, CliError> {
+pub(super) fn open_output(path: Option<&Path>) -> Result<Option<Box<dyn Write>>, CliError> {
     Ok(match path {
         None => None,
         Some(p) if p.as_os_str() == "-" => Some(Box::new(BufWriter::new(std::io::stdout()))),
