@@ -5,6 +5,7 @@
 //! With `--batch N` the same vectors also go through `eval_batch`, N rows
 //! per call, and the last line is that figure (ns per row).
 
+use super::experiments::Progress;
 use super::{load, CliError};
 use flexnav_engine::{BatchScratch, Scratch, Table};
 use std::hint::black_box;
@@ -20,14 +21,30 @@ pub fn run(file: &Path, evals: usize, batch: Option<usize>) -> Result<u8, CliErr
     }
     let table = load(file)?;
     let vectors = input_vectors(&table);
-    scalar(file, &table, &vectors, evals)?;
+    // One tick per timed repeat, drawn between repeats (outside the timing),
+    // on a terminal only: large --evals take a while.
+    let mut progress = Progress::new(REPEATS * if batch.is_some() { 2 } else { 1 });
+    scalar(file, &table, &vectors, evals, &mut progress)?;
     if let Some(rows) = batch {
-        batched(file, &table, &vectors, evals, rows.clamp(1, VECTORS))?;
+        batched(
+            file,
+            &table,
+            &vectors,
+            (evals, rows.clamp(1, VECTORS)),
+            &mut progress,
+        )?;
     }
+    progress.finish();
     Ok(0)
 }
 
-fn scalar(file: &Path, table: &Table, vectors: &[f64], evals: usize) -> Result<(), CliError> {
+fn scalar(
+    file: &Path,
+    table: &Table,
+    vectors: &[f64],
+    evals: usize,
+    progress: &mut Progress,
+) -> Result<(), CliError> {
     let n_in = table.signature().inputs.len();
     let mut outputs = vec![0.0; table.signature().outputs.len()];
     let mut scratch = Scratch::new(table);
@@ -42,6 +59,7 @@ fn scalar(file: &Path, table: &Table, vectors: &[f64], evals: usize) -> Result<(
             black_box(&outputs);
         }
         per_eval_ns.push(start.elapsed().as_nanos() as f64 / evals as f64);
+        progress.tick("scalar");
     }
     report(file, "", &mut per_eval_ns, evals);
     Ok(())
@@ -52,8 +70,8 @@ fn batched(
     file: &Path,
     table: &Table,
     vectors: &[f64],
-    evals: usize,
-    rows: usize,
+    (evals, rows): (usize, usize),
+    progress: &mut Progress,
 ) -> Result<(), CliError> {
     let (n_in, n_out) = (
         table.signature().inputs.len(),
@@ -74,6 +92,7 @@ fn batched(
             black_box(&outputs);
         }
         per_eval_ns.push(start.elapsed().as_nanos() as f64 / (calls * rows) as f64);
+        progress.tick("batch");
     }
     let how = format!(" in batches of {rows}");
     report(file, &how, &mut per_eval_ns, calls * rows);
