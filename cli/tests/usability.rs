@@ -379,3 +379,48 @@ fn a_summary_holds_what_the_log_supports_and_says_what_made_it() {
     assert!(!summary.contains("distance"), "{summary}");
     assert!(!summary.contains(" mm"), "one unit system: {summary}");
 }
+
+#[test]
+fn with_truth_adds_the_logs_truth_beside_the_estimate() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let log = simulated(dir.path(), "carpet");
+    let traj = dir.path().join("t.csv").display().to_string();
+    let out = flexnav(&["run", &log, "-o", &traj, "--with-truth"]);
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    let written = std::fs::read_to_string(&traj).expect("trajectory");
+    let mut lines = written.lines();
+    let header: Vec<&str> = lines.next().expect("header").split(',').collect();
+    assert_eq!(
+        &header[header.len() - 6..],
+        [
+            "true_x",
+            "true_y",
+            "true_z",
+            "true_roll",
+            "true_pitch",
+            "true_yaw"
+        ]
+    );
+    // The truth written is the log's, row for row.
+    let logged = std::fs::read_to_string(&log).expect("log");
+    let mut log_lines = logged.lines();
+    let log_header: Vec<&str> = log_lines.next().expect("header").split(',').collect();
+    let col = |name: &str| log_header.iter().position(|h| *h == name).expect(name);
+    let (tx, tyaw) = (col("true_x"), col("true_yaw"));
+    for (row, log_row) in lines.zip(log_lines).take(500) {
+        let cells: Vec<&str> = row.split(',').collect();
+        let log_cells: Vec<&str> = log_row.split(',').collect();
+        assert_eq!(cells.len(), header.len());
+        let same = |a: &str, b: &str| a.parse::<f64>().ok() == b.parse::<f64>().ok();
+        assert!(
+            same(cells[header.len() - 6], log_cells[tx]),
+            "{row}\n{log_row}"
+        );
+        assert!(
+            same(cells[header.len() - 1], log_cells[tyaw]),
+            "{row}\n{log_row}"
+        );
+    }
+    let without_output = flexnav(&["run", &log, "--with-truth"]);
+    assert_eq!(without_output.status.code(), Some(2));
+}

@@ -10,6 +10,10 @@ use std::io::Write;
 /// The trajectory CSV header.
 pub const HEADER: &str = "t,x,y,z,roll,pitch,yaw,terrain_pitch,phi_tau,theta_tau,dist,generation";
 
+/// The columns `--with-truth` adds after [`HEADER`]: the log's truth for
+/// the row, in the log's units (m, rad), empty where the row has none.
+pub const TRUTH_HEADER: &str = "true_x,true_y,true_z,true_roll,true_pitch,true_yaw";
+
 /// The first trajectory field of `e` that is not a finite number, by its
 /// column name, with its value. The reader's limits keep every input finite
 /// and plausible, so this should never fire; if it does, the run stops with
@@ -37,6 +41,17 @@ pub fn non_finite_field(e: &Estimate) -> Option<(&'static str, f64)> {
 /// Writes one trajectory row; a non-finite field is an `InvalidData` error
 /// naming it, and nothing is written.
 pub fn write_row(out: &mut impl Write, e: &Estimate, generation: u64) -> std::io::Result<()> {
+    write_row_with(out, e, generation, None)
+}
+
+/// [`write_row`], with the sample's truth after it ([`TRUTH_HEADER`]) when
+/// `truth` is given.
+pub fn write_row_with(
+    out: &mut impl Write,
+    e: &Estimate,
+    generation: u64,
+    truth: Option<&Sample>,
+) -> std::io::Result<()> {
     if let Some((field, v)) = non_finite_field(e) {
         return Err(std::io::Error::new(
             std::io::ErrorKind::InvalidData,
@@ -76,6 +91,16 @@ pub fn write_row(out: &mut impl Write, e: &Estimate, generation: u64) -> std::io
         }
     }
     out.write_all(&digits[k..])?;
+    if let Some(s) = truth {
+        let pos = s.true_pos.map_or([None; 3], |p| p.map(Some));
+        let att = s.true_att.map_or([None; 3], |a| a.map(Some));
+        for v in pos.into_iter().chain(att) {
+            out.write_all(b",")?;
+            if let Some(v) = v {
+                write_f64(out, v)?;
+            }
+        }
+    }
     out.write_all(b"\n")
 }
 

@@ -167,6 +167,11 @@ impl Sink {
 
 /// `flexnav run` when a bag is read or written.
 pub(super) fn run(args: &Args) -> Result<u8, CliError> {
+    if args.with_truth {
+        return Err(CliError::Usage(
+            "error: --with-truth writes a CSV log's truth columns; a bag's fixes are not written beside the trajectory".into(),
+        ));
+    }
     let robot = run::robot(args)?;
     let mode = Mode::parse(&args.mode)
         .ok_or_else(|| CliError::Usage(format!("error: unknown mode `{}`", args.mode)))?;

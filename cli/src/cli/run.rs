@@ -8,7 +8,7 @@ use flexnav_nav::log::{LogReader, Sample};
 use flexnav_nav::navigator::{Binding, Mode};
 use flexnav_nav::robot::{Platform, Robot, Terrain};
 use flexnav_nav::session::{Session, SwapEvent, SwapReport};
-use flexnav_nav::trajectory::{non_finite_field, write_row, Summary, HEADER};
+use flexnav_nav::trajectory::{non_finite_field, write_row_with, Summary, HEADER, TRUTH_HEADER};
 use std::io::{BufWriter, Read, Write};
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
@@ -47,6 +47,10 @@ pub struct Args {
     /// Pace the log at its own timestamps (tuning at a desk on a recorded drive).
     #[arg(long)]
     pub realtime: bool,
+    /// Add the log's truth columns (true_x..true_yaw) beside the estimate in
+    /// the trajectory CSV (empty where a row has none).
+    #[arg(long, requires = "output")]
+    pub with_truth: bool,
 }
 
 /// The built-in Table II ruleset.
@@ -323,7 +327,11 @@ fn sample_loop(
 ) -> Result<(), CliError> {
     let mut out = open_output(args.output.as_deref())?;
     if let Some(o) = out.as_mut() {
-        writeln!(o, "{HEADER}").map_err(write_err)?;
+        if args.with_truth {
+            writeln!(o, "{HEADER},{TRUTH_HEADER}").map_err(write_err)?;
+        } else {
+            writeln!(o, "{HEADER}").map_err(write_err)?;
+        }
     }
     let mut pace = Pacer::new(args.realtime);
     while let Some(sample) = reader.next_sample(args.strict) {
@@ -340,7 +348,8 @@ fn sample_loop(
         }
         summary.add(&sample, &estimate);
         if let Some(o) = out.as_mut() {
-            write_row(o, &estimate, session.generation()).map_err(write_err)?;
+            let truth = args.with_truth.then_some(&sample);
+            write_row_with(o, &estimate, session.generation(), truth).map_err(write_err)?;
             // Live use: a row is flushed as soon as it exists (a robot's
             // stream may pause for any length of time after it). At 100 Hz
             // that is 100 small writes a second.
