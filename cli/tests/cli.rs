@@ -341,12 +341,24 @@ fn run_reports_bad_rows_on_stderr_and_counts_them() {
     );
     assert!(out.status.success(), "{}", text(&out.stderr));
     let err = text(&out.stderr);
-    assert!(err.contains("<stdin>:line 3: column `gyro_x`"), "{err}");
-    assert!(err.contains("<stdin>:line 11: column `t`: time"), "{err}");
+    // Line and byte column of the cell, as every diagnostic: the first
+    // cell (`t`) and its comma come before `gyro_x`.
+    let t_width = lines[2].split(',').next().expect("t cell").len();
+    let at = format!("<stdin>:3:{}: warning: column `gyro_x`", t_width + 2);
+    assert!(err.contains(&at), "{err}");
+    assert!(
+        err.contains("<stdin>:11: warning: column `t`: time"),
+        "{err}"
+    );
     let json: serde_json::Value = serde_json::from_slice(&out.stdout).expect("json");
     assert_eq!(json["rows_rejected"].as_u64(), Some(2));
     let strict = flexnav_stdin(&["run", "-", "--strict"], &(lines.join("\n") + "\n"));
     assert_eq!(strict.status.code(), Some(1), "{}", text(&strict.stderr));
+    assert!(
+        text(&strict.stderr).contains(&at.replace("warning", "error")),
+        "{}",
+        text(&strict.stderr)
+    );
 }
 
 #[test]

@@ -56,11 +56,17 @@ fn huge_cells_are_rejected_and_the_summary_stays_finite() {
     let out = flexnav_stdin(&["run", "-", "--summary", "json"], &log);
     let err = text(&out.stderr);
     assert!(out.status.success(), "{err}");
-    for (k, (name, _)) in huge.iter().enumerate() {
-        let want = format!(
-            "<stdin>:line {}: column `{name}`: `1e308` is past",
-            652 + 10 * k
-        );
+    for (k, (name, col)) in huge.iter().enumerate() {
+        let line = 652 + 10 * k;
+        // The cell's byte column: the cells and commas before it, plus one.
+        let text_line = log.lines().nth(line - 1).expect("line");
+        let at: usize = text_line
+            .split(',')
+            .take(*col)
+            .map(|c| c.len() + 1)
+            .sum::<usize>()
+            + 1;
+        let want = format!("<stdin>:{line}:{at}: warning: column `{name}`: `1e308` is past");
         assert!(err.contains(&want), "{err}\nwanted {want}");
     }
     let json: serde_json::Value = serde_json::from_slice(&out.stdout).expect("json");
@@ -75,7 +81,7 @@ fn huge_cells_are_rejected_and_the_summary_stays_finite() {
     let strict = flexnav_stdin(&["run", "-", "--strict"], &log);
     assert_eq!(strict.status.code(), Some(1));
     assert!(
-        text(&strict.stderr).contains("<stdin>:line 652: column `t`"),
+        text(&strict.stderr).contains("<stdin>:652:1: error: column `t`"),
         "{}",
         text(&strict.stderr)
     );

@@ -57,18 +57,34 @@ pub struct LogError {
     pub line: usize,
     /// Column, when one is to blame.
     pub column: Option<String>,
+    /// 1-based byte column of the offending cell in its line, when known.
+    pub position: Option<usize>,
     /// What is wrong.
     pub message: String,
 }
 
 impl std::error::Error for LogError {}
 
+impl LogError {
+    /// `LINE[:COL]: SEVERITY: [column `c`: ]message`, like every other
+    /// diagnostic, so editors jump to the cell; the reader's user puts the
+    /// file name in front. A skipped row is a `warning` (the run goes on),
+    /// the same row under `--strict` an `error`.
+    pub fn render(&self, severity: &str) -> String {
+        let at = match self.position {
+            Some(col) => format!("{}:{col}", self.line),
+            None => self.line.to_string(),
+        };
+        match &self.column {
+            Some(c) => format!("{at}: {severity}: column `{c}`: {}", self.message),
+            None => format!("{at}: {severity}: {}", self.message),
+        }
+    }
+}
+
 impl fmt::Display for LogError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match &self.column {
-            Some(c) => write!(f, "line {}: column `{c}`: {}", self.line, self.message),
-            None => write!(f, "line {}: {}", self.line, self.message),
-        }
+        write!(f, "{}", self.render("error"))
     }
 }
 
@@ -241,6 +257,7 @@ impl<R: Read> LogReader<R> {
                 Err(e) => Err(LogError {
                     line,
                     column: None,
+                    position: None,
                     message: e.to_string(),
                 }),
             };
@@ -329,6 +346,7 @@ impl<R: Read> LogReader<R> {
         Err(LogError {
             line,
             column: Some("odo_dist".into()),
+            position: None,
             message: format!(
                 "{v} m jumps more than odo_step_m = {step} m from the last accepted reading ({} m)",
                 last.unwrap_or(0.0)
@@ -357,6 +375,7 @@ impl<R: Read> LogReader<R> {
             return Err(LogError {
                 line,
                 column: Some("acc_x/acc_y".into()),
+                position: None,
                 message: "no accelerometer reading".into(),
             });
         }
@@ -393,8 +412,16 @@ impl<R: Read> LogReader<R> {
         Err(LogError {
             line,
             column: None,
+            position: None,
             message: format!("{cells} cells, the header has {header} ({why})"),
         })
+    }
+
+    /// Where cell `col` starts in its line, 1-based: its offset among the
+    /// record's fields plus the delimiters before it (exact for unquoted
+    /// cells, which sensor logs are).
+    fn position(&self, col: usize) -> Option<usize> {
+        self.record.range(col).map(|r| r.start + col + 1)
     }
 
     fn cell(&self, col: usize) -> &str {
@@ -407,6 +434,7 @@ impl<R: Read> LogReader<R> {
             .ok_or_else(|| LogError {
                 line,
                 column: Some(self.names[col].clone()),
+                position: None,
                 message: "empty, but this column is required".into(),
             })
     }
@@ -425,6 +453,7 @@ impl<R: Read> LogReader<R> {
         let bad = |message: String| LogError {
             line,
             column: Some(self.names[col].clone()),
+            position: self.position(col),
             message,
         };
         let v = crate::number::parse_f64(text)
@@ -464,6 +493,7 @@ fn time_error(line: usize, message: String) -> LogError {
     LogError {
         line,
         column: Some("t".into()),
+        position: None,
         message,
     }
 }
@@ -472,6 +502,7 @@ fn header_error(column: Option<String>, message: String) -> LogError {
     LogError {
         line: 1,
         column,
+        position: None,
         message,
     }
 }

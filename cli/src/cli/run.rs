@@ -367,7 +367,7 @@ fn sample_loop(
 /// The listed rejections, one line each, then the count of the rest.
 pub(super) fn report_rejections<R: Read>(name: &str, reader: &LogReader<R>) {
     for r in &reader.rejections {
-        eprintln!("{name}:{r}: row skipped");
+        eprintln!("{name}:{}: row skipped", r.render("warning"));
     }
     if let Some(more) = reader.unlisted_summary() {
         eprintln!("{name}: {more}");
