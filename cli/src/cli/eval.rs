@@ -3,7 +3,7 @@
 use super::inputs::{apply_sets, number};
 use super::CliError;
 use flexnav_engine::load::FisReading;
-use flexnav_engine::{Scratch, Table};
+use flexnav_engine::{BatchScratch, Scratch, Table};
 use std::io::{Read, Write};
 use std::path::Path;
 
@@ -150,33 +150,66 @@ fn eval_csv(table: &Table, path: &Path) -> Result<u8, CliError> {
         outputs_header.join(",")
     )
     .map_err(write_err)?;
-    let mut scratch = Scratch::new(table);
-    let mut inputs = vec![0.0; sig.inputs.len()];
-    let mut outputs = vec![0.0; sig.outputs.len()];
+    // Rows go through `eval_batch` CHUNK at a time (in order, so a `hold`
+    // output still sees the row before): the stream stays a stream, and a
+    // bad row is reported after every good row before it has been written.
+    const CHUNK: usize = 256;
+    let (n_in, n_out) = (sig.inputs.len(), sig.outputs.len());
+    let mut scratch = BatchScratch::new(table);
+    let mut inputs: Vec<f64> = Vec::with_capacity(CHUNK * n_in);
+    let mut outputs = vec![0.0; CHUNK * n_out];
+    let mut records: Vec<csv::StringRecord> = Vec::with_capacity(CHUNK);
+    let mut flush = |inputs: &mut Vec<f64>,
+                     records: &mut Vec<csv::StringRecord>,
+                     out: &mut dyn Write|
+     -> Result<(), CliError> {
+        let rows = records.len();
+        table
+            .eval_batch(inputs, &mut outputs[..rows * n_out], &mut scratch)
+            .map_err(|e| CliError::Usage(format!("error: {e}")))?;
+        for (record, values) in records.iter().zip(outputs.chunks(n_out)) {
+            let values: Vec<String> = values.iter().map(|v| number(*v)).collect();
+            writeln!(
+                out,
+                "{},{}",
+                record.iter().collect::<Vec<_>>().join(","),
+                values.join(",")
+            )
+            .map_err(write_err)?;
+        }
+        inputs.clear();
+        records.clear();
+        Ok(())
+    };
     for (row, record) in csv.records().enumerate() {
         let line = row + 2;
-        let record = record.map_err(|e| CliError::Invalid(format!("{name}:{line}: error: {e}")))?;
-        for (i, &col) in columns.iter().enumerate() {
-            let cell = record.get(col).unwrap_or("");
-            inputs[i] = cell.parse().map_err(|_| {
-                CliError::Invalid(format!(
-                    "{name}:{line}: error: column `{}`: `{cell}` is not a number",
-                    sig.inputs[i].name
-                ))
-            })?;
+        let parsed = record
+            .map_err(|e| CliError::Invalid(format!("{name}:{line}: error: {e}")))
+            .and_then(|record| {
+                for (i, &col) in columns.iter().enumerate() {
+                    let cell = record.get(col).unwrap_or("");
+                    inputs.push(cell.parse().map_err(|_| {
+                        CliError::Invalid(format!(
+                            "{name}:{line}: error: column `{}`: `{cell}` is not a number",
+                            sig.inputs[i].name
+                        ))
+                    })?);
+                }
+                Ok(record)
+            });
+        match parsed {
+            Ok(record) => records.push(record),
+            Err(e) => {
+                inputs.truncate(records.len() * n_in);
+                flush(&mut inputs, &mut records, &mut out)?;
+                return Err(e);
+            }
         }
-        table
-            .eval(&inputs, &mut outputs, &mut scratch)
-            .map_err(|e| CliError::Usage(format!("error: {e}")))?;
-        let values: Vec<String> = outputs.iter().map(|v| number(*v)).collect();
-        writeln!(
-            out,
-            "{},{}",
-            record.iter().collect::<Vec<_>>().join(","),
-            values.join(",")
-        )
-        .map_err(write_err)?;
+        if records.len() == CHUNK {
+            flush(&mut inputs, &mut records, &mut out)?;
+        }
     }
+    flush(&mut inputs, &mut records, &mut out)?;
     out.flush().map_err(write_err)?;
     Ok(0)
 }
