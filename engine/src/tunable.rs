@@ -63,6 +63,9 @@ pub enum TunableError {
         /// Its shape's name.
         shape: String,
     },
+    /// `--terms` names a term twice.
+    #[error("`{0}` is named twice")]
+    Duplicate(TermRef),
     /// Every chosen parameter is fixed (range ends, infinities).
     #[error("the chosen terms have no free parameter (breakpoints on a range end stay fixed)")]
     NothingFree,
@@ -155,7 +158,10 @@ impl Tunable {
                 }
             }
         } else {
-            for r in terms {
+            for (k, r) in terms.iter().enumerate() {
+                if terms[..k].contains(r) {
+                    return Err(TunableError::Duplicate(r.clone()));
+                }
                 let (v, term) =
                     find(file, r).ok_or_else(|| TunableError::UnknownTerm(r.clone()))?;
                 t.add(v, term)?;
@@ -180,6 +186,12 @@ impl Tunable {
     /// The tuned terms, as `VAR.TERM`.
     pub fn terms(&self) -> impl Iterator<Item = &TermRef> {
         self.terms.iter().map(|t| &t.term)
+    }
+
+    /// The values of the free coordinates as written (unrounded): what a
+    /// search that found nothing better leaves in place.
+    pub fn written(&self) -> Vec<f64> {
+        self.free.iter().map(|f| f.written).collect()
     }
 
     /// The coordinates of the file as written.
@@ -240,9 +252,20 @@ impl Tunable {
         edited
     }
 
-    /// `source` with every tuned number replaced, and nothing else changed.
+    /// `source` with every tuned number that moved replaced, and nothing
+    /// else changed (a value equal to the written one keeps its text).
     pub fn splice(&self, source: &str, values: &[f64]) -> String {
-        let mut edits = self.by_span(values);
+        let written = self.written();
+        let moved: Vec<f64> = values
+            .iter()
+            .zip(&written)
+            .map(|(&v, &w)| if v == w { f64::NAN } else { v })
+            .collect();
+        let mut edits: Vec<(Span, f64)> = self
+            .by_span(&moved)
+            .into_iter()
+            .filter(|(_, x)| !x.is_nan())
+            .collect();
         edits.sort_by_key(|(s, _)| s.start);
         let mut out = String::with_capacity(source.len());
         let mut at = 0;
@@ -408,7 +431,35 @@ impl TunedTerm {
         for (&i, &x) in ascending.iter().zip(&sorted) {
             values[i] = x;
         }
+        self.between_anchors(values);
         self.keep_apart(&free[first], &ascending, values);
+    }
+
+    /// A fixed breakpoint (a range end) may stand between free ones, as in
+    /// `triangle(-2, -1, 0)` on `[-1, 1]` whose peak is pinned: each free
+    /// value is clamped between the fixed values before and after it along
+    /// the axis. Sorted values clamped by bounds that only grow stay sorted.
+    fn between_anchors(&self, values: &mut [f64]) {
+        let mut along: Vec<Param> = self.ordered.iter().map(|&k| self.params[k]).collect();
+        if self.descending {
+            along.reverse();
+        }
+        let fixed_at = |j: usize| match along[j] {
+            Param::Fixed(x) => Some(x),
+            Param::Free(_) => None,
+        };
+        for j in 0..along.len() {
+            let Param::Free(i) = along[j] else { continue };
+            let lo = (0..j)
+                .filter_map(fixed_at)
+                .fold(f64::NEG_INFINITY, f64::max);
+            let hi = (j + 1..along.len())
+                .filter_map(fixed_at)
+                .fold(f64::INFINITY, f64::min);
+            if lo <= hi {
+                values[i] = values[i].clamp(lo, hi);
+            }
+        }
     }
 
     /// A shape whose breakpoints all coincide is a point (refused by the
@@ -516,6 +567,10 @@ mod tests {
 
     const SRC: &str = "# kept\ninput a [0, 10]\n  LO = triangle(0, 0, 4)   # shoulder\n  MID = trapezoid(2, 5, 5, 8)\n  HI = ramp(9, 6)\n  G = gaussian(5, 1.5)\n\noutput y [0, 1]\n  Z = constant(0)\n  O = constant(1)\n  defuzzify weighted_average\n\nrules\n  if a is LO then y is Z\n  if a is MID or a is HI or a is G then y is O\n";
 
+    /// Breakpoints written outside the range, with a pinned one between
+    /// free ones (fuzzylite-style shoulders).
+    const PINNED: &str = "input b [-1, 1]\n  NEG = triangle(-2, -1, 0)\n  TOP = trapezoid(0.2, 0.6, 1, 1.4)\n\noutput y [0, 1]\n  O = constant(1)\n  defuzzify weighted_average\n\nrules\n  if b is NEG or b is TOP then y is O\n";
+
     fn tunable() -> (File, Tunable) {
         let file = flexnav_grammar::parse(SRC).unwrap();
         let t = Tunable::new(&file, &[]).unwrap();
@@ -559,6 +614,20 @@ mod tests {
     }
 
     #[test]
+    fn a_pinned_breakpoint_between_free_ones_keeps_its_place() {
+        let file = flexnav_grammar::parse(PINNED).unwrap();
+        let t = Tunable::new(&file, &[]).unwrap();
+        for seed in 0..300u32 {
+            let u: Vec<f64> = (0..t.dimension())
+                .map(|i| f64::from((seed * 7919 + i as u32 * 104_729) % 1000) / 500.0 - 0.5)
+                .collect();
+            let d = t.decode(&u);
+            let compiled = crate::compile_file(&t.apply(&file, &d.values));
+            assert!(compiled.is_ok(), "{u:?} -> {:?}: {compiled:?}", d.values);
+        }
+    }
+
+    #[test]
     fn a_falling_ramp_stays_falling() {
         let (_, t) = tunable();
         let hi: Vec<usize> = t.terms[2]
@@ -591,6 +660,14 @@ mod tests {
     }
 
     #[test]
+    fn the_written_values_leave_the_text_untouched() {
+        let src = SRC.replace("triangle(0, 0, 4)", "triangle(0, 0, 4.123456)");
+        let file = flexnav_grammar::parse(&src).unwrap();
+        let t = Tunable::new(&file, &[]).unwrap();
+        assert_eq!(t.splice(&src, &t.written()), src);
+    }
+
+    #[test]
     fn proposals_outside_the_bounds_are_penalised() {
         let (_, t) = tunable();
         let mut u = t.initial();
@@ -615,5 +692,9 @@ mod tests {
             "constant 1 is pinned"
         );
         assert!(TermRef::parse("nodot").is_none());
+        assert_eq!(
+            Tunable::new(&file, &[r("a.LO"), r("a.LO")]).unwrap_err(),
+            TunableError::Duplicate(r("a.LO"))
+        );
     }
 }

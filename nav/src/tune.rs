@@ -43,7 +43,11 @@ impl Objective {
         match self {
             Objective::Tilt => report.tilt_rmse_deg,
             Objective::Track => report.track_rmse_m,
-            Objective::Return => report.return_error.map(|e| e.x.hypot(e.y)),
+            // A return error only where the truth returns to its start.
+            Objective::Return => report
+                .return_error
+                .filter(|_| report.returns == Some(true))
+                .map(|e| e.x.hypot(e.y)),
         }
     }
 
@@ -59,7 +63,8 @@ impl Objective {
     fn needs(self) -> &'static str {
         match self {
             Objective::Tilt => "truth attitude (true_roll, true_pitch)",
-            Objective::Track | Objective::Return => "truth positions (true_x, true_y)",
+            Objective::Track => "truth positions (true_x, true_y)",
+            Objective::Return => "truth positions (true_x, true_y) that return to their start",
         }
     }
 }
@@ -207,7 +212,8 @@ pub fn tune(
     if problem.logs.is_empty() {
         return Err(TuneError::NoLogs);
     }
-    let written = problem.tunable.decode(&problem.tunable.initial()).values;
+    // Nothing better found leaves the file's own numbers, unrounded.
+    let written = problem.tunable.written();
     let initial_table = compile_file(problem.file).map_err(TuneError::Compile)?;
     let initial_table = Arc::new(initial_table.table);
     let counters = Counters::default();

@@ -249,6 +249,35 @@ fn odometry_gap_is_no_reading_not_zero() {
     assert!(after - before > 0.9, "{before} -> {after}");
 }
 
+/// One dropout longer than `odo_step_m` can explain at the robot's speed
+/// must not make every later message a "jump": the odometry recovers.
+#[test]
+fn odometry_recovers_after_a_gap_longer_than_its_step_limit() {
+    let mut b = BagBuilder::new();
+    for k in 0..40 {
+        let t = 10.0 + 0.1 * k as f64;
+        b.imu(IMU, t + 0.01, STILL_GYRO, LEVEL_ACC);
+        if !(11.05..12.0).contains(&t) {
+            b.odometry(ODOM, t, 1.0, 0.0);
+        }
+    }
+    let mut cfg = config();
+    cfg.fix_topic = None;
+    // 1 m/s over the 1 s gap is 1 m, past a 0.5 m per-message limit.
+    let limits = Limits {
+        odo_step_m: 0.5,
+        ..Limits::default()
+    };
+    let mut r = BagReader::new(Cursor::new(b.finish()), cfg, limits);
+    let s = samples(&mut r);
+    assert_eq!(r.rejected, 0, "{:?}", r.rejections);
+    let late = s
+        .iter()
+        .filter(|x| x.t > 12.5 && x.t < 13.5)
+        .collect::<Vec<_>>();
+    assert!(!late.is_empty() && late.iter().all(|x| x.odo_dist.is_some()));
+}
+
 #[test]
 fn late_odometry_is_a_gap_once_it_lags_past_max_lag() {
     let mut b = BagBuilder::new();

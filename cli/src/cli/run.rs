@@ -341,7 +341,7 @@ fn sample_loop(
         pace.show(&sample, summary, session.generation());
         if let Some((field, v)) = non_finite_field(&estimate) {
             return Err(CliError::Invalid(format!(
-                "{name}:line {}: error: the estimate's `{field}` is {v} at t = {}; stopping rather than writing a non-finite trajectory",
+                "{name}:{}: error: the estimate's `{field}` is {v} at t = {}; stopping rather than writing a non-finite trajectory",
                 reader.line(),
                 sample.t
             )));

@@ -74,7 +74,11 @@ pub const SCORES: [(&str, Pick); 4] = [
     ("tilt_rmse_deg", |r| r.tilt_rmse_deg),
     ("heading_rmse_deg", |r| r.heading_rmse_deg),
     ("track_rmse_m", |r| r.track_rmse_m),
-    ("error_pct_of_distance", |r| r.error_pct_of_distance),
+    // As in `run`'s summary: only a drive with encoders whose truth returns.
+    ("error_pct_of_distance", |r| {
+        r.error_pct_of_distance
+            .filter(|_| r.has_encoders && r.returns == Some(true))
+    }),
 ];
 
 /// The scores `report` has (a log without truth has none), by name.

@@ -456,7 +456,9 @@ impl<R: Read> BagReader<R> {
             "wheel_yaw_rate_rad_s",
         )?;
         let step = self.odometer.step_to(t, speed);
-        if step.abs() > l.odo_step_m {
+        // Across a gap the step is no jump between neighbours: checking it
+        // would refuse every message after one long dropout.
+        if step.abs() > l.odo_step_m && !self.odometer.after_gap(t) {
             return Err((
                 Some("twist.twist.linear.x".into()),
                 format!("{speed} m/s integrates to {step} m since the last reading, more than odo_step_m = {} m", l.odo_step_m),

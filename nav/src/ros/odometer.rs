@@ -50,6 +50,13 @@ impl Odometer {
             .map_or(0.0, |r| 0.5 * (r.speed_m_s + speed_m_s) * (t - r.t))
     }
 
+    /// Whether a reading at `t` comes after a gap (more than `gap_s` since
+    /// the last one): its step then spans time the odometer has no reading
+    /// for, and is no per-message jump to check.
+    pub fn after_gap(&self, t: f64) -> bool {
+        self.readings.back().is_some_and(|r| t - r.t > self.gap_s)
+    }
+
     /// Adds a reading; its stamp is after the last one (the caller checks).
     pub fn push(&mut self, t: f64, speed_m_s: f64, yaw_rate_rad_s: f64) {
         let dist_m = self.readings.back().map_or(0.0, |r| r.dist_m) + self.step_to(t, speed_m_s);
