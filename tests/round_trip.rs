@@ -188,6 +188,27 @@ fn every_imported_fixture_writes_a_fuzz_that_checks_and_evaluates_alike() {
     assert_eq!(lenient, 5, "{paths:?}");
 }
 
+/// A keyword name read by a formula, as by a rule: fuzzylite's `input`
+/// inside a `Function` term is escaped, its spans exact.
+#[test]
+fn a_keyword_name_in_an_fll_function_term_is_read() {
+    let fll = "Engine: f\nInputVariable: input\n  range: 0 1\n  term: on Ramp 0 1\n\
+               OutputVariable: y\n  range: 0 3\n  aggregation: none\n  \
+               defuzzifier: WeightedAverage TakagiSugeno\n  default: nan\n  \
+               term: f Function 2*input+1\n\
+               RuleBlock: r\n  implication: none\n  rule: if input is on then y is f\n";
+    let t = table(Lang::Fll, fll);
+    let mut out = [0.0];
+    t.eval(&[0.5], &mut out, &mut Scratch::new(&t))
+        .expect("eval");
+    assert!((out[0] - 2.0).abs() < 1e-12, "{out:?}");
+    let typo = fll.replace("2*input+1", "2*inptu+1");
+    let err = flexnav_engine::compile_file(&parse(Lang::Fll, &typo)).expect_err("unknown name");
+    let rendered = flexnav_grammar::render(&err, "f.fll", &typo);
+    assert!(rendered.contains("f.fll:10:"), "{rendered}");
+    assert!(rendered.contains("inptu"), "{rendered}");
+}
+
 #[test]
 fn imported_names_that_fuzz_cannot_spell_are_renamed() {
     let fll = "Engine: my engine\nInputVariable: in:1\n  range: 0 1\n  term: low:x Ramp 1 0\n  term: 2hi Ramp 0 1\n\

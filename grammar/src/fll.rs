@@ -291,7 +291,11 @@ impl Importer {
         let class_span = Span::new(name_span.end + 1, name_span.end + 1 + class.len());
         let rest_span = Span::new(l.value_span.end - rest.len(), l.value_span.end);
         if class == "Function" {
-            return match crate::parser::parse_formula_at(rest, rest_span.start) {
+            // Names that are `.fuzz` keywords (`input`) are escaped, as in rules.
+            let (text, inserted) = escape_keywords(rest);
+            let offset = rest_span.start;
+            let map = |p: usize| offset + unescaped(&inserted, p);
+            return match crate::parser::parse_formula_mapped(&text, &map) {
                 Ok(f) => Some(TermDecl {
                     name: ident(name, name_span),
                     shape: ident("function", class_span),

@@ -82,14 +82,30 @@ pub(crate) fn parse_rule_mapped(
 
 /// Parses one formula (the inside of `function(...)`) at byte `offset`.
 pub(crate) fn parse_formula_at(text: &str, offset: usize) -> Result<Formula, Diagnostic> {
-    let mut pairs = parse_chunk(Rule::formula_only, text, offset)?;
+    parse_formula_mapped(text, &|p| p + offset)
+}
+
+/// [`parse_formula_at`] for a formula whose text was rewritten first (the
+/// FLL reader escapes keyword names), `map` taking its bytes to the file.
+pub(crate) fn parse_formula_mapped(
+    text: &str,
+    map: crate::shift::Map<'_>,
+) -> Result<Formula, Diagnostic> {
+    let moved = |mut d: Diagnostic| {
+        d.span = Span::new(map(d.span.start), map(d.span.end));
+        d
+    };
+    let mut pairs = parse_chunk(Rule::formula_only, text, 0).map_err(moved)?;
     let f = pairs
         .next()
         .and_then(|p| p.into_inner().find(|p| p.as_rule() == Rule::fexpr));
-    let mut f = f
-        .map(lower_fexpr)
-        .ok_or_else(|| Diagnostic::error(Span::new(0, text.len()), "expected a formula"))?;
-    crate::shift::formula(&mut f, offset);
+    let mut f = f.map(lower_fexpr).ok_or_else(|| {
+        moved(Diagnostic::error(
+            Span::new(0, text.len()),
+            "expected a formula",
+        ))
+    })?;
+    crate::shift::formula_mapped(&mut f, map);
     Ok(f)
 }
 

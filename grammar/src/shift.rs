@@ -54,11 +54,7 @@ fn conclusion(c: &mut Conclusion, by: Map<'_>) {
     ident(&mut c.term, by);
 }
 
-pub(crate) fn formula(f: &mut Formula, by: usize) {
-    formula_mapped(f, &|p| p + by);
-}
-
-fn formula_mapped(f: &mut Formula, by: Map<'_>) {
+pub(crate) fn formula_mapped(f: &mut Formula, by: Map<'_>) {
     match f {
         Formula::Number(_, s) => span(s, by),
         Formula::Var(v) => ident(v, by),
