@@ -175,17 +175,7 @@ fn bad_requests_are_refused_and_nothing_is_written() {
     // A track objective on a log without truth positions cannot be scored.
     let no_truth = PathBuf::from(f.path("no-truth.csv"));
     let csv = std::fs::read_to_string(&log).expect("read");
-    let header: Vec<&str> = csv.lines().next().expect("header").split(',').collect();
-    let keep: Vec<usize> = (0..header.len())
-        .filter(|&i| !header[i].starts_with("true_"))
-        .collect();
-    let stripped: String = csv
-        .lines()
-        .map(|l| {
-            let cells: Vec<&str> = l.split(',').collect();
-            keep.iter().map(|&i| cells[i]).collect::<Vec<_>>().join(",") + "\n"
-        })
-        .collect();
+    let stripped = support::drop_columns(&csv, |h| h.starts_with("true_"));
     std::fs::write(&no_truth, stripped).expect("write");
     let out = flexnav(&[
         "tune",

@@ -5,17 +5,8 @@
 mod support;
 
 use std::path::Path;
-use std::process::{Command, Output};
-use support::{flexnav, flexnav_stdin, text};
-
-/// The binary run in `dir` (not the repository root).
-fn flexnav_in(dir: &Path, args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_flexnav"))
-        .args(args)
-        .current_dir(dir)
-        .output()
-        .expect("run flexnav")
-}
+use std::process::Output;
+use support::{flexnav, flexnav_in, flexnav_stdin, text};
 
 fn simulated(dir: &Path, scenario: &str) -> String {
     let log = dir.join(format!("{scenario}.csv")).display().to_string();
@@ -176,17 +167,7 @@ fn what_cannot_work_is_refused_with_its_reason() {
 
     // A log without IR columns, and a robot file asking for IR terrain.
     let csv = std::fs::read_to_string(&log).expect("log");
-    let header: Vec<&str> = csv.lines().next().expect("header").split(',').collect();
-    let keep: Vec<usize> = (0..header.len())
-        .filter(|&i| !header[i].starts_with("ir_"))
-        .collect();
-    let no_ir: String = csv
-        .lines()
-        .map(|l| {
-            let cells: Vec<&str> = l.split(',').collect();
-            keep.iter().map(|&i| cells[i]).collect::<Vec<_>>().join(",") + "\n"
-        })
-        .collect();
+    let no_ir = support::drop_columns(&csv, |h| h.starts_with("ir_"));
     let no_ir_log = dir.path().join("no-ir.csv").display().to_string();
     std::fs::write(&no_ir_log, no_ir).expect("write");
     refused(
@@ -357,19 +338,8 @@ fn a_summary_holds_what_the_log_supports_and_says_what_made_it() {
     );
 
     // Without encoders there is no distance.
-    let header: Vec<&str> = csv.lines().next().expect("header").split(',').collect();
-    let odo = header
-        .iter()
-        .position(|h| *h == "odo_dist")
-        .expect("odo_dist");
-    let no_odo: String = csv
-        .lines()
-        .map(|l| {
-            let mut cells: Vec<&str> = l.split(',').collect();
-            cells.remove(odo);
-            cells.join(",") + "\n"
-        })
-        .collect();
+    assert!(csv.lines().next().expect("header").contains("odo_dist"));
+    let no_odo = support::drop_columns(&csv, |h| h == "odo_dist");
     let imu = json(&no_odo, &["--mode", "gyro3d"]);
     assert!(imu.get("distance_m").is_none(), "{imu}");
     assert_eq!(imu["mode"], "gyro3d");

@@ -65,3 +65,29 @@ pub fn text(bytes: &[u8]) -> String {
 mod rows;
 #[allow(unused_imports)] // not every CLI test builds a log
 pub use rows::csv;
+
+/// The CSV without the columns whose header `drop` picks (a log made to
+/// lack its truth, its IR ranges or its encoders).
+pub fn drop_columns(csv: &str, drop: impl Fn(&str) -> bool) -> String {
+    let header: Vec<&str> = csv.lines().next().unwrap_or("").split(',').collect();
+    let keep: Vec<usize> = (0..header.len()).filter(|&i| !drop(header[i])).collect();
+    csv.lines()
+        .map(|l| {
+            let cells: Vec<&str> = l.split(',').collect();
+            keep.iter()
+                .filter_map(|&i| cells.get(i).copied())
+                .collect::<Vec<_>>()
+                .join(",")
+                + "\n"
+        })
+        .collect()
+}
+
+/// The binary run in `dir` instead of the repository root.
+pub fn flexnav_in(dir: &Path, args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_flexnav"))
+        .args(args)
+        .current_dir(dir)
+        .output()
+        .expect("run flexnav")
+}
