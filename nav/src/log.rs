@@ -197,19 +197,12 @@ impl<R: Read> LogReader<R> {
     /// The line closing a report of the listed rejections, when there were
     /// more than those: `... and N more rejected rows (by column: t 3, ...)`.
     pub fn unlisted_summary(&self) -> Option<String> {
-        let more = self.rejected - self.rejections.len();
-        if more == 0 {
-            return None;
-        }
-        let by: Vec<String> = self
-            .unlisted
-            .iter()
-            .map(|(c, n)| format!("{c} {n}"))
-            .collect();
-        Some(format!(
-            "... and {more} more rejected rows (by column: {})",
-            by.join(", ")
-        ))
+        more_rejected(
+            self.rejected - self.rejections.len(),
+            &self.unlisted,
+            "rows",
+            "column",
+        )
     }
 
     /// The next good row; bad rows are counted and skipped, or returned as
@@ -487,6 +480,25 @@ impl<R: Read> LogReader<R> {
             _ => None,
         })
     }
+}
+
+/// `... and N more rejected WHAT (by BY: a 3, b 1)`, or nothing when every
+/// rejection was listed: the closing line of a rejection report, for the CSV
+/// reader and the bag reader alike.
+pub(crate) fn more_rejected(
+    more: usize,
+    unlisted: &[(String, usize)],
+    what: &str,
+    by: &str,
+) -> Option<String> {
+    if more == 0 {
+        return None;
+    }
+    let counts: Vec<String> = unlisted.iter().map(|(c, n)| format!("{c} {n}")).collect();
+    Some(format!(
+        "... and {more} more rejected {what} (by {by}: {})",
+        counts.join(", ")
+    ))
 }
 
 fn time_error(line: usize, message: String) -> LogError {

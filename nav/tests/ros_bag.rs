@@ -219,20 +219,26 @@ fn odometry_is_interpolated_at_imu_stamps() {
     assert_eq!(r.rejected, 0);
 }
 
-#[test]
-fn odometry_gap_is_no_reading_not_zero() {
+/// Four seconds at 10 Hz, driving at 1 m/s, with a second without
+/// odometry from t = 11; no fix topic.
+fn gap_bag() -> (Vec<u8>, RosConfig) {
     let mut b = BagBuilder::new();
     for k in 0..40 {
         let t = 10.0 + 0.1 * k as f64;
         b.imu(IMU, t + 0.01, STILL_GYRO, LEVEL_ACC);
-        // A second without odometry from t = 11.
         if !(11.05..12.0).contains(&t) {
             b.odometry(ODOM, t, 1.0, 0.0);
         }
     }
     let mut cfg = config();
     cfg.fix_topic = None;
-    let s = samples(&mut reader(b.finish(), cfg));
+    (b.finish(), cfg)
+}
+
+#[test]
+fn odometry_gap_is_no_reading_not_zero() {
+    let (bag, cfg) = gap_bag();
+    let s = samples(&mut reader(bag, cfg));
     assert_eq!(s.len(), 40);
     let inside: Vec<&Sample> = s.iter().filter(|x| x.t > 11.0 && x.t < 12.0).collect();
     assert!(!inside.is_empty());
@@ -253,22 +259,13 @@ fn odometry_gap_is_no_reading_not_zero() {
 /// must not make every later message a "jump": the odometry recovers.
 #[test]
 fn odometry_recovers_after_a_gap_longer_than_its_step_limit() {
-    let mut b = BagBuilder::new();
-    for k in 0..40 {
-        let t = 10.0 + 0.1 * k as f64;
-        b.imu(IMU, t + 0.01, STILL_GYRO, LEVEL_ACC);
-        if !(11.05..12.0).contains(&t) {
-            b.odometry(ODOM, t, 1.0, 0.0);
-        }
-    }
-    let mut cfg = config();
-    cfg.fix_topic = None;
+    let (bag, cfg) = gap_bag();
     // 1 m/s over the 1 s gap is 1 m, past a 0.5 m per-message limit.
     let limits = Limits {
         odo_step_m: 0.5,
         ..Limits::default()
     };
-    let mut r = BagReader::new(Cursor::new(b.finish()), cfg, limits);
+    let mut r = BagReader::new(Cursor::new(bag), cfg, limits);
     let s = samples(&mut r);
     assert_eq!(r.rejected, 0, "{:?}", r.rejections);
     let late = s

@@ -173,18 +173,7 @@ pub(super) fn run(args: &Args) -> Result<u8, CliError> {
         ));
     }
     let robot = run::robot(args)?;
-    let mode = Mode::parse(&args.mode)
-        .ok_or_else(|| CliError::Usage(format!("error: unknown mode `{}`", args.mode)))?;
-    if args.watch && mode != Mode::Flexnav {
-        return Err(CliError::Usage(
-            "error: --watch reloads the rules, which only --mode flexnav uses".into(),
-        ));
-    }
-    let name = if args.log.as_os_str() == "-" {
-        "<stdin>".to_string()
-    } else {
-        args.log.display().to_string()
-    };
+    let (mode, name) = run::mode_and_name(args)?;
     let source = Source::open(args, &name, &robot)?;
     let has_encoders = source.has_encoders();
     let rules_path = rules_path(args, &robot, mode, has_encoders, &name);

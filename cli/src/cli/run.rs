@@ -63,18 +63,7 @@ pub fn run(args: &Args) -> Result<u8, CliError> {
         return super::ros::run(args);
     }
     let robot = robot(args)?;
-    let mode = Mode::parse(&args.mode)
-        .ok_or_else(|| CliError::Usage(format!("error: unknown mode `{}`", args.mode)))?;
-    if args.watch && mode != Mode::Flexnav {
-        return Err(CliError::Usage(
-            "error: --watch reloads the rules, which only --mode flexnav uses".into(),
-        ));
-    }
-    let name = if args.log.as_os_str() == "-" {
-        "<stdin>".to_string()
-    } else {
-        args.log.display().to_string()
-    };
+    let (mode, name) = mode_and_name(args)?;
     let reader = open_log(&args.log, &name, robot.limits)?;
     let robot = fit_to_log(args, robot, mode, &name, &reader)?;
     let has_encoders = reader.has_encoders();
@@ -186,6 +175,23 @@ pub(super) fn robot(args: &Args) -> Result<Robot, CliError> {
         });
     }
     Ok(robot)
+}
+
+/// The mode asked for (`--watch` needs `flexnav`) and how messages name the log.
+pub(super) fn mode_and_name(args: &Args) -> Result<(Mode, String), CliError> {
+    let mode = Mode::parse(&args.mode)
+        .ok_or_else(|| CliError::Usage(format!("error: unknown mode `{}`", args.mode)))?;
+    if args.watch && mode != Mode::Flexnav {
+        return Err(CliError::Usage(
+            "error: --watch reloads the rules, which only --mode flexnav uses".into(),
+        ));
+    }
+    let name = if args.log.as_os_str() == "-" {
+        "<stdin>".to_string()
+    } else {
+        args.log.display().to_string()
+    };
+    Ok((mode, name))
 }
 
 /// Refuses a mode or terrain the log has no columns for, when the user or

@@ -255,18 +255,7 @@ impl<R: Read> BagReader<R> {
     /// more: `... and N more rejected messages (by topic: /imu/data 3, ...)`.
     pub fn unlisted_summary(&self) -> Option<String> {
         let more = self.rejected - self.rejections.len();
-        if more == 0 {
-            return None;
-        }
-        let by: Vec<String> = self
-            .unlisted
-            .iter()
-            .map(|(c, n)| format!("{c} {n}"))
-            .collect();
-        Some(format!(
-            "... and {more} more rejected messages (by topic: {})",
-            by.join(", ")
-        ))
+        crate::log::more_rejected(more, &self.unlisted, "messages", "topic")
     }
 
     /// The next IMU sample; refused messages are counted and skipped, or
