@@ -50,7 +50,7 @@ use std::path::PathBuf;
     name = "flexnav",
     version,
     about,
-    after_help = "Exit status: 0 success, 1 invalid rule or data file, 2 usage or I/O error."
+    after_help = "Exit status: 0 success; 1 an invalid rule, log, robot or data file, or findings (lint, diff, snapshot --check); 2 usage errors and files that cannot be read or written.\nA bare name (`flexnav`, `segway-rmp`) where a rule file or robot is expected is a built-in: `flexnav list`."
 )]
 pub struct Cli {
     #[command(subcommand)]
