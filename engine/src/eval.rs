@@ -470,11 +470,31 @@ fn run_program(
     term_degrees: &[f64],
     stack: &mut Vec<f64>,
 ) -> f64 {
+    run_program_with(
+        program,
+        block,
+        |m| memberships[m],
+        |slot| term_degrees[slot],
+        stack,
+    )
+}
+
+/// [`run_program`] reading memberships and output-term degrees through
+/// `membership` and `degree`: the batch evaluator runs the same program on
+/// one lane of its structure-of-arrays scratch.
+#[inline]
+pub(crate) fn run_program_with(
+    program: &[Instr],
+    block: &BlockEntry,
+    membership: impl Fn(usize) -> f64,
+    degree: impl Fn(usize) -> f64,
+    stack: &mut Vec<f64>,
+) -> f64 {
     stack.clear();
     for instr in program {
         match *instr {
-            Instr::Load(m) => stack.push(memberships[m.0 as usize]),
-            Instr::LoadDegree(slot) => stack.push(term_degrees[slot as usize]),
+            Instr::Load(m) => stack.push(membership(m.0 as usize)),
+            Instr::LoadDegree(slot) => stack.push(degree(slot as usize)),
             Instr::One => stack.push(1.0),
             Instr::Hedge(h) => {
                 if let Some(top) = stack.last_mut() {

@@ -1,6 +1,6 @@
 //! `flexnav eval`: one input vector from `--set`, or a CSV of them.
 
-use super::inputs::{apply_sets, number};
+use super::inputs::number;
 use super::CliError;
 use flexnav_engine::load::FisReading;
 use flexnav_engine::{BatchScratch, Scratch, Table};
@@ -24,15 +24,9 @@ pub fn run(
 
 /// Says which `--set` values lie outside their input's range, and what
 /// the evaluation does with them.
-fn warn_out_of_range(table: &Table, inputs: &[f64], given: &[bool]) {
+fn warn_out_of_range(table: &Table, inputs: &[f64]) {
     let sig = table.signature();
-    for ((p, &x), _) in sig
-        .inputs
-        .iter()
-        .zip(inputs)
-        .zip(given)
-        .filter(|(_, g)| **g)
-    {
+    for (p, &x) in sig.inputs.iter().zip(inputs) {
         if x < p.min || x > p.max {
             let what = if p.clamp {
                 format!("clamped to {}", number(x.clamp(p.min, p.max)))
@@ -53,22 +47,8 @@ fn warn_out_of_range(table: &Table, inputs: &[f64], given: &[bool]) {
 /// `trace` holds the rule file's text when the rules are to be explained.
 fn eval_set(table: &Table, sets: &[String], trace: Option<&str>) -> Result<u8, CliError> {
     let sig = table.signature();
-    let mut inputs = vec![f64::NAN; sig.inputs.len()];
-    let given = apply_sets(sig, sets, &mut inputs)?;
-    warn_out_of_range(table, &inputs, &given);
-    let missing: Vec<&str> = sig
-        .inputs
-        .iter()
-        .zip(&given)
-        .filter(|(_, g)| !**g)
-        .map(|(p, _)| p.name.as_str())
-        .collect();
-    if !missing.is_empty() {
-        return Err(CliError::Usage(format!(
-            "error: no value for input(s) {}; pass --set NAME=VALUE for each",
-            missing.join(", ")
-        )));
-    }
+    let inputs = super::inputs::every_input(table, sets)?;
+    warn_out_of_range(table, &inputs);
     let mut outputs = vec![0.0; sig.outputs.len()];
     table
         .eval(&inputs, &mut outputs, &mut Scratch::new(table))

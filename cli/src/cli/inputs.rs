@@ -29,6 +29,28 @@ pub fn apply_sets(
     Ok(given)
 }
 
+/// Every input from `--set` (one input vector: `eval --set`, the rule
+/// viewer); a missing one is a usage error naming all that are missing.
+pub fn every_input(table: &flexnav_engine::Table, sets: &[String]) -> Result<Vec<f64>, CliError> {
+    let sig = table.signature();
+    let mut inputs = vec![f64::NAN; sig.inputs.len()];
+    let given = apply_sets(sig, sets, &mut inputs)?;
+    let missing: Vec<&str> = sig
+        .inputs
+        .iter()
+        .zip(&given)
+        .filter(|(_, g)| !**g)
+        .map(|(p, _)| p.name.as_str())
+        .collect();
+    if !missing.is_empty() {
+        return Err(CliError::Usage(format!(
+            "error: no value for input(s) {}; pass --set NAME=VALUE for each",
+            missing.join(", ")
+        )));
+    }
+    Ok(inputs)
+}
+
 /// An error naming an unknown input, with a suggestion.
 pub fn unknown_input(sig: &Signature, name: &str) -> CliError {
     let names: Vec<&str> = sig.inputs.iter().map(|p| p.name.as_str()).collect();

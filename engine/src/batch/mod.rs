@@ -459,32 +459,14 @@ fn trapezoid(x: f64, a: f64, b: f64, c: f64, d: f64) -> f64 {
 
 /// The scalar evaluator's antecedent program, reading lane `l`.
 fn run_program_lane(program: &[Instr], block: &BlockEntry, s: &mut BatchScratch, l: usize) -> f64 {
-    let stack = &mut s.stack;
-    stack.clear();
-    for instr in program {
-        match *instr {
-            Instr::Load(m) => stack.push(s.memberships[m.0 as usize * LANES + l]),
-            Instr::LoadDegree(slot) => stack.push(s.term_degrees[slot as usize * LANES + l]),
-            Instr::One => stack.push(1.0),
-            Instr::Hedge(h) => {
-                if let Some(top) = stack.last_mut() {
-                    *top = apply_hedge(h, *top);
-                }
-            }
-            Instr::And(n) => fold(stack, n as usize, |a, b| block.and.apply(a, b)),
-            Instr::Or(n) => fold(stack, n as usize, |a, b| block.or.apply(a, b)),
-        }
-    }
-    stack.pop().unwrap_or(0.0)
-}
-
-fn fold(stack: &mut Vec<f64>, n: usize, op: impl Fn(f64, f64) -> f64) {
-    let start = stack.len() - n;
-    let folded = stack[start + 1..]
-        .iter()
-        .fold(stack[start], |acc, &x| op(acc, x));
-    stack.truncate(start);
-    stack.push(folded);
+    let (memberships, degrees) = (&s.memberships, &s.term_degrees);
+    crate::eval::run_program_with(
+        program,
+        block,
+        |m| memberships[m * LANES + l],
+        |slot| degrees[slot * LANES + l],
+        &mut s.stack,
+    )
 }
 
 #[cfg(test)]

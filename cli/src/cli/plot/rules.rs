@@ -6,7 +6,6 @@
 //! outputs); a last row with each output's aggregate and its value.
 
 use super::{colour, err, label, linspace, render, short, simplify, span, Area};
-use crate::cli::inputs::apply_sets;
 use crate::cli::CliError;
 use flexnav_engine::view::{Implied, Premise};
 use flexnav_engine::{InputId, OutputId, Port, RuleId, Table, Trace};
@@ -37,7 +36,7 @@ pub fn draw(file: &Path, sets: &[String]) -> Result<String, CliError> {
     let loaded = super::super::builtin::load_rules(file)?;
     eprint!("{}", loaded.warnings);
     let table = &loaded.table;
-    let inputs = input_vector(table, sets)?;
+    let inputs = super::super::inputs::every_input(table, sets)?;
     let eval_error = |e: flexnav_engine::EvalError| CliError::Usage(format!("error: {e}"));
     let viewer = Viewer {
         table,
@@ -54,27 +53,6 @@ pub fn draw(file: &Path, sets: &[String]) -> Result<String, CliError> {
         HEADER_HEIGHT + ROW_HEIGHT * rows as u32,
     );
     render(size, |root| viewer.paint(root))
-}
-
-/// Every input from `--set`; the rule viewer needs them all.
-fn input_vector(table: &Table, sets: &[String]) -> Result<Vec<f64>, CliError> {
-    let sig = table.signature();
-    let mut inputs = vec![f64::NAN; sig.inputs.len()];
-    let given = apply_sets(sig, sets, &mut inputs)?;
-    let missing: Vec<&str> = sig
-        .inputs
-        .iter()
-        .zip(&given)
-        .filter(|(_, g)| !**g)
-        .map(|(p, _)| p.name.as_str())
-        .collect();
-    if !missing.is_empty() {
-        return Err(CliError::Usage(format!(
-            "error: no value for input(s) {}; pass --set NAME=VALUE for each",
-            missing.join(", ")
-        )));
-    }
-    Ok(inputs)
 }
 
 /// Each rule's first line as written (its span may run on over a comment).
