@@ -319,6 +319,20 @@ fn a_summary_holds_what_the_log_supports_and_says_what_made_it() {
         assert!(full.get(key).is_some(), "{key}: {full}");
     }
     assert!(full.get("final_error").is_none());
+    // Every numeric field (or object of numbers) has its unit in `units`,
+    // and `units` names no field that is not there.
+    let units = full["units"].as_object().expect("units object");
+    for (key, value) in full.as_object().expect("object") {
+        let numeric = value.is_number()
+            || value
+                .as_object()
+                .is_some_and(|o| o.values().all(|v| v.is_number()));
+        if key != "units" && numeric {
+            assert!(units.contains_key(key), "no unit for {key}: {full}");
+        }
+    }
+    assert!(units.keys().all(|k| full.get(k).is_some()), "{full}");
+    assert_eq!(units["final"], "m");
 
     // Cut the loop short: the truth no longer returns to its start.
     let half: String = csv
@@ -393,4 +407,32 @@ fn with_truth_adds_the_logs_truth_beside_the_estimate() {
     }
     let without_output = flexnav(&["run", &log, "--with-truth"]);
     assert_eq!(without_output.status.code(), Some(2));
+}
+
+#[test]
+fn header_units_names_each_columns_unit_and_keeps_the_rows() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let log = simulated(dir.path(), "carpet");
+    let plain = dir.path().join("plain.csv").display().to_string();
+    let units = dir.path().join("units.csv").display().to_string();
+    let out = flexnav(&["run", &log, "-o", &plain]);
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    let out = flexnav(&["run", &log, "-o", &units, "--header-units", "--with-truth"]);
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    let plain = std::fs::read_to_string(&plain).expect("plain");
+    let units = std::fs::read_to_string(&units).expect("units");
+    let header = units.lines().next().expect("header");
+    assert!(header.starts_with("t_s,x_m,y_m,z_m,roll_rad,"), "{header}");
+    assert!(header.ends_with(",true_yaw_rad"), "{header}");
+    // Same estimate columns row for row; only the header differs.
+    let plain_width = plain.lines().next().expect("header").split(',').count();
+    for (a, b) in plain.lines().zip(units.lines()).skip(1).take(200) {
+        let b: Vec<&str> = b.split(',').take(plain_width).collect();
+        assert_eq!(a, b.join(","));
+    }
+    // The plot reads either header.
+    let svg = dir.path().join("run.svg").display().to_string();
+    let drawn = dir.path().join("units.csv").display().to_string();
+    let out = flexnav(&["plot", "run", &drawn, "-o", &svg]);
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
 }

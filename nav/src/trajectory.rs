@@ -14,6 +14,32 @@ pub const HEADER: &str = "t,x,y,z,roll,pitch,yaw,terrain_pitch,phi_tau,theta_tau
 /// the row, in the log's units (m, rad), empty where the row has none.
 pub const TRUTH_HEADER: &str = "true_x,true_y,true_z,true_roll,true_pitch,true_yaw";
 
+/// [`HEADER`] with each column's unit as a suffix, for readers that want
+/// the header to say it (`flexnav run --header-units`); the plain header
+/// stays the default because other tools read those names. The gains are
+/// dimensionless and `generation` is a count, so they keep their names.
+pub const UNITS_HEADER: &str =
+    "t_s,x_m,y_m,z_m,roll_rad,pitch_rad,yaw_rad,terrain_pitch_rad,phi_tau,theta_tau,dist_m,generation";
+
+/// [`TRUTH_HEADER`] with unit suffixes, as [`UNITS_HEADER`].
+pub const TRUTH_UNITS_HEADER: &str =
+    "true_x_m,true_y_m,true_z_m,true_roll_rad,true_pitch_rad,true_yaw_rad";
+
+/// The trajectory header line (without its newline): with unit suffixes
+/// or not, with the truth columns or not.
+pub fn header(units: bool, truth: bool) -> String {
+    let (main, extra) = if units {
+        (UNITS_HEADER, TRUTH_UNITS_HEADER)
+    } else {
+        (HEADER, TRUTH_HEADER)
+    };
+    if truth {
+        format!("{main},{extra}")
+    } else {
+        main.to_string()
+    }
+}
+
 /// The first trajectory field of `e` that is not a finite number, by its
 /// column name, with its value. The reader's limits keep every input finite
 /// and plausible, so this should never fire; if it does, the run stops with

@@ -11,7 +11,7 @@ use flexnav_nav::robot::Robot;
 use flexnav_nav::ros::output::TrajectoryBag;
 use flexnav_nav::ros::{BagError, BagReader};
 use flexnav_nav::session::Session;
-use flexnav_nav::trajectory::{non_finite_field, write_row, Summary, HEADER};
+use flexnav_nav::trajectory::{header, non_finite_field, write_row, Summary};
 use std::fs::File;
 use std::io::{BufReader, BufWriter, Read, Write};
 use std::path::{Path, PathBuf};
@@ -117,11 +117,11 @@ enum Sink {
 }
 
 impl Sink {
-    fn open(path: Option<&Path>) -> Result<Sink, CliError> {
+    fn open(path: Option<&Path>, units: bool) -> Result<Sink, CliError> {
         let Some(p) = path.filter(|p| is_mcap(p)) else {
             let mut out = run::open_output(path)?;
             if let Some(o) = out.as_mut() {
-                writeln!(o, "{HEADER}").map_err(run::write_err)?;
+                writeln!(o, "{}", header(units, false)).map_err(run::write_err)?;
             }
             return Ok(out.map_or(Sink::Nowhere, Sink::Csv));
         };
@@ -228,7 +228,7 @@ fn sample_loop(
     session: &mut Session,
     summary: &mut Summary,
 ) -> Result<(), CliError> {
-    let mut sink = Sink::open(args.output.as_deref())?;
+    let mut sink = Sink::open(args.output.as_deref(), args.header_units)?;
     let mut pace = Pacer::new(args.realtime);
     let live = args.watch || args.realtime;
     while let Some(sample) = source.next(name, args.strict) {

@@ -8,7 +8,7 @@ use flexnav_nav::log::{LogReader, Sample};
 use flexnav_nav::navigator::{Binding, Mode};
 use flexnav_nav::robot::{Platform, Robot, Terrain};
 use flexnav_nav::session::{Session, SwapEvent, SwapReport};
-use flexnav_nav::trajectory::{non_finite_field, write_row_with, Summary, HEADER, TRUTH_HEADER};
+use flexnav_nav::trajectory::{header, non_finite_field, write_row_with, Summary};
 use std::io::{BufWriter, Read, Write};
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
@@ -51,6 +51,10 @@ pub struct Args {
     /// the trajectory CSV (empty where a row has none).
     #[arg(long, requires = "output")]
     pub with_truth: bool,
+    /// Write the trajectory header with unit suffixes (t_s, x_m, roll_rad,
+    /// ...) instead of the plain column names other tools expect.
+    #[arg(long, requires = "output")]
+    pub header_units: bool,
 }
 
 /// The built-in Table II ruleset.
@@ -333,11 +337,7 @@ fn sample_loop(
 ) -> Result<(), CliError> {
     let mut out = open_output(args.output.as_deref())?;
     if let Some(o) = out.as_mut() {
-        if args.with_truth {
-            writeln!(o, "{HEADER},{TRUTH_HEADER}").map_err(write_err)?;
-        } else {
-            writeln!(o, "{HEADER}").map_err(write_err)?;
-        }
+        writeln!(o, "{}", header(args.header_units, args.with_truth)).map_err(write_err)?;
     }
     let mut pace = Pacer::new(args.realtime);
     while let Some(sample) = reader.next_sample(args.strict) {
@@ -448,6 +448,8 @@ impl Identity {
             }
             map.remove("error_pct_of_distance");
         }
+        let units = units_of(map);
+        map.insert("units".into(), units);
         map.insert("mode".into(), self.mode.clone().into());
         if let Some((shown, hash)) = &self.ruleset {
             map.insert("ruleset".into(), shown.clone().into());
@@ -457,6 +459,33 @@ impl Identity {
         map.insert("version".into(), env!("CARGO_PKG_VERSION").into());
         serde_json::to_string(&value).map_err(|e| CliError::Usage(format!("error: {e}")))
     }
+}
+
+/// The unit of every numeric summary field present in `map`, by name: the
+/// contract's names (`final`, `return_error`, counts) carry no suffix, so
+/// the JSON says each unit here instead of renaming fields other tools read.
+fn units_of(map: &serde_json::Map<String, serde_json::Value>) -> serde_json::Value {
+    const UNITS: [(&str, &str); 13] = [
+        ("samples", "count"),
+        ("duration_s", "s"),
+        ("distance_m", "m"),
+        ("final", "m"),
+        ("rows_rejected", "count"),
+        ("reloads", "count"),
+        ("bias_updates", "count"),
+        ("return_error", "m"),
+        ("final_error", "m"),
+        ("error_pct_of_distance", "%"),
+        ("tilt_rmse_deg", "deg"),
+        ("heading_rmse_deg", "deg"),
+        ("track_rmse_m", "m"),
+    ];
+    let units = UNITS
+        .iter()
+        .filter(|(field, _)| map.contains_key(*field))
+        .map(|(field, unit)| (field.to_string(), serde_json::Value::from(*unit)))
+        .collect();
+    serde_json::Value::Object(units)
 }
 
 pub(super) fn print_summary(
