@@ -11,6 +11,9 @@ set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 root=$(dirname "$here")
 seconds=${1:-60}
+# FUZZ_LEDGER: where to record the runs (a run from another worktree records
+# into this one's ledger).
+ledger=${FUZZ_LEDGER:-$here/ledger.tsv}
 shift || true
 targets=("$@")
 if [ ${#targets[@]} -eq 0 ]; then
@@ -82,7 +85,13 @@ for t in "${targets[@]}"; do
     if [ -f fuzz-0.log ]; then mv -f fuzz-0.log "logs/$t.worker.log"; fi
     execs=$(cat "logs/$t"*.log | grep -o 'stat::number_of_executed_units: *[0-9]*' | grep -o '[0-9]*$' | tail -1)
     summary+=("$t: ${execs:-?} executions, $status")
+    # The ledger is committed: the issue's execution counts add up over
+    # sessions and machines, and the logs do not survive either.
+    printf '%s\t%s\t%s\t%s\t%s\t%s\n' "$(date -u +%Y-%m-%dT%H:%MZ)" \
+        "$(git -C "$root" rev-parse --short HEAD)" "$t" "$seconds" "${execs:-0}" "$status" >>"$ledger"
     echo "${summary[-1]}"
 done
 echo "== summary (logs in fuzz/logs/, crashes in fuzz/artifacts/)"
 printf '%s\n' "${summary[@]}"
+echo "== executions per target over every recorded run (fuzz/ledger.tsv)"
+awk -F'\t' 'NR > 1 { n[$3] += $5 } END { for (t in n) printf "%s: %d\n", t, n[t] }' "$ledger" | sort
