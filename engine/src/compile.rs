@@ -272,6 +272,7 @@ impl<'a> Compiler<'a> {
                 Some(points) => MembershipSlot::Trapezoid {
                     value,
                     points,
+                    slopes: crate::shape::slopes(points),
                     height: shape.height,
                 },
                 None => MembershipSlot::Shape { value, shape },
@@ -421,10 +422,14 @@ fn grid(terms: &[Shape], min: f64, max: f64, scheme: Scheme) -> Grid {
             (lo as u32, hi as u32)
         })
         .collect();
+    let plain = memberships
+        .iter()
+        .all(|&m| !m.is_nan() && m.is_sign_positive());
     Grid {
         xs,
         memberships,
         support,
+        plain,
     }
 }
 

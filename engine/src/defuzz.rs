@@ -326,7 +326,14 @@ fn exact_centroid(plan: &OutputPlan, pieces: &Pieces, work: &mut Work) -> f64 {
         }
     }
     let (area, moment) = shared_moments(plan, pieces, work, (area, moment));
-    moment / area
+    centroid_of(area, moment)
+}
+
+/// The centroid from [`trapezoid_moments`]' scaled sums (twice the area,
+/// six times the moment).
+#[inline]
+pub(crate) fn centroid_of(area_x2: f64, moment_x6: f64) -> f64 {
+    moment_x6 / (3.0 * area_x2)
 }
 
 /// Adds the intervals several terms share to `(area, moment)` (the terms
@@ -385,17 +392,21 @@ pub(crate) fn shared_moments(
     (area, moment)
 }
 
-/// Area and first moment under the line from `(x0, y0)` to `(x1, y1)`.
+/// Twice the area and six times the first moment under the line from
+/// `(x0, y0)` to `(x1, y1)`. The constant factors cancel in the centroid
+/// ([`centroid_of`]), so the sums skip them: a division per interval is
+/// the most expensive step of the batch path's exact centroid.
 #[inline]
 pub(crate) fn trapezoid_moments(x0: f64, x1: f64, y0: f64, y1: f64) -> (f64, f64) {
     let h = x1 - x0;
     (
-        0.5 * (y0 + y1) * h,
-        h * (x0 * (2.0 * y0 + y1) + x1 * (y0 + 2.0 * y1)) / 6.0,
+        (y0 + y1) * h,
+        h * (x0 * (2.0 * y0 + y1) + x1 * (y0 + 2.0 * y1)),
     )
 }
 
-/// Area and first moment of one activated term alone on `[xa, xb]`.
+/// Twice the area and six times the moment (as [`trapezoid_moments`]) of
+/// one activated term alone on `[xa, xb]`.
 #[inline]
 pub(crate) fn single_term_moments(
     a: &Activated,
@@ -403,13 +414,7 @@ pub(crate) fn single_term_moments(
     xa: f64,
     xb: f64,
 ) -> (f64, f64) {
-    let trapezoid = |x0: f64, x1: f64, y0: f64, y1: f64| {
-        let h = x1 - x0;
-        (
-            0.5 * (y0 + y1) * h,
-            h * (x0 * (2.0 * y0 + y1) + x1 * (y0 + 2.0 * y1)) / 6.0,
-        )
-    };
+    let trapezoid = trapezoid_moments;
     let (l, r, d) = (a.left, a.right, a.degree);
     if implication == TNorm::Product {
         return trapezoid(xa, xb, d * l, d * r);

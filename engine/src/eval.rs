@@ -327,9 +327,12 @@ fn compute_memberships(
         out[i] = match &slots[i] {
             MembershipSlot::Trapezoid {
                 value,
-                points: [a, b, c, d],
+                points,
+                slopes,
                 height,
-            } => height * crate::shape::trapezoid(values[value.0 as usize], *a, *b, *c, *d),
+            } => {
+                height * crate::shape::trapezoid_by_slopes(values[value.0 as usize], points, slopes)
+            }
             MembershipSlot::Shape { value, shape } => {
                 shape.membership(values[value.0 as usize], values)
             }

@@ -483,6 +483,54 @@ fn triangle(x: f64, a: f64, b: f64, c: f64) -> f64 {
 }
 
 #[inline]
+/// The reciprocal spans of a trapezoid `[a, b, c, d]` for
+/// [`trapezoid_by_slopes`]: `1 / (b - a)` and `1 / (d - c)` (infinite for a
+/// vertical edge, zero for an open end; neither is then used).
+pub(crate) fn slopes([a, b, c, d]: [f64; 4]) -> [f64; 2] {
+    [1.0 / (b - a), 1.0 / (d - c)]
+}
+
+/// [`trapezoid`] with the edges' divisions replaced by products with
+/// [`slopes`]: within an ulp of it, and capped at 1 so that a point just
+/// below `b` (where `x - a` rounds to `b - a`) cannot exceed full
+/// membership. The compiled table's evaluators both use this form.
+#[inline]
+pub(crate) fn trapezoid_by_slopes(x: f64, [a, b, c, d]: &[f64; 4], [rise, fall]: &[f64; 2]) -> f64 {
+    if x < *a || x > *d {
+        0.0
+    } else if x < *b {
+        if *a == f64::NEG_INFINITY {
+            1.0
+        } else {
+            at_most_one((x - a) * rise)
+        }
+    } else if x <= *c {
+        1.0
+    } else if x < *d {
+        if *d == f64::INFINITY {
+            1.0
+        } else {
+            at_most_one((d - x) * fall)
+        }
+    } else if x.is_nan() {
+        f64::NAN
+    } else if *d < f64::INFINITY {
+        0.0
+    } else {
+        1.0
+    }
+}
+
+/// `v` capped at 1 (a comparison, so both evaluators do exactly this).
+#[inline(always)]
+pub(crate) fn at_most_one(v: f64) -> f64 {
+    if v > 1.0 {
+        1.0
+    } else {
+        v
+    }
+}
+
 pub(crate) fn trapezoid(x: f64, a: f64, b: f64, c: f64, d: f64) -> f64 {
     if x < a || x > d {
         0.0

@@ -86,6 +86,12 @@ pub enum MembershipSlot {
         value: ValueId,
         /// The four points.
         points: [f64; 4],
+        /// `1 / (b - a)` and `1 / (d - c)`. Both evaluators multiply by
+        /// these instead of dividing by the spans: on a vector unit the two
+        /// divisions cost more than the rest of the term together. The
+        /// result is within an ulp of the quotient, never above 1
+        /// ([`crate::shape::trapezoid_by_slopes`]).
+        slopes: [f64; 2],
         /// Height.
         height: f64,
     },
@@ -202,6 +208,11 @@ pub struct Grid {
     pub memberships: Vec<f64>,
     /// Per term, the sample indices `lo..hi` outside which it is zero.
     pub support: Vec<(u32, u32)>,
+    /// Every membership is a number >= +0 (no formula term gave NaN, -0 or a
+    /// negative value). Then a term with degree 0 adds nothing under min
+    /// or product implication and max aggregation, so the batch path adds
+    /// every lane without a per-lane test.
+    pub plain: bool,
 }
 
 /// The output range cut at every term knot, with each term linear in between.

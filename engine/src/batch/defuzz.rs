@@ -3,7 +3,9 @@
 //! its numbers in the order `crate::defuzz` adds them for one row.
 
 use super::{group, group_mut, Lanes, LANES};
-use crate::defuzz::{aligned, grid_statistic, max, min, shared_moments, trapezoid_moments, Work};
+use crate::defuzz::{
+    aligned, centroid_of, grid_statistic, max, min, shared_moments, trapezoid_moments, Work,
+};
 use crate::model::IntegralMethod;
 use crate::ops::{SNorm, TNorm};
 use crate::table::{Grid, OutputPlan, Pieces};
@@ -40,7 +42,12 @@ pub(super) fn grid(
         let (t_lo, t_hi) = (grid.support[t].0 as usize, grid.support[t].1 as usize);
         let m = &grid.memberships[t * n + t_lo..t * n + t_hi];
         for (i, &mu) in (t_lo..t_hi).zip(m) {
-            add_term(group_mut(curve, i), &d, mu, plan.implication, plan.combine);
+            let y = group_mut(curve, i);
+            if grid.plain {
+                *y = add_plain_term(y, &d, mu, plan.implication, plan.combine);
+            } else {
+                add_term(y, &d, mu, plan.implication, plan.combine);
+            }
         }
     }
     if centroid {
@@ -53,6 +60,30 @@ pub(super) fn grid(
         }
         *r = grid_statistic(method, &grid.xs, &column[..n]);
     }
+}
+
+/// [`add_term`] when the grid is plain ([`Grid::plain`]) and the norms are
+/// min or product with max: a lane with degree 0 gets `max(y, 0) = y`, the
+/// value it would keep, so every lane is computed and the group stored whole
+/// (a per-lane choice between old and new became a masked store, which
+/// stalls the next sample's load). Other norms go through [`add_term`].
+#[inline(always)]
+fn add_plain_term(y: &Lanes, d: &Lanes, mu: f64, implication: TNorm, combine: SNorm) -> Lanes {
+    let mut next = *y;
+    match (implication, combine) {
+        (TNorm::Minimum, SNorm::Maximum) => {
+            for l in 0..LANES {
+                next[l] = max(y[l], min(d[l], mu));
+            }
+        }
+        (TNorm::Product, SNorm::Maximum) => {
+            for l in 0..LANES {
+                next[l] = max(y[l], d[l] * mu);
+            }
+        }
+        _ => add_term(&mut next, d, mu, implication, combine),
+    }
+    next
 }
 
 /// One term's implied set added to one sample, in the lanes where it fired.
@@ -143,6 +174,18 @@ pub(super) fn exact_centroid(
             }
         }
     }
+    if pieces.shared_list.is_empty() {
+        // No interval holds two terms: the single-term sums are the moments
+        // (`shared_moments` would add nothing).
+        for l in 0..LANES {
+            raw[l] = if fired[l] {
+                centroid_of(area[l], moment[l])
+            } else {
+                f64::NAN
+            };
+        }
+        return;
+    }
     for l in 0..LANES {
         if !fired[l] {
             raw[l] = f64::NAN;
@@ -151,7 +194,7 @@ pub(super) fn exact_centroid(
         let lane_degree = |t: usize| (t, degrees[(offset + t) * LANES + l]);
         work.set_entries((0..terms).map(lane_degree).filter(|&(_, d)| d > 0.0));
         let (a, m) = shared_moments(plan, pieces, work, (area[l], moment[l]));
-        raw[l] = m / a;
+        raw[l] = centroid_of(a, m);
     }
 }
 

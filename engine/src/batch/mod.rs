@@ -23,7 +23,7 @@ mod kernel;
 use crate::eval::{activate, key, EvalError, Scratch};
 use crate::model::{Defuzz, IntegralMethod};
 use crate::ops::{apply_hedge, fired, Activation, SNorm, TNorm};
-use crate::shape::ShapeKind;
+use crate::shape::{at_most_one, ShapeKind};
 use crate::table::{BlockEntry, Instr, MembershipSlot, Table};
 
 /// Rows evaluated together: eight `f64`s fill an AVX-512 register, two AVX2
@@ -266,14 +266,13 @@ impl Table {
             match &self.memberships[i] {
                 MembershipSlot::Trapezoid {
                     value,
-                    points: [a, b, c, d],
+                    points,
+                    slopes,
                     height,
                 } => {
                     let x = *group(&s.values, value.0 as usize);
                     let out = group_mut(&mut s.memberships, i);
-                    for l in 0..LANES {
-                        out[l] = height * trapezoid(x[l], *a, *b, *c, *d);
-                    }
+                    trapezoid_lanes(&x, points, slopes, *height, out);
                 }
                 MembershipSlot::Shape { value, shape } => {
                     for l in 0..LANES {
@@ -331,11 +330,7 @@ impl Table {
             let mut d = *group(&s.rule_degrees, entry.rule as usize);
             let slot = group_mut(&mut s.term_degrees, entry.degree_slot as usize);
             if block.plain_max {
-                for l in 0..LANES {
-                    if d[l] > slot[l] {
-                        slot[l] = d[l];
-                    }
-                }
+                *slot = lane_max(slot, &d);
                 continue;
             }
             if !entry.hedges.is_empty() {
@@ -421,6 +416,20 @@ impl Table {
     }
 }
 
+/// The scalar `if d > slot { d } else { slot }` lane by lane. Degrees are
+/// never NaN (`ops::fired`) nor -0 (weights and degrees are >= 0), and then
+/// `f64::max` is the same number. The comparison form, written in place,
+/// became a masked store, which stalls the next load of the same slot;
+/// `max` is one vector instruction and a plain store.
+#[inline(always)]
+fn lane_max(slot: &Lanes, d: &Lanes) -> Lanes {
+    let mut next = [0.0; LANES];
+    for l in 0..LANES {
+        next[l] = slot[l].max(d[l]);
+    }
+    next
+}
+
 /// `crate::eval::nan_min` without the short circuit, so it vectorises.
 #[inline(always)]
 fn lane_min(acc: f64, v: f64) -> f64 {
@@ -431,29 +440,34 @@ fn lane_min(acc: f64, v: f64) -> f64 {
     }
 }
 
-/// `crate::shape::trapezoid` with every case computed and one chosen, so a
-/// lane loop of it has no branches; the same numbers in every case.
+/// `height * crate::shape::trapezoid_by_slopes` over a lane group, every
+/// case computed and one chosen. The open-end tests are the same for every
+/// lane, so they are made once and the loop is straight arithmetic and
+/// selects, which the compiler vectorises (with them inside, it kept eight
+/// scalar copies).
 #[inline(always)]
-fn trapezoid(x: f64, a: f64, b: f64, c: f64, d: f64) -> f64 {
-    let rise = if a == f64::NEG_INFINITY {
-        1.0
-    } else {
-        (x - a) / (b - a)
-    };
-    let fall = if d == f64::INFINITY {
-        1.0
-    } else {
-        (d - x) / (d - c)
-    };
-    let at_d = if d < f64::INFINITY { 0.0 } else { 1.0 };
-    let inner = if x < d { fall } else { at_d };
-    let inner = if x <= c { 1.0 } else { inner };
-    let inner = if x < b { rise } else { inner };
-    let v = if (x < a) | (x > d) { 0.0 } else { inner };
-    if x.is_nan() {
-        f64::NAN
-    } else {
-        v
+fn trapezoid_lanes(
+    x: &Lanes,
+    &[a, b, c, d]: &[f64; 4],
+    &[rise_slope, fall_slope]: &[f64; 2],
+    height: f64,
+    out: &mut Lanes,
+) {
+    let (rise_open, fall_open) = (a == f64::NEG_INFINITY, d == f64::INFINITY);
+    let at_d = if fall_open { 1.0 } else { 0.0 };
+    for l in 0..LANES {
+        let x = x[l];
+        // Either product may be NaN at an open end; it is then not chosen.
+        let rise = at_most_one((x - a) * rise_slope);
+        let fall = at_most_one((d - x) * fall_slope);
+        let rise = if rise_open { 1.0 } else { rise };
+        let fall = if fall_open { 1.0 } else { fall };
+        let inner = if x < d { fall } else { at_d };
+        let inner = if x <= c { 1.0 } else { inner };
+        let inner = if x < b { rise } else { inner };
+        let v = if (x < a) | (x > d) { 0.0 } else { inner };
+        let v = height * v;
+        out[l] = if x.is_nan() { f64::NAN } else { v };
     }
 }
 
@@ -482,19 +496,36 @@ mod tests {
             [f64::NEG_INFINITY, f64::NEG_INFINITY, 2.0, 3.0],
             [0.0, 1.0, f64::INFINITY, f64::INFINITY],
             [1.0, 1.0, 1.0, 1.0],
+            [0.1, 0.3, 0.7, 0.9],
         ];
         let mut xs: Vec<f64> = (-10..=40).map(|k| k as f64 / 10.0).collect();
         xs.extend([f64::NAN, f64::INFINITY, f64::NEG_INFINITY, 1.0 - 1e-16, 3.0]);
-        for [a, b, c, d] in shapes {
-            for &x in &xs {
-                let (lane, scalar) = (
-                    trapezoid(x, a, b, c, d),
-                    crate::shape::trapezoid(x, a, b, c, d),
-                );
-                assert!(
-                    lane.to_bits() == scalar.to_bits() || (lane.is_nan() && scalar.is_nan()),
-                    "trapezoid({x}; {a}, {b}, {c}, {d}): lane {lane}, scalar {scalar}"
-                );
+        xs.extend([0.3 - 1e-17, 0.7 + 1e-16, 0.9 - 1e-16, 0.1 + 1e-17]);
+        for points in shapes {
+            let slopes = crate::shape::slopes(points);
+            for chunk in xs.chunks(LANES) {
+                let mut x = [0.5; LANES];
+                x[..chunk.len()].copy_from_slice(chunk);
+                let mut lanes = [0.0; LANES];
+                trapezoid_lanes(&x, &points, &slopes, 0.75, &mut lanes);
+                for (&x, lane) in x.iter().zip(lanes) {
+                    let scalar = 0.75 * crate::shape::trapezoid_by_slopes(x, &points, &slopes);
+                    let [a, b, c, d] = points;
+                    let exact = 0.75 * crate::shape::trapezoid(x, a, b, c, d);
+                    assert!(
+                        lane.to_bits() == scalar.to_bits() || (lane.is_nan() && scalar.is_nan()),
+                        "trapezoid({x}; {points:?}): lane {lane}, scalar {scalar}"
+                    );
+                    assert!(
+                        (scalar - exact).abs() <= 2.0 * f64::EPSILON
+                            || (scalar.is_nan() && exact.is_nan()),
+                        "trapezoid({x}; {points:?}): by slopes {scalar}, by division {exact}"
+                    );
+                    assert!(
+                        scalar <= 0.75 || scalar.is_nan(),
+                        "above full height at {x}: {scalar}"
+                    );
+                }
             }
         }
     }
