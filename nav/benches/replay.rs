@@ -9,6 +9,7 @@ use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use flexnav_engine::Table;
 use flexnav_nav::log::{LogReader, Sample};
 use flexnav_nav::navigator::Mode;
+use flexnav_nav::read_ahead::{ReadAhead, SampleSource};
 use flexnav_nav::robot::{Platform, Robot};
 use flexnav_nav::session::Session;
 use flexnav_nav::sim::{simulate, Noise, Spec};
@@ -102,7 +103,35 @@ fn bench(c: &mut Criterion) {
             black_box(out.len())
         })
     });
+    // The same with the log read on a second thread, as `flexnav run` does
+    // for a file on a machine with two cores or more.
+    group.bench_function("csv_in_navigator_csv_out_read_ahead", |b| {
+        let mut out = Vec::with_capacity(log.len() * 2);
+        let shared: Arc<[u8]> = log.clone().into();
+        b.iter(|| {
+            out.clear();
+            let mut session = session(&table, Mode::Flexnav);
+            let reader = LogReader::new(ArcBytes(shared.clone(), 0)).unwrap();
+            let mut ahead = ReadAhead::spawn(reader, true).unwrap();
+            while let Some(s) = ahead.next_sample(true) {
+                let e = session.step(&s.unwrap());
+                write_row(&mut out, &e, 1).unwrap();
+            }
+            black_box(out.len())
+        })
+    });
     group.finish();
+}
+
+/// The log's bytes, shared with the reader thread without a copy per run.
+struct ArcBytes(Arc<[u8]>, usize);
+
+impl std::io::Read for ArcBytes {
+    fn read(&mut self, buf: &mut [u8]) -> std::io::Result<usize> {
+        let n = (&self.0[self.1..]).read(buf)?;
+        self.1 += n;
+        Ok(n)
+    }
 }
 
 criterion_group!(benches, bench);

@@ -33,6 +33,7 @@ pub mod limits;
 pub mod log;
 pub mod navigator;
 pub mod number;
+pub mod read_ahead;
 pub mod replay;
 pub mod robot;
 pub mod ros;

@@ -4,8 +4,9 @@
 //! The text written is laid out as `format!("{v}")` lays it out (fixed
 //! notation, no exponent, `-0` and `1` rather than `-0.0` and `1.0`), with
 //! as many digits, and reads back to the same `f64`. Where two spellings of
-//! that length both read back (a tie in the last digit, about one number in
-//! 10^4), ryu may pick the other one.
+//! that length both read back (a tie in the last digit: about one number
+//! in 400 at a trajectory's magnitudes, fewer over all bit patterns), ryu
+//! may pick the other one.
 
 use std::io::{self, Write};
 
@@ -34,6 +35,11 @@ pub fn write_f64(out: &mut impl Write, v: f64) -> io::Result<()> {
     }
     let mut buffer = ryu::Buffer::new();
     let text = buffer.format_finite(v).as_bytes();
+    // Without an exponent ryu's text is `{v}`'s, but for the `.0` it puts
+    // on integers: most trajectory numbers take this way out.
+    if !text.contains(&b'e') {
+        return out.write_all(text.strip_suffix(b".0").unwrap_or(text));
+    }
     let (negative, text) = match text.split_first() {
         Some((b'-', rest)) => (true, rest),
         _ => (false, text),
@@ -137,6 +143,10 @@ mod tests {
             state ^= state >> 7;
             state ^= state << 17;
             values.push(f64::from_bits(state));
+            // And the magnitudes a trajectory holds (ryu's exponent-free
+            // text, the fast way out), from 1e-9 to 1e17.
+            let unit = (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5;
+            values.push(unit * 10f64.powi((state % 27) as i32 - 9));
         }
         let mut ties = 0;
         for v in values {
@@ -156,7 +166,7 @@ mod tests {
             );
             ties += 1;
         }
-        assert!(ties < 20, "{ties} ties in 20000");
+        assert!(ties < 200, "{ties} ties in 40000");
     }
 
     #[test]

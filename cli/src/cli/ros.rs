@@ -28,7 +28,7 @@ fn is_mcap(p: &Path) -> bool {
 
 /// Where the samples come from.
 enum Source {
-    Csv(LogReader<Box<dyn Read>>),
+    Csv(LogReader<Box<dyn Read + Send>>),
     Bag(BagReader<BufReader<File>>),
 }
 

@@ -6,6 +6,7 @@ use flexnav_engine::live::{self, LiveTable, Policy, Reload};
 use flexnav_nav::limits::Limits;
 use flexnav_nav::log::{LogReader, Sample};
 use flexnav_nav::navigator::{Binding, Mode};
+use flexnav_nav::read_ahead::{ReadAhead, SampleSource};
 use flexnav_nav::robot::{Platform, Robot, Terrain};
 use flexnav_nav::session::{Session, SwapEvent, SwapReport};
 use flexnav_nav::trajectory::{header, non_finite_field, write_row_with, Summary};
@@ -243,8 +244,8 @@ pub(super) fn open_log(
     path: &Path,
     name: &str,
     limits: Limits,
-) -> Result<LogReader<Box<dyn Read>>, CliError> {
-    let input: Box<dyn Read> = if path.as_os_str() == "-" {
+) -> Result<LogReader<Box<dyn Read + Send>>, CliError> {
+    let input: Box<dyn Read + Send> = if path.as_os_str() == "-" {
         Box::new(std::io::BufReader::new(std::io::stdin()))
     } else {
         Box::new(std::io::BufReader::new(std::fs::File::open(path).map_err(
@@ -305,12 +306,21 @@ fn start_watch(
 fn replay(
     args: &Args,
     name: &str,
-    mut reader: LogReader<Box<dyn Read>>,
+    mut reader: LogReader<Box<dyn Read + Send>>,
     mut session: Session,
     identity: &Identity,
 ) -> Result<u8, CliError> {
     let mut summary = Summary::default();
-    let looped = sample_loop(args, name, &mut reader, &mut session, &mut summary);
+    let looped = if reads_ahead(args) {
+        let mut ahead = ReadAhead::spawn(reader, args.strict).map_err(|e| {
+            CliError::Usage(format!("error: cannot start the log reader thread: {e}"))
+        })?;
+        let looped = sample_loop(args, name, &mut ahead, &mut session, &mut summary);
+        reader = ahead.finish();
+        looped
+    } else {
+        sample_loop(args, name, &mut reader, &mut session, &mut summary)
+    };
     report_rejections(name, &reader);
     looped?;
     summary.reloads = session.generation() as usize - 1;
@@ -327,11 +337,20 @@ fn replay(
     print_summary(&args.summary, name, &summary, identity, to_stderr)
 }
 
+/// Whether to read the log on a second thread ([`ReadAhead`]): a file
+/// replayed as fast as it goes, on a machine with a second core. Not
+/// stdin, which may be a live robot whose samples must not wait for a
+/// block to fill, nor `--realtime` or `--watch`, which are live use.
+fn reads_ahead(args: &Args) -> bool {
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    cores > 1 && args.log.as_os_str() != "-" && !args.realtime && !args.watch
+}
+
 /// Every sample through the session (and the trajectory).
 fn sample_loop(
     args: &Args,
     name: &str,
-    reader: &mut LogReader<Box<dyn Read>>,
+    reader: &mut impl SampleSource,
     session: &mut Session,
     summary: &mut Summary,
 ) -> Result<(), CliError> {

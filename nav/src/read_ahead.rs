@@ -1,0 +1,241 @@
+//! Reading a log on its own thread while the navigator runs on another.
+//!
+//! Splitting and parsing the CSV costs about as much as navigating it, so a
+//! replay of a file on two cores runs the [`LogReader`] on a second thread
+//! and hands samples over in blocks of [`BLOCK`]. The blocks go round
+//! between the two threads and are reused, so nothing is allocated per
+//! sample, and at most [`BLOCKS`] of them exist: the reader never runs more
+//! than that far ahead, and the log is still never held whole.
+//!
+//! The samples, their order, the rejected rows and `--strict`'s stop are
+//! exactly the [`LogReader`]'s: the reader thread calls the same
+//! `next_sample`, and [`ReadAhead::finish`] returns the reader with its
+//! counts once the consumer is done. A live stream should not use this: a
+//! block is handed over only when it is full, so a sample would wait for
+//! the next [`BLOCK`] - 1 behind it.
+
+use crate::log::{LogError, LogReader, Sample};
+use std::io::Read;
+use std::sync::mpsc::{sync_channel, Receiver, SyncSender};
+use std::thread::JoinHandle;
+
+/// Samples per hand-over: large enough that the channel costs nothing per
+/// sample, small enough that the blocks stay in cache (a sample is under
+/// 200 bytes).
+pub const BLOCK: usize = 256;
+
+/// Blocks in circulation: one being filled, one being navigated, and one
+/// spare each way so neither thread waits on a hand-over.
+pub const BLOCKS: usize = 4;
+
+/// One sample as the reader returned it, with the line it came from.
+type Item = (Result<Sample, LogError>, usize);
+
+/// Where samples come from in a replay: a [`LogReader`] in this thread, or
+/// a [`ReadAhead`] reading it in another.
+pub trait SampleSource {
+    /// The next sample, as [`LogReader::next_sample`].
+    fn next_sample(&mut self, strict: bool) -> Option<Result<Sample, LogError>>;
+    /// The line of the sample returned last, as [`LogReader::line`].
+    fn line(&self) -> usize;
+}
+
+impl<R: Read> SampleSource for LogReader<R> {
+    fn next_sample(&mut self, strict: bool) -> Option<Result<Sample, LogError>> {
+        LogReader::next_sample(self, strict)
+    }
+
+    fn line(&self) -> usize {
+        LogReader::line(self)
+    }
+}
+
+/// A [`LogReader`] running ahead on its own thread (module docs).
+pub struct ReadAhead<R: Read> {
+    full: Receiver<Vec<Item>>,
+    empty: SyncSender<Vec<Item>>,
+    block: Vec<Item>,
+    next: usize,
+    line: usize,
+    thread: Option<JoinHandle<LogReader<R>>>,
+}
+
+impl<R: Read> std::fmt::Debug for ReadAhead<R> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("ReadAhead")
+            .field("line", &self.line)
+            .field("buffered", &(self.block.len() - self.next))
+            .finish()
+    }
+}
+
+impl<R: Read + Send + 'static> ReadAhead<R> {
+    /// Starts reading `reader` on a new thread; `strict` as for
+    /// [`LogReader::next_sample`] (the reader stops after the first error).
+    pub fn spawn(reader: LogReader<R>, strict: bool) -> std::io::Result<Self> {
+        let (full_tx, full) = sync_channel(BLOCKS);
+        let (empty, empty_rx) = sync_channel(BLOCKS);
+        for _ in 0..BLOCKS {
+            empty
+                .send(Vec::with_capacity(BLOCK))
+                .expect("the receiver is still here");
+        }
+        let line = reader.line();
+        let thread = std::thread::Builder::new()
+            .name("log reader".into())
+            .spawn(move || fill(reader, strict, &full_tx, &empty_rx))?;
+        Ok(ReadAhead {
+            full,
+            empty,
+            block: Vec::new(),
+            next: 0,
+            line,
+            thread: Some(thread),
+        })
+    }
+
+    /// Stops reading (if it has not ended) and returns the reader, with
+    /// its rejected rows and counts as far as it read.
+    pub fn finish(mut self) -> LogReader<R> {
+        // Dropping our ends stops the reader at its next hand-over.
+        let thread = self.thread.take().expect("finish runs once");
+        drop(self);
+        match thread.join() {
+            Ok(reader) => reader,
+            Err(panic) => std::panic::resume_unwind(panic),
+        }
+    }
+}
+
+impl<R: Read> SampleSource for ReadAhead<R> {
+    fn next_sample(&mut self, _strict: bool) -> Option<Result<Sample, LogError>> {
+        if self.next == self.block.len() {
+            let used = std::mem::take(&mut self.block);
+            // The reader may have ended and dropped its end: then the block
+            // is not needed any more.
+            let _ = self.empty.try_send(used);
+            self.block = self.full.recv().ok()?;
+            self.next = 0;
+        }
+        let (item, line) =
+            std::mem::replace(&mut self.block[self.next], (Ok(Sample::default()), 0));
+        self.next += 1;
+        self.line = line;
+        Some(item)
+    }
+
+    fn line(&self) -> usize {
+        self.line
+    }
+}
+
+/// The reader thread: fills blocks until the log ends, the first error
+/// under `strict`, or the consumer hangs up.
+fn fill<R: Read>(
+    mut reader: LogReader<R>,
+    strict: bool,
+    full: &SyncSender<Vec<Item>>,
+    empty: &Receiver<Vec<Item>>,
+) -> LogReader<R> {
+    loop {
+        let Ok(mut block) = empty.recv() else {
+            return reader;
+        };
+        block.clear();
+        let mut ended = false;
+        while block.len() < BLOCK {
+            match reader.next_sample(strict) {
+                Some(item) => {
+                    let stop = strict && item.is_err();
+                    block.push((item, reader.line()));
+                    if stop {
+                        ended = true;
+                        break;
+                    }
+                }
+                None => {
+                    ended = true;
+                    break;
+                }
+            }
+        }
+        if (!block.is_empty() && full.send(block).is_err()) || ended {
+            return reader;
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn log(rows: usize, bad_every: usize) -> String {
+        let mut text = String::from("t,gyro_x,gyro_y,gyro_z,acc_x,acc_y,acc_z\n");
+        for i in 0..rows {
+            let t = i as f64 * 0.01;
+            if bad_every > 0 && i % bad_every == 3 {
+                text.push_str(&format!("{t},x,0,0,0,0,9.8\n"));
+            } else {
+                text.push_str(&format!("{t},0.001,0,{},0,0,9.8\n", i as f64 * 1e-4));
+            }
+        }
+        text
+    }
+
+    /// Each sample (an error rendered) with its line, until the source
+    /// ends or, under `strict`, stops at an error.
+    type Drained = Vec<(Result<Sample, String>, usize)>;
+
+    fn drain(source: &mut impl SampleSource, strict: bool) -> Drained {
+        let mut items = Vec::new();
+        while let Some(item) = source.next_sample(strict) {
+            let stop = strict && item.is_err();
+            items.push((item.map_err(|e| e.render("error")), source.line()));
+            if stop {
+                break;
+            }
+        }
+        items
+    }
+
+    fn direct(text: &str, strict: bool) -> (Drained, usize) {
+        let mut reader = LogReader::new(text.as_bytes()).expect("header");
+        (drain(&mut reader, strict), reader.rejected)
+    }
+
+    fn ahead(text: &str, strict: bool) -> (Drained, usize) {
+        let reader = LogReader::new(std::io::Cursor::new(text.to_string())).expect("header");
+        let mut ahead = ReadAhead::spawn(reader, strict).expect("thread");
+        (drain(&mut ahead, strict), ahead.finish().rejected)
+    }
+
+    #[test]
+    fn reading_ahead_gives_the_readers_samples_lines_and_rejections() {
+        // Across block edges, with bad rows skipped and with a strict stop.
+        for rows in [0, 1, BLOCK - 1, BLOCK, BLOCK + 1, 5 * BLOCK + 17] {
+            for bad_every in [0, 7, 300] {
+                let text = log(rows, bad_every);
+                for strict in [false, true] {
+                    assert_eq!(
+                        direct(&text, strict),
+                        ahead(&text, strict),
+                        "{rows} rows, bad every {bad_every}, strict {strict}"
+                    );
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn a_consumer_that_stops_early_gets_the_reader_back() {
+        let text = log(20 * BLOCK, 0);
+        let reader = LogReader::new(std::io::Cursor::new(text)).expect("header");
+        let mut ahead = ReadAhead::spawn(reader, false).expect("thread");
+        for _ in 0..10 {
+            assert!(matches!(ahead.next_sample(false), Some(Ok(_))));
+        }
+        let reader = ahead.finish();
+        // It read ahead, but no further than the blocks in circulation.
+        assert!(reader.line() > 10 && reader.line() <= 1 + (BLOCKS + 2) * BLOCK);
+    }
+}
