@@ -74,6 +74,49 @@ fn check_table(table: &Table, what: &str) {
     if let Err(e) = same(&scalar(table, &inputs), &batch(table, &inputs)) {
         panic!("{what}: {e}");
     }
+    if let Err(e) = same(
+        &scalar_degrees(table, &inputs),
+        &batch_degrees(table, &inputs),
+    ) {
+        panic!("{what}: rule degrees: {e}");
+    }
+}
+
+/// Every rule's degree for every row, through `eval` in order.
+fn scalar_degrees(table: &Table, inputs: &[f64]) -> Vec<f64> {
+    let n_in = table.signature().inputs.len();
+    let mut scratch = Scratch::new(table);
+    let mut out = vec![0.0; table.signature().outputs.len()];
+    let mut degrees = Vec::new();
+    for row in inputs.chunks(n_in) {
+        table.eval(row, &mut out, &mut scratch).expect("eval");
+        degrees.extend_from_slice(scratch.rule_degrees());
+    }
+    degrees
+}
+
+/// The same through `eval_batch`, as many rows per call as the scratch
+/// keeps degrees for (`BatchScratch::rule_degree`).
+fn batch_degrees(table: &Table, inputs: &[f64]) -> Vec<f64> {
+    let (n_in, n_out) = (
+        table.signature().inputs.len(),
+        table.signature().outputs.len(),
+    );
+    let mut scratch = BatchScratch::new(table);
+    let chunk = scratch.rows_with_degrees();
+    let mut degrees = Vec::new();
+    for rows in inputs.chunks(n_in * chunk) {
+        let mut out = vec![0.0; rows.len() / n_in * n_out];
+        table
+            .eval_batch(rows, &mut out, &mut scratch)
+            .expect("eval_batch");
+        for row in 0..rows.len() / n_in {
+            degrees.extend(
+                (0..table.rule_count()).map(|r| scratch.rule_degree(r, row).expect("kept")),
+            );
+        }
+    }
+    degrees
 }
 
 #[test]
@@ -261,6 +304,8 @@ proptest! {
         let inputs = rows(&table, 4 * LANES + 3, u64::from(seed[0]));
         let (a, b) = (scalar(&table, &inputs), batch(&table, &inputs));
         prop_assert!(same(&a, &b).is_ok(), "{}\n{src}", same(&a, &b).unwrap_err());
+        let (a, b) = (scalar_degrees(&table, &inputs), batch_degrees(&table, &inputs));
+        prop_assert!(same(&a, &b).is_ok(), "rule degrees: {}\n{src}", same(&a, &b).unwrap_err());
     }
 }
 

@@ -6,7 +6,7 @@
 
 use crate::diff::default_steps;
 use crate::model::{Model, VarModel};
-use crate::{RuleId, Scratch, Table};
+use crate::{BatchScratch, RuleId, Scratch, Table};
 use flexnav_grammar::ast::{File, VarKind, Variable};
 use flexnav_grammar::{line, Diagnostic, Span};
 
@@ -115,26 +115,40 @@ fn grid_findings(
                 .collect()
         })
         .collect();
-    let mut scratch = Scratch::new(table);
-    let (mut inputs, mut outputs) = (vec![0.0; n_in], vec![0.0; sig.outputs.len()]);
+    // The points go through `eval_batch` a lane group at a time, the
+    // largest call whose rule degrees the scratch keeps.
+    let mut scratch = BatchScratch::new(table);
+    let chunk = scratch.rows_with_degrees();
+    let n_out = sig.outputs.len();
+    let (mut inputs, mut outputs) = (vec![0.0; n_in * chunk], vec![0.0; n_out * chunk]);
     let mut peak = vec![0.0f64; table.rule_count()];
-    let mut holes: Vec<Hole> = (0..sig.outputs.len()).map(|_| Hole::new(n_in)).collect();
-    for k in 0..points {
-        sig.grid_point(&fractions, k, &mut inputs);
-        if table.eval(&inputs, &mut outputs, &mut scratch).is_err() {
+    let mut holes: Vec<Hole> = (0..n_out).map(|_| Hole::new(n_in)).collect();
+    for first in (0..points).step_by(chunk) {
+        let rows = chunk.min(points - first);
+        for (row, point) in inputs.chunks_mut(n_in).take(rows).enumerate() {
+            sig.grid_point(&fractions, first + row, point);
+        }
+        let (batch_in, batch_out) = (&inputs[..rows * n_in], &mut outputs[..rows * n_out]);
+        if table.eval_batch(batch_in, batch_out, &mut scratch).is_err() {
             return;
         }
-        let degrees = scratch.rule_degrees();
-        for (p, d) in peak.iter_mut().zip(degrees) {
-            *p = p.max(*d);
-        }
-        for (o, hole) in holes.iter_mut().enumerate() {
-            // A NaN degree does not fire (see the NaN semantics in ARCHITECTURE.md).
-            if writers[o]
-                .iter()
-                .all(|&r| degrees[r].is_nan() || degrees[r] <= 0.0)
-            {
-                hole.add(&inputs, outputs[o]);
+        for row in 0..rows {
+            let degree = |r: usize| scratch.rule_degree(r, row).unwrap_or(0.0);
+            for (r, p) in peak.iter_mut().enumerate() {
+                // `f64::max` drops a NaN degree: a NaN rule does not fire.
+                *p = p.max(degree(r));
+            }
+            for (o, hole) in holes.iter_mut().enumerate() {
+                // A NaN degree does not fire (see the NaN semantics in ARCHITECTURE.md).
+                if writers[o]
+                    .iter()
+                    .all(|&r| degree(r).is_nan() || degree(r) <= 0.0)
+                {
+                    hole.add(
+                        &inputs[row * n_in..(row + 1) * n_in],
+                        outputs[row * n_out + o],
+                    );
+                }
             }
         }
     }

@@ -89,6 +89,30 @@ impl BatchScratch {
         self.in_order
     }
 
+    /// The degree rule `rule` fired with, after activation, for row `row`
+    /// of the last [`Table::eval_batch`] call. Only that call's last lane
+    /// group is kept, so this answers for calls of at most [`LANES`] rows,
+    /// and of one row for a table evaluated in order ([`Self::in_order`]);
+    /// `None` for a rule or row outside that.
+    pub fn rule_degree(&self, rule: usize, row: usize) -> Option<f64> {
+        if self.in_order {
+            return (row == 0).then(|| self.lane.rule_degrees().get(rule).copied())?;
+        }
+        (row < LANES)
+            .then(|| self.rule_degrees.get(rule * LANES + row).copied())
+            .flatten()
+    }
+
+    /// Rows per [`Table::eval_batch`] call for which [`Self::rule_degree`]
+    /// answers: [`LANES`], or 1 for a table evaluated in order.
+    pub fn rows_with_degrees(&self) -> usize {
+        if self.in_order {
+            1
+        } else {
+            LANES
+        }
+    }
+
     /// Forgets the previous outputs (for `hold`), as after a restart.
     pub fn reset(&mut self) {
         self.lane.reset();
