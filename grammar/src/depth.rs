@@ -61,6 +61,13 @@ pub(crate) fn scan(text: &str, offset: usize) -> Result<(), Diagnostic> {
     let mut i = 0;
     while i < bytes.len() {
         let opened = match bytes[i] {
+            // `r#name` is a raw identifier, not a comment: the rest of the
+            // line is still scanned.
+            b'#' if crate::names::is_raw_marker(bytes, i) => {
+                i = skip_word(bytes, i + 1);
+                s.after_operand = true;
+                continue;
+            }
             b'#' => {
                 i = skip_until(bytes, i + 1, b'\n');
                 continue;

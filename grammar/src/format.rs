@@ -176,7 +176,7 @@ fn collect_comments(source: &str) -> Vec<Comment> {
         for (i, ch) in line.char_indices() {
             match ch {
                 '"' => in_string = !in_string,
-                '#' if !in_string => {
+                '#' if !in_string && !crate::names::is_raw_marker(line.as_bytes(), i) => {
                     out.push(Comment {
                         offset: offset + i,
                         text: line[i..].trim_end().to_string(),

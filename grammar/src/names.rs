@@ -15,6 +15,22 @@ use crate::ast::{Expr, File, Formula, Ident, Item};
 use crate::Diagnostic;
 use std::collections::{HashMap, HashSet};
 
+/// Whether the `#` at `bytes[i]` is the marker of a raw identifier
+/// (`r#input`) rather than the start of a comment: it follows an `r` that
+/// begins a word and comes before a letter or `_`, as the grammar's `ident`
+/// rule reads it. Scanners that skip comments without the parser (the
+/// nesting check, the formatter's comment finder) ask this first.
+pub(crate) fn is_raw_marker(bytes: &[u8], i: usize) -> bool {
+    let ident_char = |b: u8| b.is_ascii_alphanumeric() || b == b'_';
+    bytes.get(i) == Some(&b'#')
+        && i >= 1
+        && bytes[i - 1] == b'r'
+        && (i < 2 || !ident_char(bytes[i - 2]))
+        && bytes
+            .get(i + 1)
+            .is_some_and(|&b| b.is_ascii_alphabetic() || b == b'_')
+}
+
 /// Whether `name` is a `.fuzz` identifier as written.
 pub fn is_identifier(name: &str) -> bool {
     let mut chars = name.chars();

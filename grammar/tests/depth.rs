@@ -68,6 +68,37 @@ fn deep_fuzz_conditions_are_refused_at_the_crossing_parenthesis() {
 }
 
 #[test]
+fn a_raw_identifier_does_not_hide_the_rest_of_its_line_from_the_nesting_limit() {
+    // The `#` of `r#x` is no comment: the parentheses after it still count.
+    let source = fuzz_with_formula(&format!("r#x + {}x{}", "(".repeat(DEEP), ")".repeat(DEEP)));
+    let errors = parse(&source).expect_err("too deep");
+    refused_at(&source, &errors, 2, '(', MAX_NESTING + 1);
+    let source = fuzz_with_condition(&format!(
+        "r#a is LOW and {}a is LOW{}",
+        "(".repeat(DEEP),
+        ")".repeat(DEEP)
+    ));
+    let errors = parse(&source).expect_err("too deep");
+    refused_at(&source, &errors, 6, '(', MAX_NESTING + 1);
+}
+
+#[test]
+fn a_raw_identifier_is_no_comment_to_the_formatter() {
+    let source = "input a [0, 1]\n  T = function(-r#bs - r#is)  # a comment\n";
+    let file = parse(source).expect("parses");
+    let formatted = format(&file, source);
+    assert_eq!(
+        format(&parse(&formatted).expect("reparses"), &formatted),
+        formatted
+    );
+    // `bs` needs no `r#`; `is` is a keyword and keeps it; the comment stays.
+    assert!(
+        formatted.contains("function(-bs - r#is)  # a comment\n"),
+        "{formatted}"
+    );
+}
+
+#[test]
 fn alternating_fuzz_connectives_are_refused() {
     let source = fuzz_with_condition(&format!(
         "{}a is LOW{}",
