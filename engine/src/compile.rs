@@ -477,9 +477,18 @@ fn pieces(terms: &[Shape], min: f64, max: f64) -> Pieces {
     let shared_list = (0..intervals as u32)
         .filter(|&j| shared[j as usize])
         .collect();
+    let runs = lines
+        .iter()
+        .enumerate()
+        .map(|(k, &(l, r))| {
+            let j = k / terms.len();
+            crate::defuzz::run_per_rise(knots[j], knots[j + 1], l, r)
+        })
+        .collect();
     Pieces {
         knots,
         lines,
+        runs,
         spans,
         shared,
         shared_list,

@@ -319,8 +319,9 @@ fn exact_centroid(plan: &OutputPlan, pieces: &Pieces, work: &mut Work) -> f64 {
                 left,
                 right,
             };
-            let (da, dm) =
-                single_term_moments(&a, plan.implication, pieces.knots[j], pieces.knots[j + 1]);
+            let (xa, xb) = (pieces.knots[j], pieces.knots[j + 1]);
+            let run = pieces.runs[j * terms + t];
+            let (da, dm) = single_term_moments(&a, plan.implication, xa, xb, run);
             area += da;
             moment += dm;
         }
@@ -363,7 +364,10 @@ pub(crate) fn shared_moments(
         }
         let (da, dm) = match work.active.as_slice() {
             [] => (0.0, 0.0),
-            [one] => single_term_moments(one, plan.implication, xa, xb),
+            [one] => {
+                let run = run_per_rise(xa, xb, one.left, one.right);
+                single_term_moments(one, plan.implication, xa, xb, run)
+            }
             _ => {
                 interval_breaks(
                     &work.active,
@@ -413,6 +417,7 @@ pub(crate) fn single_term_moments(
     implication: TNorm,
     xa: f64,
     xb: f64,
+    run: f64,
 ) -> (f64, f64) {
     let trapezoid = trapezoid_moments;
     let (l, r, d) = (a.left, a.right, a.degree);
@@ -421,13 +426,27 @@ pub(crate) fn single_term_moments(
     }
     if (l - d) * (r - d) < 0.0 {
         // The line crosses the clip level inside the interval.
-        let xc = xa + (xb - xa) * (d - l) / (r - l);
+        let xc = crossing(xa, d, l, run);
         let (a0, m0) = trapezoid(xa, xc, min(d, l), d);
         let (a1, m1) = trapezoid(xc, xb, d, min(d, r));
         (a0 + a1, m0 + m1)
     } else {
         trapezoid(xa, xb, min(d, l), min(d, r))
     }
+}
+
+/// `(xb - xa) / (r - l)` for the line from `l` at `xa` to `r` at `xb`
+/// (infinite when it is flat, and then never used: a flat line does not
+/// cross a clip level).
+pub(crate) fn run_per_rise(xa: f64, xb: f64, l: f64, r: f64) -> f64 {
+    (xb - xa) / (r - l)
+}
+
+/// Where the line from `l` at `xa` with [`run_per_rise`] `run` reaches the
+/// clip level `d`. Both evaluators compute it so, and agree to the bit.
+#[inline(always)]
+pub(crate) fn crossing(xa: f64, d: f64, l: f64, run: f64) -> f64 {
+    xa + (d - l) * run
 }
 
 /// The activated term's value at fraction `u` of the interval.

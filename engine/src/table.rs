@@ -222,6 +222,10 @@ pub struct Pieces {
     pub knots: Vec<f64>,
     /// `lines[j * terms + t]` is term `t`'s (left, right) limit on interval `j`.
     pub lines: Vec<(f64, f64)>,
+    /// `runs[j * terms + t]`: the interval's width over the line's rise
+    /// ([`crate::defuzz::run_per_rise`]), so that where a clip level
+    /// crosses the line is a product, not a division per evaluation.
+    pub runs: Vec<f64>,
     /// Per term, the intervals `j0..j1` outside which it is zero.
     pub spans: Vec<(u32, u32)>,
     /// Per interval, whether more than one term is nonzero on it.

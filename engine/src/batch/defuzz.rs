@@ -4,7 +4,8 @@
 
 use super::{group, group_mut, Lanes, LANES};
 use crate::defuzz::{
-    aligned, centroid_of, grid_statistic, max, min, shared_moments, trapezoid_moments, Work,
+    aligned, centroid_of, crossing, grid_statistic, max, min, shared_moments, trapezoid_moments,
+    Work,
 };
 use crate::model::IntegralMethod;
 use crate::ops::{SNorm, TNorm};
@@ -165,9 +166,10 @@ pub(super) fn exact_centroid(
         let (j0, j1) = pieces.spans[t];
         for j in (j0 as usize..j1 as usize).filter(|&j| !pieces.shared[j]) {
             let (left, right) = pieces.lines[j * terms + t];
+            let run = pieces.runs[j * terms + t];
             let (xa, xb) = (pieces.knots[j], pieces.knots[j + 1]);
             for l in 0..LANES {
-                let (da, dm) = single_term(d[l], left, right, plan.implication, xa, xb);
+                let (da, dm) = single_term(d[l], left, right, plan.implication, xa, xb, run);
                 // The sums are never -0, so adding +0 leaves them as they are.
                 area[l] += if d[l] > 0.0 { da } else { 0.0 };
                 moment[l] += if d[l] > 0.0 { dm } else { 0.0 };
@@ -201,16 +203,24 @@ pub(super) fn exact_centroid(
 /// `crate::defuzz::single_term_moments` with both cases computed and one
 /// chosen, so a lane loop of it has no branches; the same numbers.
 #[inline(always)]
-fn single_term(d: f64, l: f64, r: f64, implication: TNorm, xa: f64, xb: f64) -> (f64, f64) {
+fn single_term(
+    d: f64,
+    l: f64,
+    r: f64,
+    implication: TNorm,
+    xa: f64,
+    xb: f64,
+    run: f64,
+) -> (f64, f64) {
     if implication == TNorm::Product {
         return trapezoid_moments(xa, xb, d * l, d * r);
     }
-    let crossing = (l - d) * (r - d) < 0.0;
-    let xc = xa + (xb - xa) * (d - l) / (r - l);
+    let crosses = (l - d) * (r - d) < 0.0;
+    let xc = crossing(xa, d, l, run);
     let (a0, m0) = trapezoid_moments(xa, xc, min(d, l), d);
     let (a1, m1) = trapezoid_moments(xc, xb, d, min(d, r));
     let (a, m) = trapezoid_moments(xa, xb, min(d, l), min(d, r));
-    if crossing {
+    if crosses {
         (a0 + a1, m0 + m1)
     } else {
         (a, m)

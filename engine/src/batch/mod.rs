@@ -42,6 +42,9 @@ pub struct BatchScratch {
     values: Vec<f64>,
     /// The clamped input rows, row after row (what formula terms read).
     rows: Vec<f64>,
+    /// Whether any membership is a general shape, which may read `rows`
+    /// (else they are not written).
+    reads_rows: bool,
     memberships: Vec<f64>,
     rule_degrees: Vec<f64>,
     conclusion_degrees: Vec<f64>,
@@ -72,6 +75,10 @@ impl BatchScratch {
             in_order: carries_state(table),
             values: vec![f64::NAN; n_values * LANES],
             rows: vec![f64::NAN; n_in * LANES],
+            reads_rows: table
+                .memberships
+                .iter()
+                .any(|m| matches!(m, MembershipSlot::Shape { .. })),
             memberships: vec![0.0; table.memberships.len() * LANES],
             rule_degrees: vec![0.0; table.rules.len() * LANES],
             conclusion_degrees: vec![0.0; table.conclusions.len() * LANES],
@@ -209,15 +216,22 @@ impl Table {
     #[inline(always)]
     fn eval_group(&self, inputs: &[f64], count: usize, outputs: &mut [f64], s: &mut BatchScratch) {
         let (n_in, n_out) = (self.signature.inputs.len(), self.signature.outputs.len());
-        for l in 0..LANES {
-            let row = l.min(count - 1);
-            for (i, port) in self.signature.inputs.iter().enumerate() {
-                let mut v = inputs[row * n_in + i];
-                if port.clamp {
-                    v = v.clamp(port.min, port.max);
+        for (i, port) in self.signature.inputs.iter().enumerate() {
+            let x = group_mut(&mut s.values, i);
+            for (l, x) in x.iter_mut().enumerate() {
+                let v = inputs[l.min(count - 1) * n_in + i];
+                *x = if port.clamp {
+                    v.clamp(port.min, port.max)
+                } else {
+                    v
+                };
+            }
+        }
+        if s.reads_rows {
+            for l in 0..LANES {
+                for i in 0..n_in {
+                    s.rows[l * n_in + i] = s.values[i * LANES + l];
                 }
-                s.values[i * LANES + l] = v;
-                s.rows[l * n_in + i] = v;
             }
         }
         s.values[n_in * LANES..].fill(f64::NAN);
