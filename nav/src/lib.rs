@@ -41,3 +41,4 @@ pub mod session;
 pub mod sim;
 pub mod trajectory;
 pub mod tune;
+pub mod write_behind;

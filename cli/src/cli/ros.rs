@@ -112,7 +112,7 @@ fn bag_error(name: &str, e: BagError) -> CliError {
 /// Where the estimates go.
 enum Sink {
     Nowhere,
-    Csv(Box<dyn Write>),
+    Csv(Box<dyn Write + Send>),
     Bag(Box<TrajectoryBag<BufWriter<File>>>, PathBuf),
 }
 

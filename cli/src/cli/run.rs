@@ -5,11 +5,13 @@ use super::{builtin, CliError};
 use flexnav_engine::live::{self, LiveTable, Policy, Reload};
 use flexnav_nav::limits::Limits;
 use flexnav_nav::log::{LogReader, Sample};
+use flexnav_nav::navigator::Estimate;
 use flexnav_nav::navigator::{Binding, Mode};
 use flexnav_nav::read_ahead::{ReadAhead, SampleSource};
 use flexnav_nav::robot::{Platform, Robot, Terrain};
 use flexnav_nav::session::{Session, SwapEvent, SwapReport};
 use flexnav_nav::trajectory::{header, non_finite_field, write_row_with, Summary};
+use flexnav_nav::write_behind::WriteBehind;
 use std::io::{BufWriter, Read, Write};
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
@@ -337,8 +339,9 @@ fn replay(
     print_summary(&args.summary, name, &summary, identity, to_stderr)
 }
 
-/// Whether to read the log on a second thread ([`ReadAhead`]): a file
-/// replayed as fast as it goes, on a machine with a second core. Not
+/// Whether to read the log on a second thread ([`ReadAhead`]) and write
+/// the trajectory on a third ([`WriteBehind`]): a file replayed as fast as
+/// it goes, on a machine with a second core. Not
 /// stdin, which may be a live robot whose samples must not wait for a
 /// block to fill, nor `--realtime` or `--watch`, which are live use.
 fn reads_ahead(args: &Args) -> bool {
@@ -354,10 +357,7 @@ fn sample_loop(
     session: &mut Session,
     summary: &mut Summary,
 ) -> Result<(), CliError> {
-    let mut out = open_output(args.output.as_deref())?;
-    if let Some(o) = out.as_mut() {
-        writeln!(o, "{}", header(args.header_units, args.with_truth)).map_err(write_err)?;
-    }
+    let mut out = Trajectory::open(args)?;
     let mut pace = Pacer::new(args.realtime);
     while let Some(sample) = reader.next_sample(args.strict) {
         let sample = sample.map_err(|e| CliError::Invalid(format!("{name}:{e}")))?;
@@ -372,21 +372,71 @@ fn sample_loop(
             )));
         }
         summary.add(&sample, &estimate);
-        if let Some(o) = out.as_mut() {
-            let truth = args.with_truth.then_some(&sample);
-            write_row_with(o, &estimate, session.generation(), truth).map_err(write_err)?;
-            // Live use: a row is flushed as soon as it exists (a robot's
-            // stream may pause for any length of time after it). At 100 Hz
-            // that is 100 small writes a second.
-            if args.watch || args.realtime {
-                o.flush().map_err(write_err)?;
+        let truth = args.with_truth.then_some(&sample);
+        out.row(&estimate, session.generation(), truth)
+            .map_err(write_err)?;
+    }
+    out.finish().map_err(write_err)
+}
+
+/// Where the trajectory rows go: nowhere, straight to the output (live
+/// use: each row flushed as soon as it exists), or through a writer thread
+/// ([`WriteBehind`]) when the log is a file replayed as fast as it goes.
+enum Trajectory {
+    Nowhere,
+    Direct {
+        out: Box<dyn Write + Send>,
+        flush_each: bool,
+    },
+    Behind(WriteBehind),
+}
+
+impl Trajectory {
+    fn open(args: &Args) -> Result<Trajectory, CliError> {
+        let Some(mut out) = open_output(args.output.as_deref())? else {
+            return Ok(Trajectory::Nowhere);
+        };
+        writeln!(out, "{}", header(args.header_units, args.with_truth)).map_err(write_err)?;
+        if reads_ahead(args) {
+            let behind = WriteBehind::spawn(out).map_err(|e| {
+                CliError::Usage(format!(
+                    "error: cannot start the trajectory writer thread: {e}"
+                ))
+            })?;
+            return Ok(Trajectory::Behind(behind));
+        }
+        // A robot's stream may pause for any length of time after a row,
+        // so live use flushes each (100 small writes a second at 100 Hz).
+        let flush_each = args.watch || args.realtime;
+        Ok(Trajectory::Direct { out, flush_each })
+    }
+
+    fn row(
+        &mut self,
+        e: &Estimate,
+        generation: u64,
+        truth: Option<&Sample>,
+    ) -> std::io::Result<()> {
+        match self {
+            Trajectory::Nowhere => Ok(()),
+            Trajectory::Direct { out, flush_each } => {
+                write_row_with(out, e, generation, truth)?;
+                if *flush_each {
+                    out.flush()?;
+                }
+                Ok(())
             }
+            Trajectory::Behind(behind) => behind.push(e, generation, truth),
         }
     }
-    if let Some(o) = out.as_mut() {
-        o.flush().map_err(write_err)?;
+
+    fn finish(self) -> std::io::Result<()> {
+        match self {
+            Trajectory::Nowhere => Ok(()),
+            Trajectory::Direct { mut out, .. } => out.flush(),
+            Trajectory::Behind(behind) => behind.finish(),
+        }
     }
-    Ok(())
 }
 
 /// The listed rejections, one line each, then the count of the rest.
@@ -606,7 +656,7 @@ pub(super) fn write_err(e: std::io::Error) -> CliError {
     CliError::Usage(format!("<trajectory>: error: {e}"))
 }
 
-pub(super) fn open_output(path: Option<&Path>) -> Result<Option<Box<dyn Write>>, CliError> {
+pub(super) fn open_output(path: Option<&Path>) -> Result<Option<Box<dyn Write + Send>>, CliError> {
     Ok(match path {
         None => None,
         Some(p) if p.as_os_str() == "-" => Some(Box::new(BufWriter::new(std::io::stdout()))),

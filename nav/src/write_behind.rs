@@ -1,0 +1,217 @@
+//! Writing the trajectory on its own thread while the navigator runs.
+//!
+//! Printing a trajectory row (a dozen shortest round-trip numbers) costs
+//! about as much as the navigator step that made it, so a replay can hand
+//! its estimates to a writer thread in blocks of [`BLOCK`] and go on. As in
+//! [`crate::read_ahead`], the blocks go round between the two threads and
+//! are reused (nothing is allocated per row), and at most [`BLOCKS`] exist,
+//! so the writer is never more than that far behind.
+//!
+//! The text is exactly [`write_row_with`]'s, row after row in order. A
+//! write error (a closed pipe, a full disk) stops the writer; the next
+//! [`WriteBehind::push`] or [`WriteBehind::finish`] returns it. Live use
+//! should write directly: a row here waits until its block is full.
+
+use crate::log::Sample;
+use crate::navigator::Estimate;
+use crate::trajectory::write_row_with;
+use std::io::{self, Write};
+use std::sync::mpsc::{sync_channel, Receiver, SyncSender};
+use std::thread::JoinHandle;
+
+/// Rows per hand-over.
+pub const BLOCK: usize = 256;
+
+/// Blocks in circulation (see [`crate::read_ahead::BLOCKS`]).
+pub const BLOCKS: usize = 4;
+
+/// One trajectory row: the estimate, its table generation, and the sample
+/// when its truth is written beside it.
+type Row = (Estimate, u64, Option<Sample>);
+
+/// A trajectory writer on its own thread (module docs).
+pub struct WriteBehind {
+    full: Option<SyncSender<Vec<Row>>>,
+    empty: Receiver<Vec<Row>>,
+    block: Vec<Row>,
+    thread: Option<JoinHandle<io::Result<()>>>,
+}
+
+impl std::fmt::Debug for WriteBehind {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("WriteBehind")
+            .field("pending", &self.block.len())
+            .finish()
+    }
+}
+
+impl WriteBehind {
+    /// Starts a thread writing rows to `out` (which should be buffered),
+    /// flushing it at the end.
+    pub fn spawn<W: Write + Send + 'static>(out: W) -> io::Result<Self> {
+        let (full, full_rx) = sync_channel::<Vec<Row>>(BLOCKS);
+        let (empty_tx, empty) = sync_channel(BLOCKS);
+        for _ in 0..BLOCKS - 1 {
+            empty_tx
+                .send(Vec::with_capacity(BLOCK))
+                .expect("the receiver is still here");
+        }
+        let thread = std::thread::Builder::new()
+            .name("trajectory writer".into())
+            .spawn(move || drain(out, &full_rx, &empty_tx))?;
+        Ok(WriteBehind {
+            full: Some(full),
+            empty,
+            block: Vec::with_capacity(BLOCK),
+            thread: Some(thread),
+        })
+    }
+
+    /// Queues one row, as [`write_row_with`] would write it; the writer's
+    /// error, if it has stopped on one.
+    pub fn push(
+        &mut self,
+        estimate: &Estimate,
+        generation: u64,
+        truth: Option<&Sample>,
+    ) -> io::Result<()> {
+        self.block.push((*estimate, generation, truth.copied()));
+        if self.block.len() < BLOCK {
+            return Ok(());
+        }
+        let Ok(next) = self.empty.recv() else {
+            return Err(self.stopped());
+        };
+        let full = std::mem::replace(&mut self.block, next);
+        let sender = self.full.as_ref().expect("open until finish");
+        if sender.send(full).is_err() {
+            return Err(self.stopped());
+        }
+        Ok(())
+    }
+
+    /// Writes what is queued, flushes, and returns the first write error.
+    pub fn finish(mut self) -> io::Result<()> {
+        let rest = std::mem::take(&mut self.block);
+        if let Some(sender) = self.full.take() {
+            // A failed send means the writer already stopped: its error
+            // comes from the join below.
+            if !rest.is_empty() {
+                let _ = sender.send(rest);
+            }
+        }
+        self.join()
+    }
+
+    /// The writer's own error, once it has stopped early.
+    fn stopped(&mut self) -> io::Error {
+        self.full = None;
+        match self.join() {
+            Err(e) => e,
+            Ok(()) => io::Error::other("the trajectory writer stopped"),
+        }
+    }
+
+    fn join(&mut self) -> io::Result<()> {
+        let Some(thread) = self.thread.take() else {
+            return Err(io::Error::other("the trajectory writer stopped"));
+        };
+        match thread.join() {
+            Ok(done) => done,
+            Err(panic) => std::panic::resume_unwind(panic),
+        }
+    }
+}
+
+/// The writer thread: every block in order, each returned for reuse.
+fn drain<W: Write>(
+    mut out: W,
+    full: &Receiver<Vec<Row>>,
+    empty: &SyncSender<Vec<Row>>,
+) -> io::Result<()> {
+    while let Ok(mut block) = full.recv() {
+        for (estimate, generation, truth) in &block {
+            write_row_with(&mut out, estimate, *generation, truth.as_ref())?;
+        }
+        block.clear();
+        // After the last block the main thread no longer takes any back.
+        let _ = empty.try_send(block);
+    }
+    out.flush()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::sync::{Arc, Mutex};
+
+    /// A writer into a shared buffer that fails after `limit` bytes.
+    #[derive(Clone)]
+    struct Shared(Arc<Mutex<Vec<u8>>>, usize);
+
+    impl Write for Shared {
+        fn write(&mut self, buf: &[u8]) -> io::Result<usize> {
+            let mut v = self.0.lock().expect("lock");
+            if v.len() + buf.len() > self.1 {
+                return Err(io::Error::new(io::ErrorKind::BrokenPipe, "closed"));
+            }
+            v.extend_from_slice(buf);
+            Ok(buf.len())
+        }
+        fn flush(&mut self) -> io::Result<()> {
+            Ok(())
+        }
+    }
+
+    fn estimates(n: usize) -> Vec<(Estimate, Option<Sample>)> {
+        (0..n)
+            .map(|i| {
+                let t = i as f64 * 0.01;
+                let e = Estimate {
+                    t,
+                    position: [t.sin(), t.cos() * 3.0, 1e-9 * t],
+                    ..Estimate::default()
+                };
+                let s = Sample {
+                    t,
+                    true_pos: (i % 3 == 0).then_some([t, -t, 0.5]),
+                    ..Sample::default()
+                };
+                (e, (i % 2 == 0).then_some(s))
+            })
+            .collect()
+    }
+
+    #[test]
+    fn writing_behind_writes_what_writing_directly_writes() {
+        for n in [0, 1, BLOCK - 1, BLOCK, BLOCK + 1, 9 * BLOCK + 5] {
+            let rows = estimates(n);
+            let mut direct = Vec::new();
+            for (k, (e, s)) in rows.iter().enumerate() {
+                write_row_with(&mut direct, e, k as u64 / 100, s.as_ref()).expect("write");
+            }
+            let shared = Shared(Arc::new(Mutex::new(Vec::new())), usize::MAX);
+            let mut behind = WriteBehind::spawn(shared.clone()).expect("thread");
+            for (k, (e, s)) in rows.iter().enumerate() {
+                behind.push(e, k as u64 / 100, s.as_ref()).expect("push");
+            }
+            behind.finish().expect("finish");
+            assert_eq!(*shared.0.lock().expect("lock"), direct, "{n} rows");
+        }
+    }
+
+    #[test]
+    fn a_write_error_comes_back_to_the_caller() {
+        let shared = Shared(Arc::new(Mutex::new(Vec::new())), 10_000);
+        let mut behind = WriteBehind::spawn(shared).expect("thread");
+        let mut failed = None;
+        for (e, s) in estimates(50 * BLOCK) {
+            if let Err(err) = behind.push(&e, 1, s.as_ref()) {
+                failed = Some(err);
+                break;
+            }
+        }
+        let err = failed.expect("the writer stopped");
+        assert_eq!(err.kind(), io::ErrorKind::BrokenPipe, "{err}");
+    }
+}
