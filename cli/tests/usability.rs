@@ -436,3 +436,79 @@ fn header_units_names_each_columns_unit_and_keeps_the_rows() {
     let out = flexnav(&["plot", "run", &drawn, "-o", &svg]);
     assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
 }
+
+#[test]
+fn a_file_replay_on_three_threads_gives_what_stdin_gives_on_one() {
+    // A file is read ahead and written behind on threads of their own; the
+    // same bytes on stdin go through the one-thread loop. Bad rows, so the
+    // rejections are compared too, and enough rows for many blocks.
+    let dir = tempfile::tempdir().expect("tempdir");
+    let log = simulated(dir.path(), "carpet");
+    let mut csv = String::new();
+    for (i, line) in std::fs::read_to_string(&log)
+        .expect("log")
+        .lines()
+        .enumerate()
+    {
+        if i % 997 == 500 {
+            let mut cells: Vec<&str> = line.split(',').collect();
+            cells[1] = "x";
+            csv.push_str(&cells.join(","));
+        } else {
+            csv.push_str(line);
+        }
+        csv.push('\n');
+    }
+    let damaged = dir.path().join("damaged.csv");
+    std::fs::write(&damaged, &csv).expect("write");
+    let (file_traj, stdin_traj) = (dir.path().join("a.csv"), dir.path().join("b.csv"));
+    let s = |p: &Path| p.display().to_string();
+    let by_file = flexnav(&[
+        "run",
+        &s(&damaged),
+        "-o",
+        &s(&file_traj),
+        "--with-truth",
+        "--summary",
+        "json",
+    ]);
+    let by_stdin = flexnav_stdin(
+        &[
+            "run",
+            "-",
+            "-o",
+            &s(&stdin_traj),
+            "--with-truth",
+            "--summary",
+            "json",
+        ],
+        &csv,
+    );
+    assert_eq!(by_file.status.code(), Some(0), "{}", text(&by_file.stderr));
+    assert_eq!(
+        by_stdin.status.code(),
+        Some(0),
+        "{}",
+        text(&by_stdin.stderr)
+    );
+    let (a, b) = (
+        std::fs::read(&file_traj).expect("a"),
+        std::fs::read(&stdin_traj).expect("b"),
+    );
+    assert!(a.len() > 100_000, "a long trajectory: {} bytes", a.len());
+    assert!(a == b, "the trajectories differ");
+    assert_eq!(
+        text(&by_file.stdout),
+        text(&by_stdin.stdout),
+        "the summaries differ"
+    );
+    let warnings = |out: &std::process::Output| {
+        text(&out.stderr)
+            .lines()
+            .filter(|l| l.contains("row skipped"))
+            .map(|l| l.split_once(':').map_or(l, |(_, rest)| rest).to_string())
+            .collect::<Vec<_>>()
+    };
+    assert!(!warnings(&by_file).is_empty());
+    assert_eq!(warnings(&by_file), warnings(&by_stdin));
+}
