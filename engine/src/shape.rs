@@ -495,30 +495,17 @@ pub(crate) fn slopes([a, b, c, d]: [f64; 4]) -> [f64; 2] {
 /// below `b` (where `x - a` rounds to `b - a`) cannot exceed full
 /// membership. The compiled table's evaluators both use this form.
 #[inline]
-pub(crate) fn trapezoid_by_slopes(x: f64, [a, b, c, d]: &[f64; 4], [rise, fall]: &[f64; 2]) -> f64 {
-    if x < *a || x > *d {
-        0.0
-    } else if x < *b {
-        if *a == f64::NEG_INFINITY {
-            1.0
-        } else {
-            at_most_one((x - a) * rise)
-        }
-    } else if x <= *c {
-        1.0
-    } else if x < *d {
-        if *d == f64::INFINITY {
-            1.0
-        } else {
-            at_most_one((d - x) * fall)
-        }
-    } else if x.is_nan() {
-        f64::NAN
-    } else if *d < f64::INFINITY {
-        0.0
-    } else {
-        1.0
-    }
+pub(crate) fn trapezoid_by_slopes(
+    x: f64,
+    &[a, b, c, d]: &[f64; 4],
+    &[rise, fall]: &[f64; 2],
+) -> f64 {
+    trapezoid_with(
+        x,
+        [a, b, c, d],
+        || at_most_one((x - a) * rise),
+        || at_most_one((d - x) * fall),
+    )
 }
 
 /// `v` capped at 1 (a comparison, so both evaluators do exactly this).
@@ -532,13 +519,25 @@ pub(crate) fn at_most_one(v: f64) -> f64 {
 }
 
 pub(crate) fn trapezoid(x: f64, a: f64, b: f64, c: f64, d: f64) -> f64 {
+    trapezoid_with(x, [a, b, c, d], || (x - a) / (b - a), || (d - x) / (d - c))
+}
+
+/// The trapezoid's cases, with the value on the rising and the falling edge
+/// left to the caller (a quotient, or a product with a stored reciprocal).
+#[inline(always)]
+fn trapezoid_with(
+    x: f64,
+    [a, b, c, d]: [f64; 4],
+    rise: impl FnOnce() -> f64,
+    fall: impl FnOnce() -> f64,
+) -> f64 {
     if x < a || x > d {
         0.0
     } else if x < b {
         if a == f64::NEG_INFINITY {
             1.0
         } else {
-            (x - a) / (b - a)
+            rise()
         }
     } else if x <= c {
         1.0
@@ -546,7 +545,7 @@ pub(crate) fn trapezoid(x: f64, a: f64, b: f64, c: f64, d: f64) -> f64 {
         if d == f64::INFINITY {
             1.0
         } else {
-            (d - x) / (d - c)
+            fall()
         }
     } else if x.is_nan() {
         // Only x == d or NaN get here, so the common cases pay nothing.

@@ -256,20 +256,13 @@ impl Table {
         match &block.literal_rules {
             Some(lr) => {
                 let literals = &self.literals[lr.literals.start as usize..lr.literals.end as usize];
-                let mut start = 0;
-                for (r, (&end, &weight)) in rules.clone().zip(lr.ends.iter().zip(&lr.weights)) {
-                    let mut acc = [1.0; LANES];
-                    for m in &literals[start..end as usize] {
-                        let g = group(&s.memberships, m.0 as usize);
-                        for l in 0..LANES {
-                            acc[l] = lane_min(acc[l], g[l]);
-                        }
-                    }
-                    let d = group_mut(&mut s.rule_degrees, r);
-                    for l in 0..LANES {
-                        d[l] = fired(weight * acc[l]);
-                    }
-                    start = end as usize;
+                // A literal may read any slot computed so far (a negation's
+                // source can be in an earlier block).
+                let seen = &s.memberships[..block.memberships.end as usize * LANES];
+                if seen.iter().any(|m| !m.is_finite()) {
+                    fire_literal_rules::<true>(rules.clone(), lr, literals, s);
+                } else {
+                    fire_literal_rules::<false>(rules.clone(), lr, literals, s);
                 }
             }
             None => {
@@ -466,6 +459,45 @@ fn lane_max(slot: &Lanes, d: &Lanes) -> Lanes {
         next[l] = slot[l].max(d[l]);
     }
     next
+}
+
+/// A block of plain conjunctions over the lane group. With `NAN` false
+/// every membership read is finite (checked by the caller over the whole
+/// group), so the minimum is one vector instruction and a rule's degree, a
+/// finite weight times a finite number, needs no NaN test: the same numbers
+/// as the NaN-aware form, which runs otherwise.
+#[inline(always)]
+fn fire_literal_rules<const NAN: bool>(
+    rules: std::ops::Range<usize>,
+    lr: &crate::table::LiteralRules,
+    literals: &[crate::table::MembershipId],
+    s: &mut BatchScratch,
+) {
+    let mut start = 0;
+    for (r, (&end, &weight)) in rules.zip(lr.ends.iter().zip(&lr.weights)) {
+        let mut acc = [1.0; LANES];
+        for m in &literals[start..end as usize] {
+            let g = group(&s.memberships, m.0 as usize);
+            for l in 0..LANES {
+                acc[l] = if NAN {
+                    lane_min(acc[l], g[l])
+                } else if g[l] < acc[l] {
+                    g[l]
+                } else {
+                    acc[l]
+                };
+            }
+        }
+        let d = group_mut(&mut s.rule_degrees, r);
+        for l in 0..LANES {
+            d[l] = if NAN {
+                fired(weight * acc[l])
+            } else {
+                weight * acc[l]
+            };
+        }
+        start = end as usize;
+    }
 }
 
 /// `crate::eval::nan_min` without the short circuit, so it vectorises.
