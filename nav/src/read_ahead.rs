@@ -112,8 +112,11 @@ impl<R: Read> SampleSource for ReadAhead<R> {
         if self.next == self.block.len() {
             let used = std::mem::take(&mut self.block);
             // The reader may have ended and dropped its end: then the block
-            // is not needed any more.
-            let _ = self.empty.try_send(used);
+            // is not needed any more. (Before the first block there is none
+            // to give back.)
+            if used.capacity() > 0 {
+                let _ = self.empty.try_send(used);
+            }
             self.block = self.full.recv().ok()?;
             self.next = 0;
         }

@@ -92,6 +92,11 @@ impl WriteBehind {
 
     /// Writes what is queued, flushes, and returns the first write error.
     pub fn finish(mut self) -> io::Result<()> {
+        self.close()
+    }
+
+    /// Hands over the partial block, ends the writer and joins it.
+    fn close(&mut self) -> io::Result<()> {
         let rest = std::mem::take(&mut self.block);
         if let Some(sender) = self.full.take() {
             // A failed send means the writer already stopped: its error
@@ -119,6 +124,17 @@ impl WriteBehind {
         match thread.join() {
             Ok(done) => done,
             Err(panic) => std::panic::resume_unwind(panic),
+        }
+    }
+}
+
+/// Dropped without [`WriteBehind::finish`] (a run that stops on an error),
+/// the rows queued so far are still written, as a direct writer would have
+/// written them, and the error, if any, is dropped with it.
+impl Drop for WriteBehind {
+    fn drop(&mut self) {
+        if self.thread.is_some() {
+            let _ = self.close();
         }
     }
 }
@@ -198,6 +214,20 @@ mod tests {
             behind.finish().expect("finish");
             assert_eq!(*shared.0.lock().expect("lock"), direct, "{n} rows");
         }
+    }
+
+    #[test]
+    fn rows_queued_before_a_drop_are_written() {
+        let shared = Shared(Arc::new(Mutex::new(Vec::new())), usize::MAX);
+        let mut behind = WriteBehind::spawn(shared.clone()).expect("thread");
+        let rows = estimates(BLOCK + 10);
+        let mut direct = Vec::new();
+        for (e, s) in &rows {
+            behind.push(e, 1, s.as_ref()).expect("push");
+            write_row_with(&mut direct, e, 1, s.as_ref()).expect("write");
+        }
+        drop(behind);
+        assert_eq!(*shared.0.lock().expect("lock"), direct);
     }
 
     #[test]
