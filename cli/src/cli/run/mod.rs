@@ -4,18 +4,24 @@
 use super::{builtin, CliError};
 use flexnav_engine::live::{self, LiveTable, Policy, Reload};
 use flexnav_nav::limits::Limits;
-use flexnav_nav::log::{LogReader, Sample};
-use flexnav_nav::navigator::Estimate;
+use flexnav_nav::log::LogReader;
 use flexnav_nav::navigator::{Binding, Mode};
 use flexnav_nav::read_ahead::{ReadAhead, SampleSource};
 use flexnav_nav::robot::{Platform, Robot, Terrain};
 use flexnav_nav::session::{Session, SwapEvent, SwapReport};
-use flexnav_nav::trajectory::{header, non_finite_field, write_row_with, Summary};
-use flexnav_nav::write_behind::WriteBehind;
-use std::io::{BufWriter, Read, Write};
+use flexnav_nav::trajectory::{non_finite_field, Summary};
+use std::io::Read;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
-use std::time::{Duration, Instant};
+
+mod output;
+mod pace;
+mod summary;
+
+use output::Trajectory;
+pub(super) use output::{open_output, write_err};
+pub(super) use pace::Pacer;
+pub(super) use summary::{print_summary, Identity};
 
 /// `flexnav run`.
 #[derive(Debug, clap::Args)]
@@ -379,66 +385,6 @@ fn sample_loop(
     out.finish().map_err(write_err)
 }
 
-/// Where the trajectory rows go: nowhere, straight to the output (live
-/// use: each row flushed as soon as it exists), or through a writer thread
-/// ([`WriteBehind`]) when the log is a file replayed as fast as it goes.
-enum Trajectory {
-    Nowhere,
-    Direct {
-        out: Box<dyn Write + Send>,
-        flush_each: bool,
-    },
-    Behind(WriteBehind),
-}
-
-impl Trajectory {
-    fn open(args: &Args) -> Result<Trajectory, CliError> {
-        let Some(mut out) = open_output(args.output.as_deref())? else {
-            return Ok(Trajectory::Nowhere);
-        };
-        writeln!(out, "{}", header(args.header_units, args.with_truth)).map_err(write_err)?;
-        if reads_ahead(args) {
-            let behind = WriteBehind::spawn(out).map_err(|e| {
-                CliError::Usage(format!(
-                    "error: cannot start the trajectory writer thread: {e}"
-                ))
-            })?;
-            return Ok(Trajectory::Behind(behind));
-        }
-        // A robot's stream may pause for any length of time after a row,
-        // so live use flushes each (100 small writes a second at 100 Hz).
-        let flush_each = args.watch || args.realtime;
-        Ok(Trajectory::Direct { out, flush_each })
-    }
-
-    fn row(
-        &mut self,
-        e: &Estimate,
-        generation: u64,
-        truth: Option<&Sample>,
-    ) -> std::io::Result<()> {
-        match self {
-            Trajectory::Nowhere => Ok(()),
-            Trajectory::Direct { out, flush_each } => {
-                write_row_with(out, e, generation, truth)?;
-                if *flush_each {
-                    out.flush()?;
-                }
-                Ok(())
-            }
-            Trajectory::Behind(behind) => behind.push(e, generation, truth),
-        }
-    }
-
-    fn finish(self) -> std::io::Result<()> {
-        match self {
-            Trajectory::Nowhere => Ok(()),
-            Trajectory::Direct { mut out, .. } => out.flush(),
-            Trajectory::Behind(behind) => behind.finish(),
-        }
-    }
-}
-
 /// The listed rejections, one line each, then the count of the rest.
 pub(super) fn report_rejections<R: Read>(name: &str, reader: &LogReader<R>) {
     for r in &reader.rejections {
@@ -447,221 +393,4 @@ pub(super) fn report_rejections<R: Read>(name: &str, reader: &LogReader<R>) {
     if let Some(more) = reader.unlisted_summary() {
         eprintln!("{name}: {more}");
     }
-}
-
-/// What produced a summary: so a number read later can be traced to the
-/// mode, the exact ruleset (its content hash: FNV-1a 64 of the text), the
-/// robot file and the binary.
-pub(super) struct Identity {
-    mode: String,
-    ruleset: Option<(String, String)>,
-    robot: String,
-}
-
-impl Identity {
-    pub(super) fn new(
-        args: &Args,
-        loaded: Option<&flexnav_engine::load::Loaded>,
-        rules_path: &Path,
-    ) -> Identity {
-        Identity {
-            mode: args.mode.clone(),
-            ruleset: loaded.map(|l| {
-                let shown = if builtin::is_name(rules_path) {
-                    format!("built-in {}", rules_path.display())
-                } else {
-                    rules_path.display().to_string()
-                };
-                let hash = flexnav_engine::snapshot::content_hash(l.source.as_bytes());
-                (shown, format!("{hash:016x}"))
-            }),
-            robot: match &args.robot {
-                Some(p) if builtin::is_name(p) => format!("built-in {}", p.display()),
-                Some(p) => p.display().to_string(),
-                None => "built-in segway-rmp (default)".to_string(),
-            },
-        }
-    }
-
-    fn text(&self) -> String {
-        let rules = self
-            .ruleset
-            .as_ref()
-            .map_or(String::new(), |(shown, hash)| {
-                format!("  ruleset {shown} (fnv1a {hash})")
-            });
-        format!(
-            "mode {}{rules}  robot {}  flexnav {}\n",
-            self.mode,
-            self.robot,
-            env!("CARGO_PKG_VERSION")
-        )
-    }
-
-    /// The summary as JSON, with only the fields the log supports: no
-    /// distance without encoders, and the final error named a return
-    /// error only when the truth returns to its start.
-    fn json(&self, report: &flexnav_nav::trajectory::Report) -> Result<String, CliError> {
-        let mut value =
-            serde_json::to_value(report).map_err(|e| CliError::Usage(format!("error: {e}")))?;
-        let map = value
-            .as_object_mut()
-            .ok_or_else(|| CliError::Usage("error: the summary is not an object".into()))?;
-        if !report.has_encoders {
-            map.remove("distance_m");
-            map.remove("error_pct_of_distance");
-        }
-        if report.returns != Some(true) {
-            if let Some(e) = map.remove("return_error") {
-                map.insert("final_error".into(), e);
-            }
-            map.remove("error_pct_of_distance");
-        }
-        let units = units_of(map);
-        map.insert("units".into(), units);
-        map.insert("mode".into(), self.mode.clone().into());
-        if let Some((shown, hash)) = &self.ruleset {
-            map.insert("ruleset".into(), shown.clone().into());
-            map.insert("ruleset_fnv1a".into(), hash.clone().into());
-        }
-        map.insert("robot".into(), self.robot.clone().into());
-        map.insert("version".into(), env!("CARGO_PKG_VERSION").into());
-        serde_json::to_string(&value).map_err(|e| CliError::Usage(format!("error: {e}")))
-    }
-}
-
-/// The unit of every numeric summary field present in `map`, by name: the
-/// contract's names (`final`, `return_error`, counts) carry no suffix, so
-/// the JSON says each unit here instead of renaming fields other tools read.
-fn units_of(map: &serde_json::Map<String, serde_json::Value>) -> serde_json::Value {
-    const UNITS: [(&str, &str); 13] = [
-        ("samples", "count"),
-        ("duration_s", "s"),
-        ("distance_m", "m"),
-        ("final", "m"),
-        ("rows_rejected", "count"),
-        ("reloads", "count"),
-        ("bias_updates", "count"),
-        ("return_error", "m"),
-        ("final_error", "m"),
-        ("error_pct_of_distance", "%"),
-        ("tilt_rmse_deg", "deg"),
-        ("heading_rmse_deg", "deg"),
-        ("track_rmse_m", "m"),
-    ];
-    let units = UNITS
-        .iter()
-        .filter(|(field, _)| map.contains_key(*field))
-        .map(|(field, unit)| (field.to_string(), serde_json::Value::from(*unit)))
-        .collect();
-    serde_json::Value::Object(units)
-}
-
-pub(super) fn print_summary(
-    format: &str,
-    name: &str,
-    summary: &Summary,
-    identity: &Identity,
-    to_stderr: bool,
-) -> Result<u8, CliError> {
-    let report = summary.report();
-    if let Some((field, v)) = report.non_finite_field() {
-        return Err(CliError::Invalid(format!(
-            "{name}: error: the summary's `{field}` is {v}; refusing to print a non-finite summary"
-        )));
-    }
-    let text = if format == "json" {
-        format!("{}\n", identity.json(&report)?)
-    } else {
-        report.text() + &identity.text()
-    };
-    if to_stderr {
-        eprint!("{text}");
-    } else {
-        out!("{text}");
-    }
-    Ok(0)
-}
-
-/// `--realtime`: holds each sample until its time has come, relative to
-/// the first, and on a terminal shows where the replay is (log time,
-/// samples, the ruleset generation running) on one status line.
-pub(super) struct Pacer {
-    start: Option<(Instant, f64)>,
-    enabled: bool,
-    status: indicatif::ProgressBar,
-    shown_at: Option<Instant>,
-}
-
-impl Pacer {
-    pub(super) fn new(enabled: bool) -> Pacer {
-        use std::io::IsTerminal;
-        let status = if enabled && std::io::stderr().is_terminal() {
-            indicatif::ProgressBar::new_spinner()
-        } else {
-            indicatif::ProgressBar::hidden()
-        };
-        Pacer {
-            start: None,
-            enabled,
-            status,
-            shown_at: None,
-        }
-    }
-
-    /// Redraws the status line at most ten times a second.
-    fn show(&mut self, s: &Sample, summary: &Summary, generation: u64) {
-        if self.status.is_hidden() {
-            return;
-        }
-        let now = Instant::now();
-        if self
-            .shown_at
-            .is_some_and(|t| now - t < Duration::from_millis(100))
-        {
-            return;
-        }
-        self.shown_at = Some(now);
-        self.status.set_message(format!(
-            "log t {:.1} s  samples {}  generation {generation}",
-            s.t,
-            summary.samples()
-        ));
-        self.status.tick();
-    }
-
-    pub(super) fn wait(&mut self, s: &Sample) {
-        if !self.enabled {
-            return;
-        }
-        let (t0, log_t0) = *self.start.get_or_insert((Instant::now(), s.t));
-        let due = t0 + Duration::from_secs_f64((s.t - log_t0).max(0.0));
-        if let Some(ahead) = due.checked_duration_since(Instant::now()) {
-            std::thread::sleep(ahead);
-        }
-    }
-}
-
-impl Drop for Pacer {
-    /// The summary follows on a clean line.
-    fn drop(&mut self) {
-        self.status.finish_and_clear();
-    }
-}
-
-pub(super) fn write_err(e: std::io::Error) -> CliError {
-    if e.kind() == std::io::ErrorKind::BrokenPipe {
-        std::process::exit(0);
-    }
-    CliError::Usage(format!("<trajectory>: error: {e}"))
-}
-
-pub(super) fn open_output(path: Option<&Path>) -> Result<Option<Box<dyn Write + Send>>, CliError> {
-    Ok(match path {
-        None => None,
-        Some(p) if p.as_os_str() == "-" => Some(Box::new(BufWriter::new(std::io::stdout()))),
-        Some(p) => Some(Box::new(BufWriter::new(std::fs::File::create(p).map_err(
-            |e| CliError::Usage(format!("{}: error: cannot write: {e}", p.display())),
-        )?))),
-    })
 }

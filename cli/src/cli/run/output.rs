@@ -1,0 +1,90 @@
+//! Where `flexnav run` writes the trajectory: the output file or stdout,
+//! directly (live use) or through the writer thread (a file replay).
+
+use super::{reads_ahead, Args};
+use crate::cli::CliError;
+use flexnav_nav::log::Sample;
+use flexnav_nav::navigator::Estimate;
+use flexnav_nav::trajectory::{header, write_row_with};
+use flexnav_nav::write_behind::WriteBehind;
+use std::io::{BufWriter, Write};
+use std::path::Path;
+
+/// Where the trajectory rows go: nowhere, straight to the output (live
+/// use: each row flushed as soon as it exists), or through a writer thread
+/// ([`WriteBehind`]) when the log is a file replayed as fast as it goes.
+pub(super) enum Trajectory {
+    Nowhere,
+    Direct {
+        out: Box<dyn Write + Send>,
+        flush_each: bool,
+    },
+    Behind(WriteBehind),
+}
+
+impl Trajectory {
+    pub(super) fn open(args: &Args) -> Result<Trajectory, CliError> {
+        let Some(mut out) = open_output(args.output.as_deref())? else {
+            return Ok(Trajectory::Nowhere);
+        };
+        writeln!(out, "{}", header(args.header_units, args.with_truth)).map_err(write_err)?;
+        if reads_ahead(args) {
+            let behind = WriteBehind::spawn(out).map_err(|e| {
+                CliError::Usage(format!(
+                    "error: cannot start the trajectory writer thread: {e}"
+                ))
+            })?;
+            return Ok(Trajectory::Behind(behind));
+        }
+        // A robot's stream may pause for any length of time after a row,
+        // so live use flushes each (100 small writes a second at 100 Hz).
+        let flush_each = args.watch || args.realtime;
+        Ok(Trajectory::Direct { out, flush_each })
+    }
+
+    pub(super) fn row(
+        &mut self,
+        e: &Estimate,
+        generation: u64,
+        truth: Option<&Sample>,
+    ) -> std::io::Result<()> {
+        match self {
+            Trajectory::Nowhere => Ok(()),
+            Trajectory::Direct { out, flush_each } => {
+                write_row_with(out, e, generation, truth)?;
+                if *flush_each {
+                    out.flush()?;
+                }
+                Ok(())
+            }
+            Trajectory::Behind(behind) => behind.push(e, generation, truth),
+        }
+    }
+
+    pub(super) fn finish(self) -> std::io::Result<()> {
+        match self {
+            Trajectory::Nowhere => Ok(()),
+            Trajectory::Direct { mut out, .. } => out.flush(),
+            Trajectory::Behind(behind) => behind.finish(),
+        }
+    }
+}
+
+pub(in crate::cli) fn write_err(e: std::io::Error) -> CliError {
+    if e.kind() == std::io::ErrorKind::BrokenPipe {
+        std::process::exit(0);
+    }
+    CliError::Usage(format!("<trajectory>: error: {e}"))
+}
+
+pub(in crate::cli) fn open_output(
+    path: Option<&Path>,
+) -> Result<Option<Box<dyn Write + Send>>, CliError> {
+    Ok(match path {
+        None => None,
+        Some(p) if p.as_os_str() == "-" => Some(Box::new(BufWriter::new(std::io::stdout()))),
+        Some(p) => Some(Box::new(BufWriter::new(std::fs::File::create(p).map_err(
+            |e| CliError::Usage(format!("{}: error: cannot write: {e}", p.display())),
+        )?))),
+    })
+}
