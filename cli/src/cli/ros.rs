@@ -3,15 +3,16 @@
 //! bag read through `flexnav_nav::ros` and refused messages reported by
 //! topic, number and log time.
 
-use super::run::{self, Args, Pacer, DEFAULT_IMU_RULES, DEFAULT_RULES};
+use super::run::{self, Args, DEFAULT_IMU_RULES, DEFAULT_RULES};
 use super::CliError;
 use flexnav_nav::log::{LogReader, Sample};
+use flexnav_nav::navigator::Estimate;
 use flexnav_nav::navigator::Mode;
 use flexnav_nav::robot::Robot;
 use flexnav_nav::ros::output::TrajectoryBag;
 use flexnav_nav::ros::{BagError, BagReader};
 use flexnav_nav::session::Session;
-use flexnav_nav::trajectory::{header, non_finite_field, write_row, Summary};
+use flexnav_nav::trajectory::{header, write_row, Summary};
 use std::fs::File;
 use std::io::{BufReader, BufWriter, Read, Write};
 use std::path::{Path, PathBuf};
@@ -57,7 +58,9 @@ impl Source {
             Source::Bag(r) => r.has_encoders(),
         }
     }
+}
 
+impl run::Samples for Source {
     fn next(&mut self, name: &str, strict: bool) -> Option<Result<Sample, CliError>> {
         Some(match self {
             Source::Csv(r) => r
@@ -68,13 +71,15 @@ impl Source {
     }
 
     /// Where the last sample came from, for an error about it.
-    fn position(&self) -> String {
+    fn at(&self) -> String {
         match self {
-            Source::Csv(r) => format!("line {}", r.line()),
-            Source::Bag(r) => format!("after message {}", r.messages_read()),
+            Source::Csv(r) => r.line().to_string(),
+            Source::Bag(r) => format!(" after message {}", r.messages_read()),
         }
     }
+}
 
+impl Source {
     fn rejected(&self) -> usize {
         match self {
             Source::Csv(r) => r.rejected,
@@ -112,18 +117,19 @@ fn bag_error(name: &str, e: BagError) -> CliError {
 /// Where the estimates go.
 enum Sink {
     Nowhere,
-    Csv(Box<dyn Write + Send>),
+    /// The CSV, and whether each row is flushed (live use).
+    Csv(Box<dyn Write + Send>, bool),
     Bag(Box<TrajectoryBag<BufWriter<File>>>, PathBuf),
 }
 
 impl Sink {
-    fn open(path: Option<&Path>, units: bool) -> Result<Sink, CliError> {
+    fn open(path: Option<&Path>, units: bool, live: bool) -> Result<Sink, CliError> {
         let Some(p) = path.filter(|p| is_mcap(p)) else {
             let mut out = run::open_output(path)?;
             if let Some(o) = out.as_mut() {
                 writeln!(o, "{}", header(units, false)).map_err(run::write_err)?;
             }
-            return Ok(out.map_or(Sink::Nowhere, Sink::Csv));
+            return Ok(out.map_or(Sink::Nowhere, |o| Sink::Csv(o, live)));
         };
         let shown = p.display();
         let file = File::create(p)
@@ -132,18 +138,20 @@ impl Sink {
             .map_err(|e| CliError::Usage(format!("{shown}: error: {e}")))?;
         Ok(Sink::Bag(Box::new(bag), p.to_path_buf()))
     }
+}
 
-    fn write(
+impl run::Rows for Sink {
+    fn row(
         &mut self,
-        e: &flexnav_nav::navigator::Estimate,
+        e: &Estimate,
         generation: u64,
-        live: bool,
+        _truth: Option<&Sample>,
     ) -> Result<(), CliError> {
         match self {
             Sink::Nowhere => Ok(()),
-            Sink::Csv(o) => {
+            Sink::Csv(o, live) => {
                 write_row(o, e, generation).map_err(run::write_err)?;
-                if live {
+                if *live {
                     o.flush().map_err(run::write_err)?;
                 }
                 Ok(())
@@ -157,7 +165,7 @@ impl Sink {
     fn finish(self) -> Result<(), CliError> {
         match self {
             Sink::Nowhere => Ok(()),
-            Sink::Csv(mut o) => o.flush().map_err(run::write_err),
+            Sink::Csv(mut o, _) => o.flush().map_err(run::write_err),
             Sink::Bag(bag, p) => bag
                 .finish()
                 .map_err(|err| CliError::Usage(format!("{}: error: {err}", p.display()))),
@@ -211,7 +219,12 @@ fn replay(
     identity: &run::Identity,
 ) -> Result<u8, CliError> {
     let mut summary = Summary::default();
-    let looped = sample_loop(args, name, &mut source, &mut session, &mut summary);
+    let sink = Sink::open(
+        args.output.as_deref(),
+        args.header_units,
+        args.watch || args.realtime,
+    )?;
+    let looped = run::sample_loop(args, name, &mut source, sink, &mut session, &mut summary);
     source.report(name);
     looped?;
     summary.reloads = session.generation() as usize - 1;
@@ -219,31 +232,4 @@ fn replay(
     summary.note_calibration(session.navigator());
     let to_stderr = args.output.as_deref().is_some_and(|p| p.as_os_str() == "-");
     run::print_summary(&args.summary, name, &summary, identity, to_stderr)
-}
-
-fn sample_loop(
-    args: &Args,
-    name: &str,
-    source: &mut Source,
-    session: &mut Session,
-    summary: &mut Summary,
-) -> Result<(), CliError> {
-    let mut sink = Sink::open(args.output.as_deref(), args.header_units)?;
-    let mut pace = Pacer::new(args.realtime);
-    let live = args.watch || args.realtime;
-    while let Some(sample) = source.next(name, args.strict) {
-        let sample = sample?;
-        pace.wait(&sample);
-        let estimate = session.step(&sample);
-        if let Some((field, v)) = non_finite_field(&estimate) {
-            return Err(CliError::Invalid(format!(
-                "{name}:{}: error: the estimate's `{field}` is {v} at t = {}; stopping rather than writing a non-finite trajectory",
-                source.position(),
-                sample.t
-            )));
-        }
-        summary.add(&sample, &estimate);
-        sink.write(&estimate, session.generation(), live)?;
-    }
-    sink.finish()
 }

@@ -4,7 +4,8 @@
 use super::{builtin, CliError};
 use flexnav_engine::live::{self, LiveTable, Policy, Reload};
 use flexnav_nav::limits::Limits;
-use flexnav_nav::log::LogReader;
+use flexnav_nav::log::{LogReader, Sample};
+use flexnav_nav::navigator::Estimate;
 use flexnav_nav::navigator::{Binding, Mode};
 use flexnav_nav::read_ahead::{ReadAhead, SampleSource};
 use flexnav_nav::robot::{Platform, Robot, Terrain};
@@ -319,15 +320,16 @@ fn replay(
     identity: &Identity,
 ) -> Result<u8, CliError> {
     let mut summary = Summary::default();
+    let out = Trajectory::open(args)?;
     let looped = if reads_ahead(args) {
         let mut ahead = ReadAhead::spawn(reader, args.strict).map_err(|e| {
             CliError::Usage(format!("error: cannot start the log reader thread: {e}"))
         })?;
-        let looped = sample_loop(args, name, &mut ahead, &mut session, &mut summary);
+        let looped = sample_loop(args, name, &mut ahead, out, &mut session, &mut summary);
         reader = ahead.finish();
         looped
     } else {
-        sample_loop(args, name, &mut reader, &mut session, &mut summary)
+        sample_loop(args, name, &mut reader, out, &mut session, &mut summary)
     };
     report_rejections(name, &reader);
     looped?;
@@ -355,34 +357,90 @@ fn reads_ahead(args: &Args) -> bool {
     cores > 1 && args.log.as_os_str() != "-" && !args.realtime && !args.watch
 }
 
-/// Every sample through the session (and the trajectory).
-fn sample_loop(
+/// Where the shared sample loop takes samples from: a CSV log read here or
+/// ahead on its own thread, or a ROS 2 bag (`ros.rs`).
+pub(super) trait Samples {
+    /// The next sample; an error is already rendered with the log's name.
+    fn next(&mut self, name: &str, strict: bool) -> Option<Result<Sample, CliError>>;
+    /// Where the last sample came from, after `LOG:` in a diagnostic.
+    fn at(&self) -> String;
+}
+
+impl<R: Read> Samples for LogReader<R> {
+    fn next(&mut self, name: &str, strict: bool) -> Option<Result<Sample, CliError>> {
+        csv_next(self, name, strict)
+    }
+    fn at(&self) -> String {
+        self.line().to_string()
+    }
+}
+
+impl<R: Read> Samples for ReadAhead<R> {
+    fn next(&mut self, name: &str, strict: bool) -> Option<Result<Sample, CliError>> {
+        csv_next(self, name, strict)
+    }
+    fn at(&self) -> String {
+        SampleSource::line(self).to_string()
+    }
+}
+
+fn csv_next(
+    source: &mut impl SampleSource,
+    name: &str,
+    strict: bool,
+) -> Option<Result<Sample, CliError>> {
+    Some(
+        source
+            .next_sample(strict)?
+            .map_err(|e| CliError::Invalid(format!("{name}:{e}"))),
+    )
+}
+
+/// Where the shared sample loop writes trajectory rows: a CSV (`output.rs`)
+/// or a trajectory bag (`ros.rs`).
+pub(super) trait Rows {
+    /// One row; `truth` is the sample when `--with-truth` asks for it.
+    fn row(
+        &mut self,
+        e: &Estimate,
+        generation: u64,
+        truth: Option<&Sample>,
+    ) -> Result<(), CliError>;
+    /// Everything written and flushed.
+    fn finish(self) -> Result<(), CliError>;
+}
+
+/// Every sample through the session into `out`: the one sample loop of
+/// `run`, for logs and bags alike.
+pub(super) fn sample_loop(
     args: &Args,
     name: &str,
-    reader: &mut impl SampleSource,
+    source: &mut impl Samples,
+    mut out: impl Rows,
     session: &mut Session,
     summary: &mut Summary,
 ) -> Result<(), CliError> {
-    let mut out = Trajectory::open(args)?;
     let mut pace = Pacer::new(args.realtime);
-    while let Some(sample) = reader.next_sample(args.strict) {
-        let sample = sample.map_err(|e| CliError::Invalid(format!("{name}:{e}")))?;
+    while let Some(sample) = source.next(name, args.strict) {
+        let sample = sample?;
         pace.wait(&sample);
         let estimate = session.step(&sample);
         pace.show(&sample, summary, session.generation());
         if let Some((field, v)) = non_finite_field(&estimate) {
             return Err(CliError::Invalid(format!(
                 "{name}:{}: error: the estimate's `{field}` is {v} at t = {}; stopping rather than writing a non-finite trajectory",
-                reader.line(),
+                source.at(),
                 sample.t
             )));
         }
         summary.add(&sample, &estimate);
-        let truth = args.with_truth.then_some(&sample);
-        out.row(&estimate, session.generation(), truth)
-            .map_err(write_err)?;
+        out.row(
+            &estimate,
+            session.generation(),
+            args.with_truth.then_some(&sample),
+        )?;
     }
-    out.finish().map_err(write_err)
+    out.finish()
 }
 
 /// The listed rejections, one line each, then the count of the rest.

@@ -1,7 +1,7 @@
 //! Where `flexnav run` writes the trajectory: the output file or stdout,
 //! directly (live use) or through the writer thread (a file replay).
 
-use super::{reads_ahead, Args};
+use super::{reads_ahead, Args, Rows};
 use crate::cli::CliError;
 use flexnav_nav::log::Sample;
 use flexnav_nav::navigator::Estimate;
@@ -41,8 +41,10 @@ impl Trajectory {
         let flush_each = args.watch || args.realtime;
         Ok(Trajectory::Direct { out, flush_each })
     }
+}
 
-    pub(super) fn row(
+impl Trajectory {
+    fn write(
         &mut self,
         e: &Estimate,
         generation: u64,
@@ -60,13 +62,25 @@ impl Trajectory {
             Trajectory::Behind(behind) => behind.push(e, generation, truth),
         }
     }
+}
 
-    pub(super) fn finish(self) -> std::io::Result<()> {
+impl Rows for Trajectory {
+    fn row(
+        &mut self,
+        e: &Estimate,
+        generation: u64,
+        truth: Option<&Sample>,
+    ) -> Result<(), CliError> {
+        self.write(e, generation, truth).map_err(write_err)
+    }
+
+    fn finish(self) -> Result<(), CliError> {
         match self {
             Trajectory::Nowhere => Ok(()),
             Trajectory::Direct { mut out, .. } => out.flush(),
             Trajectory::Behind(behind) => behind.finish(),
         }
+        .map_err(write_err)
     }
 }
 
