@@ -12,9 +12,9 @@ use flexnav_nav::robot::Robot;
 use flexnav_nav::ros::output::TrajectoryBag;
 use flexnav_nav::ros::{BagError, BagReader};
 use flexnav_nav::session::Session;
-use flexnav_nav::trajectory::{header, write_row, Summary};
+use flexnav_nav::trajectory::Summary;
 use std::fs::File;
-use std::io::{BufReader, BufWriter, Read, Write};
+use std::io::{BufReader, BufWriter, Read};
 use std::path::{Path, PathBuf};
 
 /// Whether this run reads or writes a bag.
@@ -116,20 +116,15 @@ fn bag_error(name: &str, e: BagError) -> CliError {
 
 /// Where the estimates go.
 enum Sink {
-    Nowhere,
-    /// The CSV, and whether each row is flushed (live use).
-    Csv(Box<dyn Write + Send>, bool),
+    /// A trajectory CSV (or none), as `run` writes it.
+    Csv(run::Trajectory),
     Bag(Box<TrajectoryBag<BufWriter<File>>>, PathBuf),
 }
 
 impl Sink {
-    fn open(path: Option<&Path>, units: bool, live: bool) -> Result<Sink, CliError> {
-        let Some(p) = path.filter(|p| is_mcap(p)) else {
-            let mut out = run::open_output(path)?;
-            if let Some(o) = out.as_mut() {
-                writeln!(o, "{}", header(units, false)).map_err(run::write_err)?;
-            }
-            return Ok(out.map_or(Sink::Nowhere, |o| Sink::Csv(o, live)));
+    fn open(args: &Args) -> Result<Sink, CliError> {
+        let Some(p) = args.output.as_deref().filter(|p| is_mcap(p)) else {
+            return run::Trajectory::open(args).map(Sink::Csv);
         };
         let shown = p.display();
         let file = File::create(p)
@@ -145,17 +140,10 @@ impl run::Rows for Sink {
         &mut self,
         e: &Estimate,
         generation: u64,
-        _truth: Option<&Sample>,
+        truth: Option<&Sample>,
     ) -> Result<(), CliError> {
         match self {
-            Sink::Nowhere => Ok(()),
-            Sink::Csv(o, live) => {
-                write_row(o, e, generation).map_err(run::write_err)?;
-                if *live {
-                    o.flush().map_err(run::write_err)?;
-                }
-                Ok(())
-            }
+            Sink::Csv(t) => t.row(e, generation, truth),
             Sink::Bag(bag, p) => bag
                 .write(e)
                 .map_err(|err| CliError::Usage(format!("{}: error: {err}", p.display()))),
@@ -164,8 +152,7 @@ impl run::Rows for Sink {
 
     fn finish(self) -> Result<(), CliError> {
         match self {
-            Sink::Nowhere => Ok(()),
-            Sink::Csv(mut o, _) => o.flush().map_err(run::write_err),
+            Sink::Csv(t) => t.finish(),
             Sink::Bag(bag, p) => bag
                 .finish()
                 .map_err(|err| CliError::Usage(format!("{}: error: {err}", p.display()))),
@@ -219,11 +206,7 @@ fn replay(
     identity: &run::Identity,
 ) -> Result<u8, CliError> {
     let mut summary = Summary::default();
-    let sink = Sink::open(
-        args.output.as_deref(),
-        args.header_units,
-        args.watch || args.realtime,
-    )?;
+    let sink = Sink::open(args)?;
     let looped = run::sample_loop(args, name, &mut source, sink, &mut session, &mut summary);
     source.report(name);
     looped?;

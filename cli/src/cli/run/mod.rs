@@ -19,8 +19,7 @@ mod output;
 mod pace;
 mod summary;
 
-use output::Trajectory;
-pub(super) use output::{open_output, write_err};
+pub(super) use output::Trajectory;
 pub(super) use pace::Pacer;
 pub(super) use summary::{print_summary, Identity};
 

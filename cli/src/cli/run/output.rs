@@ -13,7 +13,7 @@ use std::path::Path;
 /// Where the trajectory rows go: nowhere, straight to the output (live
 /// use: each row flushed as soon as it exists), or through a writer thread
 /// ([`WriteBehind`]) when the log is a file replayed as fast as it goes.
-pub(super) enum Trajectory {
+pub(in crate::cli) enum Trajectory {
     Nowhere,
     Direct {
         out: Box<dyn Write + Send>,
@@ -23,7 +23,7 @@ pub(super) enum Trajectory {
 }
 
 impl Trajectory {
-    pub(super) fn open(args: &Args) -> Result<Trajectory, CliError> {
+    pub(in crate::cli) fn open(args: &Args) -> Result<Trajectory, CliError> {
         let Some(mut out) = open_output(args.output.as_deref())? else {
             return Ok(Trajectory::Nowhere);
         };
@@ -84,16 +84,14 @@ impl Rows for Trajectory {
     }
 }
 
-pub(in crate::cli) fn write_err(e: std::io::Error) -> CliError {
+fn write_err(e: std::io::Error) -> CliError {
     if e.kind() == std::io::ErrorKind::BrokenPipe {
         std::process::exit(0);
     }
     CliError::Usage(format!("<trajectory>: error: {e}"))
 }
 
-pub(in crate::cli) fn open_output(
-    path: Option<&Path>,
-) -> Result<Option<Box<dyn Write + Send>>, CliError> {
+fn open_output(path: Option<&Path>) -> Result<Option<Box<dyn Write + Send>>, CliError> {
     Ok(match path {
         None => None,
         Some(p) if p.as_os_str() == "-" => Some(Box::new(BufWriter::new(std::io::stdout()))),
