@@ -348,12 +348,21 @@ fn replay(
 
 /// Whether to read the log on a second thread ([`ReadAhead`]) and write
 /// the trajectory on a third ([`WriteBehind`]): a file replayed as fast as
-/// it goes, on a machine with a second core. Not
-/// stdin, which may be a live robot whose samples must not wait for a
-/// block to fill, nor `--realtime` or `--watch`, which are live use.
+/// it goes (a path, or stdin redirected from a file), on a machine with a
+/// second core. Not stdin from a pipe, which may be a live robot whose
+/// samples must not wait for a block to fill, nor `--realtime` or
+/// `--watch`, which are live use.
 fn reads_ahead(args: &Args) -> bool {
     let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
-    cores > 1 && args.log.as_os_str() != "-" && !args.realtime && !args.watch
+    let file = args.log.as_os_str() != "-" || stdin_is_a_file();
+    cores > 1 && file && !args.realtime && !args.watch
+}
+
+/// Whether stdin is a regular file (`flexnav run - < log.csv`) rather than
+/// a pipe or terminal, which may be live. Where `/dev/stdin` cannot be
+/// looked at, it counts as live.
+fn stdin_is_a_file() -> bool {
+    std::fs::metadata("/dev/stdin").is_ok_and(|m| m.is_file())
 }
 
 /// Where the shared sample loop takes samples from: a CSV log read here or
