@@ -6,6 +6,9 @@
 # fuzz/artifacts/<target>/; keep each (minimised with `cargo +nightly fuzz
 # tmin`) under tests/fixtures/fuzz-regressions/<target>/.
 #
+# FUZZ_TIMEOUT (default 10): seconds before one input counts as a hang;
+# raise it when the run may be paused.
+#
 # usage: fuzz/run.sh [SECONDS_PER_TARGET] [TARGET...]
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
@@ -54,11 +57,14 @@ seed_all() {
         printf '%s' "$f" >"$here/corpus/formula/seed$i"
         i=$((i + 1))
     done
+    # Thirty rows: the reader's rules look at one row and the one before it,
+    # and a longer seed only makes every execution slower (300 rows ran at a
+    # tenth of the speed).
     local log="$here/corpus/log_reader/simulated-carpet.csv"
     if [ ! -f "$log" ]; then
         mkdir -p "$here/corpus/log_reader"
         (cd "$root" && CARGO_TARGET_DIR="$root/target" cargo run --quiet --release -p flexnav-cli -- \
-            simulate --scenario carpet | head -300 >"$log") || true
+            simulate --scenario carpet | head -31 >"$log") || true
     fi
     # Every kept regression case seeds its target too.
     for t in "${targets[@]}"; do
@@ -66,6 +72,15 @@ seed_all() {
             seed "$t" $(find "$root/tests/fixtures/fuzz-regressions/$t" -type f)
     done
     true
+}
+
+# Per-target libFuzzer options: the dictionary of the target's language,
+# and for the log reader a length that holds about a hundred rows.
+options() {
+    case $1 in
+    fuzz_source | round_trip | formula) echo "-dict=$here/dict/fuzz.dict" ;;
+    log_reader) echo "-dict=$here/dict/log.dict -max_len=8192" ;;
+    esac
 }
 
 seed_all
@@ -79,16 +94,25 @@ for t in "${targets[@]}"; do
     # would guard only dependencies' internals, at a third of the speed;
     # panics, overflow checks (debug assertions stay on) and stack
     # overflows are caught without it.
-    cargo +nightly fuzz run -s none "$t" "corpus/$t" -- -max_total_time="$seconds" -jobs=1 -workers=1 \
-        -timeout=10 -print_final_stats=1 >"logs/$t.log" 2>&1 || status="FOUND (exit $?)"
+    #
+    # No comparison tracing either: it spent more than half of every
+    # execution in the parsers' bounds checks, and a dictionary of the
+    # languages' words (dict/) finds what it found. Measured on
+    # fuzz_source, 150 s from the same corpus on each core: 243 k
+    # executions reaching 6518 edges without it, 91 k reaching 6382 with
+    # it (both corpora measured by the build with it, `-runs=0`).
+    cargo +nightly fuzz run -s none --no-trace-compares "$t" "corpus/$t" -- \
+        -max_total_time="$seconds" -jobs=1 -workers=1 -timeout="${FUZZ_TIMEOUT:-10}" \
+        -print_final_stats=1 $(options "$t") >"logs/$t.log" 2>&1 || status="FOUND (exit $?)"
     # With -jobs, libFuzzer's worker writes its own log here.
     if [ -f fuzz-0.log ]; then mv -f fuzz-0.log "logs/$t.worker.log"; fi
     execs=$(cat "logs/$t"*.log | grep -o 'stat::number_of_executed_units: *[0-9]*' | grep -o '[0-9]*$' | tail -1)
     summary+=("$t: ${execs:-?} executions, $status")
     # The ledger is committed: the issue's execution counts add up over
     # sessions and machines, and the logs do not survive either.
-    printf '%s\t%s\t%s\t%s\t%s\t%s\n' "$(date -u +%Y-%m-%dT%H:%MZ)" \
-        "$(git -C "$root" rev-parse --short HEAD)" "$t" "$seconds" "${execs:-0}" "$status" >>"$ledger"
+    printf '%s\t%s\t%s\t%s\t%s\t%s\t%s\n' "$(date -u +%Y-%m-%dT%H:%MZ)" \
+        "$(git -C "$root" rev-parse --short HEAD)" "$t" "$seconds" "${execs:-0}" "$status" \
+        "edges, dictionary" >>"$ledger"
     echo "${summary[-1]}"
 done
 echo "== summary (logs in fuzz/logs/, crashes in fuzz/artifacts/)"

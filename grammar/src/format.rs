@@ -262,7 +262,7 @@ fn term_line(t: &TermDecl, width: usize) -> String {
     let mut line = format!(
         "{:width$} = {}({})",
         t.name.spelled(),
-        t.shape.name,
+        t.shape.spelled(),
         args.join(", ")
     );
     if let Some(h) = &t.height {
@@ -290,7 +290,7 @@ fn formula_in(f: &Formula, outer: u8) -> String {
         }
         Formula::Call(name, args, _) => {
             let args: Vec<String> = args.iter().map(|a| formula_in(a, 0)).collect();
-            format!("{}({})", name.name, args.join(", "))
+            format!("{}({})", name.spelled(), args.join(", "))
         }
         Formula::Chain(first, rest, _) => chain(first, rest, outer),
         Formula::Binary(op, a, b, _) => {
@@ -369,20 +369,29 @@ fn fallback(f: &Fallback) -> String {
     }
 }
 
+/// A block setting's key: the grammar takes `and`, `or` and `aggregation`
+/// bare there, and any other keyword only with its `r#`.
+fn op_key(key: &Ident) -> std::borrow::Cow<'_, str> {
+    match key.name.as_str() {
+        "and" | "or" | "aggregation" => key.name.as_str().into(),
+        _ => key.spelled(),
+    }
+}
+
 fn op_value(v: &OpValue) -> String {
     if v.args.is_empty() {
-        return v.name.name.clone();
+        return v.name.spelled().into_owned();
     }
     let args: Vec<String> = v
         .args
         .iter()
         .map(|a| match a {
             OpArg::Number(n) => num(n),
-            OpArg::Word(w) => w.name.clone(),
+            OpArg::Word(w) => w.spelled().into_owned(),
             OpArg::Comparator(c, _) => c.clone(),
         })
         .collect();
-    format!("{}({})", v.name.name, args.join(", "))
+    format!("{}({})", v.name.spelled(), args.join(", "))
 }
 
 fn block_header(b: &RuleBlock) -> String {
@@ -394,7 +403,7 @@ fn block_header(b: &RuleBlock) -> String {
         let ops: Vec<String> = b
             .ops
             .iter()
-            .map(|o| format!("{}: {}", o.key.name, op_value(&o.value)))
+            .map(|o| format!("{}: {}", op_key(&o.key), op_value(&o.value)))
             .collect();
         line.push_str(&format!(" ({})", ops.join(", ")));
     }

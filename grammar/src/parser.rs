@@ -818,6 +818,17 @@ mod tests {
                 "{printed}"
             );
             assert_eq!(parse(&printed).expect("reparses"), file);
+            // Every other place a name stands: a shape, a formula's function,
+            // a setting's key, value and word argument.
+            let src = format!(
+                "input a [0, 1]\n  A = r#{kw}(0, 1)\n  F = function(r#{kw}(x))\n\n\
+                 output y [0, 1]\n  A = ramp(0, 1)\n  aggregation r#{kw}(r#{kw})\n\n\
+                 rules (r#{kw}: r#{kw}, and: r#{kw})\n  if a is A then y is A\n"
+            );
+            let file = parse(&src).unwrap_or_else(|e| panic!("{kw}: {e:?}"));
+            let printed = crate::format(&file, &src);
+            let reparsed = parse(&printed).unwrap_or_else(|e| panic!("{kw}: {e:?}\n{printed}"));
+            assert_eq!(reparsed, file, "{printed}");
         }
         // The first rule of an unnamed block may have a label.
         let labelled = "input a [0, 1]\n  A = ramp(0, 1)\n\nrules\n  R1: if a is A then a is A\n";

@@ -122,7 +122,9 @@ pub struct LogReader<R: Read> {
     csv: csv::Reader<R>,
     columns: Columns,
     names: Vec<String>,
-    record: csv::StringRecord,
+    /// The current row as bytes: rows are ASCII almost always, and reading
+    /// them as text would check every row's UTF-8 (see [`Self::text_check`]).
+    record: csv::ByteRecord,
     limits: Limits,
     order: Order,
     /// A row read ahead to confirm a time jump, not yet order-checked (or,
@@ -168,7 +170,7 @@ impl<R: Read> LogReader<R> {
             columns,
             names,
             // Room for any sane row up front, so reading never grows it per sample.
-            record: csv::StringRecord::with_capacity(1024, header.len()),
+            record: csv::ByteRecord::with_capacity(1024, header.len()),
             limits,
             order: Order::default(),
             pending: None,
@@ -241,11 +243,12 @@ impl<R: Read> LogReader<R> {
     fn next_parsed(&mut self, strict: bool) -> Option<Result<(usize, Sample), LogError>> {
         loop {
             let line = self.csv.position().line() as usize;
-            let parsed = match self.csv.read_record(&mut self.record) {
+            let parsed = match self.csv.read_byte_record(&mut self.record) {
                 Ok(false) => return None,
                 Ok(true) => {
                     let line = self.record.position().map_or(line, |p| p.line() as usize);
-                    self.parse(line).map(|s| (line, s))
+                    self.text_check(line)
+                        .and_then(|()| self.parse(line).map(|s| (line, s)))
                 }
                 Err(e) => Err(LogError {
                     line,
@@ -417,9 +420,37 @@ impl<R: Read> LogReader<R> {
         self.record.range(col).map(|r| r.start + col + 1)
     }
 
-    fn cell(&self, col: usize) -> &str {
-        // Trimmed here, not by the csv reader: its trimming copies every record.
-        self.record.get(col).unwrap_or("").trim()
+    /// A row is text: one whose bytes are not UTF-8 is refused whole, naming
+    /// the first such cell. ASCII rows pass at the cost of one scan.
+    fn text_check(&self, line: usize) -> Result<(), LogError> {
+        if self.record.as_slice().is_ascii() {
+            return Ok(());
+        }
+        for (col, cell) in self.record.iter().enumerate() {
+            if let Err(e) = std::str::from_utf8(cell) {
+                return Err(LogError {
+                    line,
+                    column: self.names.get(col).cloned(),
+                    position: self.position(col).map(|p| p + e.valid_up_to()),
+                    message: format!(
+                        "`{}` is not UTF-8 text",
+                        String::from_utf8_lossy(cell).trim()
+                    ),
+                });
+            }
+        }
+        Ok(())
+    }
+
+    /// Cell `col` without the whitespace `str::trim` removes (trimmed here,
+    /// not by the csv reader: its trimming copies every record). The row
+    /// passed [`Self::text_check`], so a non-ASCII cell is UTF-8.
+    fn cell(&self, col: usize) -> &[u8] {
+        let cell = self.record.get(col).unwrap_or(b"");
+        if cell.is_ascii() {
+            return trim_ascii(cell);
+        }
+        std::str::from_utf8(cell).map_or(cell, |text| text.trim().as_bytes())
     }
 
     fn required(&self, line: usize, col: usize, bound: Bound) -> Result<f64, LogError> {
@@ -439,17 +470,19 @@ impl<R: Read> LogReader<R> {
         bound: Bound,
     ) -> Result<Option<f64>, LogError> {
         let Some(col) = col else { return Ok(None) };
-        let text = self.cell(col);
-        if text.is_empty() {
+        let cell = self.cell(col);
+        if cell.is_empty() {
             return Ok(None);
         }
+        // For messages only: the cell is UTF-8 (`text_check`).
+        let text = String::from_utf8_lossy(cell);
         let bad = |message: String| LogError {
             line,
             column: Some(self.names[col].clone()),
             position: self.position(col),
             message,
         };
-        let v = crate::number::parse_f64(text)
+        let v = crate::number::parse_f64_bytes(cell)
             .ok_or_else(|| bad(format!("`{text}` is not a number")))?;
         if !v.is_finite() {
             return Err(bad(format!("`{text}` is not finite")));
@@ -480,6 +513,18 @@ impl<R: Read> LogReader<R> {
             _ => None,
         })
     }
+}
+
+/// `str::trim` on ASCII text: `u8::is_ascii_whitespace` without the
+/// vertical tab, which `char::is_whitespace` (and so `str::trim`) includes.
+fn trim_ascii(cell: &[u8]) -> &[u8] {
+    let space = |b: &u8| b.is_ascii_whitespace() || *b == 0x0b;
+    let start = cell.iter().position(|b| !space(b)).unwrap_or(cell.len());
+    let end = cell
+        .iter()
+        .rposition(|b| !space(b))
+        .map_or(start, |e| e + 1);
+    &cell[start..end]
 }
 
 /// `... and N more rejected WHAT (by BY: a 3, b 1)`, or nothing when every

@@ -13,7 +13,13 @@ use std::io::{self, Write};
 /// Parses a trimmed cell as Rust's `str::parse::<f64>` does (the same
 /// spellings, `inf` and `nan` included), only faster.
 pub fn parse_f64(text: &str) -> Option<f64> {
-    fast_float2::parse::<f64, _>(text).ok()
+    parse_f64_bytes(text.as_bytes())
+}
+
+/// [`parse_f64`] of a cell's bytes, read without checking them as UTF-8
+/// first (only ASCII can spell a number).
+pub fn parse_f64_bytes(cell: &[u8]) -> Option<f64> {
+    fast_float2::parse::<f64, _>(cell).ok()
 }
 
 const ZEROS: &[u8; 64] = &[b'0'; 64];

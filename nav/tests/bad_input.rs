@@ -62,6 +62,32 @@ fn nan_and_infinity_are_rejected() {
 }
 
 #[test]
+fn a_row_that_is_not_utf8_is_rejected_naming_its_cell() {
+    let mut text = format!("{HEADER}\n{}\n", GOOD[0]).into_bytes();
+    text.extend_from_slice(b"0.005,0.001,0.002,0.003,0.01,0.02,9.8,0.0\xff\n");
+    text.extend_from_slice(format!("{}\n", GOOD[1]).as_bytes());
+    let mut reader = LogReader::new(text.as_slice()).expect("header");
+    let mut times = Vec::new();
+    while let Some(s) = reader.next_sample(false) {
+        times.push(s.expect("lenient mode skips bad rows").t);
+    }
+    assert_eq!(times, [0.0, 0.01]);
+    let e = &reader.rejections[0];
+    assert_eq!((e.line, e.column.as_deref()), (3, Some("odo_dist")));
+    assert!(e.message.contains("not UTF-8"), "{}", e.message);
+}
+
+#[test]
+fn cells_are_trimmed_of_whitespace_as_str_trim_trims_it() {
+    // A vertical tab, a no-break space and an ideographic space are all
+    // whitespace to `str::trim`, and so to the reader.
+    let (times, errors) =
+        read_with("0.005,\u{b}0.001 ,\u{a0}0.002\u{3000},\t0.003,0.01,0.02,9.8,0.0");
+    assert_eq!(times, [0.0, 0.005, 0.01, 0.02], "{errors:?}");
+    assert!(errors.is_empty(), "{errors:?}");
+}
+
+#[test]
 fn time_that_does_not_increase_is_rejected() {
     assert_rejected(
         "0.0,0.001,0.002,0.003,0.01,0.02,9.8,0.0",
