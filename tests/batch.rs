@@ -133,6 +133,64 @@ fn every_fixture_and_ruleset_evaluates_alike_in_batches() {
     assert!(compared >= 15, "only {compared} rule files compared");
 }
 
+/// Ten overlapping terms: more than the batch's fused centroid holds on the
+/// stack, so the output goes through the sampled curve instead.
+#[test]
+fn an_output_with_many_active_terms_evaluates_alike_in_batches() {
+    let mut src = String::from("input a [0, 10]\n");
+    for k in 0..10 {
+        src += &format!(
+            "  A{k} = triangle({}, {k}, {})\n",
+            k as f64 - 2.5,
+            k as f64 + 2.5
+        );
+    }
+    src += "\noutput y [0, 10]\n";
+    for k in 0..10 {
+        src += &format!(
+            "  Y{k} = triangle({}, {k}, {})\n",
+            k as f64 - 1.5,
+            k as f64 + 1.5
+        );
+    }
+    src += "  defuzzify centroid(midpoint, 100)\n  no rule fired => 0\n\n";
+    for implication in ["min", "product"] {
+        let mut file = src.clone();
+        file +=
+            &format!("rules (and: min, or: max, implication: {implication}, aggregation: max)\n");
+        for k in 0..10 {
+            file += &format!("  if a is A{k} then y is Y{k}\n");
+        }
+        let table = compile_source(&file).expect("compiles").table;
+        check_table(&table, implication);
+    }
+}
+
+/// A formula term that is infinite at one sample (`1 / |x - 5|` at 5). A
+/// row in which it did not fire must not see `0 * inf`, which is NaN (and
+/// is not covered up by a later term's `max`: SPIKE comes last).
+#[test]
+fn an_infinite_output_membership_evaluates_alike_in_batches() {
+    let src = "input a [0, 10]\n  LO = ramp(10, 0)\n  HI = ramp(0, 10)\n\n\
+        output y [0, 10]\n  FLAT = rectangle(0, 10)\n  SPIKE = function(1 / abs(x - 5))\n  \
+        defuzzify centroid(endpoint, 101)\n  no rule fired => 0\n\n\
+        rules (and: min, or: max, implication: product, aggregation: max)\n  \
+        if a is HI then y is SPIKE\n  if a is LO then y is FLAT\n";
+    let table = compile_source(src).expect("compiles").table;
+    // Every other row at a = 0, where HI does not fire and the output is
+    // FLAT's centroid; in the rows between, it fires.
+    let inputs: Vec<f64> = (0..LANES)
+        .map(|l| if l % 2 == 0 { 0.0 } else { 5.0 })
+        .collect();
+    let (scalar, batch) = (scalar(&table, &inputs), batch(&table, &inputs));
+    assert!(
+        scalar.iter().step_by(2).all(|y| (y - 5.0).abs() < 1e-9),
+        "{scalar:?}"
+    );
+    same(&scalar, &batch).expect("batch equals scalar");
+    check_table(&table, "1 / |x - 5|");
+}
+
 const SNORMS: &[&str] = &[
     "max",
     "probabilistic",

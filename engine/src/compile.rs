@@ -424,7 +424,7 @@ fn grid(terms: &[Shape], min: f64, max: f64, scheme: Scheme) -> Grid {
         .collect();
     let plain = memberships
         .iter()
-        .all(|&m| !m.is_nan() && m.is_sign_positive());
+        .all(|&m| m.is_finite() && m.is_sign_positive());
     Grid {
         xs,
         memberships,

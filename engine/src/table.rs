@@ -208,10 +208,11 @@ pub struct Grid {
     pub memberships: Vec<f64>,
     /// Per term, the sample indices `lo..hi` outside which it is zero.
     pub support: Vec<(u32, u32)>,
-    /// Every membership is a number >= +0 (no formula term gave NaN, -0 or a
-    /// negative value). Then a term with degree 0 adds nothing under min
-    /// or product implication and max aggregation, so the batch path adds
-    /// every lane without a per-lane test.
+    /// Every membership is a finite number >= +0 (no formula term gave NaN,
+    /// an infinity, -0 or a negative value). Then a term with degree 0 adds
+    /// nothing under min or product implication and max aggregation (`0 *
+    /// inf` would be NaN), so the batch path adds every lane without a
+    /// per-lane test.
     pub plain: bool,
 }
 

@@ -37,6 +37,17 @@ pub(super) fn grid(
     } else {
         (0, n)
     };
+    if centroid && grid.plain {
+        let terms = (0..plan.terms.len()).filter(|&t| active(t));
+        let fused = match plan.implication {
+            TNorm::Minimum => fused_centroid::<false>(grid, offset, degrees, terms, lo, hi, raw),
+            TNorm::Product => fused_centroid::<true>(grid, offset, degrees, terms, lo, hi, raw),
+            _ => false,
+        };
+        if fused {
+            return;
+        }
+    }
     curve[lo * LANES..hi * LANES].fill(0.0);
     for t in (0..plan.terms.len()).filter(|&t| active(t)) {
         let d = *group(degrees, offset + t);
@@ -113,6 +124,71 @@ fn add_term(y: &mut Lanes, d: &Lanes, mu: f64, implication: TNorm, combine: SNor
     }
 }
 
+/// At most this many active terms are aggregated sample by sample in
+/// [`fused_centroid`] (they are held on the stack); more take the curve.
+const FUSED_TERMS: usize = 8;
+
+/// The centroid of a plain grid under min (`PRODUCT` false) or product
+/// implication and max aggregation, without a curve: each sample's
+/// aggregate is made from the active terms in term order and added to the
+/// sums at once, so nothing is zeroed, stored or read back. The numbers are
+/// the curve's: at a sample outside a term's support, or in a lane where
+/// the term did not fire, the term adds `max(y, +0) = y` (a plain grid is
+/// finite and >= +0 everywhere, and the degrees are too). False, and
+/// nothing written, when more than [`FUSED_TERMS`] terms are active.
+#[inline(always)]
+fn fused_centroid<const PRODUCT: bool>(
+    grid: &Grid,
+    offset: usize,
+    degrees: &[f64],
+    terms: impl Iterator<Item = usize>,
+    lo: usize,
+    hi: usize,
+    raw: &mut Lanes,
+) -> bool {
+    let n = grid.xs.len();
+    let mut active = [(0usize, [0.0; LANES]); FUSED_TERMS];
+    let mut count = 0;
+    for t in terms {
+        if count == FUSED_TERMS {
+            return false;
+        }
+        active[count] = (t * n, *group(degrees, offset + t));
+        count += 1;
+    }
+    let active = &active[..count];
+    let aggregate = |c: usize| {
+        let mut y = [0.0; LANES];
+        for (row, d) in active {
+            let mu = grid.memberships[row + c];
+            for l in 0..LANES {
+                y[l] = max(y[l], if PRODUCT { d[l] * mu } else { min(d[l], mu) });
+            }
+        }
+        y
+    };
+    let (mut area, mut moment) = ([[0.0; LANES]; 4], [[0.0; LANES]; 4]);
+    let full = lo + (hi - lo) / 4 * 4;
+    for c in (lo..full).step_by(4) {
+        for k in 0..4 {
+            let (x, y) = (grid.xs[c + k], aggregate(c + k));
+            for l in 0..LANES {
+                area[k][l] += y[l];
+                moment[k][l] += x * y[l];
+            }
+        }
+    }
+    for c in full..hi {
+        let (x, y) = (grid.xs[c], aggregate(c));
+        for l in 0..LANES {
+            area[0][l] += y[l];
+            moment[0][l] += x * y[l];
+        }
+    }
+    finish_centroid(&area, &moment, raw);
+    true
+}
+
 /// `crate::defuzz`'s centroid sums (four partial sums by sample index mod
 /// 4, the tail in the first) over `lo..hi`, for every lane.
 #[inline(always)]
@@ -135,6 +211,12 @@ fn centroid_sums(xs: &[f64], curve: &[f64], lo: usize, hi: usize, raw: &mut Lane
             moment[0][l] += x * y[l];
         }
     }
+    finish_centroid(&area, &moment, raw);
+}
+
+/// The partial sums added in `crate::defuzz`'s order, and divided.
+#[inline(always)]
+fn finish_centroid(area: &[Lanes; 4], moment: &[Lanes; 4], raw: &mut Lanes) {
     for l in 0..LANES {
         raw[l] = (moment[0][l] + moment[1][l] + moment[2][l] + moment[3][l])
             / (area[0][l] + area[1][l] + area[2][l] + area[3][l]);
