@@ -474,24 +474,26 @@ impl<R: Read> LogReader<R> {
         if cell.is_empty() {
             return Ok(None);
         }
-        // For messages only: the cell is UTF-8 (`text_check`).
-        let text = String::from_utf8_lossy(cell);
-        let bad = |message: String| LogError {
+        // The cell's text is made for a message only (it is UTF-8:
+        // `text_check`); `why` words the refusal around it.
+        let bad = |why: &dyn Fn(&str) -> String| LogError {
             line,
             column: Some(self.names[col].clone()),
             position: self.position(col),
-            message,
+            message: why(&String::from_utf8_lossy(cell)),
         };
         let v = crate::number::parse_f64_bytes(cell)
-            .ok_or_else(|| bad(format!("`{text}` is not a number")))?;
+            .ok_or_else(|| bad(&|text| format!("`{text}` is not a number")))?;
         if !v.is_finite() {
-            return Err(bad(format!("`{text}` is not finite")));
+            return Err(bad(&|text| format!("`{text}` is not finite")));
         }
         if !bound.admits(v) {
-            return Err(bad(format!(
-                "`{text}` is past the plausible limit ±{} ([limits] {})",
-                bound.max_abs, bound.key
-            )));
+            return Err(bad(&|text| {
+                format!(
+                    "`{text}` is past the plausible limit ±{} ([limits] {})",
+                    bound.max_abs, bound.key
+                )
+            }));
         }
         Ok(Some(v))
     }
