@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Seeds every target's corpus from the repository's own files and runs each
-# target in turn for SECONDS_PER_TARGET (default 60), one worker at a time,
-# then prints each target's execution count. Needs a nightly toolchain and
+# target in turn for SECONDS_PER_TARGET (default 60), then prints each
+# target's execution count. libFuzzer runs in-process (no -jobs, whose
+# worker log is one fixed file), so two runs of this script on different
+# targets can share the folder, one per core. Needs a nightly toolchain and
 # cargo-fuzz (`cargo +nightly install cargo-fuzz`). Crashes land in
 # fuzz/artifacts/<target>/; keep each (minimised with `cargo +nightly fuzz
 # tmin`) under tests/fixtures/fuzz-regressions/<target>/.
@@ -102,11 +104,9 @@ for t in "${targets[@]}"; do
     # executions reaching 6518 edges without it, 91 k reaching 6382 with
     # it (both corpora measured by the build with it, `-runs=0`).
     cargo +nightly fuzz run -s none --no-trace-compares "$t" "corpus/$t" -- \
-        -max_total_time="$seconds" -jobs=1 -workers=1 -timeout="${FUZZ_TIMEOUT:-10}" \
+        -max_total_time="$seconds" -timeout="${FUZZ_TIMEOUT:-10}" \
         -print_final_stats=1 $(options "$t") >"logs/$t.log" 2>&1 || status="FOUND (exit $?)"
-    # With -jobs, libFuzzer's worker writes its own log here.
-    if [ -f fuzz-0.log ]; then mv -f fuzz-0.log "logs/$t.worker.log"; fi
-    execs=$(cat "logs/$t"*.log | grep -o 'stat::number_of_executed_units: *[0-9]*' | grep -o '[0-9]*$' | tail -1)
+    execs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "logs/$t.log" | grep -o '[0-9]*$' | tail -1)
     summary+=("$t: ${execs:-?} executions, $status")
     # The ledger is committed: the execution counts add up over
     # sessions and machines, and the logs do not survive either.
