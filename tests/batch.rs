@@ -137,22 +137,20 @@ fn every_fixture_and_ruleset_evaluates_alike_in_batches() {
 /// stack, so the output goes through the sampled curve instead.
 #[test]
 fn an_output_with_many_active_terms_evaluates_alike_in_batches() {
-    let mut src = String::from("input a [0, 10]\n");
-    for k in 0..10 {
-        src += &format!(
-            "  A{k} = triangle({}, {k}, {})\n",
-            k as f64 - 2.5,
-            k as f64 + 2.5
-        );
-    }
-    src += "\noutput y [0, 10]\n";
-    for k in 0..10 {
-        src += &format!(
-            "  Y{k} = triangle({}, {k}, {})\n",
-            k as f64 - 1.5,
-            k as f64 + 1.5
-        );
-    }
+    // Ten triangles of half-width `w` centred on 0..9, named `P0`...
+    let triangles = |prefix: &str, w: f64| -> String {
+        (0..10)
+            .map(|k| {
+                format!(
+                    "  {prefix}{k} = triangle({}, {k}, {})\n",
+                    k as f64 - w,
+                    k as f64 + w
+                )
+            })
+            .collect()
+    };
+    let mut src = format!("input a [0, 10]\n{}", triangles("A", 2.5));
+    src += &format!("\noutput y [0, 10]\n{}", triangles("Y", 1.5));
     src += "  defuzzify centroid(midpoint, 100)\n  no rule fired => 0\n\n";
     for implication in ["min", "product"] {
         let mut file = src.clone();
