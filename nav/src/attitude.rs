@@ -288,8 +288,17 @@ pub fn turn_toward(
 
 /// Angle between the estimated and the true gravity directions (inclination error), rad.
 pub fn inclination_error(estimate: Euler, truth: Euler) -> f64 {
-    let up = |a: Euler| rotation(a).transpose() * Vector3::z();
     up(estimate).dot(&up(truth)).clamp(-1.0, 1.0).acos()
+}
+
+/// The nav frame's up axis in body coordinates, `rotation(a)ᵀ · z`: the
+/// third row of `Rz(ψ)·Rx(θ)·Ry(φ)`, which yaw does not enter, written out
+/// (the summary takes it twice per sample; the matrices cost three sine
+/// pairs and two products each).
+fn up([roll, pitch, _]: Euler) -> Vector3<f64> {
+    let (sr, cr) = roll.sin_cos();
+    let (sp, cp) = pitch.sin_cos();
+    Vector3::new(-cp * sr, sp, cp * cr)
 }
 
 /// `a - b` wrapped into (-π, π].
@@ -582,6 +591,11 @@ mod tests {
         assert!((r[0] + (1.0 / 3f64.sqrt())).abs() < 1e-12);
         assert_eq!(blend(1.0, 3.0, 0.25), 1.5);
         assert!((inclination_error([0.0, 0.1, 0.0], [0.0, 0.0, 2.0]) - 0.1).abs() < 1e-12);
+        // The written-out up axis is the rotation's, to the last bit.
+        for a in [ATT, [-2.9, 1.4, -3.0], [0.0, -0.0, 0.0], [3.1, -1.5, 1.0]] {
+            let by_matrix = rotation(a).transpose() * Vector3::z();
+            assert_eq!(up(a), by_matrix, "{a:?}");
+        }
         assert!((angle_difference(3.1, -3.1) - (6.2 - std::f64::consts::TAU)).abs() < 1e-12);
     }
 }
