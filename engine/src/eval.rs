@@ -390,10 +390,12 @@ fn fire_rules(
 }
 
 /// `min` that keeps a NaN membership (f64::min would drop it and let the
-/// rule fire fully); `fired` then turns the NaN into "does not fire".
-#[inline]
+/// rule fire fully); `fired` then turns the NaN into "does not fire". Both
+/// tests are made (`|`, not `||`), so the batch's lane loops vectorise it
+/// too (the scalar code is the same either way).
+#[inline(always)]
 pub(crate) fn nan_min(acc: f64, v: f64) -> f64 {
-    if v < acc || v.is_nan() {
+    if (v < acc) | v.is_nan() {
         v
     } else {
         acc

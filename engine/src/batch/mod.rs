@@ -20,7 +20,7 @@
 mod defuzz;
 mod kernel;
 
-use crate::eval::{activate, key, EvalError, Scratch};
+use crate::eval::{activate, key, nan_min, EvalError, Scratch};
 use crate::model::{Defuzz, IntegralMethod};
 use crate::ops::{apply_hedge, fired, Activation, SNorm, TNorm};
 use crate::shape::{at_most_one, ShapeKind};
@@ -334,7 +334,7 @@ impl Table {
                     let g = group(&s.memberships, m.0 as usize);
                     for l in 0..LANES {
                         acc[l] = match block.and {
-                            TNorm::Minimum => lane_min(acc[l], g[l]),
+                            TNorm::Minimum => nan_min(acc[l], g[l]),
                             and => and.apply(acc[l], g[l]),
                         };
                     }
@@ -480,7 +480,7 @@ fn fire_literal_rules<const NAN: bool>(
             let g = group(&s.memberships, m.0 as usize);
             for l in 0..LANES {
                 acc[l] = if NAN {
-                    lane_min(acc[l], g[l])
+                    nan_min(acc[l], g[l])
                 } else if g[l] < acc[l] {
                     g[l]
                 } else {
@@ -497,16 +497,6 @@ fn fire_literal_rules<const NAN: bool>(
             };
         }
         start = end as usize;
-    }
-}
-
-/// `crate::eval::nan_min` without the short circuit, so it vectorises.
-#[inline(always)]
-fn lane_min(acc: f64, v: f64) -> f64 {
-    if (v < acc) | v.is_nan() {
-        v
-    } else {
-        acc
     }
 }
 
