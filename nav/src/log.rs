@@ -517,8 +517,9 @@ impl<R: Read> LogReader<R> {
     }
 }
 
-/// `str::trim` on ASCII text: `u8::is_ascii_whitespace` without the
-/// vertical tab, which `char::is_whitespace` (and so `str::trim`) includes.
+/// `str::trim` on ASCII text: the bytes `u8::is_ascii_whitespace` names and
+/// the vertical tab, which `char::is_whitespace` (and so `str::trim`)
+/// counts as whitespace and `is_ascii_whitespace` does not.
 fn trim_ascii(cell: &[u8]) -> &[u8] {
     let space = |b: &u8| b.is_ascii_whitespace() || *b == 0x0b;
     let start = cell.iter().position(|b| !space(b)).unwrap_or(cell.len());
