@@ -63,7 +63,7 @@ pub(super) fn grid(
         }
     }
     if centroid {
-        centroid_sums(&grid.xs, curve, lo, hi, raw);
+        centroid_sums(&grid.xs, lo, hi, |c| *group(curve, c), raw);
         return;
     }
     for (l, r) in raw.iter_mut().enumerate() {
@@ -167,56 +167,39 @@ fn fused_centroid<const PRODUCT: bool>(
         }
         y
     };
-    let (mut area, mut moment) = ([[0.0; LANES]; 4], [[0.0; LANES]; 4]);
-    let full = lo + (hi - lo) / 4 * 4;
-    for c in (lo..full).step_by(4) {
-        for k in 0..4 {
-            let (x, y) = (grid.xs[c + k], aggregate(c + k));
-            for l in 0..LANES {
-                area[k][l] += y[l];
-                moment[k][l] += x * y[l];
-            }
-        }
-    }
-    for c in full..hi {
-        let (x, y) = (grid.xs[c], aggregate(c));
-        for l in 0..LANES {
-            area[0][l] += y[l];
-            moment[0][l] += x * y[l];
-        }
-    }
-    finish_centroid(&area, &moment, raw);
+    centroid_sums(&grid.xs, lo, hi, aggregate, raw);
     true
 }
 
 /// `crate::defuzz`'s centroid sums (four partial sums by sample index mod
-/// 4, the tail in the first) over `lo..hi`, for every lane.
+/// 4, the tail in the first) over `lo..hi`, for every lane; `sample(c)` is
+/// the aggregate at sample `c` (read from the curve, or made on the spot).
 #[inline(always)]
-fn centroid_sums(xs: &[f64], curve: &[f64], lo: usize, hi: usize, raw: &mut Lanes) {
+fn centroid_sums(
+    xs: &[f64],
+    lo: usize,
+    hi: usize,
+    sample: impl Fn(usize) -> Lanes,
+    raw: &mut Lanes,
+) {
     let (mut area, mut moment) = ([[0.0; LANES]; 4], [[0.0; LANES]; 4]);
     let full = lo + (hi - lo) / 4 * 4;
     for c in (lo..full).step_by(4) {
         for k in 0..4 {
-            let (x, y) = (xs[c + k], group(curve, c + k));
+            let (x, y) = (xs[c + k], sample(c + k));
             for l in 0..LANES {
                 area[k][l] += y[l];
                 moment[k][l] += x * y[l];
             }
         }
     }
-    for (i, &x) in xs.iter().enumerate().take(hi).skip(full) {
-        let y = group(curve, i);
+    for (c, &x) in xs.iter().enumerate().take(hi).skip(full) {
+        let y = sample(c);
         for l in 0..LANES {
             area[0][l] += y[l];
             moment[0][l] += x * y[l];
         }
     }
-    finish_centroid(&area, &moment, raw);
-}
-
-/// The partial sums added in `crate::defuzz`'s order, and divided.
-#[inline(always)]
-fn finish_centroid(area: &[Lanes; 4], moment: &[Lanes; 4], raw: &mut Lanes) {
     for l in 0..LANES {
         raw[l] = (moment[0][l] + moment[1][l] + moment[2][l] + moment[3][l])
             / (area[0][l] + area[1][l] + area[2][l] + area[3][l]);
