@@ -369,12 +369,13 @@ fn fallback(f: &Fallback) -> String {
     }
 }
 
-/// A block setting's key: the grammar takes `and`, `or` and `aggregation`
-/// bare there, and any other keyword only with its `r#`.
+/// A block setting's key, bare where the grammar takes it bare
+/// (`crate::parser::BARE_KEYS`), else spelled as any name.
 fn op_key(key: &Ident) -> std::borrow::Cow<'_, str> {
-    match key.name.as_str() {
-        "and" | "or" | "aggregation" => key.name.as_str().into(),
-        _ => key.spelled(),
+    if crate::parser::BARE_KEYS.contains(&key.name.as_str()) {
+        key.name.as_str().into()
+    } else {
+        key.spelled()
     }
 }
 

@@ -184,6 +184,10 @@ fn found_token(chunk: &str, pos: usize) -> &str {
     rest.get(..len).unwrap_or("").trim_end_matches('\n')
 }
 
+/// The keywords `op_key` in `fuzz.pest` takes bare as a block setting's key
+/// (`rules (and: min, ...)`); any other keyword there needs its `r#`.
+pub(crate) const BARE_KEYS: &[&str] = &["and", "or", "aggregation"];
+
 /// The words the `.fuzz` grammar reserves (`keyword` in `fuzz.pest`): a
 /// name must not be one (the importers rename such names).
 pub(crate) const KEYWORDS: &[&str] = &[

@@ -474,26 +474,24 @@ impl<R: Read> LogReader<R> {
         if cell.is_empty() {
             return Ok(None);
         }
-        // The cell's text is made for a message only (it is UTF-8:
-        // `text_check`); `why` words the refusal around it.
-        let bad = |why: &dyn Fn(&str) -> String| LogError {
+        // The cell's text is made for a refusal only (it is UTF-8:
+        // `text_check`), and `why` follows it.
+        let bad = |why: String| LogError {
             line,
             column: Some(self.names[col].clone()),
             position: self.position(col),
-            message: why(&String::from_utf8_lossy(cell)),
+            message: format!("`{}` {why}", String::from_utf8_lossy(cell)),
         };
-        let v = crate::number::parse_f64_bytes(cell)
-            .ok_or_else(|| bad(&|text| format!("`{text}` is not a number")))?;
+        let v =
+            crate::number::parse_f64_bytes(cell).ok_or_else(|| bad("is not a number".into()))?;
         if !v.is_finite() {
-            return Err(bad(&|text| format!("`{text}` is not finite")));
+            return Err(bad("is not finite".into()));
         }
         if !bound.admits(v) {
-            return Err(bad(&|text| {
-                format!(
-                    "`{text}` is past the plausible limit ±{} ([limits] {})",
-                    bound.max_abs, bound.key
-                )
-            }));
+            return Err(bad(format!(
+                "is past the plausible limit ±{} ([limits] {})",
+                bound.max_abs, bound.key
+            )));
         }
         Ok(Some(v))
     }
