@@ -1,11 +1,11 @@
 //! Numbers in and out of the CSV files, fast: `fast-float2` parses a cell,
-//! `ryu` finds the shortest digits that read back to the same `f64`.
+//! `zmij` finds the shortest digits that read back to the same `f64`.
 //!
 //! The text written is laid out as `format!("{v}")` lays it out (fixed
 //! notation, no exponent, `-0` and `1` rather than `-0.0` and `1.0`), with
 //! as many digits, and reads back to the same `f64`. Where two spellings of
 //! that length both read back (a tie in the last digit: about one number
-//! in 400 at a trajectory's magnitudes, fewer over all bit patterns), ryu
+//! in 400 at a trajectory's magnitudes, fewer over all bit patterns), zmij
 //! may pick the other one.
 
 use std::io::{self, Write};
@@ -33,25 +33,51 @@ fn zeros(out: &mut impl Write, mut n: usize) -> io::Result<()> {
     Ok(())
 }
 
+/// Room for zmij's longest text (24 bytes) and a separator after it.
+const FIELD: usize = 32;
+
 /// Writes a finite `v` as `{v}` would (module docs), without allocating. A non-finite one
 /// is written as `{v}` writes it too (`NaN`, `inf`).
 pub fn write_f64(out: &mut impl Write, v: f64) -> io::Result<()> {
+    write_f64_then(out, v, b"")
+}
+
+/// [`write_f64`], then `sep` (at most 8 bytes), in one write for the
+/// numbers a trajectory holds: a row is a dozen numbers, and a write per
+/// number and another per comma cost as much as finding the digits.
+pub fn write_f64_then(out: &mut impl Write, v: f64, sep: &[u8]) -> io::Result<()> {
     if !v.is_finite() {
-        return write!(out, "{v}");
+        write!(out, "{v}")?;
+        return out.write_all(sep);
     }
-    let mut buffer = ryu::Buffer::new();
+    let mut buffer = zmij::Buffer::new();
     let text = buffer.format_finite(v).as_bytes();
-    // Without an exponent ryu's text is `{v}`'s, but for the `.0` it puts
-    // on integers: most trajectory numbers take this way out.
-    if !text.contains(&b'e') {
-        return out.write_all(text.strip_suffix(b".0").unwrap_or(text));
+    // zmij writes an exponent only past 1e16 and below 1e-5, after the
+    // last digit: `e+X` to `e-XXX`, so its `e` is 3 to 5 bytes from the end.
+    let e_at = |k: usize| text.len() >= k && text[text.len() - k] == b'e';
+    let exponent = e_at(3) || e_at(4) || e_at(5);
+    if exponent || sep.len() > FIELD - text.len() {
+        write_exponent_free(out, text)?;
+        return out.write_all(sep);
     }
+    // Without an exponent zmij's text is `{v}`'s, but for the `.0` it puts
+    // on integers: most trajectory numbers take this way out.
+    let text = text.strip_suffix(b".0").unwrap_or(text);
+    let mut field = [0u8; FIELD];
+    field[..text.len()].copy_from_slice(text);
+    field[text.len()..text.len() + sep.len()].copy_from_slice(sep);
+    out.write_all(&field[..text.len() + sep.len()])
+}
+
+/// Writes zmij's `text` in `{v}`'s fixed notation.
+fn write_exponent_free(out: &mut impl Write, text: &[u8]) -> io::Result<()> {
     let (negative, text) = match text.split_first() {
         Some((b'-', rest)) => (true, rest),
         _ => (false, text),
     };
-    // ryu writes `D.DDD`, `D.DDDeX` or `DDDD.0`: split into the significant
-    // digits and the position of the decimal point among them.
+    // zmij writes `D.DDD`, `DeX`, `D.DDDe-X`, `D.DDDe+X` or `DDDD.0`:
+    // split into the significant digits and the position of the decimal
+    // point among them.
     let (mantissa, exponent) = match text.iter().position(|&b| b == b'e') {
         Some(e) => (&text[..e], parse_exponent(&text[e + 1..])),
         None => (text, 0),
@@ -100,6 +126,7 @@ pub fn write_f64(out: &mut impl Write, v: f64) -> io::Result<()> {
 fn parse_exponent(text: &[u8]) -> i64 {
     let (sign, digits) = match text.split_first() {
         Some((b'-', rest)) => (-1, rest),
+        Some((b'+', rest)) => (1, rest),
         _ => (1, text),
     };
     sign * digits
@@ -111,9 +138,14 @@ fn parse_exponent(text: &[u8]) -> i64 {
 mod tests {
     use super::*;
 
+    /// What `write_f64` writes, checked to be what `write_f64_then` writes
+    /// before its separator.
     fn written(v: f64) -> String {
         let mut out = Vec::new();
         write_f64(&mut out, v).expect("write to a Vec");
+        let mut then = Vec::new();
+        write_f64_then(&mut then, v, b",;").expect("write to a Vec");
+        assert_eq!(then.strip_suffix(b",;"), Some(&out[..]), "{v:e}");
         String::from_utf8(out).expect("ascii")
     }
 
@@ -149,7 +181,7 @@ mod tests {
             state ^= state >> 7;
             state ^= state << 17;
             values.push(f64::from_bits(state));
-            // And the magnitudes a trajectory holds (ryu's exponent-free
+            // And the magnitudes a trajectory holds (zmij's exponent-free
             // text, the fast way out), from 1e-9 to 1e17.
             let unit = (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5;
             values.push(unit * 10f64.powi((state % 27) as i32 - 9));

@@ -3,7 +3,7 @@
 use crate::attitude::{angle_difference, inclination_error};
 use crate::log::Sample;
 use crate::navigator::Estimate;
-use crate::number::write_f64;
+use crate::number::{write_f64, write_f64_then};
 use serde::Serialize;
 use std::io::Write;
 
@@ -86,8 +86,8 @@ pub fn write_row_with(
     }
     let [x, y, z] = e.position;
     let [r, p, yaw] = e.attitude;
-    // Field by field through `number::write_f64` (the text `{v}` gives, at
-    // a fraction of the cost of `write!`).
+    // Field by field through `number::write_f64_then` (the text `{v}`
+    // gives, at a fraction of the cost of `write!`, with its comma).
     let fields = [
         e.t,
         x,
@@ -102,8 +102,7 @@ pub fn write_row_with(
         e.distance,
     ];
     for v in fields {
-        write_f64(out, v)?;
-        out.write_all(b",")?;
+        write_f64_then(out, v, b",")?;
     }
     let mut digits = [0u8; 20];
     let mut k = digits.len();
