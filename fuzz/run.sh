@@ -22,7 +22,7 @@ ledger=${FUZZ_LEDGER:-$here/ledger.tsv}
 shift || true
 targets=("$@")
 if [ ${#targets[@]} -eq 0 ]; then
-    targets=(fuzz_source fll fcl fis formula log_reader robot round_trip)
+    targets=(fuzz_source fll fcl fis formula log_reader log_rows robot round_trip)
 fi
 
 seed() { # seed TARGET FILE...
@@ -68,6 +68,8 @@ seed_all() {
         (cd "$root" && CARGO_TARGET_DIR="$root/target" cargo run --quiet --release -p flexnav-cli -- \
             simulate --scenario carpet | head -31 >"$log") || true
     fi
+    mkdir -p "$here/corpus/log_rows"
+    [ -f "$log" ] && cp -n "$log" "$here/corpus/log_rows/"
     # Every kept regression case seeds its target too.
     for t in "${targets[@]}"; do
         [ -d "$root/tests/fixtures/fuzz-regressions/$t" ] &&
@@ -81,7 +83,7 @@ seed_all() {
 options() {
     case $1 in
     fuzz_source | round_trip | formula) echo "-dict=$here/dict/fuzz.dict" ;;
-    log_reader) echo "-dict=$here/dict/log.dict -max_len=8192" ;;
+    log_reader | log_rows) echo "-dict=$here/dict/log.dict -max_len=8192" ;;
     esac
 }
 

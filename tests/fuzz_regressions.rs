@@ -108,4 +108,6 @@ fn formulas_and_a_log_pass_their_targets() {
         log.push_str(&format!("{t},0.001,0,0.1,0.01,0,9.81,{}\n", t * 0.3));
     }
     harness::log_reader(log.as_bytes());
+    harness::log_rows(log.as_bytes());
+    harness::log_rows(b"t,\"x\"\r\n1,\"2\n3\"\r\n\n4,5");
 }

@@ -11,7 +11,7 @@ mod nav;
 mod rules;
 
 pub use fis::fis;
-pub use nav::{log_reader, robot};
+pub use nav::{log_reader, log_rows, robot};
 pub use rules::{fcl, fll, formula, fuzz_source, round_trip};
 
 /// A target's work on one input.
@@ -25,6 +25,7 @@ pub const TARGETS: &[(&str, Target)] = &[
     ("fis", fis),
     ("formula", formula),
     ("log_reader", log_reader),
+    ("log_rows", log_rows),
     ("robot", robot),
     ("round_trip", round_trip),
 ];

@@ -10,6 +10,15 @@ use std::sync::OnceLock;
 const RULES: &str = include_str!("../../rulesets/flexnav.fuzz");
 const IMU_RULES: &str = include_str!("../../rulesets/flexnav-imu.fuzz");
 
+/// Arbitrary bytes split into rows by the log reader's splitter and by the
+/// csv crate, whole and a few bytes per read: the same header and cells,
+/// on lines that rise and lie in the file (`log::rows` in the nav crate).
+pub fn log_rows(data: &[u8]) {
+    if let Err(e) = flexnav_nav::log::rows::check::against_csv_crate(data, data.len()) {
+        panic!("{:?}: {e}", String::from_utf8_lossy(data));
+    }
+}
+
 /// Arbitrary bytes as a sensor log: every sample the reader accepts is
 /// stepped through navigators of both platforms and a rule-free mode, and
 /// every estimate must be finite (the reader is what keeps bad rows out).

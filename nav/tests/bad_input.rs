@@ -61,6 +61,43 @@ fn nan_and_infinity_are_rejected() {
     );
 }
 
+/// The line a refusal names is the file's own, whatever ends its lines
+/// and however many blank lines come before it (the csv crate, which read
+/// the logs before, counted each `\r\n` row, and a row after a blank line,
+/// one line early).
+#[test]
+fn a_refused_row_is_named_by_its_own_line_in_crlf_files_and_after_blank_lines() {
+    let bad = "0.005,0.001,abc,0.003,0.01,0.02,9.8,0.0";
+    for newline in ["\n", "\r\n"] {
+        let text = [HEADER, GOOD[0], "", GOOD[1], bad, GOOD[2]].join(newline);
+        let mut reader = LogReader::new(text.as_bytes()).expect("header");
+        let mut lines = Vec::new();
+        while let Some(s) = reader.next_sample(false) {
+            s.expect("lenient mode skips bad rows");
+            lines.push(reader.line());
+        }
+        assert_eq!(lines, [2, 4, 6], "{newline:?}");
+        let e = &reader.rejections[0];
+        assert_eq!((e.line, e.position), (5, Some(13)), "{newline:?}");
+    }
+}
+
+#[test]
+fn a_quoted_row_is_read_as_csv_and_the_lines_after_it_still_count() {
+    let text = format!(
+        "{HEADER}\n{}\n\"0.005\",0.001,0.002,0.003,0.01,0.02,9.8,0.005\n{}\n0.03,x,0,0,0,0,9.8,0.03\n",
+        GOOD[0], GOOD[1]
+    );
+    let mut reader = LogReader::new(text.as_bytes()).expect("header");
+    let mut times = Vec::new();
+    while let Some(s) = reader.next_sample(false) {
+        times.push(s.expect("lenient mode skips bad rows").t);
+    }
+    assert_eq!(times, [0.0, 0.005, 0.01]);
+    let e = &reader.rejections[0];
+    assert_eq!((e.line, e.column.as_deref()), (5, Some("gyro_x")));
+}
+
 #[test]
 fn a_row_that_is_not_utf8_is_rejected_naming_its_cell() {
     let mut text = format!("{HEADER}\n{}\n", GOOD[0]).into_bytes();

@@ -20,8 +20,16 @@
 //!   and an odometer reset costs one row instead of the rest of the log.
 
 use crate::limits::{Bound, Limits};
+use rows::{HeaderError, Rows};
 use std::fmt;
 use std::io::Read;
+
+// The row splitter, public only under the `unstable` feature (for the
+// fuzz target that holds it against the csv crate).
+#[cfg(feature = "unstable")]
+pub mod rows;
+#[cfg(not(feature = "unstable"))]
+mod rows;
 
 /// One row of the log. `None` is "no reading at this row".
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
@@ -119,12 +127,11 @@ struct Order {
 
 /// A streaming reader of sensor logs.
 pub struct LogReader<R: Read> {
-    csv: csv::Reader<R>,
+    /// The rows as bytes: rows are ASCII almost always, and reading them as
+    /// text would check every row's UTF-8 (see [`Self::text_check`]).
+    rows: Rows<R>,
     columns: Columns,
     names: Vec<String>,
-    /// The current row as bytes: rows are ASCII almost always, and reading
-    /// them as text would check every row's UTF-8 (see [`Self::text_check`]).
-    record: csv::ByteRecord,
     limits: Limits,
     order: Order,
     /// A row read ahead to confirm a time jump, not yet order-checked (or,
@@ -157,20 +164,23 @@ impl<R: Read> LogReader<R> {
     /// Reads the header; a missing required column or a column named twice
     /// is an error naming it. Rows are held to `limits`.
     pub fn with_limits(input: R, limits: Limits) -> Result<Self, LogError> {
-        let mut csv = csv::ReaderBuilder::new().flexible(true).from_reader(input);
-        let header = csv
-            .headers()
-            .map_err(|e| header_error(None, e.to_string()))?
-            .clone();
+        let (rows, header) = Rows::new(input).map_err(|e| {
+            let position = match e {
+                HeaderError::NotText { position, .. } => Some(position),
+                _ => None,
+            };
+            LogError {
+                position,
+                ..header_error(None, e.to_string())
+            }
+        })?;
         let names: Vec<String> = header.iter().map(|h| h.trim().to_string()).collect();
         check_duplicates(&names)?;
         let columns = columns(&names)?;
         Ok(LogReader {
-            csv,
+            rows,
             columns,
             names,
-            // Room for any sane row up front, so reading never grows it per sample.
-            record: csv::ByteRecord::with_capacity(1024, header.len()),
             limits,
             order: Order::default(),
             pending: None,
@@ -242,16 +252,15 @@ impl<R: Read> LogReader<R> {
     /// parse are rejected here (or returned, when `strict`).
     fn next_parsed(&mut self, strict: bool) -> Option<Result<(usize, Sample), LogError>> {
         loop {
-            let line = self.csv.position().line() as usize;
-            let parsed = match self.csv.read_byte_record(&mut self.record) {
+            let parsed = match self.rows.next_row() {
                 Ok(false) => return None,
                 Ok(true) => {
-                    let line = self.record.position().map_or(line, |p| p.line() as usize);
+                    let line = self.rows.line();
                     self.text_check(line)
                         .and_then(|()| self.parse(line).map(|s| (line, s)))
                 }
                 Err(e) => Err(LogError {
-                    line,
+                    line: self.rows.next_line(),
                     column: None,
                     position: None,
                     message: e.to_string(),
@@ -397,7 +406,7 @@ impl<R: Read> LogReader<R> {
     /// Fewer cells is a truncated line; more is a decimal comma or an
     /// unquoted comma, which shifts every later column: both are refused.
     fn check_cell_count(&self, line: usize) -> Result<(), LogError> {
-        let (cells, header) = (self.record.len(), self.names.len());
+        let (cells, header) = (self.rows.cell_count(), self.names.len());
         let why = match cells.cmp(&header) {
             std::cmp::Ordering::Equal => return Ok(()),
             std::cmp::Ordering::Less => "truncated line?",
@@ -413,20 +422,20 @@ impl<R: Read> LogReader<R> {
         })
     }
 
-    /// Where cell `col` starts in its line, 1-based: its offset among the
-    /// record's fields plus the delimiters before it (exact for unquoted
+    /// Where cell `col` starts in its line, 1-based (exact for unquoted
     /// cells, which sensor logs are).
     fn position(&self, col: usize) -> Option<usize> {
-        self.record.range(col).map(|r| r.start + col + 1)
+        self.rows.position(col)
     }
 
     /// A row is text: one whose bytes are not UTF-8 is refused whole, naming
     /// the first such cell. ASCII rows pass at the cost of one scan.
     fn text_check(&self, line: usize) -> Result<(), LogError> {
-        if self.record.as_slice().is_ascii() {
+        if self.rows.text().is_ascii() {
             return Ok(());
         }
-        for (col, cell) in self.record.iter().enumerate() {
+        for (col, cell) in (0..self.rows.cell_count()).filter_map(|i| Some((i, self.rows.cell(i)?)))
+        {
             if let Err(e) = std::str::from_utf8(cell) {
                 return Err(LogError {
                     line,
@@ -443,10 +452,10 @@ impl<R: Read> LogReader<R> {
     }
 
     /// Cell `col` without the whitespace `str::trim` removes (trimmed here,
-    /// not by the csv reader: its trimming copies every record). The row
+    /// not by the splitting: the csv crate's trimming copied every record). The row
     /// passed [`Self::text_check`], so a non-ASCII cell is UTF-8.
     fn cell(&self, col: usize) -> &[u8] {
-        let cell = self.record.get(col).unwrap_or(b"");
+        let cell = self.rows.cell(col).unwrap_or(b"");
         if cell.is_ascii() {
             return trim_ascii(cell);
         }
