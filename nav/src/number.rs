@@ -208,6 +208,41 @@ mod tests {
     }
 
     #[test]
+    fn plain_decimals_parse_as_str_parse_does() {
+        let mut state: u64 = 0x9E37_79B9_7F4A_7C15;
+        let mut next = || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            state
+        };
+        for _ in 0..200_000 {
+            // Up to 19 digits, the point anywhere among them (or none),
+            // leading and trailing zeros, a sign.
+            let r = next();
+            let len = 1 + (r % 19) as usize;
+            let mut text: String = (0..len)
+                .map(|k| {
+                    let d = (next() % 10) as u8;
+                    char::from(b'0' + if k == 0 && r & 64 != 0 { 0 } else { d })
+                })
+                .collect();
+            let point = (r >> 8) as usize % (len + 2);
+            if point <= len {
+                text.insert(point, '.');
+            }
+            match (r >> 16) % 3 {
+                0 => text.insert(0, '-'),
+                1 => text.insert(0, '+'),
+                _ => {}
+            }
+            let ours = parse_f64(&text).map(f64::to_bits);
+            let std = text.parse::<f64>().ok().map(f64::to_bits);
+            assert_eq!(ours, std, "`{text}`");
+        }
+    }
+
+    #[test]
     fn cells_parse_as_str_parse_does() {
         let cells = [
             "0",
@@ -240,6 +275,15 @@ mod tests {
             "abc",
             "1 2",
             "9007199254740993",
+            "9007199254740992",
+            "0.00000000000000000000001",
+            "0.0000000000000000000001",
+            "-0.0",
+            "+.5",
+            "+",
+            "1..2",
+            "00000000000000000000000000001.5",
+            "1.00000000000000000000000000000",
         ];
         for cell in cells {
             let ours = parse_f64(cell);
