@@ -260,7 +260,7 @@ impl<R: Read> LogReader<R> {
                         .and_then(|()| self.parse(line).map(|s| (line, s)))
                 }
                 Err(e) => Err(LogError {
-                    line: self.rows.next_line(),
+                    line: self.rows.next_line_number(),
                     column: None,
                     position: None,
                     message: e.to_string(),

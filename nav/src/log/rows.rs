@@ -5,18 +5,19 @@
 //! `memchr`, which costs a fraction of the csv crate's state machine (that
 //! machine exists for quoting, and was a third of a replay's reading).
 //!
-//! The first line holding a quote, or a carriage return anywhere but just
-//! before its `\n`, hands the input from that line on to the csv crate, so
-//! every file is split as the csv crate splits it: the same cells, quoted
-//! or not, the same skipped blank lines and the same byte-order mark at the
-//! start. `tests` below and the `log_rows` fuzz target compare the two.
+//! A line holding a quote, or a carriage return anywhere but just before
+//! its `\n`, is read by that machine (`csv_core`, as the csv crate
+//! configures it) from its first byte to the end of its record, which may
+//! be lines later (a quoted newline); the lines after it are split here
+//! again. So every file splits into the csv crate's cells, with the same
+//! blank lines skipped and the same byte-order mark taken off the start:
+//! `tests` below and the `log_rows` fuzz target compare the two.
 //!
-//! Line numbers are the file's own, counted at each `\n`. After a hand-over
-//! they are the csv crate's, which counts a row after a blank line, or each
-//! row of a `\r\n` file, one line early.
+//! Line numbers are the file's own, counted at each `\n` (the csv crate's
+//! count a row of a `\r\n` file, or after a blank line, a line early).
 
 use memchr::{memchr, memchr2, memchr_iter};
-use std::io::{self, Chain, Cursor, Read};
+use std::io::{self, Read};
 use std::ops::Range;
 
 /// Bytes read at a time; a longer line grows the buffer to hold it.
@@ -26,42 +27,9 @@ const BOM: &[u8] = b"\xef\xbb\xbf";
 
 /// The rows of a CSV input, one at a time (module docs).
 pub struct Rows<R: Read> {
-    mode: Mode<R>,
-    /// The current row's cells, as ranges of its text.
-    cells: Vec<Range<usize>>,
-    /// The current row's line.
-    line: usize,
-    /// An I/O error ends the input: a reader that failed once is not asked
-    /// again (the csv crate does the same).
-    failed: bool,
-}
-
-impl<R: Read> std::fmt::Debug for Rows<R> {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        let mode = match self.mode {
-            Mode::Plain(_) => "split here",
-            Mode::Csv(_) => "split by the csv crate",
-            Mode::Gone => "handing over",
-        };
-        f.debug_struct("Rows")
-            .field("line", &self.line)
-            .field("mode", &mode)
-            .finish()
-    }
-}
-
-enum Mode<R: Read> {
-    Plain(Plain<R>),
-    Csv(Box<Csv<R>>),
-    /// Only while handing over.
-    Gone,
-}
-
-/// The input split here, at newlines and commas.
-struct Plain<R> {
     input: R,
     buf: Vec<u8>,
-    /// The first byte not yet returned as part of a line.
+    /// The first byte not yet read into a row.
     start: usize,
     /// Bytes before it hold no `\n` (so a refill does not scan them again).
     scanned: usize,
@@ -69,21 +37,44 @@ struct Plain<R> {
     eof: bool,
     /// The line of the byte at `start`.
     next_line: usize,
-    /// The current row's text.
-    row: Range<usize>,
-    /// Nothing has been returned yet: a byte-order mark may be stripped.
+    /// Nothing has been read yet: a byte-order mark may be taken off.
     at_file_start: bool,
+    /// The current row's text: a range of `buf`, or `quoted`.
+    row: Row,
+    /// The current row's cells, as ranges of its text.
+    cells: Vec<Range<usize>>,
+    /// The current row's line.
+    line: usize,
+    /// The state machine for the lines the fast split cannot take.
+    csv: Quoted,
+    /// An I/O error ends the input: a reader that failed once is not asked
+    /// again (the csv crate does the same).
+    failed: bool,
 }
 
-/// The input from a hand-over on, split by the csv crate.
-struct Csv<R: Read> {
-    reader: csv::Reader<Chain<Cursor<Vec<u8>>, R>>,
-    record: csv::ByteRecord,
-    /// The record's cells joined by commas again, so a cell's place in it
-    /// is its place in an unquoted line.
+impl<R: Read> std::fmt::Debug for Rows<R> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Rows")
+            .field("line", &self.line)
+            .field("cells", &self.cells.len())
+            .finish()
+    }
+}
+
+/// Where the current row's text is.
+#[derive(Debug, Clone)]
+enum Row {
+    Plain(Range<usize>),
+    Quoted,
+}
+
+/// A record read by `csv_core`: its cells joined by commas again, so a
+/// cell's place in the text is its place in an unquoted line.
+struct Quoted {
+    core: csv_core::Reader,
+    fields: Vec<u8>,
+    ends: Vec<usize>,
     text: Vec<u8>,
-    /// Added to the csv crate's line numbers.
-    line_offset: usize,
 }
 
 /// A line the fast split cannot take (module docs).
@@ -93,9 +84,9 @@ fn needs_csv(line: &[u8]) -> bool {
 
 impl<R: Read> Rows<R> {
     /// Reads the header: its cells as text (a cell that is not UTF-8 is an
-    /// error naming it) and its line.
+    /// error naming it); an input without one has an empty header.
     pub fn new(input: R) -> Result<(Self, Vec<String>), HeaderError> {
-        let mut plain = Plain {
+        let mut rows = Rows {
             input,
             buf: vec![0; CHUNK],
             start: 0,
@@ -103,45 +94,31 @@ impl<R: Read> Rows<R> {
             end: 0,
             eof: false,
             next_line: 1,
-            row: 0..0,
             at_file_start: true,
-        };
-        let mut rows = Rows {
-            mode: Mode::Gone,
+            row: Row::Plain(0..0),
             cells: Vec::with_capacity(64),
             line: 1,
+            csv: Quoted {
+                core: csv_core::Reader::new(),
+                fields: vec![0; 1024],
+                ends: vec![0; 64],
+                text: Vec::new(),
+            },
             failed: false,
         };
-        loop {
-            let Some(line) = plain.next_line().map_err(HeaderError::Io)? else {
-                rows.mode = Mode::Plain(plain);
-                return Ok((rows, Vec::new()));
-            };
-            if needs_csv(&plain.buf[line.clone()]) {
-                let line_number = plain.next_line - 1;
-                let csv = Csv::new(plain.rest_of_line(line), line_number, true);
-                rows.mode = Mode::Csv(Box::new(csv));
-                return rows.csv_header();
-            }
-            if line.is_empty() {
-                continue;
-            }
-            plain.row = line;
-            rows.line = plain.next_line - 1;
-            split(&plain.buf[plain.row.clone()], &mut rows.cells);
-            let names = header_names(&plain.buf[plain.row.clone()], &rows.cells)?;
-            rows.mode = Mode::Plain(plain);
-            return Ok((rows, names));
+        if !rows.next_row().map_err(HeaderError::Io)? {
+            return Ok((rows, Vec::new()));
         }
-    }
-
-    fn csv_header(mut self) -> Result<(Self, Vec<String>), HeaderError> {
-        let Mode::Csv(csv) = &mut self.mode else {
-            unreachable!("called after the hand-over")
-        };
-        let header = csv.reader.headers().map_err(HeaderError::Csv)?;
-        let names = header.iter().map(str::to_string).collect();
-        Ok((self, names))
+        let names = (0..rows.cells.len())
+            .map(|i| {
+                let cell = rows.cell(i).unwrap_or_default();
+                String::from_utf8(cell.to_vec()).map_err(|e| HeaderError::NotText {
+                    column: i + 1,
+                    position: rows.cells[i].start + 1 + e.utf8_error().valid_up_to(),
+                })
+            })
+            .collect::<Result<_, _>>()?;
+        Ok((rows, names))
     }
 
     /// Moves to the next row that is not blank; `false` at the end.
@@ -156,43 +133,20 @@ impl<R: Read> Rows<R> {
 
     fn advance(&mut self) -> io::Result<bool> {
         loop {
-            match &mut self.mode {
-                Mode::Plain(plain) => {
-                    let Some(line) = plain.next_line()? else {
-                        return Ok(false);
-                    };
-                    if needs_csv(&plain.buf[line.clone()]) {
-                        self.hand_over(line);
-                        continue;
-                    }
-                    if line.is_empty() {
-                        continue;
-                    }
-                    self.line = plain.next_line - 1;
-                    split(&plain.buf[line.clone()], &mut self.cells);
-                    plain.row = line;
-                    return Ok(true);
-                }
-                Mode::Csv(csv) => {
-                    let more = csv.next_row(&mut self.cells).map_err(io::Error::from)?;
-                    self.line = csv.line();
-                    return Ok(more);
-                }
-                Mode::Gone => unreachable!("the hand-over is done"),
+            let Some(line) = self.next_line()? else {
+                return Ok(false);
+            };
+            if needs_csv(&self.buf[line.clone()]) {
+                return self.read_quoted(line.start);
             }
+            if line.is_empty() {
+                continue;
+            }
+            self.line = self.next_line - 1;
+            split(&self.buf[line.clone()], &mut self.cells);
+            self.row = Row::Plain(line);
+            return Ok(true);
         }
-    }
-
-    /// Gives the input from `line` (the line the fast split cannot take) on
-    /// to the csv crate.
-    fn hand_over(&mut self, line: Range<usize>) {
-        let Mode::Plain(plain) = std::mem::replace(&mut self.mode, Mode::Gone) else {
-            unreachable!("handed over twice")
-        };
-        // That line was counted already.
-        let line_number = plain.next_line - 1;
-        let csv = Csv::new(plain.rest_of_line(line), line_number, false);
-        self.mode = Mode::Csv(Box::new(csv));
     }
 
     /// The current row's line.
@@ -201,20 +155,15 @@ impl<R: Read> Rows<R> {
     }
 
     /// The line the next row can start on (for an error reading it).
-    pub fn next_line(&self) -> usize {
-        match &self.mode {
-            Mode::Plain(plain) => plain.next_line,
-            Mode::Csv(csv) => csv.line(),
-            Mode::Gone => self.line,
-        }
+    pub fn next_line_number(&self) -> usize {
+        self.next_line
     }
 
     /// The current row's text (its cells with the commas between them).
     pub fn text(&self) -> &[u8] {
-        match &self.mode {
-            Mode::Plain(plain) => &plain.buf[plain.row.clone()],
-            Mode::Csv(csv) => &csv.text,
-            Mode::Gone => &[],
+        match &self.row {
+            Row::Plain(range) => &self.buf[range.clone()],
+            Row::Quoted => &self.csv.text,
         }
     }
 
@@ -234,64 +183,8 @@ impl<R: Read> Rows<R> {
     pub fn position(&self, i: usize) -> Option<usize> {
         self.cells.get(i).map(|r| r.start + 1)
     }
-}
 
-/// Cells at the commas of `line`.
-fn split(line: &[u8], cells: &mut Vec<Range<usize>>) {
-    cells.clear();
-    let mut start = 0;
-    for comma in memchr_iter(b',', line) {
-        cells.push(start..comma);
-        start = comma + 1;
-    }
-    cells.push(start..line.len());
-}
-
-/// The header's cells as text.
-fn header_names(line: &[u8], cells: &[Range<usize>]) -> Result<Vec<String>, HeaderError> {
-    cells
-        .iter()
-        .enumerate()
-        .map(|(i, cell)| {
-            let bytes = &line[cell.clone()];
-            String::from_utf8(bytes.to_vec()).map_err(|e| HeaderError::NotText {
-                column: i + 1,
-                position: cell.start + 1 + e.utf8_error().valid_up_to(),
-            })
-        })
-        .collect()
-}
-
-/// Why the header could not be read.
-#[derive(Debug)]
-pub enum HeaderError {
-    /// Reading failed.
-    Io(io::Error),
-    /// The csv crate, reading a quoted header, refused it.
-    Csv(csv::Error),
-    /// A header cell is not UTF-8.
-    NotText {
-        /// Its column, 1-based.
-        column: usize,
-        /// Its first byte that is not UTF-8, 1-based in the line.
-        position: usize,
-    },
-}
-
-impl std::fmt::Display for HeaderError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self {
-            HeaderError::Io(e) => write!(f, "{e}"),
-            HeaderError::Csv(e) => write!(f, "{e}"),
-            HeaderError::NotText { column, .. } => {
-                write!(f, "header column {column} is not UTF-8 text")
-            }
-        }
-    }
-}
-
-impl<R: Read> Plain<R> {
-    /// The next line without its `\n` (and one `\r` before it), `None` at
+    /// The next line without its `\n` (and one `\r\n` before it), `None` at
     /// the end of the input.
     fn next_line(&mut self) -> io::Result<Option<Range<usize>>> {
         loop {
@@ -331,8 +224,8 @@ impl<R: Read> Plain<R> {
         line
     }
 
-    /// Reads more, first moving the unreturned bytes to the front (or
-    /// growing the buffer when they fill it: one long line).
+    /// Reads more, first moving the unread bytes to the front (or growing
+    /// the buffer when they fill it: one long line).
     fn fill(&mut self) -> io::Result<()> {
         if self.start > 0 {
             self.buf.copy_within(self.start..self.end, 0);
@@ -354,64 +247,109 @@ impl<R: Read> Plain<R> {
         }
     }
 
-    /// The input from the start of `line` (just returned) on, for the csv
-    /// crate. The first line of the file is given from byte 0, byte-order
-    /// mark and all, as the csv crate reads a file. A later line that starts
-    /// with the mark's bytes is given after a blank line (which the csv
-    /// crate skips), so that they are not the first bytes it reads and it
-    /// keeps them as the cell's, as it would have in the whole file.
-    fn rest_of_line(self, line: Range<usize>) -> Chain<Cursor<Vec<u8>>, R> {
-        let first = self.next_line == 2;
-        let from = if first { 0 } else { line.start };
-        let mark = !first && self.buf[from..self.end].starts_with(BOM);
-        let mut buffered = Vec::with_capacity(self.end - from + 1);
-        if mark {
-            buffered.push(b'\n');
+    /// Reads the record starting at byte `from` (the start of the line just
+    /// taken) with `csv_core`, as far as it goes, counting the lines it
+    /// spans. `false` when it holds no record after all.
+    fn read_quoted(&mut self, from: usize) -> io::Result<bool> {
+        use csv_core::ReadRecordResult as Read;
+        // The line is read again from its start, and counted as it is read.
+        self.start = from;
+        self.scanned = from;
+        self.next_line -= 1;
+        self.line = self.next_line;
+        self.csv.start_record();
+        let (mut out, mut ends) = (0, 0);
+        loop {
+            let input = &self.buf[self.start..self.end];
+            let q = &mut self.csv;
+            let (result, nin, nout, nend) =
+                q.core
+                    .read_record(input, &mut q.fields[out..], &mut q.ends[ends..]);
+            self.next_line += memchr_iter(b'\n', &input[..nin]).count();
+            self.start += nin;
+            self.scanned = self.start;
+            out += nout;
+            ends += nend;
+            match result {
+                // At the end of the input, the next call passes no bytes,
+                // which ends the record.
+                Read::InputEmpty if self.eof => {}
+                Read::InputEmpty => self.fill()?,
+                Read::OutputFull => q.fields.resize(q.fields.len() * 2, 0),
+                Read::OutputEndsFull => q.ends.resize(q.ends.len() * 2, 0),
+                Read::Record => break,
+                Read::End => return Ok(false),
+            }
         }
-        buffered.extend_from_slice(&self.buf[from..self.end]);
-        Cursor::new(buffered).chain(self.input)
+        self.csv.join(out, ends, &mut self.cells);
+        self.row = Row::Quoted;
+        Ok(true)
     }
 }
 
-impl<R: Read> Csv<R> {
-    /// `line` is the file's line the input starts on; `header`: whether
-    /// the csv crate reads the header too.
-    fn new(rest: Chain<Cursor<Vec<u8>>, R>, line: usize, header: bool) -> Self {
-        let reader = csv::ReaderBuilder::new()
-            .flexible(true)
-            .has_headers(header)
-            .from_reader(rest);
-        Csv {
-            reader,
-            record: csv::ByteRecord::new(),
-            text: Vec::new(),
-            // The csv crate counts from 1.
-            line_offset: line - 1,
-        }
+impl Quoted {
+    /// A fresh machine that has read something already: the csv crate
+    /// takes a byte-order mark off the start of the file only, which the
+    /// fast split has done, so a record mid-file keeps its first bytes.
+    fn start_record(&mut self) {
+        self.core.reset();
+        let _ = self
+            .core
+            .read_record(b"\n", &mut self.fields, &mut self.ends);
     }
 
-    fn line(&self) -> usize {
-        self.record
-            .position()
-            .map_or_else(|| self.reader.position().line(), |p| p.line()) as usize
-            + self.line_offset
-    }
-
-    fn next_row(&mut self, cells: &mut Vec<Range<usize>>) -> csv::Result<bool> {
-        if !self.reader.read_byte_record(&mut self.record)? {
-            return Ok(false);
-        }
+    /// The fields read (`out` bytes, `ends` of them) as one comma-joined
+    /// text and its cells.
+    fn join(&mut self, out: usize, ends: usize, cells: &mut Vec<Range<usize>>) {
         self.text.clear();
         cells.clear();
-        for (i, cell) in self.record.iter().enumerate() {
+        let mut field_start = 0;
+        for (i, &end) in self.ends[..ends].iter().enumerate() {
             if i > 0 {
                 self.text.push(b',');
             }
             let start = self.text.len();
-            self.text.extend_from_slice(cell);
+            self.text
+                .extend_from_slice(&self.fields[field_start..end.min(out)]);
             cells.push(start..self.text.len());
+            field_start = end;
         }
-        Ok(true)
+    }
+}
+
+/// Cells at the commas of `line`.
+fn split(line: &[u8], cells: &mut Vec<Range<usize>>) {
+    cells.clear();
+    let mut start = 0;
+    for comma in memchr_iter(b',', line) {
+        cells.push(start..comma);
+        start = comma + 1;
+    }
+    cells.push(start..line.len());
+}
+
+/// Why the header could not be read.
+#[derive(Debug)]
+pub enum HeaderError {
+    /// Reading failed.
+    Io(io::Error),
+    /// A header cell is not UTF-8.
+    NotText {
+        /// Its column, 1-based.
+        column: usize,
+        /// Its first byte that is not UTF-8, 1-based in the line.
+        position: usize,
+    },
+}
+
+impl std::fmt::Display for HeaderError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            HeaderError::Io(e) => write!(f, "{e}"),
+            HeaderError::NotText { column, .. } => {
+                write!(f, "header column {column} is not UTF-8 text")
+            }
+        }
     }
 }
 
@@ -427,8 +365,8 @@ pub mod check {
     pub struct Split {
         /// The header's cells.
         pub header: Vec<String>,
-        /// Each row's line (0 where the csv crate split it: its line
-        /// numbers are not the file's) and cells.
+        /// Each row's line (0 from the csv crate, whose line numbers are
+        /// not the file's) and cells.
         pub rows: Vec<(usize, Vec<Vec<u8>>)>,
     }
 
@@ -561,6 +499,18 @@ mod tests {
             (5, vec![b"5".to_vec(), b"6".to_vec()]),
         ];
         assert_eq!(rows(ours(&input[..])), expected);
+    }
+
+    /// Found by the `log_rows` fuzz target: a row starting with the
+    /// byte-order mark's bytes, mid-file, that the csv crate must read.
+    #[test]
+    fn a_quoted_row_that_starts_like_a_byte_order_mark_keeps_the_lines_after_it() {
+        let input = b"t,x\r\n\xef\xbb\xbf1\"2,3\r\n4,5\r\n6,7\n";
+        let split = ours(&input[..]).expect("a header");
+        let lines: Vec<usize> = split.rows.iter().map(|(line, _)| *line).collect();
+        assert_eq!(lines, [2, 3, 4]);
+        assert_eq!(split.rows[0].1[0], b"\xef\xbb\xbf1\"2");
+        assert_eq!(against_csv_crate(input, 0), Ok(()));
     }
 
     #[test]
