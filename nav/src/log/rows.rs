@@ -45,8 +45,9 @@ pub struct Rows<R: Read> {
     cells: Vec<Range<usize>>,
     /// The current row's line.
     line: usize,
-    /// The state machine for the lines the fast split cannot take.
-    csv: Quoted,
+    /// The state machine for the lines the fast split cannot take (boxed:
+    /// its tables are kilobytes, and a reader is moved between threads).
+    csv: Box<Quoted>,
     /// An I/O error ends the input: a reader that failed once is not asked
     /// again (the csv crate does the same).
     failed: bool,
@@ -98,12 +99,12 @@ impl<R: Read> Rows<R> {
             row: Row::Plain(0..0),
             cells: Vec::with_capacity(64),
             line: 1,
-            csv: Quoted {
+            csv: Box::new(Quoted {
                 core: csv_core::Reader::new(),
                 fields: vec![0; 1024],
                 ends: vec![0; 64],
                 text: Vec::new(),
-            },
+            }),
             failed: false,
         };
         if !rows.next_row().map_err(HeaderError::Io)? {
