@@ -434,8 +434,8 @@ impl<R: Read> LogReader<R> {
         if self.rows.text().is_ascii() {
             return Ok(());
         }
-        for (col, cell) in (0..self.rows.cell_count()).filter_map(|i| Some((i, self.rows.cell(i)?)))
-        {
+        let cells = (0..self.rows.cell_count()).filter_map(|i| Some((i, self.rows.cell(i)?)));
+        for (col, cell) in cells {
             if let Err(e) = std::str::from_utf8(cell) {
                 return Err(LogError {
                     line,
@@ -451,9 +451,9 @@ impl<R: Read> LogReader<R> {
         Ok(())
     }
 
-    /// Cell `col` without the whitespace `str::trim` removes (trimmed here,
-    /// not by the splitting: the csv crate's trimming copied every record). The row
-    /// passed [`Self::text_check`], so a non-ASCII cell is UTF-8.
+    /// Cell `col` without the whitespace `str::trim` removes (trimmed here:
+    /// the splitter keeps cells as they are, as the csv crate does). The
+    /// row passed [`Self::text_check`], so a non-ASCII cell is UTF-8.
     fn cell(&self, col: usize) -> &[u8] {
         let cell = self.rows.cell(col).unwrap_or(b"");
         if cell.is_ascii() {

@@ -137,11 +137,13 @@ impl<R: Read> Rows<R> {
             let Some(line) = self.next_line()? else {
                 return Ok(false);
             };
+            // Carriage returns alone are line ends with nothing between
+            // them: blank, as empty lines are.
+            if self.buf[line.clone()].iter().all(|&b| b == b'\r') {
+                continue;
+            }
             if needs_csv(&self.buf[line.clone()]) {
                 return self.read_quoted(line.start);
-            }
-            if line.is_empty() {
-                continue;
             }
             self.line = self.next_line - 1;
             split(&self.buf[line.clone()], &mut self.cells);
@@ -512,6 +514,13 @@ mod tests {
         assert_eq!(lines, [2, 3, 4]);
         assert_eq!(split.rows[0].1[0], b"\xef\xbb\xbf1\"2");
         assert_eq!(against_csv_crate(input, 0), Ok(()));
+    }
+
+    #[test]
+    fn lines_of_carriage_returns_are_blank_and_counted() {
+        let split = ours(&b"t,x\n\r\r\n\r\n1,2\r\r3,4\n"[..]).expect("a header");
+        let lines: Vec<usize> = split.rows.iter().map(|(line, _)| *line).collect();
+        assert_eq!(lines, [4, 4]);
     }
 
     #[test]
