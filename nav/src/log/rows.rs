@@ -51,6 +51,8 @@ pub struct Rows<R: Read> {
     /// An I/O error ends the input: a reader that failed once is not asked
     /// again (the csv crate does the same).
     failed: bool,
+    /// Every record from here on is read by csv_core (see `next_line`).
+    records_only: bool,
 }
 
 impl<R: Read> std::fmt::Debug for Rows<R> {
@@ -106,6 +108,7 @@ impl<R: Read> Rows<R> {
                 text: Vec::new(),
             }),
             failed: false,
+            records_only: false,
         };
         if !rows.next_row().map_err(HeaderError::Io)? {
             return Ok((rows, Vec::new()));
@@ -134,7 +137,13 @@ impl<R: Read> Rows<R> {
 
     fn advance(&mut self) -> io::Result<bool> {
         loop {
+            if self.records_only {
+                return self.read_quoted();
+            }
             let Some(line) = self.next_line()? else {
+                if self.records_only {
+                    continue;
+                }
                 return Ok(false);
             };
             // Carriage returns alone are line ends with nothing between
@@ -143,7 +152,12 @@ impl<R: Read> Rows<R> {
                 continue;
             }
             if needs_csv(&self.buf[line.clone()]) {
-                return self.read_quoted(line.start);
+                // The line is read again from its start, and counted as it
+                // is read.
+                self.start = line.start;
+                self.scanned = line.start;
+                self.next_line -= 1;
+                return self.read_quoted();
             }
             self.line = self.next_line - 1;
             split(&self.buf[line.clone()], &mut self.cells);
@@ -199,6 +213,18 @@ impl<R: Read> Rows<R> {
                 return Ok(Some(self.take(line)));
             }
             self.scanned = self.end;
+            if self.start == 0 && self.end == self.buf.len() && memchr(b'\r', &self.buf).is_some() {
+                // A full buffer without a newline but with carriage
+                // returns: lines that end in `\r` alone (as old Mac
+                // software writes them), or a quoted cell that long.
+                // Looking for a `\n` would hold the whole file; csv_core
+                // reads the rest record by record instead.
+                self.records_only = true;
+                if std::mem::take(&mut self.at_file_start) && self.buf.starts_with(BOM) {
+                    self.start = BOM.len();
+                }
+                return Ok(None);
+            }
             if self.eof {
                 if self.start == self.end {
                     return Ok(None);
@@ -250,19 +276,20 @@ impl<R: Read> Rows<R> {
         }
     }
 
-    /// Reads the record starting at byte `from` (the start of the line just
-    /// taken) with `csv_core`, as far as it goes, counting the lines it
-    /// spans. `false` when it holds no record after all.
-    fn read_quoted(&mut self, from: usize) -> io::Result<bool> {
+    /// Reads the record starting at `start` with `csv_core`, as far as it
+    /// goes, counting the lines it spans. `false` when the input holds no
+    /// record after all.
+    fn read_quoted(&mut self) -> io::Result<bool> {
         use csv_core::ReadRecordResult as Read;
-        // The line is read again from its start, and counted as it is read.
-        self.start = from;
-        self.scanned = from;
-        self.next_line -= 1;
         self.line = self.next_line;
         self.csv.start_record();
         let (mut out, mut ends) = (0, 0);
         loop {
+            // csv_core takes no input for the end of the file.
+            if self.start == self.end && !self.eof {
+                self.fill()?;
+                continue;
+            }
             let input = &self.buf[self.start..self.end];
             let q = &mut self.csv;
             let (result, nin, nout, nend) =
@@ -274,10 +301,7 @@ impl<R: Read> Rows<R> {
             out += nout;
             ends += nend;
             match result {
-                // At the end of the input, the next call passes no bytes,
-                // which ends the record.
-                Read::InputEmpty if self.eof => {}
-                Read::InputEmpty => self.fill()?,
+                Read::InputEmpty => {}
                 Read::OutputFull => q.fields.resize(q.fields.len() * 2, 0),
                 Read::OutputEndsFull => q.ends.resize(q.ends.len() * 2, 0),
                 Read::Record => break,
@@ -428,6 +452,37 @@ pub mod check {
         Some(Split { header, rows })
     }
 
+    /// Where two splits part, briefly (a whole file's rows are too many to
+    /// print).
+    fn first_difference(ours: Option<&Split>, theirs: Option<&Split>) -> String {
+        let (Some(ours), Some(theirs)) = (ours, theirs) else {
+            return format!(
+                "a header here: {}, by the csv crate: {}",
+                ours.is_some(),
+                theirs.is_some()
+            );
+        };
+        if ours.header != theirs.header {
+            return format!(
+                "header {:?}, the csv crate's {:?}",
+                ours.header, theirs.header
+            );
+        }
+        let at = ours
+            .rows
+            .iter()
+            .zip(&theirs.rows)
+            .position(|(a, b)| a != b)
+            .unwrap_or(ours.rows.len().min(theirs.rows.len()));
+        format!(
+            "{} rows, the csv crate's {}; row {at}: {:?}, the csv crate's {:?}",
+            ours.rows.len(),
+            theirs.rows.len(),
+            ours.rows.get(at),
+            theirs.rows.get(at)
+        )
+    }
+
     /// Whether `input`, read whole and a few bytes at a time, splits into
     /// the csv crate's header and cells, on lines that rise and lie in the
     /// file.
@@ -445,7 +500,7 @@ pub mod check {
             }
             let split = split.map(Split::without_lines);
             if split != expected {
-                return Err(format!("ours {split:?}, the csv crate's {expected:?}"));
+                return Err(first_difference(split.as_ref(), expected.as_ref()));
             }
         }
         Ok(())
@@ -521,6 +576,25 @@ mod tests {
         let split = ours(&b"t,x\n\r\r\n\r\n1,2\r\r3,4\n"[..]).expect("a header");
         let lines: Vec<usize> = split.rows.iter().map(|(line, _)| *line).collect();
         assert_eq!(lines, [4, 4]);
+    }
+
+    /// Lines ended by `\r` alone are records to the csv crate; they are
+    /// read one by one, in a buffer that does not grow.
+    #[test]
+    fn a_file_of_carriage_return_lines_streams() {
+        let rows: String = (0..20_000).map(|i| format!("{i},{}\r", i * 2)).collect();
+        let input = format!("\u{feff}t,x\r{rows}");
+        assert!(input.len() > 3 * super::CHUNK);
+        let (mut reader, header) = super::Rows::new(input.as_bytes()).expect("a header");
+        assert_eq!(header, ["t", "x"]);
+        let mut n = 0;
+        while reader.next_row().expect("no I/O error") {
+            assert_eq!(reader.cell(0), Some(n.to_string().as_bytes()));
+            n += 1;
+        }
+        assert_eq!(n, 20_000);
+        assert_eq!(reader.buf.len(), super::CHUNK);
+        assert_eq!(against_csv_crate(input.as_bytes(), 3), Ok(()));
     }
 
     #[test]
