@@ -89,9 +89,16 @@ impl<R: Read> Rows<R> {
     /// Reads the header: its cells as text (a cell that is not UTF-8 is an
     /// error naming it); an input without one has an empty header.
     pub fn new(input: R) -> Result<(Self, Vec<String>), HeaderError> {
+        Self::with_buffer(input, CHUNK)
+    }
+
+    /// [`Rows::new`] with a buffer of `bytes` to start with: the check
+    /// below reads with a few bytes, so that short inputs take every path
+    /// a long log takes (refills, growth, lines of `\r` alone).
+    fn with_buffer(input: R, bytes: usize) -> Result<(Self, Vec<String>), HeaderError> {
         let mut rows = Rows {
             input,
-            buf: vec![0; CHUNK],
+            buf: vec![0; bytes.max(1)],
             start: 0,
             scanned: 0,
             end: 0,
@@ -420,7 +427,12 @@ pub mod check {
 
     /// `input` split here; `None` when it has no readable header.
     pub fn ours(input: impl Read) -> Option<Split> {
-        let (mut rows, header) = Rows::new(input).ok()?;
+        ours_with_buffer(input, super::CHUNK)
+    }
+
+    /// [`ours`], starting with a buffer of `bytes`.
+    pub fn ours_with_buffer(input: impl Read, bytes: usize) -> Option<Split> {
+        let (mut rows, header) = Rows::with_buffer(input, bytes).ok()?;
         let mut split = Split {
             header,
             rows: Vec::new(),
@@ -483,13 +495,20 @@ pub mod check {
         )
     }
 
-    /// Whether `input`, read whole and a few bytes at a time, splits into
-    /// the csv crate's header and cells, on lines that rise and lie in the
-    /// file.
+    /// Whether `input`, read whole and a few bytes at a time, into the
+    /// usual buffer and into one of a few bytes (chosen by `seed`), splits
+    /// into the csv crate's header and cells, on lines that rise and lie in
+    /// the file.
     pub fn against_csv_crate(input: &[u8], seed: usize) -> Result<(), String> {
         let expected = theirs(input);
         let newlines = input.iter().filter(|&&b| b == b'\n').count();
-        for split in [ours(input), ours(Trickle(input, seed))] {
+        let small = 1 + seed % 24;
+        for split in [
+            ours(input),
+            ours(Trickle(input, seed)),
+            ours_with_buffer(input, small),
+            ours_with_buffer(Trickle(input, seed), small),
+        ] {
             if let Some(split) = &split {
                 let lines: Vec<usize> = split.rows.iter().map(|(line, _)| *line).collect();
                 if lines.windows(2).any(|w| w[0] > w[1])
