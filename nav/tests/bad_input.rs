@@ -19,7 +19,12 @@ const GOOD: [&str; 3] = [
 /// kept and the refusals.
 fn read_with(bad: &str) -> (Vec<f64>, Vec<LogError>) {
     let text = format!("{HEADER}\n{}\n{bad}\n{}\n{}\n", GOOD[0], GOOD[1], GOOD[2]);
-    let mut reader = LogReader::new(text.as_bytes()).expect("header");
+    read_leniently(text.as_bytes())
+}
+
+/// The times of the samples kept and the refusals, every refusal listed.
+fn read_leniently(text: &[u8]) -> (Vec<f64>, Vec<LogError>) {
+    let mut reader = LogReader::new(text).expect("header");
     let mut times = Vec::new();
     while let Some(s) = reader.next_sample(false) {
         times.push(s.expect("lenient mode skips bad rows").t);
@@ -88,13 +93,9 @@ fn a_quoted_row_is_read_as_csv_and_the_lines_after_it_still_count() {
         "{HEADER}\n{}\n\"0.005\",0.001,0.002,0.003,0.01,0.02,9.8,0.005\n{}\n0.03,x,0,0,0,0,9.8,0.03\n",
         GOOD[0], GOOD[1]
     );
-    let mut reader = LogReader::new(text.as_bytes()).expect("header");
-    let mut times = Vec::new();
-    while let Some(s) = reader.next_sample(false) {
-        times.push(s.expect("lenient mode skips bad rows").t);
-    }
+    let (times, rejections) = read_leniently(text.as_bytes());
     assert_eq!(times, [0.0, 0.005, 0.01]);
-    let e = &reader.rejections[0];
+    let e = &rejections[0];
     assert_eq!((e.line, e.column.as_deref()), (5, Some("gyro_x")));
 }
 
@@ -103,13 +104,9 @@ fn a_row_that_is_not_utf8_is_rejected_naming_its_cell() {
     let mut text = format!("{HEADER}\n{}\n", GOOD[0]).into_bytes();
     text.extend_from_slice(b"0.005,0.001,0.002,0.003,0.01,0.02,9.8,0.0\xff\n");
     text.extend_from_slice(format!("{}\n", GOOD[1]).as_bytes());
-    let mut reader = LogReader::new(text.as_slice()).expect("header");
-    let mut times = Vec::new();
-    while let Some(s) = reader.next_sample(false) {
-        times.push(s.expect("lenient mode skips bad rows").t);
-    }
+    let (times, rejections) = read_leniently(&text);
     assert_eq!(times, [0.0, 0.01]);
-    let e = &reader.rejections[0];
+    let e = &rejections[0];
     assert_eq!((e.line, e.column.as_deref()), (3, Some("odo_dist")));
     assert!(e.message.contains("not UTF-8"), "{}", e.message);
 }
