@@ -42,9 +42,10 @@ pub fn write_f64(out: &mut impl Write, v: f64) -> io::Result<()> {
     write_f64_then(out, v, b"")
 }
 
-/// [`write_f64`], then `sep` (at most 8 bytes), in one write for the
-/// numbers a trajectory holds: a row is a dozen numbers, and a write per
-/// number and another per comma cost as much as finding the digits.
+/// [`write_f64`], then `sep`, in one write for the numbers a trajectory
+/// holds (a short `sep` after an exponent-free number): a row is a dozen
+/// numbers, and a write per number and another per comma cost as much as
+/// finding the digits.
 pub fn write_f64_then(out: &mut impl Write, v: f64, sep: &[u8]) -> io::Result<()> {
     if !v.is_finite() {
         write!(out, "{v}")?;
