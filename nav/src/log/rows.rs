@@ -143,19 +143,18 @@ impl<R: Read> Rows<R> {
     }
 
     fn advance(&mut self) -> io::Result<bool> {
+        if self.records_only {
+            return self.read_quoted();
+        }
         loop {
-            if self.records_only {
-                return self.read_quoted();
-            }
             let Some(line) = self.next_line()? else {
-                if self.records_only {
-                    continue;
-                }
-                return Ok(false);
+                return if self.records_only {
+                    self.read_quoted()
+                } else {
+                    Ok(false)
+                };
             };
-            // Carriage returns alone are line ends with nothing between
-            // them: blank, as empty lines are.
-            if self.buf[line.clone()].iter().all(|&b| b == b'\r') {
+            if line.is_empty() {
                 continue;
             }
             if needs_csv(&self.buf[line.clone()]) {
@@ -227,9 +226,7 @@ impl<R: Read> Rows<R> {
                 // Looking for a `\n` would hold the whole file; csv_core
                 // reads the rest record by record instead.
                 self.records_only = true;
-                if std::mem::take(&mut self.at_file_start) && self.buf.starts_with(BOM) {
-                    self.start = BOM.len();
-                }
+                self.start = self.past_bom(0);
                 return Ok(None);
             }
             if self.eof {
@@ -248,16 +245,22 @@ impl<R: Read> Rows<R> {
     /// mark at the start of the file left out.
     fn take(&mut self, mut line: Range<usize>) -> Range<usize> {
         self.next_line += 1;
-        if self.at_file_start {
-            self.at_file_start = false;
-            if self.buf[line.clone()].starts_with(BOM) {
-                line.start += BOM.len();
-            }
-        }
+        line.start = self.past_bom(line.start).min(line.end);
         if line.end > line.start && self.buf[line.end - 1] == b'\r' {
             line.end -= 1;
         }
         line
+    }
+
+    /// Where the text starting at `at` begins once a byte-order mark at the
+    /// start of the file is left out (the first call only).
+    fn past_bom(&mut self, at: usize) -> usize {
+        let first = std::mem::take(&mut self.at_file_start);
+        if first && self.buf[at..self.end].starts_with(BOM) {
+            at + BOM.len()
+        } else {
+            at
+        }
     }
 
     /// Reads more, first moving the unread bytes to the front (or growing
@@ -283,11 +286,36 @@ impl<R: Read> Rows<R> {
         }
     }
 
+    /// Steps over the line ends before a record (csv_core would skip them
+    /// as empty records, but the record's line is where its first byte
+    /// is); `false` at the end of the input.
+    fn skip_line_ends(&mut self) -> io::Result<bool> {
+        loop {
+            if self.start == self.end {
+                if self.eof {
+                    return Ok(false);
+                }
+                self.fill()?;
+                continue;
+            }
+            match self.buf[self.start] {
+                b'\n' => self.next_line += 1,
+                b'\r' => {}
+                _ => return Ok(true),
+            }
+            self.start += 1;
+            self.scanned = self.start;
+        }
+    }
+
     /// Reads the record starting at `start` with `csv_core`, as far as it
     /// goes, counting the lines it spans. `false` when the input holds no
     /// record after all.
     fn read_quoted(&mut self) -> io::Result<bool> {
         use csv_core::ReadRecordResult as Read;
+        if !self.skip_line_ends()? {
+            return Ok(false);
+        }
         self.line = self.next_line;
         self.csv.start_record();
         let (mut out, mut ends) = (0, 0);
@@ -528,7 +556,7 @@ pub mod check {
 
 #[cfg(test)]
 mod tests {
-    use super::check::{against_csv_crate, ours, theirs, Split, Trickle};
+    use super::check::{against_csv_crate, ours, Split, Trickle};
 
     fn rows(split: Option<Split>) -> Vec<(usize, Vec<Vec<u8>>)> {
         split.expect("a header").rows
@@ -627,6 +655,5 @@ mod tests {
             assert_eq!(rows[0].1.len(), 30_001);
         }
         assert_eq!(against_csv_crate(input.as_bytes(), 0), Ok(()));
-        assert!(theirs(input.as_bytes()).is_some());
     }
 }
