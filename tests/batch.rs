@@ -58,10 +58,12 @@ fn batch(table: &Table, inputs: &[f64]) -> Vec<f64> {
     out
 }
 
+/// Equal to the bit (any NaN equals any NaN): each lane does the scalar
+/// evaluator's arithmetic in its order, so there is no rounding to allow
+/// for, and a sum taken in another order shows up here.
 fn same(a: &[f64], b: &[f64]) -> Result<(), String> {
     for (i, (x, y)) in a.iter().zip(b).enumerate() {
-        let close = (x.is_nan() && y.is_nan()) || (x - y).abs() <= 1e-12 * x.abs().max(y.abs());
-        if !close {
+        if x.to_bits() != y.to_bits() && !(x.is_nan() && y.is_nan()) {
             return Err(format!("value {i}: scalar {x}, batch {y}"));
         }
     }
@@ -133,34 +135,39 @@ fn every_fixture_and_ruleset_evaluates_alike_in_batches() {
     assert!(compared >= 15, "only {compared} rule files compared");
 }
 
-/// Ten overlapping terms: more than the batch's fused centroid holds on the
-/// stack, so the output goes through the sampled curve instead.
+/// Many overlapping terms, up to three nonzero at a sample. Ten go through
+/// the batch's fused centroid (its runs of three terms take the general
+/// list); twenty are more than it holds on the stack, so that output goes
+/// through the sampled curve instead.
 #[test]
 fn an_output_with_many_active_terms_evaluates_alike_in_batches() {
-    // Ten triangles of half-width `w` centred on 0..9, named `P0`...
-    let triangles = |prefix: &str, w: f64| -> String {
-        (0..10)
-            .map(|k| {
-                format!(
-                    "  {prefix}{k} = triangle({}, {k}, {})\n",
-                    k as f64 - w,
-                    k as f64 + w
-                )
-            })
-            .collect()
-    };
-    let mut src = format!("input a [0, 10]\n{}", triangles("A", 2.5));
-    src += &format!("\noutput y [0, 10]\n{}", triangles("Y", 1.5));
-    src += "  defuzzify centroid(midpoint, 100)\n  no rule fired => 0\n\n";
-    for implication in ["min", "product"] {
-        let mut file = src.clone();
-        file +=
-            &format!("rules (and: min, or: max, implication: {implication}, aggregation: max)\n");
-        for k in 0..10 {
-            file += &format!("  if a is A{k} then y is Y{k}\n");
+    for count in [10, 20] {
+        // `count` triangles of half-width `w` centred on 0, 1, ..., named `P0`...
+        let triangles = |prefix: &str, w: f64| -> String {
+            (0..count)
+                .map(|k| {
+                    format!(
+                        "  {prefix}{k} = triangle({}, {k}, {})\n",
+                        k as f64 - w,
+                        k as f64 + w
+                    )
+                })
+                .collect()
+        };
+        let mut src = format!("input a [0, {count}]\n{}", triangles("A", 2.5));
+        src += &format!("\noutput y [0, {count}]\n{}", triangles("Y", 1.5));
+        src += "  defuzzify centroid(midpoint, 101)\n  no rule fired => 0\n\n";
+        for implication in ["min", "product"] {
+            let mut file = src.clone();
+            file += &format!(
+                "rules (and: min, or: max, implication: {implication}, aggregation: max)\n"
+            );
+            for k in 0..count {
+                file += &format!("  if a is A{k} then y is Y{k}\n");
+            }
+            let table = compile_source(&file).expect("compiles").table;
+            check_table(&table, &format!("{count} terms, {implication}"));
         }
-        let table = compile_source(&file).expect("compiles").table;
-        check_table(&table, implication);
     }
 }
 

@@ -11,7 +11,7 @@ use crate::ops::{SNorm, TNorm};
 use crate::shape::Shape;
 use crate::table::{
     BlockEntry, ConclusionEntry, Grid, Instr, LiteralRules, MembershipId, MembershipSlot,
-    OutputPlan, Pieces, Port, RuleEntry, SideTables, Signature, Sizes, Table, ValueId,
+    OutputPlan, Pieces, Port, RuleEntry, SampleRun, SideTables, Signature, Sizes, Table, ValueId,
 };
 use std::collections::HashMap;
 
@@ -425,12 +425,45 @@ fn grid(terms: &[Shape], min: f64, max: f64, scheme: Scheme) -> Grid {
     let plain = memberships
         .iter()
         .all(|&m| m.is_finite() && m.is_sign_positive());
+    let (runs, run_terms) = sample_runs(&memberships, terms.len(), n);
     Grid {
         xs,
         memberships,
         support,
         plain,
+        runs,
+        run_terms,
     }
+}
+
+/// [`Grid::runs`]: sample after sample, the terms nonzero there; a new run
+/// wherever that set changes, none where it is empty.
+fn sample_runs(memberships: &[f64], terms: usize, n: usize) -> (Vec<SampleRun>, Vec<u32>) {
+    let nonzero = |i: usize| (0..terms).filter(move |&t| memberships[t * n + i] != 0.0);
+    let (mut runs, mut run_terms) = (Vec::<SampleRun>::new(), Vec::new());
+    for i in 0..n {
+        if nonzero(i).next().is_none() {
+            continue;
+        }
+        if let Some(last) = runs.last_mut() {
+            let same = last.hi as usize == i
+                && nonzero(i)
+                    .map(|t| t as u32)
+                    .eq(run_terms[last.terms.start as usize..].iter().copied());
+            if same {
+                last.hi += 1;
+                continue;
+            }
+        }
+        let start = run_terms.len() as u32;
+        run_terms.extend(nonzero(i).map(|t| t as u32));
+        runs.push(SampleRun {
+            lo: i as u32,
+            hi: i as u32 + 1,
+            terms: start..run_terms.len() as u32,
+        });
+    }
+    (runs, run_terms)
 }
 
 fn pieces(terms: &[Shape], min: f64, max: f64) -> Pieces {

@@ -214,6 +214,24 @@ pub struct Grid {
     /// inf` would be NaN), so the batch path adds every lane without a
     /// per-lane test.
     pub plain: bool,
+    /// The samples where at least one term is nonzero, cut into runs of
+    /// samples that have the same nonzero terms: the sampled centroid of
+    /// the batch path visits only these terms at these samples.
+    pub runs: Vec<SampleRun>,
+    /// The terms of every run, `runs[k].terms` indexing into it.
+    pub run_terms: Vec<u32>,
+}
+
+/// Consecutive grid samples `lo..hi` where exactly the terms
+/// `Grid::run_terms[terms]` are nonzero.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SampleRun {
+    /// First sample.
+    pub lo: u32,
+    /// One past the last sample.
+    pub hi: u32,
+    /// Its nonzero terms in [`Grid::run_terms`], ascending.
+    pub terms: Range<u32>,
 }
 
 /// The output range cut at every term knot, with each term linear in between.

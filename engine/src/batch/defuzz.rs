@@ -1,8 +1,13 @@
 //! The integral defuzzifiers over lane groups: the grid curve and the exact
 //! centroid's single-term intervals for all lanes at once, each lane adding
 //! its numbers in the order `crate::defuzz` adds them for one row.
+//!
+//! They run [`W`] lanes at a time: a sample's running sums for a whole
+//! lane group (four partial sums of area and moment, the active terms'
+//! degrees) would not fit in the vector registers, and spilled sums made
+//! the sampled centroid slower than at eight lanes.
 
-use super::{group, group_mut, Lanes, LANES};
+use super::{group, Lanes, LANES};
 use crate::defuzz::{
     aligned, centroid_of, crossing, grid_statistic, max, min, shared_moments, trapezoid_moments,
     Work,
@@ -11,50 +16,80 @@ use crate::model::IntegralMethod;
 use crate::ops::{SNorm, TNorm};
 use crate::table::{Grid, OutputPlan, Pieces};
 
-/// A grid output under max aggregation. `degrees` are the per-term lane
-/// groups, `curve` holds a lane group per sample.
+/// Sub per sub-group: one AVX-512 register, two AVX2 ones.
+pub(super) const W: usize = 8;
+
+/// One `f64` per lane of a sub-group.
+pub(super) type Sub = [f64; W];
+
+/// Sub-group `k` of lane group `slot`.
+#[inline(always)]
+fn sub(v: &[f64], slot: usize, k: usize) -> &Sub {
+    v[slot * LANES + k * W..][..W]
+        .try_into()
+        .expect("a sub-group is W long")
+}
+
+/// Sample `i` of a sub-group's curve.
+#[inline(always)]
+fn sample_of(curve: &[f64], i: usize) -> Sub {
+    curve[i * W..][..W]
+        .try_into()
+        .expect("a sub-group is W long")
+}
+
+/// Sample `i` of a sub-group's curve, to write.
+#[inline(always)]
+fn sample_mut(curve: &mut [f64], i: usize) -> &mut Sub {
+    (&mut curve[i * W..][..W])
+        .try_into()
+        .expect("a sub-group is W long")
+}
+
+/// A grid output under max aggregation, for sub-group `k` of the lane
+/// group. `degrees` are the per-term lane groups, `curve` holds a
+/// sub-group per sample.
 #[inline(always)]
 pub(super) fn grid(
     plan: &OutputPlan,
     grid: &Grid,
     method: IntegralMethod,
     degrees: &[f64],
-    curve: &mut [f64],
-    column: &mut [f64],
-    raw: &mut Lanes,
+    k: usize,
+    (curve, column): (&mut [f64], &mut [f64]),
+    raw: &mut Sub,
 ) {
-    let n = grid.xs.len();
-    let offset = plan.degree_offset as usize;
-    let active = |t: usize| group(degrees, offset + t).iter().any(|&d| d != 0.0);
-    let (mut lo_all, mut hi_all) = (n, 0);
-    for t in (0..plan.terms.len()).filter(|&t| active(t)) {
-        lo_all = lo_all.min(grid.support[t].0 as usize);
-        hi_all = hi_all.max(grid.support[t].1 as usize);
-    }
     let centroid = method == IntegralMethod::Centroid;
-    let (lo, hi) = if centroid {
-        aligned(lo_all, hi_all, n)
-    } else {
-        (0, n)
-    };
     if centroid && grid.plain {
-        let terms = (0..plan.terms.len()).filter(|&t| active(t));
         let fused = match plan.implication {
-            TNorm::Minimum => fused_centroid::<false>(grid, offset, degrees, terms, lo, hi, raw),
-            TNorm::Product => fused_centroid::<true>(grid, offset, degrees, terms, lo, hi, raw),
+            TNorm::Minimum => fused_centroid::<false>(grid, plan, degrees, k, raw),
+            TNorm::Product => fused_centroid::<true>(grid, plan, degrees, k, raw),
             _ => false,
         };
         if fused {
             return;
         }
     }
-    curve[lo * LANES..hi * LANES].fill(0.0);
+    let n = grid.xs.len();
+    let offset = plan.degree_offset as usize;
+    let active = |t: usize| sub(degrees, offset + t, k).iter().any(|&d| d != 0.0);
+    let (mut lo_all, mut hi_all) = (n, 0);
     for t in (0..plan.terms.len()).filter(|&t| active(t)) {
-        let d = *group(degrees, offset + t);
+        lo_all = lo_all.min(grid.support[t].0 as usize);
+        hi_all = hi_all.max(grid.support[t].1 as usize);
+    }
+    let (lo, hi) = if centroid {
+        aligned(lo_all, hi_all, n)
+    } else {
+        (0, n)
+    };
+    curve[lo * W..hi * W].fill(0.0);
+    for t in (0..plan.terms.len()).filter(|&t| active(t)) {
+        let d = *sub(degrees, offset + t, k);
         let (t_lo, t_hi) = (grid.support[t].0 as usize, grid.support[t].1 as usize);
         let m = &grid.memberships[t * n + t_lo..t * n + t_hi];
         for (i, &mu) in (t_lo..t_hi).zip(m) {
-            let y = group_mut(curve, i);
+            let y = sample_mut(curve, i);
             if grid.plain {
                 *y = add_plain_term(y, &d, mu, plan.implication, plan.combine);
             } else {
@@ -63,12 +98,12 @@ pub(super) fn grid(
         }
     }
     if centroid {
-        centroid_sums(&grid.xs, lo, hi, |c| *group(curve, c), raw);
+        centroid_sums(&grid.xs, lo, hi, |c| sample_of(curve, c), raw);
         return;
     }
     for (l, r) in raw.iter_mut().enumerate() {
         for (i, y) in column[..n].iter_mut().enumerate() {
-            *y = curve[i * LANES + l];
+            *y = curve[i * W + l];
         }
         *r = grid_statistic(method, &grid.xs, &column[..n]);
     }
@@ -80,16 +115,16 @@ pub(super) fn grid(
 /// (a per-lane choice between old and new became a masked store, which
 /// stalls the next sample's load). Other norms go through [`add_term`].
 #[inline(always)]
-fn add_plain_term(y: &Lanes, d: &Lanes, mu: f64, implication: TNorm, combine: SNorm) -> Lanes {
+fn add_plain_term(y: &Sub, d: &Sub, mu: f64, implication: TNorm, combine: SNorm) -> Sub {
     let mut next = *y;
     match (implication, combine) {
         (TNorm::Minimum, SNorm::Maximum) => {
-            for l in 0..LANES {
+            for l in 0..W {
                 next[l] = max(y[l], min(d[l], mu));
             }
         }
         (TNorm::Product, SNorm::Maximum) => {
-            for l in 0..LANES {
+            for l in 0..W {
                 next[l] = max(y[l], d[l] * mu);
             }
         }
@@ -100,22 +135,22 @@ fn add_plain_term(y: &Lanes, d: &Lanes, mu: f64, implication: TNorm, combine: SN
 
 /// One term's implied set added to one sample, in the lanes where it fired.
 #[inline(always)]
-fn add_term(y: &mut Lanes, d: &Lanes, mu: f64, implication: TNorm, combine: SNorm) {
+fn add_term(y: &mut Sub, d: &Sub, mu: f64, implication: TNorm, combine: SNorm) {
     match (implication, combine) {
         (TNorm::Minimum, SNorm::Maximum) => {
-            for l in 0..LANES {
+            for l in 0..W {
                 let v = max(y[l], min(d[l], mu));
                 y[l] = if d[l] == 0.0 { y[l] } else { v };
             }
         }
         (TNorm::Product, SNorm::Maximum) => {
-            for l in 0..LANES {
+            for l in 0..W {
                 let v = max(y[l], d[l] * mu);
                 y[l] = if d[l] == 0.0 { y[l] } else { v };
             }
         }
         _ => {
-            for l in 0..LANES {
+            for l in 0..W {
                 if d[l] != 0.0 {
                     y[l] = combine.apply(y[l], implication.apply(d[l], mu));
                 }
@@ -124,70 +159,164 @@ fn add_term(y: &mut Lanes, d: &Lanes, mu: f64, implication: TNorm, combine: SNor
     }
 }
 
-/// At most this many active terms are aggregated sample by sample in
-/// [`fused_centroid`] (they are held on the stack); more take the curve.
-const FUSED_TERMS: usize = 8;
+/// At most this many terms of an output are aggregated sample by sample in
+/// [`fused_centroid`] (their degrees are held on the stack); more take the
+/// curve.
+const FUSED_TERMS: usize = 16;
 
 /// The centroid of a plain grid under min (`PRODUCT` false) or product
-/// implication and max aggregation, without a curve: each sample's
-/// aggregate is made from the active terms in term order and added to the
-/// sums at once, so nothing is zeroed, stored or read back. The numbers are
-/// the curve's: at a sample outside a term's support, or in a lane where
-/// the term did not fire, the term adds `max(y, +0) = y` (a plain grid is
-/// finite and >= +0 everywhere, and the degrees are too). False, and
-/// nothing written, when more than [`FUSED_TERMS`] terms are active.
+/// implication and max aggregation, without a curve: run by run
+/// ([`Grid::runs`]), each sample's aggregate is made from the terms
+/// nonzero there that fired in some lane, and added to the sums at once.
+/// Nothing is zeroed, stored or read back, and a sample no fired term
+/// reaches is not visited at all.
+///
+/// The numbers are the curve's, summed in its order: a term left out adds
+/// `max(y, +0) = y` (a plain grid is finite and >= +0 everywhere, and so
+/// are the degrees), a sample left out adds +0 to sums that are never -0,
+/// and every sample goes to the partial sum [`partial`] gives it, in
+/// ascending order. False, and nothing written, for more than
+/// [`FUSED_TERMS`] terms.
 #[inline(always)]
 fn fused_centroid<const PRODUCT: bool>(
     grid: &Grid,
-    offset: usize,
+    plan: &OutputPlan,
     degrees: &[f64],
-    terms: impl Iterator<Item = usize>,
-    lo: usize,
-    hi: usize,
-    raw: &mut Lanes,
+    k: usize,
+    raw: &mut Sub,
 ) -> bool {
-    let n = grid.xs.len();
-    let mut active = [(0usize, [0.0; LANES]); FUSED_TERMS];
-    let mut count = 0;
-    for t in terms {
-        if count == FUSED_TERMS {
-            return false;
-        }
-        active[count] = (t * n, *group(degrees, offset + t));
-        count += 1;
+    let (n, terms) = (grid.xs.len(), plan.terms.len());
+    if terms > FUSED_TERMS {
+        return false;
     }
-    let active = &active[..count];
-    let aggregate = |c: usize| {
-        let mut y = [0.0; LANES];
-        for (row, d) in active {
-            let mu = grid.memberships[row + c];
-            for l in 0..LANES {
-                y[l] = max(y[l], if PRODUCT { d[l] * mu } else { min(d[l], mu) });
+    let offset = plan.degree_offset as usize;
+    let mut d = [[0.0; W]; FUSED_TERMS];
+    let mut fired = [false; FUSED_TERMS];
+    for t in 0..terms {
+        d[t] = *sub(degrees, offset + t, k);
+        fired[t] = d[t].iter().fold(false, |any, &d| any | (d != 0.0));
+    }
+    let (mut area, mut moment) = ([[0.0; W]; 4], [[0.0; W]; 4]);
+    let mut rows = [(0usize, 0usize); FUSED_TERMS];
+    for run in &grid.runs {
+        let mut count = 0;
+        for &t in &grid.run_terms[run.terms.start as usize..run.terms.end as usize] {
+            let t = t as usize;
+            rows[count] = (t * n, t);
+            count += usize::from(fired[t]);
+        }
+        if count == 0 {
+            continue;
+        }
+        let (lo, hi) = (run.lo as usize, run.hi as usize);
+        let sums = (&mut area, &mut moment);
+        // One or two terms (most runs: a term alone, or two neighbours
+        // overlapping) with their degrees and memberships held outside the
+        // sample loop; more through the list.
+        match rows[..count] {
+            [(row, t)] => {
+                let (d, mu) = (&d[t], &grid.memberships[row..row + n]);
+                run_sums(&grid.xs, lo, hi, |c| first::<PRODUCT>(d, mu[c]), sums);
+            }
+            [(row0, t0), (row1, t1)] => {
+                let (d0, mu0) = (&d[t0], &grid.memberships[row0..row0 + n]);
+                let (d1, mu1) = (&d[t1], &grid.memberships[row1..row1 + n]);
+                let aggregate =
+                    |c: usize| implied::<PRODUCT>(&first::<PRODUCT>(d0, mu0[c]), d1, mu1[c]);
+                run_sums(&grid.xs, lo, hi, aggregate, sums);
+            }
+            _ => {
+                let rows = &rows[..count];
+                let aggregate = |c: usize| {
+                    rows.iter().fold([0.0; W], |y, &(row, t)| {
+                        implied::<PRODUCT>(&y, &d[t], grid.memberships[row + c])
+                    })
+                };
+                run_sums(&grid.xs, lo, hi, aggregate, sums);
             }
         }
-        y
-    };
-    centroid_sums(&grid.xs, lo, hi, aggregate, raw);
+    }
+    for l in 0..W {
+        raw[l] = (moment[0][l] + moment[1][l] + moment[2][l] + moment[3][l])
+            / (area[0][l] + area[1][l] + area[2][l] + area[3][l]);
+    }
     true
+}
+
+/// `max(y, d * mu)` (`PRODUCT`) or `max(y, min(d, mu))` lane by lane: one
+/// term's implied set added to a sample's aggregate.
+#[inline(always)]
+fn implied<const PRODUCT: bool>(y: &Sub, d: &Sub, mu: f64) -> Sub {
+    let mut next = [0.0; W];
+    for l in 0..W {
+        let v = if PRODUCT { d[l] * mu } else { min(d[l], mu) };
+        next[l] = max(y[l], v);
+    }
+    next
+}
+
+/// [`implied`] on an empty aggregate: the implied value itself, which is
+/// `max(+0, v)` to the bit (`v` is >= +0 and never NaN on a plain grid).
+#[inline(always)]
+fn first<const PRODUCT: bool>(d: &Sub, mu: f64) -> Sub {
+    let mut y = [0.0; W];
+    for l in 0..W {
+        y[l] = if PRODUCT { d[l] * mu } else { min(d[l], mu) };
+    }
+    y
+}
+
+/// Adds the samples `lo..hi` to the partial sums in ascending order, each
+/// to the one `crate::defuzz::grid_statistic` gives it: sample `c` of `n`
+/// to `c mod 4`, except the last `n mod 4` samples (its tail), which go to
+/// the first (its summed range starts at a multiple of 4, so this does not
+/// depend on where it starts). Whole groups of four are added with
+/// constant indices, so the sums stay in registers.
+#[inline(always)]
+#[allow(clippy::needless_range_loop)] // `c` is the sample's index for `sample` too
+fn run_sums(
+    xs: &[f64],
+    lo: usize,
+    hi: usize,
+    sample: impl Fn(usize) -> Sub,
+    (area, moment): (&mut [Sub; 4], &mut [Sub; 4]),
+) {
+    let n4 = xs.len() & !3;
+    let end = hi.min(n4);
+    let mut quad = lo & !3;
+    while quad < end {
+        for p in 0..4 {
+            let c = quad + p;
+            if c >= lo && c < end {
+                let (x, y) = (xs[c], sample(c));
+                for l in 0..W {
+                    area[p][l] += y[l];
+                    moment[p][l] += x * y[l];
+                }
+            }
+        }
+        quad += 4;
+    }
+    for c in lo.max(n4)..hi {
+        let (x, y) = (xs[c], sample(c));
+        for l in 0..W {
+            area[0][l] += y[l];
+            moment[0][l] += x * y[l];
+        }
+    }
 }
 
 /// `crate::defuzz`'s centroid sums (four partial sums by sample index mod
 /// 4, the tail in the first) over `lo..hi`, for every lane; `sample(c)` is
 /// the aggregate at sample `c` (read from the curve, or made on the spot).
 #[inline(always)]
-fn centroid_sums(
-    xs: &[f64],
-    lo: usize,
-    hi: usize,
-    sample: impl Fn(usize) -> Lanes,
-    raw: &mut Lanes,
-) {
-    let (mut area, mut moment) = ([[0.0; LANES]; 4], [[0.0; LANES]; 4]);
+fn centroid_sums(xs: &[f64], lo: usize, hi: usize, sample: impl Fn(usize) -> Sub, raw: &mut Sub) {
+    let (mut area, mut moment) = ([[0.0; W]; 4], [[0.0; W]; 4]);
     let full = lo + (hi - lo) / 4 * 4;
     for c in (lo..full).step_by(4) {
         for k in 0..4 {
             let (x, y) = (xs[c + k], sample(c + k));
-            for l in 0..LANES {
+            for l in 0..W {
                 area[k][l] += y[l];
                 moment[k][l] += x * y[l];
             }
@@ -195,19 +324,22 @@ fn centroid_sums(
     }
     for (c, &x) in xs.iter().enumerate().take(hi).skip(full) {
         let y = sample(c);
-        for l in 0..LANES {
+        for l in 0..W {
             area[0][l] += y[l];
             moment[0][l] += x * y[l];
         }
     }
-    for l in 0..LANES {
+    for l in 0..W {
         raw[l] = (moment[0][l] + moment[1][l] + moment[2][l] + moment[3][l])
             / (area[0][l] + area[1][l] + area[2][l] + area[3][l]);
     }
 }
 
 /// The exact centroid under max aggregation: the intervals where a term is
-/// alone for all lanes at once, the shared ones lane by lane.
+/// alone for all lanes at once, the shared ones lane by lane. It keeps two
+/// sums per lane, not eight, so it takes the whole lane group (in
+/// sub-groups it walked the pieces four times as often, for 20 % more
+/// instructions per row on Table II).
 #[inline(always)]
 pub(super) fn exact_centroid(
     plan: &OutputPlan,
@@ -222,11 +354,14 @@ pub(super) fn exact_centroid(
     let mut fired = [false; LANES];
     for t in 0..terms {
         let d = *group(degrees, offset + t);
-        if d.iter().all(|&d| d <= 0.0) {
-            continue;
-        }
+        // Every lane tested, no early exit: the loop is vector compares.
+        let mut any = false;
         for l in 0..LANES {
             fired[l] |= d[l] > 0.0;
+            any |= d[l] > 0.0;
+        }
+        if !any {
+            continue;
         }
         let (j0, j1) = pieces.spans[t];
         for j in (j0 as usize..j1 as usize).filter(|&j| !pieces.shared[j]) {
@@ -289,5 +424,63 @@ fn single_term(
         (a0 + a1, m0 + m1)
     } else {
         (a, m)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Disjoint runs summed by [`run_sums`] give the scalar centroid of
+    /// the same samples (zero elsewhere) to the bit, on grids whose size is
+    /// and is not a multiple of 4, with runs starting and ending anywhere.
+    #[test]
+    fn run_sums_add_as_the_scalar_centroid_does() {
+        let mut state = 0x9E37_79B9_7F4A_7C15_u64;
+        let mut next = |m: usize| {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state % m as u64) as usize
+        };
+        for n in [1, 3, 4, 5, 8, 37, 100, 101, 102, 103] {
+            let xs: Vec<f64> = (0..n).map(|i| -3.0 + (i as f64 + 0.5) * 0.37).collect();
+            for _ in 0..50 {
+                let mut runs = Vec::new();
+                let mut c = next(3);
+                while c < n {
+                    let hi = (c + 1 + next(9)).min(n);
+                    runs.push((c, hi));
+                    c = hi + next(4);
+                }
+                let value = |c: usize, l: usize| ((c * 7 + l * 3) % 11) as f64 / 7.0 + 0.01;
+                let (mut area, mut moment) = ([[0.0; W]; 4], [[0.0; W]; 4]);
+                for &(lo, hi) in &runs {
+                    let sample = |c: usize| std::array::from_fn(|l| value(c, l));
+                    run_sums(&xs, lo, hi, sample, (&mut area, &mut moment));
+                }
+                for l in 0..W {
+                    let mut curve = vec![0.0; n];
+                    for &(lo, hi) in &runs {
+                        for (c, y) in curve.iter_mut().enumerate().take(hi).skip(lo) {
+                            *y = value(c, l);
+                        }
+                    }
+                    let (lo, hi) = (runs.first(), runs.last());
+                    let Some((&(lo, _), &(_, hi))) = lo.zip(hi) else {
+                        continue;
+                    };
+                    let (lo, hi) = aligned(lo, hi, n);
+                    let want = crate::defuzz::grid_statistic(
+                        IntegralMethod::Centroid,
+                        &xs[lo..hi],
+                        &curve[lo..hi],
+                    );
+                    let got = (moment[0][l] + moment[1][l] + moment[2][l] + moment[3][l])
+                        / (area[0][l] + area[1][l] + area[2][l] + area[3][l]);
+                    assert_eq!(got.to_bits(), want.to_bits(), "n {n}, runs {runs:?}");
+                }
+            }
+        }
     }
 }

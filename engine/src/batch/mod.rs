@@ -25,10 +25,15 @@ use crate::model::{Defuzz, IntegralMethod};
 use crate::ops::{apply_hedge, fired, Activation, SNorm, TNorm};
 use crate::shape::{at_most_one, ShapeKind};
 use crate::table::{BlockEntry, Instr, MembershipSlot, Table};
+use defuzz::{Sub, W};
 
-/// Rows evaluated together: eight `f64`s fill an AVX-512 register, two AVX2
-/// ones or four SSE2 ones, so one width serves every machine.
-pub const LANES: usize = 8;
+/// Rows evaluated together. Each step of the evaluation (a membership, a
+/// rule, a conclusion) loads its operands from the table once per lane
+/// group and loops over the lanes, so the wider the group, the less of the
+/// time goes to walking the table: 32 lanes took 45 % fewer instructions
+/// per row than 8 on Table II. The defuzzifiers, whose running sums are
+/// held in registers, work through it eight lanes at a time.
+pub const LANES: usize = 32;
 
 /// One `f64` per lane.
 type Lanes = [f64; LANES];
@@ -49,7 +54,8 @@ pub struct BatchScratch {
     rule_degrees: Vec<f64>,
     conclusion_degrees: Vec<f64>,
     term_degrees: Vec<f64>,
-    /// The sampled aggregate of a grid output, one lane group per sample.
+    /// The sampled aggregate of a grid output, one sub-group of lanes per
+    /// sample.
     curve: Vec<f64>,
     /// One lane's sampled aggregate, for the scalar statistics.
     column: Vec<f64>,
@@ -83,7 +89,7 @@ impl BatchScratch {
             rule_degrees: vec![0.0; table.rules.len() * LANES],
             conclusion_degrees: vec![0.0; table.conclusions.len() * LANES],
             term_degrees: vec![0.0; table.sizes.degrees * LANES],
-            curve: vec![0.0; samples * LANES],
+            curve: vec![0.0; samples * W],
             column: vec![0.0; samples],
             stack: Vec::with_capacity(table.sizes.stack),
             lane: Scratch::new(table),
@@ -234,10 +240,17 @@ impl Table {
                 }
             }
         }
+        // Trapezoids of inputs without NaN are finite: then no membership
+        // needs its NaN test, nor the rules their NaN-aware minimum.
+        let finite = !s.reads_rows && all_finite(&s.values[..n_in * LANES]);
         s.values[n_in * LANES..].fill(f64::NAN);
         s.term_degrees.fill(0.0);
         for block in &self.blocks {
-            self.run_block_lanes(block, s);
+            if finite {
+                self.run_block_lanes::<true>(block, s);
+            } else {
+                self.run_block_lanes::<false>(block, s);
+            }
         }
         for o in 0..n_out {
             self.finish_output_lanes(o, s);
@@ -249,9 +262,11 @@ impl Table {
         }
     }
 
+    /// One block over the lane group. `FINITE`: every membership is known
+    /// finite (see `eval_group`), so none is tested for NaN.
     #[inline(always)]
-    fn run_block_lanes(&self, block: &BlockEntry, s: &mut BatchScratch) {
-        self.memberships_lanes(block, s);
+    fn run_block_lanes<const FINITE: bool>(&self, block: &BlockEntry, s: &mut BatchScratch) {
+        self.memberships_lanes::<FINITE>(block, s);
         let rules = block.rules.start as usize..block.rules.end as usize;
         match &block.literal_rules {
             Some(lr) => {
@@ -259,7 +274,7 @@ impl Table {
                 // A literal may read any slot computed so far (a negation's
                 // source can be in an earlier block).
                 let seen = &s.memberships[..block.memberships.end as usize * LANES];
-                if seen.iter().any(|m| !m.is_finite()) {
+                if !FINITE && !all_finite(seen) {
                     fire_literal_rules::<true>(rules.clone(), lr, literals, s);
                 } else {
                     fire_literal_rules::<false>(rules.clone(), lr, literals, s);
@@ -291,7 +306,7 @@ impl Table {
     }
 
     #[inline(always)]
-    fn memberships_lanes(&self, block: &BlockEntry, s: &mut BatchScratch) {
+    fn memberships_lanes<const FINITE: bool>(&self, block: &BlockEntry, s: &mut BatchScratch) {
         let n_in = self.signature.inputs.len();
         for i in block.memberships.start as usize..block.memberships.end as usize {
             match &self.memberships[i] {
@@ -303,7 +318,7 @@ impl Table {
                 } => {
                     let x = *group(&s.values, value.0 as usize);
                     let out = group_mut(&mut s.memberships, i);
-                    trapezoid_lanes(&x, points, slopes, *height, out);
+                    trapezoid_lanes::<FINITE>(&x, points, slopes, *height, out);
                 }
                 MembershipSlot::Shape { value, shape } => {
                     for l in 0..LANES {
@@ -393,15 +408,11 @@ impl Table {
         let degrees = &s.term_degrees;
         match (plan.defuzz, &plan.grid, &plan.pieces) {
             (Defuzz::Integral { method, .. }, Some(grid), _) if plan.combine == SNorm::Maximum => {
-                defuzz::grid(
-                    plan,
-                    grid,
-                    method,
-                    degrees,
-                    &mut s.curve,
-                    &mut s.column,
-                    &mut raw,
-                )
+                for k in 0..LANES / W {
+                    let buffers = (&mut s.curve[..], &mut s.column[..]);
+                    let raw = sub_mut(&mut raw, k);
+                    defuzz::grid(plan, grid, method, degrees, k, buffers, raw);
+                }
             }
             (Defuzz::Integral { method, .. }, None, Some(pieces))
                 if plan.combine == SNorm::Maximum && method == IntegralMethod::Centroid =>
@@ -447,6 +458,14 @@ impl Table {
     }
 }
 
+/// Sub-group `k` of a lane group's own values.
+#[inline(always)]
+fn sub_mut(v: &mut Lanes, k: usize) -> &mut Sub {
+    (&mut v[k * W..][..W])
+        .try_into()
+        .expect("a sub-group is W long")
+}
+
 /// The scalar `if d > slot { d } else { slot }` lane by lane. Degrees are
 /// never NaN (`ops::fired`) nor -0 (weights and degrees are >= 0), and then
 /// `f64::max` is the same number. The comparison form, written in place,
@@ -459,6 +478,22 @@ fn lane_max(slot: &Lanes, d: &Lanes) -> Lanes {
         next[l] = slot[l].max(d[l]);
     }
     next
+}
+
+/// Whether every value is finite, tested a lane group at a time without an
+/// early exit: `m * 0` is ±0 for a finite `m` and NaN for an infinity or a
+/// NaN, so the sums are NaN exactly when some value is not finite. An
+/// `any` over the values stopped at each one and ran a scalar loop: a
+/// tenth of the group's time on Table II.
+#[inline(always)]
+fn all_finite(values: &[f64]) -> bool {
+    let mut sum = [0.0; LANES];
+    for g in values.chunks_exact(LANES) {
+        for l in 0..LANES {
+            sum[l] += g[l] * 0.0;
+        }
+    }
+    sum.iter().all(|s| *s == 0.0)
 }
 
 /// A block of plain conjunctions over the lane group. With `NAN` false
@@ -501,12 +536,41 @@ fn fire_literal_rules<const NAN: bool>(
 }
 
 /// `height * crate::shape::trapezoid_by_slopes` over a lane group, every
-/// case computed and one chosen. The open-end tests are the same for every
-/// lane, so they are made once and the loop is straight arithmetic and
-/// selects, which the compiler vectorises (with them inside, it kept eight
-/// scalar copies).
+/// case computed and one chosen, so the loop is straight arithmetic and
+/// selects that the compiler vectorises. `NO_NAN`: no lane is NaN, so none
+/// is tested. A trapezoid with both ends finite (every one of Table II's)
+/// takes a shorter form; open ends take the general one.
 #[inline(always)]
-fn trapezoid_lanes(
+fn trapezoid_lanes<const NO_NAN: bool>(
+    x: &Lanes,
+    points: &[f64; 4],
+    slopes: &[f64; 2],
+    height: f64,
+    out: &mut Lanes,
+) {
+    if points[0] == f64::NEG_INFINITY || points[3] == f64::INFINITY {
+        open_trapezoid_lanes::<NO_NAN>(x, points, slopes, height, out);
+        return;
+    }
+    let (&[a, b, c, d], &[rise_slope, fall_slope]) = (points, slopes);
+    for l in 0..LANES {
+        let x = x[l];
+        let rise = at_most_one((x - a) * rise_slope);
+        let fall = at_most_one((d - x) * fall_slope);
+        // At `d` itself the fall is +0, the scalar form's 0 there, so with
+        // both ends finite `x < d` needs no test of its own.
+        let inner = if x <= c { 1.0 } else { fall };
+        let inner = if x < b { rise } else { inner };
+        let v = height * if (x < a) | (x > d) { 0.0 } else { inner };
+        out[l] = if !NO_NAN && x.is_nan() { f64::NAN } else { v };
+    }
+}
+
+/// [`trapezoid_lanes`] for a trapezoid with an open end (`a = -inf` or
+/// `d = inf`). The open-end tests are the same for every lane, so they are
+/// made once (with them inside, the compiler kept eight scalar copies).
+#[inline(always)]
+fn open_trapezoid_lanes<const NO_NAN: bool>(
     x: &Lanes,
     &[a, b, c, d]: &[f64; 4],
     &[rise_slope, fall_slope]: &[f64; 2],
@@ -527,7 +591,7 @@ fn trapezoid_lanes(
         let inner = if x < b { rise } else { inner };
         let v = if (x < a) | (x > d) { 0.0 } else { inner };
         let v = height * v;
-        out[l] = if x.is_nan() { f64::NAN } else { v };
+        out[l] = if !NO_NAN && x.is_nan() { f64::NAN } else { v };
     }
 }
 
@@ -557,17 +621,35 @@ mod tests {
             [0.0, 1.0, f64::INFINITY, f64::INFINITY],
             [1.0, 1.0, 1.0, 1.0],
             [0.1, 0.3, 0.7, 0.9],
+            [0.0, 0.0, 0.0, 3.0],
+            [0.0, 3.0, 3.0, 3.0],
+            [-2.0, -1.0, -1.0, 0.0],
+            [0.0, 1e-300, 2e-300, 3e-300],
+            [
+                f64::NEG_INFINITY,
+                f64::NEG_INFINITY,
+                f64::INFINITY,
+                f64::INFINITY,
+            ],
         ];
         let mut xs: Vec<f64> = (-10..=40).map(|k| k as f64 / 10.0).collect();
         xs.extend([f64::NAN, f64::INFINITY, f64::NEG_INFINITY, 1.0 - 1e-16, 3.0]);
         xs.extend([0.3 - 1e-17, 0.7 + 1e-16, 0.9 - 1e-16, 0.1 + 1e-17]);
+        xs.extend([
+            -1e-320, 1e-320, -0.0, 5e-301, 1.5e-300, 2.5e-300, 4e-300, -1.5, -0.5,
+        ]);
         for points in shapes {
             let slopes = crate::shape::slopes(points);
             for chunk in xs.chunks(LANES) {
                 let mut x = [0.5; LANES];
                 x[..chunk.len()].copy_from_slice(chunk);
                 let mut lanes = [0.0; LANES];
-                trapezoid_lanes(&x, &points, &slopes, 0.75, &mut lanes);
+                trapezoid_lanes::<false>(&x, &points, &slopes, 0.75, &mut lanes);
+                if x.iter().all(|x| !x.is_nan()) {
+                    let mut no_nan = [0.0; LANES];
+                    trapezoid_lanes::<true>(&x, &points, &slopes, 0.75, &mut no_nan);
+                    assert_eq!(no_nan.map(f64::to_bits), lanes.map(f64::to_bits));
+                }
                 for (&x, lane) in x.iter().zip(lanes) {
                     let scalar = 0.75 * crate::shape::trapezoid_by_slopes(x, &points, &slopes);
                     let [a, b, c, d] = points;
