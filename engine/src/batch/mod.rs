@@ -538,8 +538,8 @@ fn fire_literal_rules<const NAN: bool>(
 /// `height * crate::shape::trapezoid_by_slopes` over a lane group, every
 /// case computed and one chosen, so the loop is straight arithmetic and
 /// selects that the compiler vectorises. `NO_NAN`: no lane is NaN, so none
-/// is tested. A trapezoid with both ends finite (every one of Table II's)
-/// takes a shorter form; open ends take the general one.
+/// is tested. A trapezoid with both ends finite, or one open end (a ramp),
+/// takes a shorter form of its own; open at both ends, the general one.
 #[inline(always)]
 fn trapezoid_lanes<const NO_NAN: bool>(
     x: &Lanes,
@@ -548,9 +548,11 @@ fn trapezoid_lanes<const NO_NAN: bool>(
     height: f64,
     out: &mut Lanes,
 ) {
-    if points[0] == f64::NEG_INFINITY || points[3] == f64::INFINITY {
-        open_trapezoid_lanes::<NO_NAN>(x, points, slopes, height, out);
-        return;
+    match (points[0] == f64::NEG_INFINITY, points[3] == f64::INFINITY) {
+        (false, false) => {}
+        (false, true) => return rising_ramp_lanes::<NO_NAN>(x, points, slopes, height, out),
+        (true, false) => return falling_ramp_lanes::<NO_NAN>(x, points, slopes, height, out),
+        (true, true) => return open_trapezoid_lanes::<NO_NAN>(x, points, slopes, height, out),
     }
     let (&[a, b, c, d], &[rise_slope, fall_slope]) = (points, slopes);
     for l in 0..LANES {
@@ -566,8 +568,47 @@ fn trapezoid_lanes<const NO_NAN: bool>(
     }
 }
 
-/// [`trapezoid_lanes`] for a trapezoid with an open end (`a = -inf` or
-/// `d = inf`). The open-end tests are the same for every lane, so they are
+/// [`trapezoid_lanes`] open to the right (`d = inf`, `a` finite): 0 left
+/// of `a`, the rise up to `b`, and 1 from there on (the scalar form's 1 on
+/// the top and on the open fall alike, `x = inf` included).
+#[inline(always)]
+fn rising_ramp_lanes<const NO_NAN: bool>(
+    x: &Lanes,
+    &[a, b, _, _]: &[f64; 4],
+    &[rise_slope, _]: &[f64; 2],
+    height: f64,
+    out: &mut Lanes,
+) {
+    for l in 0..LANES {
+        let x = x[l];
+        let rise = at_most_one((x - a) * rise_slope);
+        let inner = if x < b { rise } else { 1.0 };
+        let v = height * if x < a { 0.0 } else { inner };
+        out[l] = if !NO_NAN && x.is_nan() { f64::NAN } else { v };
+    }
+}
+
+/// [`trapezoid_lanes`] open to the left (`a = -inf`, `d` finite): 1 up to
+/// `c` (the scalar form's 1 on the open rise and on the top alike), the
+/// fall up to `d` (+0 at `d` itself), 0 right of it.
+#[inline(always)]
+fn falling_ramp_lanes<const NO_NAN: bool>(
+    x: &Lanes,
+    &[_, _, c, d]: &[f64; 4],
+    &[_, fall_slope]: &[f64; 2],
+    height: f64,
+    out: &mut Lanes,
+) {
+    for l in 0..LANES {
+        let x = x[l];
+        let fall = at_most_one((d - x) * fall_slope);
+        let inner = if x <= c { 1.0 } else { fall };
+        let v = height * if x > d { 0.0 } else { inner };
+        out[l] = if !NO_NAN && x.is_nan() { f64::NAN } else { v };
+    }
+}
+
+/// [`trapezoid_lanes`] for a trapezoid open at both ends. The open-end tests are the same for every lane, so they are
 /// made once (with them inside, the compiler kept eight scalar copies).
 #[inline(always)]
 fn open_trapezoid_lanes<const NO_NAN: bool>(
@@ -625,6 +666,11 @@ mod tests {
             [0.0, 3.0, 3.0, 3.0],
             [-2.0, -1.0, -1.0, 0.0],
             [0.0, 1e-300, 2e-300, 3e-300],
+            [f64::NEG_INFINITY, 0.0, 1.0, 3.0],
+            [f64::NEG_INFINITY, f64::NEG_INFINITY, 3.0, 3.0],
+            [0.0, 1.0, 2.0, f64::INFINITY],
+            [1.0, 1.0, f64::INFINITY, f64::INFINITY],
+            [f64::NEG_INFINITY, 1.0, 2.0, f64::INFINITY],
             [
                 f64::NEG_INFINITY,
                 f64::NEG_INFINITY,
