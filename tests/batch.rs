@@ -407,6 +407,32 @@ fn hold_outputs_see_the_rows_before_them_in_a_batch() {
     assert_eq!(scalar(&table, &inputs), out);
 }
 
+/// A scratch made for one table and passed with another of the same sizes
+/// must not carry the first one's facts over: here the second table holds
+/// its output (so its rows go in order) and the first does not.
+#[test]
+fn a_scratch_from_a_table_of_the_same_sizes_does_not_carry_its_facts_over() {
+    let src = |no_fire: &str| {
+        format!(
+            "input a [0, 1]\n  LO = ramp(0.5, 0)\noutput y [0, 1]\n  O = triangle(0, 0.5, 1)\n  \
+             defuzzify centroid(midpoint, 100)\n  aggregation max\n  no rule fired => {no_fire}\n\
+             rules\n  if a is LO then y is O\n"
+        )
+    };
+    let plain = compile_source(&src("0.9")).expect("compiles").table;
+    let holding = compile_source(&src("hold else 0.9"))
+        .expect("compiles")
+        .table;
+    let mut scratch = BatchScratch::new(&plain);
+    let inputs = [0.9, 0.1, 0.8];
+    let mut out = [0.0; 3];
+    holding
+        .eval_batch(&inputs, &mut out, &mut scratch)
+        .expect("eval_batch");
+    assert_eq!(scalar(&holding, &inputs), out);
+    assert!(scratch.in_order());
+}
+
 #[test]
 fn rows_that_do_not_divide_evenly_are_refused() {
     let table = common::compile_text(&common::flexnav_source(), "flexnav.fuzz");
@@ -429,4 +455,23 @@ fn rows_that_do_not_divide_evenly_are_refused() {
             3 * n_out
         )
     );
+}
+
+/// The same for the scalar evaluator's scratch: a table that differs only
+/// in its output's resolution needs a longer sampled curve.
+#[test]
+fn a_scalar_scratch_from_a_coarser_table_of_the_same_sizes_is_rebuilt() {
+    let src = |samples: usize| {
+        format!(
+            "input a [0, 1]\n  LO = ramp(0.5, 0)\noutput y [0, 1]\n  O = triangle(0, 0.5, 1)\n  \
+             defuzzify centroid(midpoint, {samples})\n  aggregation max\n  no rule fired => 0\n\
+             rules\n  if a is LO then y is O\n"
+        )
+    };
+    let coarse = compile_source(&src(10)).expect("compiles").table;
+    let fine = compile_source(&src(1000)).expect("compiles").table;
+    let mut scratch = Scratch::new(&coarse);
+    let mut out = [0.0];
+    fine.eval(&[0.2], &mut out, &mut scratch).expect("eval");
+    assert_eq!(out.to_vec(), scalar(&fine, &[0.2]));
 }

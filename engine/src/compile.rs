@@ -10,7 +10,7 @@ use crate::model::{Condition, Defuzz, Model, OutputModel, Scheme, VarRef, Weight
 use crate::ops::{SNorm, TNorm};
 use crate::shape::Shape;
 use crate::table::{
-    BlockEntry, ConclusionEntry, Grid, Instr, LiteralRules, MembershipId, MembershipSlot,
+    BlockEntry, ConclusionEntry, Facts, Grid, Instr, LiteralRules, MembershipId, MembershipSlot,
     OutputPlan, Pieces, Port, RuleEntry, SampleRun, SideTables, Signature, Sizes, Table, ValueId,
 };
 use std::collections::HashMap;
@@ -59,6 +59,7 @@ impl<'a> Compiler<'a> {
             outputs,
             output_conclusions: vec![Vec::new(); model.outputs.len()],
             sizes: Sizes::default(),
+            facts: Facts::default(),
             info: SideTables {
                 name: model.name.clone(),
                 term_names: model
@@ -301,6 +302,7 @@ impl<'a> Compiler<'a> {
                 .max()
                 .unwrap_or(0),
             segments: 0,
+            terms: t.outputs.iter().map(|o| o.terms.len()).max().unwrap_or(0),
         };
         t.sizes.segments = t
             .outputs
@@ -309,6 +311,13 @@ impl<'a> Compiler<'a> {
             .map(|p| (p.knots.len() - 1) * (t.sizes.breaks + 1))
             .max()
             .unwrap_or(0);
+        t.facts = Facts {
+            carries_state: crate::batch::carries_state(t),
+            shape_slots: t
+                .memberships
+                .iter()
+                .any(|m| matches!(m, MembershipSlot::Shape { .. })),
+        };
         self.table
     }
 }

@@ -22,7 +22,7 @@ pub struct Scratch {
     pub(crate) term_degrees: Vec<f64>,
     pub(crate) previous: Vec<f64>,
     pub(crate) work: defuzz::Work,
-    shape_key: (usize, usize, usize, usize),
+    shape_key: ScratchKey,
 }
 
 impl Scratch {
@@ -42,7 +42,7 @@ impl Scratch {
                 s.curve,
                 s.breaks,
                 s.segments,
-                max_terms(table).max(table.conclusions.len()),
+                s.terms.max(table.conclusions.len()),
             ),
             shape_key: key(table),
         }
@@ -59,22 +59,27 @@ impl Scratch {
     }
 }
 
-fn max_terms(table: &Table) -> usize {
-    table
-        .outputs
-        .iter()
-        .map(|o| o.terms.len())
-        .max()
-        .unwrap_or(0)
+/// Every size a scratch is made to: a scratch whose key differs from a
+/// table's is rebuilt before that table runs on it. The sizes of every
+/// buffer are in it (the grid's sample count among them: a table that
+/// differs from another only in its resolution needs a longer curve).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct ScratchKey {
+    ports: (usize, usize),
+    slots: (usize, usize, usize),
+    sizes: crate::table::Sizes,
 }
 
-pub(crate) fn key(table: &Table) -> (usize, usize, usize, usize) {
-    (
-        table.memberships.len(),
-        table.rules.len(),
-        table.conclusions.len(),
-        table.sizes.degrees,
-    )
+pub(crate) fn key(table: &Table) -> ScratchKey {
+    ScratchKey {
+        ports: (table.signature.inputs.len(), table.signature.outputs.len()),
+        slots: (
+            table.memberships.len(),
+            table.rules.len(),
+            table.conclusions.len(),
+        ),
+        sizes: table.sizes,
+    }
 }
 
 /// Why an evaluation could not run.

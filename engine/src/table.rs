@@ -351,7 +351,23 @@ pub struct Table {
     /// For each output, the conclusions that write it (for non-max aggregation).
     pub(crate) output_conclusions: Vec<Vec<u32>>,
     pub(crate) sizes: Sizes,
+    pub(crate) facts: Facts,
     pub(crate) info: SideTables,
+}
+
+/// What the batch evaluator needs to know of a table's structure, found
+/// once when it is compiled. Kept in the table, not in a scratch: a scratch
+/// is reused for any table of the same sizes, and a fact taken from another
+/// table (whether its rows may be evaluated apart) would be wrong for this
+/// one.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub(crate) struct Facts {
+    /// An evaluation can see the one before it (`batch::carries_state`):
+    /// rows are evaluated in order.
+    pub(crate) carries_state: bool,
+    /// Some membership is a general shape (not a trapezoid or a negation),
+    /// which may read the whole input row and need not be finite.
+    pub(crate) shape_slots: bool,
 }
 
 /// Buffer sizes a [`crate::Scratch`] needs for this table.
@@ -362,6 +378,8 @@ pub(crate) struct Sizes {
     pub(crate) curve: usize,
     pub(crate) breaks: usize,
     pub(crate) segments: usize,
+    /// The most terms any output has.
+    pub(crate) terms: usize,
 }
 
 /// What explains a table but is not needed to evaluate it.

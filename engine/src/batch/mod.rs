@@ -20,7 +20,7 @@
 mod defuzz;
 mod kernel;
 
-use crate::eval::{activate, key, nan_min, EvalError, Scratch};
+use crate::eval::{activate, key, nan_min, EvalError, Scratch, ScratchKey};
 use crate::model::{Defuzz, IntegralMethod};
 use crate::ops::{apply_hedge, fired, Activation, SNorm, TNorm};
 use crate::shape::{at_most_one, ShapeKind};
@@ -41,15 +41,14 @@ type Lanes = [f64; LANES];
 /// Working memory for [`Table::eval_batch`], sized from the table once.
 #[derive(Debug, Clone)]
 pub struct BatchScratch {
-    key: (usize, usize, usize, usize),
-    /// Rows depend on earlier rows: evaluate them in order, one by one.
+    key: ScratchKey,
+    /// The last table's rows depend on earlier rows, so they were evaluated
+    /// in order, one by one (set on every call from the table's facts).
     in_order: bool,
     values: Vec<f64>,
-    /// The clamped input rows, row after row (what formula terms read).
+    /// The clamped input rows, row after row (what formula terms read;
+    /// written only for tables with general shapes).
     rows: Vec<f64>,
-    /// Whether any membership is a general shape, which may read `rows`
-    /// (else they are not written).
-    reads_rows: bool,
     memberships: Vec<f64>,
     rule_degrees: Vec<f64>,
     conclusion_degrees: Vec<f64>,
@@ -78,13 +77,9 @@ impl BatchScratch {
             .unwrap_or(0);
         BatchScratch {
             key: key(table),
-            in_order: carries_state(table),
+            in_order: table.facts.carries_state,
             values: vec![f64::NAN; n_values * LANES],
             rows: vec![f64::NAN; n_in * LANES],
-            reads_rows: table
-                .memberships
-                .iter()
-                .any(|m| matches!(m, MembershipSlot::Shape { .. })),
             memberships: vec![0.0; table.memberships.len() * LANES],
             rule_degrees: vec![0.0; table.rules.len() * LANES],
             conclusion_degrees: vec![0.0; table.conclusions.len() * LANES],
@@ -132,8 +127,9 @@ impl BatchScratch {
     }
 }
 
-/// Whether an evaluation can see the one before it (module docs).
-fn carries_state(table: &Table) -> bool {
+/// Whether an evaluation can see the one before it (module docs); found
+/// when the table is compiled (`Facts::carries_state`).
+pub(crate) fn carries_state(table: &Table) -> bool {
     let n_in = table.signature.inputs.len();
     let reads_outputs = |kind: &ShapeKind| match kind {
         ShapeKind::Function { code, .. } => crate::formula::reads_variables(code),
@@ -198,6 +194,7 @@ impl Table {
         if scratch.key != key(self) {
             *scratch = BatchScratch::new(self);
         }
+        scratch.in_order = self.facts.carries_state;
         if scratch.in_order {
             for r in 0..rows {
                 let row_out = &mut outputs[r * n_out..(r + 1) * n_out];
@@ -233,7 +230,7 @@ impl Table {
                 };
             }
         }
-        if s.reads_rows {
+        if self.facts.shape_slots {
             for l in 0..LANES {
                 for i in 0..n_in {
                     s.rows[l * n_in + i] = s.values[i * LANES + l];
@@ -242,7 +239,7 @@ impl Table {
         }
         // Trapezoids of inputs without NaN are finite: then no membership
         // needs its NaN test, nor the rules their NaN-aware minimum.
-        let finite = !s.reads_rows && all_finite(&s.values[..n_in * LANES]);
+        let finite = !self.facts.shape_slots && all_finite(&s.values[..n_in * LANES]);
         s.values[n_in * LANES..].fill(f64::NAN);
         s.term_degrees.fill(0.0);
         for block in &self.blocks {
