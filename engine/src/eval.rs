@@ -175,11 +175,14 @@ impl Table {
         let (values, previous) = (&mut scratch.values, &scratch.previous);
         values[n_in..].copy_from_slice(previous);
         scratch.term_degrees.fill(0.0);
+        // Trapezoids of inputs without NaN are finite, and then the rules
+        // need no NaN-aware minimum (as in the batch evaluator).
+        let finite = !self.facts.shape_slots && scratch.values[..n_in].iter().all(|v| !v.is_nan());
         for block in &self.blocks {
             if block.sequential {
                 self.run_block_sequentially(block, scratch);
             } else {
-                self.run_block(block, scratch);
+                self.run_block(block, scratch, finite);
             }
         }
         for o in 0..n_out {
@@ -189,7 +192,7 @@ impl Table {
         Ok(())
     }
 
-    fn run_block(&self, block: &BlockEntry, s: &mut Scratch) {
+    fn run_block(&self, block: &BlockEntry, s: &mut Scratch, finite: bool) {
         let (m0, m1) = (
             block.memberships.start as usize,
             block.memberships.end as usize,
@@ -197,12 +200,15 @@ impl Table {
         compute_memberships(&self.memberships, m0..m1, &s.values, &mut s.memberships);
         let rules = block.rules.start as usize..block.rules.end as usize;
         match &block.literal_rules {
-            Some(lr) => fire_literal_rules(
-                &self.literals[lr.literals.start as usize..lr.literals.end as usize],
-                lr,
-                &s.memberships,
-                &mut s.rule_degrees[rules.clone()],
-            ),
+            Some(lr) => {
+                let literals = &self.literals[lr.literals.start as usize..lr.literals.end as usize];
+                let degrees = &mut s.rule_degrees[rules.clone()];
+                if finite {
+                    fire_literal_rules::<true>(literals, lr, &s.memberships, degrees)
+                } else {
+                    fire_literal_rules::<false>(literals, lr, &s.memberships, degrees)
+                }
+            }
             None => fire_rules(
                 self,
                 block,
@@ -347,8 +353,10 @@ fn compute_memberships(
     }
 }
 
-/// Rules that are all plain `min` conjunctions, in one pass over their literals.
-fn fire_literal_rules(
+/// Rules that are all plain `min` conjunctions, in one pass over their
+/// literals. `FINITE`: every membership is finite, so a plain minimum and
+/// product give the NaN-aware ones' numbers.
+fn fire_literal_rules<const FINITE: bool>(
     literals: &[MembershipId],
     rules: &crate::table::LiteralRules,
     memberships: &[f64],
@@ -358,9 +366,22 @@ fn fire_literal_rules(
     for ((degree, &end), &weight) in degrees.iter_mut().zip(&rules.ends).zip(&rules.weights) {
         let mut acc = 1.0;
         for m in &literals[start..end as usize] {
-            acc = nan_min(acc, memberships[m.0 as usize]);
+            let v = memberships[m.0 as usize];
+            acc = if FINITE {
+                if v < acc {
+                    v
+                } else {
+                    acc
+                }
+            } else {
+                nan_min(acc, v)
+            };
         }
-        *degree = fired(weight * acc);
+        *degree = if FINITE {
+            weight * acc
+        } else {
+            fired(weight * acc)
+        };
         start = end as usize;
     }
 }
