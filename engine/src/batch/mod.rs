@@ -219,15 +219,17 @@ impl Table {
     #[inline(always)]
     fn eval_group(&self, inputs: &[f64], count: usize, outputs: &mut [f64], s: &mut BatchScratch) {
         let (n_in, n_out) = (self.signature.inputs.len(), self.signature.outputs.len());
+        // Each input into its lane group (the last row repeated into the
+        // lanes past `count`), then clamped a whole group at once.
         for (i, port) in self.signature.inputs.iter().enumerate() {
             let x = group_mut(&mut s.values, i);
             for (l, x) in x.iter_mut().enumerate() {
-                let v = inputs[l.min(count - 1) * n_in + i];
-                *x = if port.clamp {
-                    v.clamp(port.min, port.max)
-                } else {
-                    v
-                };
+                *x = inputs[l.min(count - 1) * n_in + i];
+            }
+            if port.clamp {
+                for x in x {
+                    *x = x.clamp(port.min, port.max);
+                }
             }
         }
         if self.facts.shape_slots {
