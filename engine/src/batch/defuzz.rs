@@ -2,12 +2,13 @@
 //! centroid's single-term intervals for all lanes at once, each lane adding
 //! its numbers in the order `crate::defuzz` adds them for one row.
 //!
-//! They run [`W`] lanes at a time: a sample's running sums for a whole
-//! lane group (four partial sums of area and moment, the active terms'
-//! degrees) would not fit in the vector registers, and spilled sums made
-//! the sampled centroid slower than at eight lanes.
+//! The grid routines run [`W`] lanes at a time: a sample's running sums for
+//! a whole lane group (four partial sums of area and moment, the active
+//! terms' degrees) would not fit in the vector registers, and spilled sums
+//! made the sampled centroid slower than at eight lanes. The exact centroid
+//! keeps two sums per lane and takes the whole group.
 
-use super::{group, Lanes, LANES};
+use super::{at, at_mut, group, Lanes, LANES};
 use crate::defuzz::{
     aligned, centroid_of, crossing, grid_statistic, max, min, shared_moments, trapezoid_moments,
     Work,
@@ -16,7 +17,7 @@ use crate::model::IntegralMethod;
 use crate::ops::{SNorm, TNorm};
 use crate::table::{Grid, OutputPlan, Pieces};
 
-/// Sub per sub-group: one AVX-512 register, two AVX2 ones.
+/// Lanes per sub-group: one AVX-512 register, two AVX2 ones.
 pub(super) const W: usize = 8;
 
 /// One `f64` per lane of a sub-group.
@@ -25,25 +26,7 @@ pub(super) type Sub = [f64; W];
 /// Sub-group `k` of lane group `slot`.
 #[inline(always)]
 fn sub(v: &[f64], slot: usize, k: usize) -> &Sub {
-    v[slot * LANES + k * W..][..W]
-        .try_into()
-        .expect("a sub-group is W long")
-}
-
-/// Sample `i` of a sub-group's curve.
-#[inline(always)]
-fn sample_of(curve: &[f64], i: usize) -> Sub {
-    curve[i * W..][..W]
-        .try_into()
-        .expect("a sub-group is W long")
-}
-
-/// Sample `i` of a sub-group's curve, to write.
-#[inline(always)]
-fn sample_mut(curve: &mut [f64], i: usize) -> &mut Sub {
-    (&mut curve[i * W..][..W])
-        .try_into()
-        .expect("a sub-group is W long")
+    at(v, slot * LANES + k * W)
 }
 
 /// A grid output under max aggregation, for sub-group `k` of the lane
@@ -89,7 +72,7 @@ pub(super) fn grid(
         let (t_lo, t_hi) = (grid.support[t].0 as usize, grid.support[t].1 as usize);
         let m = &grid.memberships[t * n + t_lo..t * n + t_hi];
         for (i, &mu) in (t_lo..t_hi).zip(m) {
-            let y = sample_mut(curve, i);
+            let y = at_mut(curve, i * W);
             if grid.plain {
                 *y = add_plain_term(y, &d, mu, plan.implication, plan.combine);
             } else {
@@ -98,7 +81,7 @@ pub(super) fn grid(
         }
     }
     if centroid {
-        centroid_sums(&grid.xs, lo, hi, |c| sample_of(curve, c), raw);
+        centroid_sums(&grid.xs, lo, hi, |c| *at(curve, c * W), raw);
         return;
     }
     for (l, r) in raw.iter_mut().enumerate() {
@@ -174,8 +157,8 @@ const FUSED_TERMS: usize = 16;
 /// The numbers are the curve's, summed in its order: a term left out adds
 /// `max(y, +0) = y` (a plain grid is finite and >= +0 everywhere, and so
 /// are the degrees), a sample left out adds +0 to sums that are never -0,
-/// and every sample goes to the partial sum [`partial`] gives it, in
-/// ascending order. False, and nothing written, for more than
+/// and every sample goes to the partial sum the curve's sums give it, in
+/// ascending order ([`run_sums`]). False, and nothing written, for more than
 /// [`FUSED_TERMS`] terms.
 #[inline(always)]
 fn fused_centroid<const PRODUCT: bool>(

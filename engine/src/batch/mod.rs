@@ -150,18 +150,30 @@ pub(crate) fn carries_state(table: &Table) -> bool {
         })
 }
 
+/// The `N` values from `start` on, as an array (a lane group, a sub-group).
 #[inline(always)]
-fn group(v: &[f64], slot: usize) -> &Lanes {
-    v[slot * LANES..][..LANES]
-        .try_into()
-        .expect("a lane group is LANES long")
+fn at<const N: usize>(v: &[f64], start: usize) -> &[f64; N] {
+    v[start..][..N].try_into().expect("the slice is N long")
 }
 
+/// [`at`], to write.
+#[inline(always)]
+fn at_mut<const N: usize>(v: &mut [f64], start: usize) -> &mut [f64; N] {
+    (&mut v[start..][..N])
+        .try_into()
+        .expect("the slice is N long")
+}
+
+/// Lane group `slot`.
+#[inline(always)]
+fn group(v: &[f64], slot: usize) -> &Lanes {
+    at(v, slot * LANES)
+}
+
+/// Lane group `slot`, to write.
 #[inline(always)]
 fn group_mut(v: &mut [f64], slot: usize) -> &mut Lanes {
-    (&mut v[slot * LANES..][..LANES])
-        .try_into()
-        .expect("a lane group is LANES long")
+    at_mut(v, slot * LANES)
 }
 
 impl Table {
@@ -409,7 +421,7 @@ impl Table {
             (Defuzz::Integral { method, .. }, Some(grid), _) if plan.combine == SNorm::Maximum => {
                 for k in 0..LANES / W {
                     let buffers = (&mut s.curve[..], &mut s.column[..]);
-                    let raw = sub_mut(&mut raw, k);
+                    let raw: &mut Sub = at_mut(&mut raw, k * W);
                     defuzz::grid(plan, grid, method, degrees, k, buffers, raw);
                 }
             }
@@ -455,14 +467,6 @@ impl Table {
         }
         self.defuzzify(o, plan, lane)
     }
-}
-
-/// Sub-group `k` of a lane group's own values.
-#[inline(always)]
-fn sub_mut(v: &mut Lanes, k: usize) -> &mut Sub {
-    (&mut v[k * W..][..W])
-        .try_into()
-        .expect("a sub-group is W long")
 }
 
 /// The scalar `if d > slot { d } else { slot }` lane by lane. Degrees are
@@ -607,8 +611,9 @@ fn falling_ramp_lanes<const NO_NAN: bool>(
     }
 }
 
-/// [`trapezoid_lanes`] for a trapezoid open at both ends. The open-end tests are the same for every lane, so they are
-/// made once (with them inside, the compiler kept eight scalar copies).
+/// [`trapezoid_lanes`] for a trapezoid open at both ends. The open-end
+/// tests are the same for every lane, so they are made once (with them
+/// inside, the compiler kept eight scalar copies).
 #[inline(always)]
 fn open_trapezoid_lanes<const NO_NAN: bool>(
     x: &Lanes,
