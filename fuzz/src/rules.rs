@@ -3,7 +3,7 @@
 //! export/import round trips.
 
 use flexnav_engine::export::{to_fcl, to_fll, ExportOptions};
-use flexnav_engine::{check, compile, compile_file, Model, Scratch, Table};
+use flexnav_engine::{check, compile, compile_file, BatchScratch, Model, Scratch, Table};
 use flexnav_grammar::ast::File;
 use flexnav_grammar::{format, has_errors, import_fcl, import_fll, parse};
 
@@ -143,6 +143,7 @@ pub(crate) fn outputs(table: &Table, data: &[u8]) -> Vec<f64> {
     let mut all = Vec::new();
     let fractions = fractions(data);
     let mut inputs = vec![0.0; sig.inputs.len()];
+    let mut rows = Vec::new();
     for k in 0..fractions.len() {
         // Input i takes fraction k + i, so the inputs do not move in step;
         // the NaN fraction gives NaN (a checked range is finite).
@@ -153,8 +154,25 @@ pub(crate) fn outputs(table: &Table, data: &[u8]) -> Vec<f64> {
             .eval(&inputs, &mut out, &mut scratch)
             .expect("inputs and outputs sized by the signature");
         all.extend_from_slice(&out);
+        rows.extend_from_slice(&inputs);
     }
+    batch_is_scalar(table, &rows, &all);
     all
+}
+
+/// The same rows through `eval_batch` give the scalar results to the bit
+/// (any NaN equals any NaN): the batch evaluator's promise, on any table.
+fn batch_is_scalar(table: &Table, rows: &[f64], scalar: &[f64]) {
+    let mut batch = vec![0.0; scalar.len()];
+    table
+        .eval_batch(rows, &mut batch, &mut BatchScratch::new(table))
+        .expect("rows and outputs sized by the signature");
+    for (i, (s, b)) in scalar.iter().zip(&batch).enumerate() {
+        assert!(
+            s.to_bits() == b.to_bits() || (s.is_nan() && b.is_nan()),
+            "value {i}: scalar {s:?}, batch {b:?}"
+        );
+    }
 }
 
 /// Where in each input's range to evaluate: fixed points plus up to eight
