@@ -1,5 +1,5 @@
 //! Diagnostics as data: what went wrong, where, and a hint. Rendering lives in
-//! [`crate::render`], so the checker and compiler never format text for a terminal.
+//! [`crate::render()`], so the checker and compiler never format text for a terminal.
 
 use crate::span::Span;
 

@@ -114,7 +114,7 @@ pub fn euler_of_orientation(q: &Orientation) -> Euler {
     euler_of(q.to_rotation_matrix().matrix())
 }
 
-/// One gyro sample on SO(3): q[k] = q[k-1]·exp(ω dt), ω the body rate over
+/// One gyro sample on SO(3): `q[k] = q[k-1]·exp(ω dt)`, ω the body rate over
 /// the sample (a gyro reports the mean rate over its sample interval, so
 /// ω dt is the sample's rotation vector). Exact for any rate and any axis;
 /// at small angles it is Eq. 1 to first order (see the tests).

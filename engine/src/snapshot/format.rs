@@ -1,4 +1,4 @@
-//! The snapshot file: [`write`] and [`parse`] (the layout is in the module
+//! The snapshot file: [`write()`] and [`parse`] (the layout is in the module
 //! docs of [`super`]). A malformed file is a [`ParseError`] naming the line
 //! and what was expected there, never a guess.
 

@@ -5,7 +5,7 @@
 //! without recompiling gets what `cargo insta` gives a programmer: a
 //! reviewed record of what the rules do and a readable diff when it moves.
 //!
-//! This module is data only (build, [`write`], [`parse`], [`compare`]); the
+//! This module is data only (build, [`write()`], [`parse`], [`compare()`]); the
 //! CLI reads the files and replays the logs.
 //!
 //! # The grid
@@ -17,7 +17,7 @@
 //!
 //! - It is exactly what `flexnav surface FILE --x X --y Y --output O` prints
 //!   with its defaults (21 steps, other inputs at their minimum; it is the
-//!   same [`crate::surface`] call), so the slice a check names can be drawn
+//!   same [`crate::surface()`] call), so the slice a check names can be drawn
 //!   with one command.
 //! - Its size grows with the square of the input count, not exponentially:
 //!   Table II (four inputs, two outputs) is 12 slices of 441 points, about

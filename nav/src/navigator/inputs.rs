@@ -6,13 +6,13 @@ pub fn omega_t_deg_s(w_rad_s: [f64; 3]) -> f64 {
     (w_rad_s[0].abs() + w_rad_s[1].abs() + w_rad_s[2].abs()).to_degrees()
 }
 
-/// Eq. 9-10 as magnitudes: |a[k] − a[k−1]| per axis, m/s². LOW/MED/HIGH of
+/// Eq. 9-10 as magnitudes: `|a[k] − a[k−1]|` per axis, m/s². LOW/MED/HIGH of
 /// a signed change would make braking look like standing still.
 pub fn accel_changes(acc: [f64; 2], prev: [f64; 2]) -> (f64, f64) {
     ((acc[0] - prev[0]).abs(), (acc[1] - prev[1]).abs())
 }
 
-/// Eq. 11 as a magnitude: |v_e[k] − v_e[k−1]| / T_s, m/s².
+/// Eq. 11 as a magnitude: `|v_e[k] − v_e[k−1]| / T_s`, m/s².
 pub fn encoder_accel(v_m_s: f64, prev_v_m_s: f64, dt_s: f64) -> f64 {
     ((v_m_s - prev_v_m_s) / dt_s).abs()
 }

@@ -347,7 +347,7 @@ fn replay(
 }
 
 /// Whether to read the log on a second thread ([`ReadAhead`]) and write
-/// the trajectory on a third ([`WriteBehind`]): a file replayed as fast as
+/// the trajectory on a third ([`flexnav_nav::write_behind::WriteBehind`]): a file replayed as fast as
 /// it goes (a path, or stdin redirected from a file), on a machine with a
 /// second core. Not stdin from a pipe, which may be a live robot whose
 /// samples must not wait for a block to fill, nor `--realtime` or
