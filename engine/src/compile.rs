@@ -448,24 +448,22 @@ fn grid(terms: &[Shape], min: f64, max: f64, scheme: Scheme) -> Grid {
 /// [`Grid::runs`]: sample after sample, the terms nonzero there; a new run
 /// wherever that set changes, none where it is empty.
 fn sample_runs(memberships: &[f64], terms: usize, n: usize) -> (Vec<SampleRun>, Vec<u32>) {
-    let nonzero = |i: usize| (0..terms).filter(move |&t| memberships[t * n + i] != 0.0);
     let (mut runs, mut run_terms) = (Vec::<SampleRun>::new(), Vec::new());
+    let mut here = Vec::with_capacity(terms);
     for i in 0..n {
-        if nonzero(i).next().is_none() {
+        here.clear();
+        here.extend((0..terms as u32).filter(|&t| memberships[t as usize * n + i] != 0.0));
+        if here.is_empty() {
             continue;
         }
         if let Some(last) = runs.last_mut() {
-            let same = last.hi as usize == i
-                && nonzero(i)
-                    .map(|t| t as u32)
-                    .eq(run_terms[last.terms.start as usize..].iter().copied());
-            if same {
+            if last.hi as usize == i && run_terms[last.terms.start as usize..] == here[..] {
                 last.hi += 1;
                 continue;
             }
         }
         let start = run_terms.len() as u32;
-        run_terms.extend(nonzero(i).map(|t| t as u32));
+        run_terms.extend_from_slice(&here);
         runs.push(SampleRun {
             lo: i as u32,
             hi: i as u32 + 1,

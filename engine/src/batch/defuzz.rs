@@ -81,7 +81,12 @@ pub(super) fn grid(
         }
     }
     if centroid {
-        centroid_sums(&grid.xs, lo, hi, |c| *at(curve, c * W), raw);
+        // `lo..hi` is `aligned`: it starts at a multiple of 4 and ends at
+        // one or at `n`, which is where `run_sums` puts the partial sums.
+        let (mut area, mut moment) = ([[0.0; W]; 4], [[0.0; W]; 4]);
+        let sample = |c| *at(curve, c * W);
+        run_sums(&grid.xs, lo, hi, sample, (&mut area, &mut moment));
+        centroid_of_partials(&area, &moment, raw);
         return;
     }
     for (l, r) in raw.iter_mut().enumerate() {
@@ -219,10 +224,7 @@ fn fused_centroid<const PRODUCT: bool>(
             }
         }
     }
-    for l in 0..W {
-        raw[l] = (moment[0][l] + moment[1][l] + moment[2][l] + moment[3][l])
-            / (area[0][l] + area[1][l] + area[2][l] + area[3][l]);
-    }
+    centroid_of_partials(&area, &moment, raw);
     true
 }
 
@@ -289,29 +291,10 @@ fn run_sums(
     }
 }
 
-/// `crate::defuzz`'s centroid sums (four partial sums by sample index mod
-/// 4, the tail in the first) over `lo..hi`, for every lane; `sample(c)` is
-/// the aggregate at sample `c` (read from the curve, or made on the spot).
+/// The centroid of each lane from its four partial sums, added in
+/// `crate::defuzz::grid_statistic`'s order.
 #[inline(always)]
-fn centroid_sums(xs: &[f64], lo: usize, hi: usize, sample: impl Fn(usize) -> Sub, raw: &mut Sub) {
-    let (mut area, mut moment) = ([[0.0; W]; 4], [[0.0; W]; 4]);
-    let full = lo + (hi - lo) / 4 * 4;
-    for c in (lo..full).step_by(4) {
-        for k in 0..4 {
-            let (x, y) = (xs[c + k], sample(c + k));
-            for l in 0..W {
-                area[k][l] += y[l];
-                moment[k][l] += x * y[l];
-            }
-        }
-    }
-    for (c, &x) in xs.iter().enumerate().take(hi).skip(full) {
-        let y = sample(c);
-        for l in 0..W {
-            area[0][l] += y[l];
-            moment[0][l] += x * y[l];
-        }
-    }
+fn centroid_of_partials(area: &[Sub; 4], moment: &[Sub; 4], raw: &mut Sub) {
     for l in 0..W {
         raw[l] = (moment[0][l] + moment[1][l] + moment[2][l] + moment[3][l])
             / (area[0][l] + area[1][l] + area[2][l] + area[3][l]);
@@ -442,7 +425,9 @@ mod tests {
                     let sample = |c: usize| std::array::from_fn(|l| value(c, l));
                     run_sums(&xs, lo, hi, sample, (&mut area, &mut moment));
                 }
-                for l in 0..W {
+                let mut got = [0.0; W];
+                centroid_of_partials(&area, &moment, &mut got);
+                for (l, got) in got.into_iter().enumerate() {
                     let mut curve = vec![0.0; n];
                     for &(lo, hi) in &runs {
                         for (c, y) in curve.iter_mut().enumerate().take(hi).skip(lo) {
@@ -459,8 +444,6 @@ mod tests {
                         &xs[lo..hi],
                         &curve[lo..hi],
                     );
-                    let got = (moment[0][l] + moment[1][l] + moment[2][l] + moment[3][l])
-                        / (area[0][l] + area[1][l] + area[2][l] + area[3][l]);
                     assert_eq!(got.to_bits(), want.to_bits(), "n {n}, runs {runs:?}");
                 }
             }
