@@ -204,9 +204,9 @@ impl Table {
                 let literals = &self.literals[lr.literals.start as usize..lr.literals.end as usize];
                 let degrees = &mut s.rule_degrees[rules.clone()];
                 if finite {
-                    fire_literal_rules::<true>(literals, lr, &s.memberships, degrees)
-                } else {
                     fire_literal_rules::<false>(literals, lr, &s.memberships, degrees)
+                } else {
+                    fire_literal_rules::<true>(literals, lr, &s.memberships, degrees)
                 }
             }
             None => fire_rules(
@@ -354,9 +354,10 @@ fn compute_memberships(
 }
 
 /// Rules that are all plain `min` conjunctions, in one pass over their
-/// literals. `FINITE`: every membership is finite, so a plain minimum and
-/// product give the NaN-aware ones' numbers.
-fn fire_literal_rules<const FINITE: bool>(
+/// literals. `NAN` false (as in the batch evaluator's twin): every
+/// membership is finite, so a plain minimum and product give the NaN-aware
+/// ones' numbers.
+fn fire_literal_rules<const NAN: bool>(
     literals: &[MembershipId],
     rules: &crate::table::LiteralRules,
     memberships: &[f64],
@@ -367,20 +368,18 @@ fn fire_literal_rules<const FINITE: bool>(
         let mut acc = 1.0;
         for m in &literals[start..end as usize] {
             let v = memberships[m.0 as usize];
-            acc = if FINITE {
-                if v < acc {
-                    v
-                } else {
-                    acc
-                }
-            } else {
+            acc = if NAN {
                 nan_min(acc, v)
+            } else if v < acc {
+                v
+            } else {
+                acc
             };
         }
-        *degree = if FINITE {
-            weight * acc
-        } else {
+        *degree = if NAN {
             fired(weight * acc)
+        } else {
+            weight * acc
         };
         start = end as usize;
     }
