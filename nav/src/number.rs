@@ -39,35 +39,146 @@ const FIELD: usize = 32;
 /// Writes a finite `v` as `{v}` would (module docs), without allocating. A non-finite one
 /// is written as `{v}` writes it too (`NaN`, `inf`).
 pub fn write_f64(out: &mut impl Write, v: f64) -> io::Result<()> {
-    write_f64_then(out, v, b"")
+    let mut line = Line::new(out);
+    line.number(v)?;
+    line.finish()
 }
 
-/// [`write_f64`], then `sep`, in one write for the numbers a trajectory
-/// holds (a short `sep` after an exponent-free number): a row is a dozen
-/// numbers, and a write per number and another per comma cost as much as
-/// finding the digits.
-pub fn write_f64_then(out: &mut impl Write, v: f64, sep: &[u8]) -> io::Result<()> {
+/// A CSV line assembled on the stack and handed to its writer in one
+/// `write_all`: a row is a dozen numbers, and a write per number (and
+/// another per comma) cost as much as finding the digits. Numbers are
+/// copied in with fixed-size moves, not a `memcpy` call each.
+pub struct Line<'a, W: Write> {
+    out: &'a mut W,
+    buf: [u8; LINE],
+    len: usize,
+}
+
+/// Bytes a [`Line`] holds before it writes them out: a trajectory row
+/// with its truth columns is under 600 (a longer line goes out in parts).
+const LINE: usize = 640;
+
+impl<W: Write> std::fmt::Debug for Line<'_, W> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Line").field("len", &self.len).finish()
+    }
+}
+
+impl<'a, W: Write> Line<'a, W> {
+    /// An empty line that will go to `out`.
+    #[inline]
+    pub fn new(out: &'a mut W) -> Self {
+        Line {
+            out,
+            buf: [0; LINE],
+            len: 0,
+        }
+    }
+
+    /// Appends `v` as [`write_f64`] writes it.
+    #[inline]
+    pub fn number(&mut self, v: f64) -> io::Result<()> {
+        let Some((field, n)) = fixed_field(v) else {
+            // Out of the fast way (an exponent to write out, or not
+            // finite): what is held goes first, then the number itself.
+            self.flush_held()?;
+            return write_slow(self.out, v);
+        };
+        if self.len + FIELD > LINE {
+            self.flush_held()?;
+        }
+        self.buf[self.len..self.len + FIELD].copy_from_slice(&field);
+        self.len += n;
+        Ok(())
+    }
+
+    /// Appends raw bytes (separators, integers).
+    #[inline]
+    pub fn bytes(&mut self, bytes: &[u8]) -> io::Result<()> {
+        if self.len + bytes.len() > LINE {
+            self.flush_held()?;
+            return self.out.write_all(bytes);
+        }
+        self.buf[self.len..self.len + bytes.len()].copy_from_slice(bytes);
+        self.len += bytes.len();
+        Ok(())
+    }
+
+    /// Appends one byte (a comma, the newline).
+    #[inline]
+    pub fn byte(&mut self, b: u8) -> io::Result<()> {
+        if self.len == LINE {
+            self.flush_held()?;
+        }
+        self.buf[self.len] = b;
+        self.len += 1;
+        Ok(())
+    }
+
+    /// Writes out what is held; the line is complete.
+    #[inline]
+    pub fn finish(mut self) -> io::Result<()> {
+        self.flush_held()
+    }
+
+    fn flush_held(&mut self) -> io::Result<()> {
+        let held = std::mem::take(&mut self.len);
+        self.out.write_all(&self.buf[..held])
+    }
+}
+
+/// `v`'s text in a fixed-size field and its length, when it takes the
+/// fast way out: finite, and zmij wrote no exponent (as for most numbers
+/// a trajectory holds). Without an exponent zmij's text is `{v}`'s, but
+/// for the `.0` it puts on integers.
+#[inline]
+fn fixed_field(v: f64) -> Option<([u8; FIELD], usize)> {
     if !v.is_finite() {
-        write!(out, "{v}")?;
-        return out.write_all(sep);
+        return None;
     }
     let mut buffer = zmij::Buffer::new();
     let text = buffer.format_finite(v).as_bytes();
     // zmij writes an exponent only past 1e16 and below 1e-5, after the
     // last digit: `e+X` to `e-XXX`, so its `e` is 3 to 5 bytes from the end.
     let e_at = |k: usize| text.len() >= k && text[text.len() - k] == b'e';
-    let exponent = e_at(3) || e_at(4) || e_at(5);
-    if exponent || sep.len() > FIELD - text.len() {
-        write_exponent_free(out, text)?;
-        return out.write_all(sep);
+    if e_at(3) || e_at(4) || e_at(5) {
+        return None;
     }
-    // Without an exponent zmij's text is `{v}`'s, but for the `.0` it puts
-    // on integers: most trajectory numbers take this way out.
     let text = text.strip_suffix(b".0").unwrap_or(text);
     let mut field = [0u8; FIELD];
-    field[..text.len()].copy_from_slice(text);
-    field[text.len()..text.len() + sep.len()].copy_from_slice(sep);
-    out.write_all(&field[..text.len() + sep.len()])
+    copy_short(&mut field, text);
+    Some((field, text.len()))
+}
+
+/// `dst[..src.len()] = src` for up to 24 bytes, as two overlapping moves
+/// of a fixed size (which the compiler inlines) instead of a `memcpy` call.
+#[inline]
+fn copy_short(dst: &mut [u8; FIELD], src: &[u8]) {
+    let n = src.len();
+    if n >= 16 {
+        dst[..16].copy_from_slice(&src[..16]);
+        dst[n - 16..n].copy_from_slice(&src[n - 16..]);
+    } else if n >= 8 {
+        dst[..8].copy_from_slice(&src[..8]);
+        dst[n - 8..n].copy_from_slice(&src[n - 8..]);
+    } else if n >= 4 {
+        dst[..4].copy_from_slice(&src[..4]);
+        dst[n - 4..n].copy_from_slice(&src[n - 4..]);
+    } else {
+        for (d, s) in dst.iter_mut().zip(src) {
+            *d = *s;
+        }
+    }
+}
+
+/// [`write_f64`] for the numbers [`fixed_field`] leaves: `{v}`'s text for
+/// a non-finite one, and zmij's exponent written out as `{v}` does.
+fn write_slow(out: &mut impl Write, v: f64) -> io::Result<()> {
+    if !v.is_finite() {
+        return write!(out, "{v}");
+    }
+    let mut buffer = zmij::Buffer::new();
+    write_exponent_free(out, buffer.format_finite(v).as_bytes())
 }
 
 /// Writes zmij's `text` in `{v}`'s fixed notation.
@@ -139,14 +250,22 @@ fn parse_exponent(text: &[u8]) -> i64 {
 mod tests {
     use super::*;
 
-    /// What `write_f64` writes, checked to be what `write_f64_then` writes
-    /// before its separator.
+    /// What `write_f64` writes, checked to be what a [`Line`] holding
+    /// other fields writes between them (the fast way and the slow one
+    /// both keep their place in the line).
     fn written(v: f64) -> String {
         let mut out = Vec::new();
         write_f64(&mut out, v).expect("write to a Vec");
-        let mut then = Vec::new();
-        write_f64_then(&mut then, v, b",;").expect("write to a Vec");
-        assert_eq!(then.strip_suffix(b",;"), Some(&out[..]), "{v:e}");
+        let mut line_out = Vec::new();
+        let mut line = Line::new(&mut line_out);
+        line.bytes(b"a,").expect("write to a Vec");
+        line.number(v).expect("write to a Vec");
+        line.byte(b';').expect("write to a Vec");
+        line.finish().expect("write to a Vec");
+        let middle = line_out
+            .strip_prefix(b"a,")
+            .and_then(|t| t.strip_suffix(b";"));
+        assert_eq!(middle, Some(&out[..]), "{v:e}");
         String::from_utf8(out).expect("ascii")
     }
 
@@ -206,6 +325,42 @@ mod tests {
             ties += 1;
         }
         assert!(ties < 200, "{ties} ties in 40000");
+    }
+
+    #[test]
+    fn a_line_longer_than_its_buffer_keeps_every_field_in_order() {
+        // 200 numbers of up to 24 bytes overflow the 1 KiB line several
+        // times; every fifth one takes the slow way (an exponent to write
+        // out), and the commas go between them as single bytes.
+        let values: Vec<f64> = (0..200)
+            .map(|k| match k % 5 {
+                0 => 1.5e-7 * f64::from(k + 1),
+                1 => -0.123_456_789_012_345_67 * f64::from(k),
+                2 => f64::from(k),
+                3 => 1e20 + f64::from(k),
+                _ => 0.1 + 0.2,
+            })
+            .collect();
+        let mut out = Vec::new();
+        let mut line = Line::new(&mut out);
+        for (k, &v) in values.iter().enumerate() {
+            if k > 0 {
+                line.byte(b',').expect("write to a Vec");
+            }
+            line.number(v).expect("write to a Vec");
+        }
+        line.bytes(b"\n").expect("write to a Vec");
+        line.finish().expect("write to a Vec");
+        let text = String::from_utf8(out).expect("ascii");
+        let fields: Vec<&str> = text.trim_end().split(',').collect();
+        assert_eq!(fields.len(), values.len());
+        for (field, v) in fields.iter().zip(&values) {
+            assert_eq!(
+                field.parse::<f64>().map(f64::to_bits),
+                Ok(v.to_bits()),
+                "{field}"
+            );
+        }
     }
 
     #[test]

@@ -3,7 +3,7 @@
 use crate::attitude::{angle_difference, inclination_error};
 use crate::log::Sample;
 use crate::navigator::Estimate;
-use crate::number::{write_f64, write_f64_then};
+use crate::number::Line;
 use serde::Serialize;
 use std::io::Write;
 
@@ -40,28 +40,53 @@ pub fn header(units: bool, truth: bool) -> String {
     }
 }
 
+/// The names of a trajectory row's numbers, in [`HEADER`]'s order.
+const FIELDS: [&str; 11] = [
+    "t",
+    "x",
+    "y",
+    "z",
+    "roll",
+    "pitch",
+    "yaw",
+    "terrain_pitch",
+    "phi_tau",
+    "theta_tau",
+    "dist",
+];
+
 /// The first trajectory field of `e` that is not a finite number, by its
 /// column name, with its value. The reader's limits keep every input finite
 /// and plausible, so this should never fire; if it does, the run stops with
 /// this instead of writing `NaN` into a trajectory others will read.
 pub fn non_finite_field(e: &Estimate) -> Option<(&'static str, f64)> {
+    first_non_finite(&row_numbers(e))
+}
+
+fn first_non_finite(numbers: &[f64; 11]) -> Option<(&'static str, f64)> {
+    FIELDS
+        .into_iter()
+        .zip(numbers.iter().copied())
+        .find(|(_, v)| !v.is_finite())
+}
+
+/// The numbers of `e`'s row, in [`FIELDS`]' order.
+fn row_numbers(e: &Estimate) -> [f64; 11] {
     let [x, y, z] = e.position;
     let [r, p, yaw] = e.attitude;
     [
-        ("t", e.t),
-        ("x", x),
-        ("y", y),
-        ("z", z),
-        ("roll", r),
-        ("pitch", p),
-        ("yaw", yaw),
-        ("terrain_pitch", e.terrain_pitch),
-        ("phi_tau", e.phi_tau),
-        ("theta_tau", e.theta_tau),
-        ("dist", e.distance),
+        e.t,
+        x,
+        y,
+        z,
+        r,
+        p,
+        yaw,
+        e.terrain_pitch,
+        e.phi_tau,
+        e.theta_tau,
+        e.distance,
     ]
-    .into_iter()
-    .find(|(_, v)| !v.is_finite())
 }
 
 /// Writes one trajectory row; a non-finite field is an `InvalidData` error
@@ -78,55 +103,75 @@ pub fn write_row_with(
     generation: u64,
     truth: Option<&Sample>,
 ) -> std::io::Result<()> {
-    if let Some((field, v)) = non_finite_field(e) {
-        return Err(std::io::Error::new(
-            std::io::ErrorKind::InvalidData,
-            format!("trajectory row at t = {}: `{field}` is {v}", e.t),
-        ));
-    }
-    let [x, y, z] = e.position;
-    let [r, p, yaw] = e.attitude;
-    // Field by field through `number::write_f64_then` (the text `{v}`
-    // gives, at a fraction of the cost of `write!`, with its comma).
-    let fields = [
-        e.t,
-        x,
-        y,
-        z,
-        r,
-        p,
-        yaw,
-        e.terrain_pitch,
-        e.phi_tau,
-        e.theta_tau,
-        e.distance,
-    ];
-    for v in fields {
-        write_f64_then(out, v, b",")?;
-    }
-    let mut digits = [0u8; 20];
-    let mut k = digits.len();
-    let mut g = generation;
-    loop {
-        k -= 1;
-        digits[k] = b'0' + (g % 10) as u8;
-        g /= 10;
-        if g == 0 {
-            break;
+    Row::new(e, generation, truth).write(out)
+}
+
+/// One trajectory row: the numbers it writes and nothing else, so that
+/// handing rows to a writer thread copies a fraction of an estimate and
+/// its sample.
+#[derive(Debug, Clone, Copy)]
+pub struct Row {
+    numbers: [f64; 11],
+    generation: u64,
+    truth: Option<[Option<f64>; 6]>,
+}
+
+impl Row {
+    /// The row of `e`, with `truth`'s columns when it is given.
+    pub fn new(e: &Estimate, generation: u64, truth: Option<&Sample>) -> Row {
+        let truth = truth.map(|s| {
+            let pos = s.true_pos.map_or([None; 3], |p| p.map(Some));
+            let att = s.true_att.map_or([None; 3], |a| a.map(Some));
+            [pos[0], pos[1], pos[2], att[0], att[1], att[2]]
+        });
+        Row {
+            numbers: row_numbers(e),
+            generation,
+            truth,
         }
     }
-    out.write_all(&digits[k..])?;
-    if let Some(s) = truth {
-        let pos = s.true_pos.map_or([None; 3], |p| p.map(Some));
-        let att = s.true_att.map_or([None; 3], |a| a.map(Some));
-        for v in pos.into_iter().chain(att) {
-            out.write_all(b",")?;
-            if let Some(v) = v {
-                write_f64(out, v)?;
+
+    /// Writes the row and its newline in one `write_all` (as
+    /// [`write_row_with`]); a non-finite field is an `InvalidData` error
+    /// naming it, and nothing is written.
+    pub fn write(&self, out: &mut impl Write) -> std::io::Result<()> {
+        if let Some((field, v)) = first_non_finite(&self.numbers) {
+            return Err(std::io::Error::new(
+                std::io::ErrorKind::InvalidData,
+                format!(
+                    "trajectory row at t = {}: `{field}` is {v}",
+                    self.numbers[0]
+                ),
+            ));
+        }
+        let mut line = Line::new(out);
+        for v in self.numbers {
+            line.number(v)?;
+            line.byte(b',')?;
+        }
+        line.bytes(decimal(self.generation, &mut [0u8; 20]))?;
+        for v in self.truth.iter().flatten() {
+            line.byte(b',')?;
+            if let Some(v) = *v {
+                line.number(v)?;
             }
         }
+        line.byte(b'\n')?;
+        line.finish()
     }
-    out.write_all(b"\n")
+}
+
+/// `n` in decimal, in the end of `digits`.
+fn decimal(mut n: u64, digits: &mut [u8; 20]) -> &[u8] {
+    let mut k = digits.len();
+    loop {
+        k -= 1;
+        digits[k] = b'0' + (n % 10) as u8;
+        n /= 10;
+        if n == 0 {
+            return &digits[k..];
+        }
+    }
 }
 
 /// Accumulates the summary while a run goes.

@@ -7,14 +7,14 @@
 //! are reused (nothing is allocated per row), and at most [`BLOCKS`] exist,
 //! so the writer is never more than that far behind.
 //!
-//! The text is exactly [`write_row_with`]'s, row after row in order. A
+//! The text is exactly [`crate::trajectory::write_row_with`]'s, row after row in order. A
 //! write error (a closed pipe, a full disk) stops the writer; the next
 //! [`WriteBehind::push`] or [`WriteBehind::finish`] returns it. Live use
 //! should write directly: a row here waits until its block is full.
 
 use crate::log::Sample;
 use crate::navigator::Estimate;
-use crate::trajectory::write_row_with;
+use crate::trajectory::Row;
 use std::io::{self, Write};
 use std::sync::mpsc::{sync_channel, Receiver, SyncSender};
 use std::thread::JoinHandle;
@@ -24,10 +24,6 @@ pub const BLOCK: usize = 256;
 
 /// Blocks in circulation (see [`crate::read_ahead::BLOCKS`]).
 pub const BLOCKS: usize = 4;
-
-/// One trajectory row: the estimate, its table generation, and the sample
-/// when its truth is written beside it.
-type Row = (Estimate, u64, Option<Sample>);
 
 /// A trajectory writer on its own thread (module docs).
 pub struct WriteBehind {
@@ -67,7 +63,7 @@ impl WriteBehind {
         })
     }
 
-    /// Queues one row, as [`write_row_with`] would write it; the writer's
+    /// Queues one row, as [`crate::trajectory::write_row_with`] would write it; the writer's
     /// error, if it has stopped on one.
     pub fn push(
         &mut self,
@@ -75,7 +71,7 @@ impl WriteBehind {
         generation: u64,
         truth: Option<&Sample>,
     ) -> io::Result<()> {
-        self.block.push((*estimate, generation, truth.copied()));
+        self.block.push(Row::new(estimate, generation, truth));
         if self.block.len() < BLOCK {
             return Ok(());
         }
@@ -146,8 +142,8 @@ fn drain<W: Write>(
     empty: &SyncSender<Vec<Row>>,
 ) -> io::Result<()> {
     while let Ok(mut block) = full.recv() {
-        for (estimate, generation, truth) in &block {
-            write_row_with(&mut out, estimate, *generation, truth.as_ref())?;
+        for row in &block {
+            row.write(&mut out)?;
         }
         block.clear();
         // After the last block the main thread no longer takes any back.
@@ -159,6 +155,7 @@ fn drain<W: Write>(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::trajectory::write_row_with;
     use std::sync::{Arc, Mutex};
 
     /// A writer into a shared buffer that fails after `limit` bytes.

@@ -456,6 +456,13 @@ impl<R: Read> LogReader<R> {
     /// row passed [`Self::text_check`], so a non-ASCII cell is UTF-8.
     fn cell(&self, col: usize) -> &[u8] {
         let cell = self.rows.cell(col).unwrap_or(b"");
+        // A number starts and ends with an ASCII byte that is not
+        // whitespace, and then neither trim takes anything off: one look
+        // at each end instead of a scan.
+        let solid = |b: Option<&u8>| b.is_some_and(|b| b.is_ascii_graphic());
+        if solid(cell.first()) && solid(cell.last()) {
+            return cell;
+        }
         if cell.is_ascii() {
             return trim_ascii(cell);
         }

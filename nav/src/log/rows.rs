@@ -21,7 +21,7 @@ use std::io::{self, Read};
 use std::ops::Range;
 
 /// Bytes read at a time; a longer line grows the buffer to hold it.
-const CHUNK: usize = 64 * 1024;
+const CHUNK: usize = 256 * 1024;
 
 const BOM: &[u8] = b"\xef\xbb\xbf";
 
@@ -629,7 +629,8 @@ mod tests {
     /// read one by one, in a buffer that does not grow.
     #[test]
     fn a_file_of_carriage_return_lines_streams() {
-        let rows: String = (0..20_000).map(|i| format!("{i},{}\r", i * 2)).collect();
+        let count = super::CHUNK / 2;
+        let rows: String = (0..count).map(|i| format!("{i},{}\r", i * 2)).collect();
         let input = format!("\u{feff}t,x\r{rows}");
         assert!(input.len() > 3 * super::CHUNK);
         let (mut reader, header) = super::Rows::new(input.as_bytes()).expect("a header");
@@ -639,20 +640,21 @@ mod tests {
             assert_eq!(reader.cell(0), Some(n.to_string().as_bytes()));
             n += 1;
         }
-        assert_eq!(n, 20_000);
+        assert_eq!(n, count);
         assert_eq!(reader.buf.len(), super::CHUNK);
         assert_eq!(against_csv_crate(input.as_bytes(), 3), Ok(()));
     }
 
     #[test]
     fn a_line_longer_than_the_buffer_is_read_whole() {
-        let long: String = (0..30_000).map(|i| format!("{i},")).collect();
+        let cells = super::CHUNK / 2;
+        let long: String = (0..cells).map(|i| format!("{i},")).collect();
         let input = format!("t,x\n{long}\n1,2\n");
         assert!(input.len() > 2 * super::CHUNK);
         for split in [ours(input.as_bytes()), ours(Trickle(input.as_bytes(), 0))] {
             let rows = rows(split);
             assert_eq!((rows.len(), rows[1].0), (2, 3));
-            assert_eq!(rows[0].1.len(), 30_001);
+            assert_eq!(rows[0].1.len(), cells + 1);
         }
         assert_eq!(against_csv_crate(input.as_bytes(), 0), Ok(()));
     }

@@ -94,9 +94,19 @@ fn write_err(e: std::io::Error) -> CliError {
 fn open_output(path: Option<&Path>) -> Result<Option<Box<dyn Write + Send>>, CliError> {
     Ok(match path {
         None => None,
-        Some(p) if p.as_os_str() == "-" => Some(Box::new(BufWriter::new(std::io::stdout()))),
-        Some(p) => Some(Box::new(BufWriter::new(std::fs::File::create(p).map_err(
-            |e| CliError::Usage(format!("{}: error: cannot write: {e}", p.display())),
-        )?))),
+        Some(p) if p.as_os_str() == "-" => Some(Box::new(BufWriter::with_capacity(
+            OUT_BUFFER,
+            std::io::stdout(),
+        ))),
+        Some(p) => Some(Box::new(BufWriter::with_capacity(
+            OUT_BUFFER,
+            std::fs::File::create(p).map_err(|e| {
+                CliError::Usage(format!("{}: error: cannot write: {e}", p.display()))
+            })?,
+        ))),
     })
 }
+
+/// The trajectory's write buffer: a replay writes megabytes, and a write
+/// call per 8 KiB (the default) was a thousand system calls a minute of log.
+const OUT_BUFFER: usize = 256 * 1024;
