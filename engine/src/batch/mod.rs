@@ -235,9 +235,13 @@ impl Table {
         // lanes past `count`), then clamped a whole group at once.
         for (i, port) in self.signature.inputs.iter().enumerate() {
             let x = group_mut(&mut s.values, i);
-            for (l, x) in x.iter_mut().enumerate() {
-                *x = inputs[l.min(count - 1) * n_in + i];
+            // Column `i` of the rows, by a strided walk (no index to
+            // compute and check per lane).
+            for (x, &v) in x.iter_mut().zip(inputs[i..].iter().step_by(n_in)) {
+                *x = v;
             }
+            let last = x[count - 1];
+            x[count..].fill(last);
             if port.clamp {
                 for x in x {
                     *x = x.clamp(port.min, port.max);
@@ -266,9 +270,9 @@ impl Table {
         for o in 0..n_out {
             self.finish_output_lanes(o, s);
         }
-        for l in 0..count {
-            for o in 0..n_out {
-                outputs[l * n_out + o] = s.values[(n_in + o) * LANES + l];
+        for (l, row) in outputs.chunks_exact_mut(n_out).take(count).enumerate() {
+            for (o, v) in row.iter_mut().enumerate() {
+                *v = s.values[(n_in + o) * LANES + l];
             }
         }
     }
@@ -438,15 +442,22 @@ impl Table {
         }
         let n_in = self.signature.inputs.len();
         let out = group_mut(&mut s.values, n_in + o);
-        for l in 0..LANES {
-            let mut v = raw[l];
-            if v.is_nan() {
-                v = plan.no_fire.value;
-            }
-            if plan.clamp && !v.is_nan() {
-                v = v.clamp(plan.min, plan.max);
-            }
-            out[l] = v;
+        // Selects, not branches, so that the lanes go through as vectors:
+        // the no-fire value where nothing fired, then the range (a NaN
+        // no-fire value fails both comparisons and stays NaN).
+        let fallback = plan.no_fire.value;
+        let (lo, hi) = (plan.min, plan.max);
+        for (out, &raw) in out.iter_mut().zip(&raw) {
+            let v = if raw.is_nan() { fallback } else { raw };
+            *out = if !plan.clamp {
+                v
+            } else if v < lo {
+                lo
+            } else if v > hi {
+                hi
+            } else {
+                v
+            };
         }
     }
 
