@@ -66,8 +66,8 @@ pub(crate) fn integral(
             let (lo, hi) = sample_curve(grid, plan.implication, plan.combine, activations, curve);
             if method == IntegralMethod::Centroid {
                 // Outside the active terms' supports the curve is zero. The
-                // range is widened to multiples of 4, so every sample lands in
-                // the partial sum of its index mod 4 whatever the supports:
+                // range is widened to multiples of `PARTIALS`, so every sample
+                // lands in the partial sum it would get over the whole grid:
                 // the batch evaluator (`batch/defuzz.rs`) then sums the same
                 // numbers in the same order and agrees to the last bit.
                 let (lo, hi) = aligned(lo, hi, n);
@@ -81,13 +81,26 @@ pub(crate) fn integral(
     }
 }
 
-/// `lo..hi` widened to multiples of 4 (the end clipped at `n`).
+/// How many partial sums a sampled centroid keeps: sample `c` of a grid of
+/// `n` goes to sum `c mod PARTIALS`, except the last `n mod PARTIALS`
+/// samples, which go to the first. Two independent chains of adds keep the
+/// scalar sum from waiting on each add, and leave the batch evaluator
+/// registers for a sub-group's sums (four spilled them).
+pub(crate) const PARTIALS: usize = 4;
+
+/// `lo..hi` widened to multiples of [`PARTIALS`] (the end clipped at `n`).
 pub(crate) fn aligned(lo: usize, hi: usize, n: usize) -> (usize, usize) {
     if lo >= hi {
         return (0, 0);
     }
-    let up = (hi + 3) & !3;
-    (lo & !3, if up > n { n } else { up })
+    let up = hi.div_ceil(PARTIALS) * PARTIALS;
+    (lo / PARTIALS * PARTIALS, if up > n { n } else { up })
+}
+
+/// The partial sums added up in order, the first to the last.
+#[inline(always)]
+pub(crate) fn total(partials: &[f64; PARTIALS]) -> f64 {
+    partials[1..].iter().fold(partials[0], |sum, &p| sum + p)
 }
 
 /// False for zero, negatives and NaN: "is there any area (or height) at all".
@@ -160,24 +173,23 @@ fn sample_curve(
 pub(crate) fn grid_statistic(method: IntegralMethod, xs: &[f64], ys: &[f64]) -> f64 {
     match method {
         IntegralMethod::Centroid => {
-            // Four independent partial sums: the adds pipeline instead of
-            // waiting on each other (the order differs from fuzzylite's only
-            // by rounding).
-            let (mut area, mut moment) = ([0.0; 4], [0.0; 4]);
-            let (xc, yc) = (xs.chunks_exact(4), ys.chunks_exact(4));
+            // Independent partial sums ([`PARTIALS`]): the adds pipeline
+            // instead of waiting on each other (the order differs from
+            // fuzzylite's only by rounding).
+            let (mut area, mut moment) = ([0.0; PARTIALS], [0.0; PARTIALS]);
+            let (xc, yc) = (xs.chunks_exact(PARTIALS), ys.chunks_exact(PARTIALS));
             let (xr, yr) = (xc.remainder(), yc.remainder());
-            for (x4, y4) in xc.zip(yc) {
-                for k in 0..4 {
-                    area[k] += y4[k];
-                    moment[k] += x4[k] * y4[k];
+            for (xk, yk) in xc.zip(yc) {
+                for k in 0..PARTIALS {
+                    area[k] += yk[k];
+                    moment[k] += xk[k] * yk[k];
                 }
             }
             for (&x, &y) in xr.iter().zip(yr) {
                 area[0] += y;
                 moment[0] += x * y;
             }
-            (moment[0] + moment[1] + moment[2] + moment[3])
-                / (area[0] + area[1] + area[2] + area[3])
+            total(&moment) / total(&area)
         }
         IntegralMethod::Bisector => grid_bisector(xs, ys),
         _ => grid_maximum(method, xs, ys),

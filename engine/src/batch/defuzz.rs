@@ -11,7 +11,7 @@
 use super::{at, at_mut, group, Lanes, LANES};
 use crate::defuzz::{
     aligned, centroid_of, crossing, grid_statistic, max, min, shared_moments, trapezoid_moments,
-    Work,
+    Work, PARTIALS,
 };
 use crate::model::IntegralMethod;
 use crate::ops::{SNorm, TNorm};
@@ -81,9 +81,9 @@ pub(super) fn grid(
         }
     }
     if centroid {
-        // `lo..hi` is `aligned`: it starts at a multiple of 4 and ends at
-        // one or at `n`, which is where `run_sums` puts the partial sums.
-        let (mut area, mut moment) = ([[0.0; W]; 4], [[0.0; W]; 4]);
+        // `lo..hi` is `aligned`: it starts at a multiple of `PARTIALS` and
+        // ends at one or at `n`, which is where `run_sums` puts the sums.
+        let (mut area, mut moment) = ([[0.0; W]; PARTIALS], [[0.0; W]; PARTIALS]);
         let sample = |c| *at(curve, c * W);
         run_sums(&grid.xs, lo, hi, sample, (&mut area, &mut moment));
         centroid_of_partials(&area, &moment, raw);
@@ -178,13 +178,14 @@ fn fused_centroid<const PRODUCT: bool>(
         return false;
     }
     let offset = plan.degree_offset as usize;
-    let mut d = [[0.0; W]; FUSED_TERMS];
+    // The degrees are read where they are (a copy of all sixteen terms'
+    // was a kilobyte zeroed per call).
+    let d = |t: usize| sub(degrees, offset + t, k);
     let mut fired = [false; FUSED_TERMS];
-    for t in 0..terms {
-        d[t] = *sub(degrees, offset + t, k);
-        fired[t] = d[t].iter().fold(false, |any, &d| any | (d != 0.0));
+    for (t, fired) in fired.iter_mut().enumerate().take(terms) {
+        *fired = d(t).iter().fold(false, |any, &d| any | (d != 0.0));
     }
-    let (mut area, mut moment) = ([[0.0; W]; 4], [[0.0; W]; 4]);
+    let (mut area, mut moment) = ([[0.0; W]; PARTIALS], [[0.0; W]; PARTIALS]);
     let mut rows = [(0usize, 0usize); FUSED_TERMS];
     for run in &grid.runs {
         let mut count = 0;
@@ -203,12 +204,12 @@ fn fused_centroid<const PRODUCT: bool>(
         // sample loop; more through the list.
         match rows[..count] {
             [(row, t)] => {
-                let (d, mu) = (&d[t], &grid.memberships[row..row + n]);
+                let (d, mu) = (d(t), &grid.memberships[row..row + n]);
                 run_sums(&grid.xs, lo, hi, |c| first::<PRODUCT>(d, mu[c]), sums);
             }
             [(row0, t0), (row1, t1)] => {
-                let (d0, mu0) = (&d[t0], &grid.memberships[row0..row0 + n]);
-                let (d1, mu1) = (&d[t1], &grid.memberships[row1..row1 + n]);
+                let (d0, mu0) = (d(t0), &grid.memberships[row0..row0 + n]);
+                let (d1, mu1) = (d(t1), &grid.memberships[row1..row1 + n]);
                 let aggregate =
                     |c: usize| implied::<PRODUCT>(&first::<PRODUCT>(d0, mu0[c]), d1, mu1[c]);
                 run_sums(&grid.xs, lo, hi, aggregate, sums);
@@ -217,7 +218,7 @@ fn fused_centroid<const PRODUCT: bool>(
                 let rows = &rows[..count];
                 let aggregate = |c: usize| {
                     rows.iter().fold([0.0; W], |y, &(row, t)| {
-                        implied::<PRODUCT>(&y, &d[t], grid.memberships[row + c])
+                        implied::<PRODUCT>(&y, d(t), grid.memberships[row + c])
                     })
                 };
                 run_sums(&grid.xs, lo, hi, aggregate, sums);
@@ -253,10 +254,10 @@ fn first<const PRODUCT: bool>(d: &Sub, mu: f64) -> Sub {
 
 /// Adds the samples `lo..hi` to the partial sums in ascending order, each
 /// to the one `crate::defuzz::grid_statistic` gives it: sample `c` of `n`
-/// to `c mod 4`, except the last `n mod 4` samples (its tail), which go to
-/// the first (its summed range starts at a multiple of 4, so this does not
-/// depend on where it starts). Whole groups of four are added with
-/// constant indices, so the sums stay in registers.
+/// to `c mod PARTIALS`, except the last `n mod PARTIALS` samples (its
+/// tail), which go to the first (its summed range starts at a multiple of
+/// `PARTIALS`, so this does not depend on where it starts). Whole groups
+/// are added with constant indices, so the sums stay in registers.
 #[inline(always)]
 #[allow(clippy::needless_range_loop)] // `c` is the sample's index for `sample` too
 fn run_sums(
@@ -264,14 +265,17 @@ fn run_sums(
     lo: usize,
     hi: usize,
     sample: impl Fn(usize) -> Sub,
-    (area, moment): (&mut [Sub; 4], &mut [Sub; 4]),
+    (area_sums, moment_sums): (&mut [Sub; PARTIALS], &mut [Sub; PARTIALS]),
 ) {
-    let n4 = xs.len() & !3;
-    let end = hi.min(n4);
-    let mut quad = lo & !3;
-    while quad < end {
-        for p in 0..4 {
-            let c = quad + p;
+    // Worked on as copies, written back at the end: sums that nothing
+    // else can point at stay in registers through the loop.
+    let (mut area, mut moment) = (*area_sums, *moment_sums);
+    let whole = xs.len() / PARTIALS * PARTIALS;
+    let end = hi.min(whole);
+    let mut group = lo / PARTIALS * PARTIALS;
+    while group < end {
+        for p in 0..PARTIALS {
+            let c = group + p;
             if c >= lo && c < end {
                 let (x, y) = (xs[c], sample(c));
                 for l in 0..W {
@@ -280,24 +284,25 @@ fn run_sums(
                 }
             }
         }
-        quad += 4;
+        group += PARTIALS;
     }
-    for c in lo.max(n4)..hi {
+    for c in lo.max(whole)..hi {
         let (x, y) = (xs[c], sample(c));
         for l in 0..W {
             area[0][l] += y[l];
             moment[0][l] += x * y[l];
         }
     }
+    (*area_sums, *moment_sums) = (area, moment);
 }
 
-/// The centroid of each lane from its four partial sums, added in
+/// The centroid of each lane from its partial sums, added in
 /// `crate::defuzz::grid_statistic`'s order.
 #[inline(always)]
-fn centroid_of_partials(area: &[Sub; 4], moment: &[Sub; 4], raw: &mut Sub) {
+fn centroid_of_partials(area: &[Sub; PARTIALS], moment: &[Sub; PARTIALS], raw: &mut Sub) {
     for l in 0..W {
-        raw[l] = (moment[0][l] + moment[1][l] + moment[2][l] + moment[3][l])
-            / (area[0][l] + area[1][l] + area[2][l] + area[3][l]);
+        let lane = |sums: &[Sub; PARTIALS]| std::array::from_fn(|p| sums[p][l]);
+        raw[l] = crate::defuzz::total(&lane(moment)) / crate::defuzz::total(&lane(area));
     }
 }
 
@@ -420,7 +425,7 @@ mod tests {
                     c = hi + next(4);
                 }
                 let value = |c: usize, l: usize| ((c * 7 + l * 3) % 11) as f64 / 7.0 + 0.01;
-                let (mut area, mut moment) = ([[0.0; W]; 4], [[0.0; W]; 4]);
+                let (mut area, mut moment) = ([[0.0; W]; PARTIALS], [[0.0; W]; PARTIALS]);
                 for &(lo, hi) in &runs {
                     let sample = |c: usize| std::array::from_fn(|l| value(c, l));
                     run_sums(&xs, lo, hi, sample, (&mut area, &mut moment));

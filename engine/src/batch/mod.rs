@@ -268,7 +268,7 @@ impl Table {
             }
         }
         for o in 0..n_out {
-            self.finish_output_lanes(o, s);
+            kernel::finish_output(self, o, s);
         }
         for (l, row) in outputs.chunks_exact_mut(n_out).take(count).enumerate() {
             for (o, v) in row.iter_mut().enumerate() {
@@ -417,7 +417,7 @@ impl Table {
     }
 
     #[inline(always)]
-    fn finish_output_lanes(&self, o: usize, s: &mut BatchScratch) {
+    pub(super) fn finish_output_lanes(&self, o: usize, s: &mut BatchScratch) {
         let plan = &self.outputs[o];
         let mut raw = [f64::NAN; LANES];
         let degrees = &s.term_degrees;
