@@ -18,7 +18,7 @@ pub(super) fn eval_group(
     table.eval_group(inputs, count, outputs, s);
 }
 
-/// One output's defuzzification over the group (see
+/// A sampled output's defuzzification over the group (see
 /// [`Table::finish_output_lanes`]), compiled and picked as [`eval_group`]
 /// is. A function of its own: inlined into the group's evaluation, its
 /// sample loops' sums were spilled to the stack by the register allocator

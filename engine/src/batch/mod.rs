@@ -268,7 +268,14 @@ impl Table {
             }
         }
         for o in 0..n_out {
-            kernel::finish_output(self, o, s);
+            // A sampled output's loops get a function of their own
+            // (`kernel::finish_output`); the others stay inline, where a
+            // call would cost more than it saves.
+            if self.outputs[o].grid.is_some() {
+                kernel::finish_output(self, o, s);
+            } else {
+                self.finish_output_lanes(o, s);
+            }
         }
         for (l, row) in outputs.chunks_exact_mut(n_out).take(count).enumerate() {
             for (o, v) in row.iter_mut().enumerate() {
