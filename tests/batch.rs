@@ -475,3 +475,22 @@ fn a_scalar_scratch_from_a_coarser_table_of_the_same_sizes_is_rebuilt() {
     fine.eval(&[0.2], &mut out, &mut scratch).expect("eval");
     assert_eq!(out.to_vec(), scalar(&fine, &[0.2]));
 }
+
+/// A table may have inputs and no outputs (a ruleset being written): a
+/// batch of its rows evaluates to nothing, as each row does alone, instead
+/// of tripping over a row of zero outputs (the fuzzer's find).
+#[test]
+fn a_table_without_outputs_evaluates_in_batches() {
+    let table = common::compile_text("input a [0, 1]\n  X = triangle(0, 0.5, 1)\n", "none.fuzz");
+    assert!(table.signature().outputs.is_empty());
+    let inputs = rows(&table, 2 * LANES + 3, 7);
+    let mut scratch = BatchScratch::new(&table);
+    let mut out: Vec<f64> = Vec::new();
+    table
+        .eval_batch(&inputs, &mut out, &mut scratch)
+        .expect("eval_batch");
+    let mut one = Scratch::new(&table);
+    for row in inputs.chunks(1) {
+        table.eval(row, &mut [], &mut one).expect("eval");
+    }
+}

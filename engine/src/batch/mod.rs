@@ -277,7 +277,12 @@ impl Table {
                 self.finish_output_lanes(o, s);
             }
         }
-        for (l, row) in outputs.chunks_exact_mut(n_out).take(count).enumerate() {
+        // (A table may have no outputs at all: then there is nothing to copy.)
+        for (l, row) in outputs
+            .chunks_exact_mut(n_out.max(1))
+            .take(count)
+            .enumerate()
+        {
             for (o, v) in row.iter_mut().enumerate() {
                 *v = s.values[(n_in + o) * LANES + l];
             }
