@@ -235,13 +235,9 @@ impl Table {
         // lanes past `count`), then clamped a whole group at once.
         for (i, port) in self.signature.inputs.iter().enumerate() {
             let x = group_mut(&mut s.values, i);
-            // Column `i` of the rows, by a strided walk (no index to
-            // compute and check per lane).
-            for (x, &v) in x.iter_mut().zip(inputs[i..].iter().step_by(n_in)) {
-                *x = v;
+            for (l, x) in x.iter_mut().enumerate() {
+                *x = inputs[l.min(count - 1) * n_in + i];
             }
-            let last = x[count - 1];
-            x[count..].fill(last);
             if port.clamp {
                 for x in x {
                     *x = x.clamp(port.min, port.max);
