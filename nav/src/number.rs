@@ -45,9 +45,12 @@ pub fn write_f64(out: &mut impl Write, v: f64) -> io::Result<()> {
 }
 
 /// A CSV line assembled on the stack and handed to its writer in one
-/// `write_all`: a row is a dozen numbers, and a write per number (and
-/// another per comma) cost as much as finding the digits. Numbers are
-/// copied in with fixed-size moves, not a `memcpy` call each.
+/// `write_all` (more only for a number whose exponent must be written out,
+/// or a line past 640 bytes): a row is a dozen numbers, and a write
+/// per number (and another per comma) cost as much as finding the digits.
+/// Numbers are copied in with fixed-size moves, not a `memcpy` call each.
+/// [`Line::finish`] writes what is held; a line dropped without it loses
+/// that (a write in `drop` could not report its error).
 pub struct Line<'a, W: Write> {
     out: &'a mut W,
     buf: [u8; LINE],

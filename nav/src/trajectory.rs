@@ -131,9 +131,10 @@ impl Row {
         }
     }
 
-    /// Writes the row and its newline in one `write_all` (as
-    /// [`write_row_with`]); a non-finite field is an `InvalidData` error
-    /// naming it, and nothing is written.
+    /// Writes the row and its newline (as [`write_row_with`]), in one
+    /// `write_all` unless a number needs its exponent written out; a
+    /// non-finite field is an `InvalidData` error naming it, and nothing
+    /// is written.
     pub fn write(&self, out: &mut impl Write) -> std::io::Result<()> {
         if let Some((field, v)) = first_non_finite(&self.numbers) {
             return Err(std::io::Error::new(
