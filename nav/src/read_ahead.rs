@@ -120,13 +120,11 @@ impl<R: Read> SampleSource for ReadAhead<R> {
             self.block = self.full.recv().ok()?;
             self.next = 0;
         }
-        // Copied out, not replaced: writing a placeholder back would pull
-        // the block's cache lines over to this core, and the reader's next
-        // fill would pull them back.
-        let (item, line) = &self.block[self.next];
+        let (item, line) =
+            std::mem::replace(&mut self.block[self.next], (Ok(Sample::default()), 0));
         self.next += 1;
-        self.line = *line;
-        Some(item.clone())
+        self.line = line;
+        Some(item)
     }
 
     fn line(&self) -> usize {
