@@ -454,7 +454,6 @@ impl<R: Read> LogReader<R> {
     /// Cell `col` without the whitespace `str::trim` removes (trimmed here:
     /// the splitter keeps cells as they are, as the csv crate does). The
     /// row passed [`Self::text_check`], so a non-ASCII cell is UTF-8.
-    #[inline(always)]
     fn cell(&self, col: usize) -> &[u8] {
         let cell = self.rows.cell(col).unwrap_or(b"");
         // A number starts and ends with an ASCII byte that is not
@@ -470,7 +469,6 @@ impl<R: Read> LogReader<R> {
         std::str::from_utf8(cell).map_or(cell, |text| text.trim().as_bytes())
     }
 
-    #[inline(always)]
     fn required(&self, line: usize, col: usize, bound: Bound) -> Result<f64, LogError> {
         self.optional(line, Some(col), bound)?
             .ok_or_else(|| LogError {
@@ -481,7 +479,6 @@ impl<R: Read> LogReader<R> {
             })
     }
 
-    #[inline(always)]
     fn optional(
         &self,
         line: usize,
@@ -515,7 +512,6 @@ impl<R: Read> LogReader<R> {
         Ok(Some(v))
     }
 
-    #[inline(always)]
     fn triple(
         &self,
         line: usize,
