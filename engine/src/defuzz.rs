@@ -83,9 +83,12 @@ pub(crate) fn integral(
 
 /// How many partial sums a sampled centroid keeps: sample `c` of a grid of
 /// `n` goes to sum `c mod PARTIALS`, except the last `n mod PARTIALS`
-/// samples, which go to the first. Two independent chains of adds keep the
-/// scalar sum from waiting on each add, and leave the batch evaluator
-/// registers for a sub-group's sums (four spilled them).
+/// samples, which go to the first. Independent chains of adds keep the
+/// scalar sum from waiting on each add; the batch evaluator keeps the same
+/// sums per lane (`batch/defuzz.rs`), which is why both read this one
+/// constant. Changing it changes every sampled centroid in its last bits
+/// (two sums instead of four took 3 % fewer batch instructions on the
+/// anchor model and no less time).
 pub(crate) const PARTIALS: usize = 4;
 
 /// `lo..hi` widened to multiples of [`PARTIALS`] (the end clipped at `n`).
