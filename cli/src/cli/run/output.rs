@@ -24,7 +24,14 @@ pub(in crate::cli) enum Trajectory {
 
 impl Trajectory {
     pub(in crate::cli) fn open(args: &Args) -> Result<Trajectory, CliError> {
-        let Some(mut out) = open_output(args.output.as_deref())? else {
+        // A file replay writes megabytes through the writer thread: a big
+        // buffer. Live use keeps the default, so rows do not wait long.
+        let buffer = if reads_ahead(args) {
+            REPLAY_BUFFER
+        } else {
+            LIVE_BUFFER
+        };
+        let Some(mut out) = open_output(args.output.as_deref(), buffer)? else {
             return Ok(Trajectory::Nowhere);
         };
         writeln!(out, "{}", header(args.header_units, args.with_truth)).map_err(write_err)?;
@@ -91,15 +98,18 @@ fn write_err(e: std::io::Error) -> CliError {
     CliError::Usage(format!("<trajectory>: error: {e}"))
 }
 
-fn open_output(path: Option<&Path>) -> Result<Option<Box<dyn Write + Send>>, CliError> {
+fn open_output(
+    path: Option<&Path>,
+    buffer: usize,
+) -> Result<Option<Box<dyn Write + Send>>, CliError> {
     Ok(match path {
         None => None,
         Some(p) if p.as_os_str() == "-" => Some(Box::new(BufWriter::with_capacity(
-            OUT_BUFFER,
+            buffer,
             std::io::stdout(),
         ))),
         Some(p) => Some(Box::new(BufWriter::with_capacity(
-            OUT_BUFFER,
+            buffer,
             std::fs::File::create(p).map_err(|e| {
                 CliError::Usage(format!("{}: error: cannot write: {e}", p.display()))
             })?,
@@ -107,6 +117,12 @@ fn open_output(path: Option<&Path>) -> Result<Option<Box<dyn Write + Send>>, Cli
     })
 }
 
-/// The trajectory's write buffer: a replay writes megabytes, and a write
-/// call per 8 KiB (the default) was a thousand system calls a minute of log.
-const OUT_BUFFER: usize = 256 * 1024;
+/// The trajectory's write buffer in a file replay: with std's default
+/// (8 KiB) the 10-minute simulated drive took 1 502 write calls, with this
+/// 48.
+const REPLAY_BUFFER: usize = 256 * 1024;
+
+/// The write buffer otherwise (std's default): a row from a live stream
+/// waits in it for at most about 40 more (0.4 s at 100 Hz) unless
+/// `--realtime` or `--watch` flush each one.
+const LIVE_BUFFER: usize = 8 * 1024;
