@@ -355,8 +355,8 @@ pub struct Table {
     pub(crate) info: SideTables,
 }
 
-/// What the batch evaluator needs to know of a table's structure, found
-/// once when it is compiled. Kept in the table, not in a scratch: a scratch
+/// What the evaluators need to know of a table's structure, found once
+/// when it is compiled. Kept in the table, not in a scratch: a scratch
 /// is reused for any table of the same sizes, and a fact taken from another
 /// table (whether its rows may be evaluated apart) would be wrong for this
 /// one.

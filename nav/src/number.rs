@@ -81,17 +81,28 @@ impl<'a, W: Write> Line<'a, W> {
     /// Appends `v` as [`write_f64`] writes it.
     #[inline]
     pub fn number(&mut self, v: f64) -> io::Result<()> {
-        let Some((field, n)) = fixed_field(v) else {
-            // Out of the fast way (an exponent to write out, or not
-            // finite): what is held goes first, then the number itself.
+        if !v.is_finite() {
             self.flush_held()?;
-            return write_slow(self.out, v);
-        };
+            return write!(self.out, "{v}");
+        }
+        let mut buffer = zmij::Buffer::new();
+        let text = buffer.format_finite(v).as_bytes();
+        if has_exponent(text) {
+            // Out of the fast way: what is held goes first, then the
+            // number, its exponent written out.
+            self.flush_held()?;
+            return write_exponent_free(self.out, text);
+        }
         if self.len + FIELD > LINE {
             self.flush_held()?;
         }
+        // Without an exponent zmij's text is `{v}`'s, but for the `.0` it
+        // puts on integers.
+        let text = text.strip_suffix(b".0").unwrap_or(text);
+        let mut field = [0u8; FIELD];
+        copy_short(&mut field, text);
         self.buf[self.len..self.len + FIELD].copy_from_slice(&field);
-        self.len += n;
+        self.len += text.len();
         Ok(())
     }
 
@@ -130,27 +141,13 @@ impl<'a, W: Write> Line<'a, W> {
     }
 }
 
-/// `v`'s text in a fixed-size field and its length, when it takes the
-/// fast way out: finite, and zmij wrote no exponent (as for most numbers
-/// a trajectory holds). Without an exponent zmij's text is `{v}`'s, but
-/// for the `.0` it puts on integers.
+/// Whether zmij's text has an exponent: it writes one only past 1e16 and
+/// below 1e-5, after the last digit (`e+X` to `e-XXX`), so its `e` is 3 to
+/// 5 bytes from the end.
 #[inline]
-fn fixed_field(v: f64) -> Option<([u8; FIELD], usize)> {
-    if !v.is_finite() {
-        return None;
-    }
-    let mut buffer = zmij::Buffer::new();
-    let text = buffer.format_finite(v).as_bytes();
-    // zmij writes an exponent only past 1e16 and below 1e-5, after the
-    // last digit: `e+X` to `e-XXX`, so its `e` is 3 to 5 bytes from the end.
+fn has_exponent(text: &[u8]) -> bool {
     let e_at = |k: usize| text.len() >= k && text[text.len() - k] == b'e';
-    if e_at(3) || e_at(4) || e_at(5) {
-        return None;
-    }
-    let text = text.strip_suffix(b".0").unwrap_or(text);
-    let mut field = [0u8; FIELD];
-    copy_short(&mut field, text);
-    Some((field, text.len()))
+    e_at(3) || e_at(4) || e_at(5)
 }
 
 /// `dst[..src.len()] = src` for up to 24 bytes, as two overlapping moves
@@ -172,16 +169,6 @@ fn copy_short(dst: &mut [u8; FIELD], src: &[u8]) {
             *d = *s;
         }
     }
-}
-
-/// [`write_f64`] for the numbers [`fixed_field`] leaves: `{v}`'s text for
-/// a non-finite one, and zmij's exponent written out as `{v}` does.
-fn write_slow(out: &mut impl Write, v: f64) -> io::Result<()> {
-    if !v.is_finite() {
-        return write!(out, "{v}");
-    }
-    let mut buffer = zmij::Buffer::new();
-    write_exponent_free(out, buffer.format_finite(v).as_bytes())
 }
 
 /// Writes zmij's `text` in `{v}`'s fixed notation.

@@ -3,8 +3,8 @@
 //! its numbers in the order `crate::defuzz` adds them for one row.
 //!
 //! The grid routines run [`W`] lanes at a time: a sample's running sums for
-//! a whole lane group (four partial sums of area and moment, the active
-//! terms' degrees) would not fit in the vector registers, and spilled sums
+//! a whole lane group ([`PARTIALS`] partial sums of area and moment, the
+//! active terms' degrees) would not fit in the vector registers, and spilled sums
 //! made the sampled centroid slower than at eight lanes. The exact centroid
 //! keeps two sums per lane and takes the whole group.
 
@@ -104,21 +104,15 @@ pub(super) fn grid(
 /// stalls the next sample's load). Other norms go through [`add_term`].
 #[inline(always)]
 fn add_plain_term(y: &Sub, d: &Sub, mu: f64, implication: TNorm, combine: SNorm) -> Sub {
-    let mut next = *y;
     match (implication, combine) {
-        (TNorm::Minimum, SNorm::Maximum) => {
-            for l in 0..W {
-                next[l] = max(y[l], min(d[l], mu));
-            }
+        (TNorm::Minimum, SNorm::Maximum) => implied::<false>(y, d, mu),
+        (TNorm::Product, SNorm::Maximum) => implied::<true>(y, d, mu),
+        _ => {
+            let mut next = *y;
+            add_term(&mut next, d, mu, implication, combine);
+            next
         }
-        (TNorm::Product, SNorm::Maximum) => {
-            for l in 0..W {
-                next[l] = max(y[l], d[l] * mu);
-            }
-        }
-        _ => add_term(&mut next, d, mu, implication, combine),
     }
-    next
 }
 
 /// One term's implied set added to one sample, in the lanes where it fired.
@@ -186,13 +180,14 @@ fn fused_centroid<const PRODUCT: bool>(
         *fired = d(t).iter().fold(false, |any, &d| any | (d != 0.0));
     }
     let (mut area, mut moment) = ([[0.0; W]; PARTIALS], [[0.0; W]; PARTIALS]);
-    let mut rows = [(0usize, 0usize); FUSED_TERMS];
+    // A term's memberships over the grid.
+    let mu = |t: usize| &grid.memberships[t * n..(t + 1) * n];
+    let mut fired_here = [0usize; FUSED_TERMS];
     for run in &grid.runs {
         let mut count = 0;
         for &t in &grid.run_terms[run.terms.start as usize..run.terms.end as usize] {
-            let t = t as usize;
-            rows[count] = (t * n, t);
-            count += usize::from(fired[t]);
+            fired_here[count] = t as usize;
+            count += usize::from(fired[t as usize]);
         }
         if count == 0 {
             continue;
@@ -202,24 +197,24 @@ fn fused_centroid<const PRODUCT: bool>(
         // One or two terms (most runs: a term alone, or two neighbours
         // overlapping) with their degrees and memberships held outside the
         // sample loop; more through the list.
-        match rows[..count] {
-            [(row, t)] => {
-                let (d, mu) = (d(t), &grid.memberships[row..row + n]);
+        match fired_here[..count] {
+            [t] => {
+                let (d, mu) = (d(t), mu(t));
                 run_sums(&grid.xs, lo, hi, |c| first::<PRODUCT>(d, mu[c]), sums);
             }
-            [(row0, t0), (row1, t1)] => {
-                let (d0, mu0) = (d(t0), &grid.memberships[row0..row0 + n]);
-                let (d1, mu1) = (d(t1), &grid.memberships[row1..row1 + n]);
+            [t0, t1] => {
+                let (d0, mu0) = (d(t0), mu(t0));
+                let (d1, mu1) = (d(t1), mu(t1));
                 let aggregate =
                     |c: usize| implied::<PRODUCT>(&first::<PRODUCT>(d0, mu0[c]), d1, mu1[c]);
                 run_sums(&grid.xs, lo, hi, aggregate, sums);
             }
             _ => {
-                let rows = &rows[..count];
+                let terms = &fired_here[..count];
                 let aggregate = |c: usize| {
-                    rows.iter().fold([0.0; W], |y, &(row, t)| {
-                        implied::<PRODUCT>(&y, d(t), grid.memberships[row + c])
-                    })
+                    terms
+                        .iter()
+                        .fold([0.0; W], |y, &t| implied::<PRODUCT>(&y, d(t), mu(t)[c]))
                 };
                 run_sums(&grid.xs, lo, hi, aggregate, sums);
             }
