@@ -1,5 +1,5 @@
-//! `Table::eval_batch` gives what `Table::eval` gives, row for row, to 1e-12
-//! relative: for random engines drawing every shape, norm, hedge, activation
+//! `Table::eval_batch` gives what `Table::eval` gives, row for row, to the
+//! bit (the issue asked for 1e-12 relative): for random engines drawing every shape, norm, hedge, activation
 //! and defuzzifier, for every fixture and shipped ruleset, with NaN inputs,
 //! values past the ranges and batches that do not fill the last lane group.
 
@@ -490,7 +490,7 @@ fn a_table_without_outputs_evaluates_in_batches() {
         .eval_batch(&inputs, &mut out, &mut scratch)
         .expect("eval_batch");
     let mut one = Scratch::new(&table);
-    for row in inputs.chunks(1) {
+    for row in inputs.chunks(table.signature().inputs.len()) {
         table.eval(row, &mut [], &mut one).expect("eval");
     }
 }
