@@ -99,10 +99,53 @@ impl<'a, W: Write> Line<'a, W> {
         // Without an exponent zmij's text is `{v}`'s, but for the `.0` it
         // puts on integers.
         let text = text.strip_suffix(b".0").unwrap_or(text);
-        let mut field = [0u8; FIELD];
-        copy_short(&mut field, text);
-        self.buf[self.len..self.len + FIELD].copy_from_slice(&field);
+        // Straight into the line: copied into a field on the stack first
+        // and then moved whole, the move's load straddled the copy's two
+        // overlapping stores, which the CPU cannot forward (a stall per
+        // number that was a third of this function's time).
+        let field = (&mut self.buf[self.len..self.len + FIELD]).try_into();
+        copy_short(field.expect("FIELD bytes"), text);
         self.len += text.len();
+        Ok(())
+    }
+
+    /// Appends `values` as [`Line::number`] would, each followed by `sep`.
+    ///
+    /// All are formatted before any is copied into the line. zmij builds
+    /// its text with stores of several sizes (the digits, then the point
+    /// and the zeros one by one), and a wide load of that text right after
+    /// cannot be forwarded from them: it waits for them to reach the cache,
+    /// a stall per number that was a third of [`Line::number`]'s time. A
+    /// dozen numbers later the first one's stores are long done.
+    #[inline]
+    pub fn numbers<const N: usize>(&mut self, values: &[f64; N], sep: u8) -> io::Result<()> {
+        let mut buffers: [zmij::Buffer; N] = std::array::from_fn(|_| zmij::Buffer::new());
+        let mut texts: [&[u8]; N] = [&[]; N];
+        let mut plain = true;
+        for ((buffer, text), &v) in buffers.iter_mut().zip(&mut texts).zip(values) {
+            if !v.is_finite() {
+                plain = false;
+                continue;
+            }
+            *text = buffer.format_finite(v).as_bytes();
+            plain &= !has_exponent(text);
+        }
+        if !plain || self.len + N * (FIELD + 1) > LINE {
+            // A rare number (non-finite, or with its exponent written out)
+            // or a long line: one at a time.
+            for &v in values {
+                self.number(v)?;
+                self.byte(sep)?;
+            }
+            return Ok(());
+        }
+        for text in texts {
+            let text = text.strip_suffix(b".0").unwrap_or(text);
+            let field = (&mut self.buf[self.len..self.len + FIELD]).try_into();
+            copy_short(field.expect("FIELD bytes"), text);
+            self.buf[self.len + text.len()] = sep;
+            self.len += text.len() + 1;
+        }
         Ok(())
     }
 
@@ -350,6 +393,47 @@ mod tests {
                 Ok(v.to_bits()),
                 "{field}"
             );
+        }
+    }
+
+    #[test]
+    fn numbers_in_one_go_are_written_as_one_at_a_time() {
+        // Plain rows take the two-pass way; a row with a NaN, an infinity
+        // or an exponent to write out takes the one-at-a-time way, and a
+        // line already long goes out in parts. All write what `number` and
+        // `byte` write.
+        let rows: [[f64; 4]; 6] = [
+            [0.1 + 0.2, -0.004_316_870_968_973_793, 1.0, -0.0],
+            [12_345.678, 0.5, 100.0, 7e-3],
+            [1.5e-7, 0.5, 2.0, 3.0],
+            [1.0, 1e20, 2.0, 3.0],
+            [f64::NAN, 1.0, f64::INFINITY, f64::NEG_INFINITY],
+            [-123_456_789.012_345_67, 0.0, 1e15, 9.87e-5],
+        ];
+        for prefix in [0, 600] {
+            for values in rows {
+                let one_at_a_time = {
+                    let mut out = Vec::new();
+                    let mut line = Line::new(&mut out);
+                    line.bytes(&vec![b'x'; prefix]).expect("write to a Vec");
+                    for v in values {
+                        line.number(v).expect("write to a Vec");
+                        line.byte(b';').expect("write to a Vec");
+                    }
+                    line.finish().expect("write to a Vec");
+                    out
+                };
+                let mut out = Vec::new();
+                let mut line = Line::new(&mut out);
+                line.bytes(&vec![b'x'; prefix]).expect("write to a Vec");
+                line.numbers(&values, b';').expect("write to a Vec");
+                line.finish().expect("write to a Vec");
+                assert_eq!(
+                    String::from_utf8(out),
+                    String::from_utf8(one_at_a_time),
+                    "{values:?} after {prefix} bytes"
+                );
+            }
         }
     }
 

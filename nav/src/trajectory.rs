@@ -146,10 +146,7 @@ impl Row {
             ));
         }
         let mut line = Line::new(out);
-        for v in self.numbers {
-            line.number(v)?;
-            line.byte(b',')?;
-        }
+        line.numbers(&self.numbers, b',')?;
         line.bytes(decimal(self.generation, &mut [0u8; 20]))?;
         for v in self.truth.iter().flatten() {
             line.byte(b',')?;
