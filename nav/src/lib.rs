@@ -39,6 +39,7 @@ pub mod robot;
 pub mod ros;
 pub mod session;
 pub mod sim;
+pub mod track_fit;
 pub mod trajectory;
 pub mod tune;
 pub mod write_behind;

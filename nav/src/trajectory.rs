@@ -4,6 +4,7 @@ use crate::attitude::{angle_difference, inclination_error};
 use crate::log::Sample;
 use crate::navigator::Estimate;
 use crate::number::Line;
+use crate::track_fit::TrackFit;
 use serde::Serialize;
 use std::io::Write;
 
@@ -186,7 +187,9 @@ pub struct Summary {
     heading_sq: f64,
     heading_n: usize,
     heading_offset: Option<f64>,
-    track: Vec<([f64; 2], [f64; 2])>,
+    /// The estimated track against the true one (a running fit: a long
+    /// replay does not keep its track).
+    track: TrackFit,
     /// Rows the reader rejected.
     pub rows_rejected: usize,
     /// Successful reloads.
@@ -273,8 +276,7 @@ impl Summary {
         if let Some(p) = s.true_pos {
             self.last_truth = Some(p);
             self.first_truth.get_or_insert(p);
-            self.track
-                .push(([e.position[0], e.position[1]], [p[0], p[1]]));
+            self.track.add([e.position[0], e.position[1]], [p[0], p[1]]);
         }
         if let (Some(a), true) = (s.true_att, scored) {
             let err = inclination_error(e.attitude, a);
@@ -327,7 +329,7 @@ impl Summary {
             return_error,
             tilt_rmse_deg: rms(self.tilt_sq, self.tilt_n),
             heading_rmse_deg: rms(self.heading_sq, self.heading_n),
-            track_rmse_m: aligned_track_rmse(&self.track),
+            track_rmse_m: self.track.rmse_m(),
             has_encoders: self.encoders,
             returns: self.returns(),
         }
@@ -346,33 +348,13 @@ impl Summary {
 }
 
 /// RMS distance between estimated and true tracks after the best 2-D rigid
-/// alignment (rotation and translation, Kabsch/Umeyama in the plane).
+/// alignment (rotation and translation), as [`TrackFit`] finds it.
 pub fn aligned_track_rmse(pairs: &[([f64; 2], [f64; 2])]) -> Option<f64> {
-    if pairs.len() < 3 {
-        return None;
+    let mut fit = TrackFit::default();
+    for &(estimate, truth) in pairs {
+        fit.add(estimate, truth);
     }
-    let n = pairs.len() as f64;
-    let (mut ex, mut ey, mut tx, mut ty) = (0.0, 0.0, 0.0, 0.0);
-    for (e, t) in pairs {
-        (ex, ey, tx, ty) = (ex + e[0] / n, ey + e[1] / n, tx + t[0] / n, ty + t[1] / n);
-    }
-    let (mut sxx, mut sxy) = (0.0, 0.0);
-    for (e, t) in pairs {
-        let (ax, ay, bx, by) = (e[0] - ex, e[1] - ey, t[0] - tx, t[1] - ty);
-        sxx += ax * bx + ay * by;
-        sxy += ax * by - ay * bx;
-    }
-    let angle = sxy.atan2(sxx);
-    let (s, c) = angle.sin_cos();
-    let sq: f64 = pairs
-        .iter()
-        .map(|(e, t)| {
-            let (ax, ay) = (e[0] - ex, e[1] - ey);
-            let (rx, ry) = (c * ax - s * ay + tx, s * ax + c * ay + ty);
-            (rx - t[0]).powi(2) + (ry - t[1]).powi(2)
-        })
-        .sum();
-    Some((sq / n).sqrt())
+    fit.rmse_m()
 }
 
 impl Report {

@@ -1,0 +1,194 @@
+//! How far an estimated track is from the true one once the best 2-D rigid
+//! motion (a rotation and a translation) has been taken out, as a running
+//! fit: a replay of any length keeps six sums, not its whole track.
+//!
+//! Dead reckoning starts with an arbitrary heading and origin, so the raw
+//! distance between the tracks mostly measures the initial heading. The
+//! aligned RMS is what is left after the rigid motion that fits best in the
+//! least-squares sense (Kabsch/Umeyama in the plane).
+//!
+//! For centred estimates `a_i` and truths `b_i`, rotating the `a_i` by θ
+//! leaves `Σ|R a − b|² = Σ|a|² + Σ|b|² − 2 (cos θ · D + sin θ · C)`, with
+//! `D = Σ a·b` and `C = Σ a×b`. The best θ makes the bracket `hypot(D, C)`,
+//! so the fit needs only the means, `Σ|a|²`, `Σ|b|²`, `D` and `C`. Those
+//! are updated sample by sample in Welford's form (each deviation taken
+//! from the running mean), so a track kilometres from its origin loses
+//! nothing to the size of its coordinates, as raw sums of squares would.
+//!
+//! The residual is still a difference of spreads, so its error is about
+//! `1e-16` of the track's spread (`Σ|a|²`): on a 400 m random walk of
+//! 60 000 samples fitted to 2 cm, the RMS agrees with the three-pass fit
+//! (rotate each point, measure) to 1e-7 of itself, nanometres, where the
+//! summary prints millimetres.
+
+/// The running fit (module docs).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct TrackFit {
+    n: usize,
+    mean_estimate: [f64; 2],
+    mean_truth: [f64; 2],
+    /// `Σ|a|²`, `Σ|b|²`, `D = Σ a·b`, `C = Σ a×b` about the means.
+    spread_estimate: f64,
+    spread_truth: f64,
+    dot: f64,
+    cross: f64,
+}
+
+impl TrackFit {
+    /// Adds one estimated position and the true one at the same time, m.
+    pub fn add(&mut self, estimate: [f64; 2], truth: [f64; 2]) {
+        self.n += 1;
+        let n = self.n as f64;
+        let before_e = sub(estimate, self.mean_estimate);
+        let before_t = sub(truth, self.mean_truth);
+        self.mean_estimate = [
+            self.mean_estimate[0] + before_e[0] / n,
+            self.mean_estimate[1] + before_e[1] / n,
+        ];
+        self.mean_truth = [
+            self.mean_truth[0] + before_t[0] / n,
+            self.mean_truth[1] + before_t[1] / n,
+        ];
+        // Welford: the deviation from the old mean times the one from the
+        // new mean adds exactly what the sample adds about the final mean.
+        let after_e = sub(estimate, self.mean_estimate);
+        let after_t = sub(truth, self.mean_truth);
+        self.spread_estimate += dot(before_e, after_e);
+        self.spread_truth += dot(before_t, after_t);
+        self.dot += dot(before_e, after_t);
+        self.cross += before_e[0] * after_t[1] - before_e[1] * after_t[0];
+    }
+
+    /// Pairs added so far.
+    pub fn len(&self) -> usize {
+        self.n
+    }
+
+    /// Whether nothing has been added.
+    pub fn is_empty(&self) -> bool {
+        self.n == 0
+    }
+
+    /// The aligned RMS distance, m; `None` for fewer than three pairs,
+    /// which any rigid motion fits.
+    pub fn rmse_m(&self) -> Option<f64> {
+        if self.n < 3 {
+            return None;
+        }
+        let best = self.dot.hypot(self.cross);
+        // Rounding can leave a perfect fit a hair below zero.
+        let residual = (self.spread_estimate + self.spread_truth - 2.0 * best).max(0.0);
+        Some((residual / self.n as f64).sqrt())
+    }
+}
+
+fn sub(a: [f64; 2], b: [f64; 2]) -> [f64; 2] {
+    [a[0] - b[0], a[1] - b[1]]
+}
+
+fn dot(a: [f64; 2], b: [f64; 2]) -> f64 {
+    a[0] * b[0] + a[1] * b[1]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The fit as the textbook does it: means, the best angle from `D`
+    /// and `C`, then each estimate moved and its distance measured.
+    fn three_passes(pairs: &[([f64; 2], [f64; 2])]) -> f64 {
+        let n = pairs.len() as f64;
+        let mean = |pick: fn(&([f64; 2], [f64; 2])) -> [f64; 2]| {
+            let s = pairs
+                .iter()
+                .map(pick)
+                .fold([0.0; 2], |s, p| [s[0] + p[0], s[1] + p[1]]);
+            [s[0] / n, s[1] / n]
+        };
+        let (me, mt) = (mean(|p| p.0), mean(|p| p.1));
+        let (mut d, mut c) = (0.0, 0.0);
+        for (e, t) in pairs {
+            let (a, b) = (sub(*e, me), sub(*t, mt));
+            d += dot(a, b);
+            c += a[0] * b[1] - a[1] * b[0];
+        }
+        let (s, co) = c.atan2(d).sin_cos();
+        let sq: f64 = pairs
+            .iter()
+            .map(|(e, t)| {
+                let a = sub(*e, me);
+                let moved = [co * a[0] - s * a[1] + mt[0], s * a[0] + co * a[1] + mt[1]];
+                let r = sub(moved, *t);
+                dot(r, r)
+            })
+            .sum();
+        (sq / n).sqrt()
+    }
+
+    fn stream(mut state: u64) -> impl FnMut() -> f64 {
+        move || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        }
+    }
+
+    /// A wandering true track, and an estimate of it turned by `angle`,
+    /// moved by `offset` and off by up to `noise_m` at each point.
+    fn tracks(n: usize, angle: f64, offset: [f64; 2], noise_m: f64) -> Vec<([f64; 2], [f64; 2])> {
+        let mut r = stream(0x2545_F491_4F6C_DD1D ^ n as u64);
+        let (s, c) = angle.sin_cos();
+        let mut p = [1_000.0, -2_000.0];
+        (0..n)
+            .map(|_| {
+                p = [p[0] + 3.0 * r(), p[1] + 3.0 * r()];
+                let turned = [c * p[0] - s * p[1], s * p[0] + c * p[1]];
+                let e = [
+                    turned[0] + offset[0] + noise_m * r(),
+                    turned[1] + offset[1] + noise_m * r(),
+                ];
+                (e, p)
+            })
+            .collect()
+    }
+
+    fn fit(pairs: &[([f64; 2], [f64; 2])]) -> TrackFit {
+        let mut f = TrackFit::default();
+        for &(e, t) in pairs {
+            f.add(e, t);
+        }
+        f
+    }
+
+    #[test]
+    fn the_running_fit_agrees_with_the_three_pass_one() {
+        for (n, noise) in [(3, 1.0), (10, 0.5), (1_000, 0.2), (60_000, 0.05)] {
+            let pairs = tracks(n, 0.7, [50.0, -20.0], noise);
+            let (running, direct) = (fit(&pairs).rmse_m().expect("n >= 3"), three_passes(&pairs));
+            // Module docs: the residual's error scales with the spread.
+            assert!(
+                (running - direct).abs() <= 1e-6 * direct,
+                "{n} pairs: {running} vs {direct}"
+            );
+            assert!(running > 0.0 && running < noise, "{n} pairs: {running}");
+        }
+    }
+
+    #[test]
+    fn a_rigidly_moved_copy_of_the_track_fits_to_nothing() {
+        // Kilometres from the origin and 60 000 samples long: the fit's
+        // residual is not lost in the spread of the track.
+        let pairs = tracks(60_000, -2.3, [5_000.0, 7_000.0], 0.0);
+        let rmse = fit(&pairs).rmse_m().expect("n >= 3");
+        assert!(rmse < 1e-5, "{rmse}");
+    }
+
+    #[test]
+    fn fewer_than_three_pairs_have_no_fit() {
+        let pairs = tracks(2, 0.1, [0.0; 2], 1.0);
+        assert_eq!(fit(&pairs).rmse_m(), None);
+        assert_eq!(fit(&pairs).len(), 2);
+        assert!(TrackFit::default().is_empty());
+    }
+}
