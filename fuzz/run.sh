@@ -22,7 +22,7 @@ ledger=${FUZZ_LEDGER:-$here/ledger.tsv}
 shift || true
 targets=("$@")
 if [ ${#targets[@]} -eq 0 ]; then
-    targets=(fuzz_source fll fcl fis formula log_reader log_rows robot round_trip)
+    targets=(fuzz_source fll fcl fis formula log_reader log_rows robot round_trip trajectory_row)
 fi
 
 seed() { # seed TARGET FILE...

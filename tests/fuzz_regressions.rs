@@ -111,3 +111,26 @@ fn formulas_and_a_log_pass_their_targets() {
     harness::log_rows(log.as_bytes());
     harness::log_rows(b"t,\"x\"\r\n1,\"2\n3\"\r\n\n4,5");
 }
+
+#[test]
+fn trajectory_rows_pass_their_target() {
+    // Plain numbers, with and without truth; one that needs its exponent
+    // written out; a NaN, which refuses the row.
+    let row = |numbers: &[f64]| -> Vec<u8> {
+        numbers
+            .iter()
+            .flat_map(|n| n.to_bits().to_le_bytes())
+            .collect()
+    };
+    let plain: Vec<f64> = (0..17)
+        .map(|k| (f64::from(k) - 8.0) * 0.123_456_789)
+        .collect();
+    harness::trajectory_row(&row(&plain[..11]));
+    harness::trajectory_row(&row(&plain));
+    let mut wide = plain.clone();
+    (wide[3], wide[14]) = (1.5e-7, 1e20);
+    harness::trajectory_row(&row(&wide));
+    wide[5] = f64::NAN;
+    harness::trajectory_row(&row(&wide));
+    harness::trajectory_row(&[]);
+}

@@ -11,7 +11,7 @@ mod nav;
 mod rules;
 
 pub use fis::fis;
-pub use nav::{log_reader, log_rows, robot};
+pub use nav::{log_reader, log_rows, robot, trajectory_row};
 pub use rules::{fcl, fll, formula, fuzz_source, round_trip};
 
 /// A target's work on one input.
@@ -28,4 +28,5 @@ pub const TARGETS: &[(&str, Target)] = &[
     ("log_rows", log_rows),
     ("robot", robot),
     ("round_trip", round_trip),
+    ("trajectory_row", trajectory_row),
 ];

@@ -124,3 +124,60 @@ fn assert_finite(e: &Estimate, line: usize) {
         .all(|v| v.is_finite());
     assert!(finite, "non-finite estimate after line {line}: {e:?}");
 }
+
+/// Arbitrary bytes as the eleven numbers of a trajectory row (8 bytes
+/// each, any bit pattern) and its truth: a row with a non-finite number is
+/// refused with nothing written, any other is written with every field
+/// reading back to its number's bits, and its text is the text of the
+/// numbers written one at a time (`number::Line`'s one-go and one-by-one
+/// ways agree).
+pub fn trajectory_row(data: &[u8]) {
+    let mut words = data
+        .chunks_exact(8)
+        .map(|c| f64::from_bits(u64::from_le_bytes(c.try_into().expect("8 bytes"))));
+    let mut v = [0.0; 17];
+    for (v, w) in v.iter_mut().zip(&mut words) {
+        *v = w;
+    }
+    let e = Estimate {
+        t: v[0],
+        position: [v[1], v[2], v[3]],
+        attitude: [v[4], v[5], v[6]],
+        terrain_pitch: v[7],
+        phi_tau: v[8],
+        theta_tau: v[9],
+        distance: v[10],
+        ..Estimate::default()
+    };
+    let with_truth = data.len() > 11 * 8;
+    let truth = flexnav_nav::log::Sample {
+        true_pos: Some([v[11], v[12], v[13]]),
+        true_att: Some([v[14], v[15], v[16]]),
+        ..Default::default()
+    };
+    let row = flexnav_nav::trajectory::Row::new(&e, 7, with_truth.then_some(&truth));
+    let mut out = Vec::new();
+    let numbers = &v[..11];
+    let result = row.write(&mut out);
+    if numbers.iter().any(|n| !n.is_finite()) {
+        assert!(result.is_err() && out.is_empty(), "{numbers:?}");
+        return;
+    }
+    result.expect("a finite row is written");
+    let text = String::from_utf8(out).expect("ASCII");
+    let fields: Vec<&str> = text.trim_end_matches('\n').split(',').collect();
+    assert_eq!(fields.len(), if with_truth { 18 } else { 12 }, "{text}");
+    let back = |k: usize| fields[k].parse::<f64>().map(f64::to_bits);
+    for (k, n) in numbers.iter().enumerate() {
+        assert_eq!(back(k), Ok(n.to_bits()), "field {k} of {text}");
+    }
+    assert_eq!(fields[11], "7");
+    let mut one_by_one = Vec::new();
+    let mut line = flexnav_nav::number::Line::new(&mut one_by_one);
+    for &n in numbers {
+        line.number(n).expect("a Vec");
+        line.byte(b',').expect("a Vec");
+    }
+    line.finish().expect("a Vec");
+    assert!(text.as_bytes().starts_with(&one_by_one), "{text}");
+}
