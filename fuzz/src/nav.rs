@@ -22,10 +22,17 @@ pub fn log_rows(data: &[u8]) {
 /// Arbitrary bytes as a sensor log: every sample the reader accepts is
 /// stepped through navigators of both platforms and a rule-free mode, and
 /// every estimate must be finite (the reader is what keeps bad rows out).
+/// The same bytes read cell by cell (no row in one pass) give the same
+/// samples, refusals and lines, leniently and strictly.
 pub fn log_reader(data: &[u8]) {
     let Ok(mut reader) = LogReader::new(data) else {
         return;
     };
+    for strict in [false, true] {
+        let one_pass = everything(LogReader::new(data).expect("read once"), strict);
+        let by_cell = LogReader::new(data).expect("read once").cell_by_cell();
+        assert_eq!(one_pass, everything(by_cell, strict), "strict {strict}");
+    }
     // As `flexnav run` picks: the IMU-only ruleset when there are no encoders.
     let rules = if reader.has_encoders() {
         rules()
@@ -180,4 +187,18 @@ pub fn trajectory_row(data: &[u8]) {
     }
     line.finish().expect("a Vec");
     assert!(text.as_bytes().starts_with(&one_by_one), "{text}");
+}
+
+/// What a reader gives: each sample or refusal with its line, then its
+/// rejected rows.
+fn everything(mut reader: LogReader<&[u8]>, strict: bool) -> String {
+    let mut out = String::new();
+    while let Some(item) = reader.next_sample(strict) {
+        let stop = strict && item.is_err();
+        out += &format!("{}: {item:?}\n", reader.line());
+        if stop {
+            break;
+        }
+    }
+    out + &format!("{} rejected: {:?}", reader.rejected, reader.rejections)
 }

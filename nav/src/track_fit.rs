@@ -94,11 +94,14 @@ fn dot(a: [f64; 2], b: [f64; 2]) -> f64 {
 mod tests {
     use super::*;
 
+    /// An estimated position and the true one.
+    type Pair = ([f64; 2], [f64; 2]);
+
     /// The fit as the textbook does it: means, the best angle from `D`
     /// and `C`, then each estimate moved and its distance measured.
-    fn three_passes(pairs: &[([f64; 2], [f64; 2])]) -> f64 {
+    fn three_passes(pairs: &[Pair]) -> f64 {
         let n = pairs.len() as f64;
-        let mean = |pick: fn(&([f64; 2], [f64; 2])) -> [f64; 2]| {
+        let mean = |pick: fn(&Pair) -> [f64; 2]| {
             let s = pairs
                 .iter()
                 .map(pick)
@@ -136,7 +139,7 @@ mod tests {
 
     /// A wandering true track, and an estimate of it turned by `angle`,
     /// moved by `offset` and off by up to `noise_m` at each point.
-    fn tracks(n: usize, angle: f64, offset: [f64; 2], noise_m: f64) -> Vec<([f64; 2], [f64; 2])> {
+    fn tracks(n: usize, angle: f64, offset: [f64; 2], noise_m: f64) -> Vec<Pair> {
         let mut r = stream(0x2545_F491_4F6C_DD1D ^ n as u64);
         let (s, c) = angle.sin_cos();
         let mut p = [1_000.0, -2_000.0];
@@ -153,7 +156,7 @@ mod tests {
             .collect()
     }
 
-    fn fit(pairs: &[([f64; 2], [f64; 2])]) -> TrackFit {
+    fn fit(pairs: &[Pair]) -> TrackFit {
         let mut f = TrackFit::default();
         for &(e, t) in pairs {
             f.add(e, t);

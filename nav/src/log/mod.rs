@@ -31,6 +31,8 @@ pub mod rows;
 #[cfg(not(feature = "unstable"))]
 mod rows;
 
+mod fast;
+
 /// One row of the log. `None` is "no reading at this row".
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct Sample {
@@ -98,6 +100,15 @@ impl fmt::Display for LogError {
 
 const REQUIRED: &[&str] = &["t", "gyro_x", "gyro_y", "gyro_z", "acc_x", "acc_y"];
 
+/// Why [`LogReader::assemble`] refuses a row when every number in it is
+/// good by itself.
+enum Refusal {
+    /// A required column (its index) is empty.
+    Empty(usize),
+    /// Neither `acc_x` nor `acc_y` has a reading.
+    NoAccelerometer,
+}
+
 /// The rejections listed one by one; the rest are counted by column.
 const LISTED: usize = 20;
 
@@ -144,6 +155,11 @@ pub struct LogReader<R: Read> {
     pub rejections: Vec<LogError>,
     /// Refusals past the listed ones, counted by column (`row` for none).
     unlisted: Vec<(String, usize)>,
+    /// A plain row's numbers by column, read in one pass (`fast.rs`).
+    values: Vec<Option<f64>>,
+    /// Whether rows may be read in one pass (always, but for the check
+    /// that holds that way against the cell-by-cell one).
+    one_pass: bool,
 }
 
 impl<R: Read> fmt::Debug for LogReader<R> {
@@ -180,7 +196,6 @@ impl<R: Read> LogReader<R> {
         Ok(LogReader {
             rows,
             columns,
-            names,
             limits,
             order: Order::default(),
             pending: None,
@@ -188,7 +203,18 @@ impl<R: Read> LogReader<R> {
             rejected: 0,
             rejections: Vec::new(),
             unlisted: Vec::new(),
+            values: vec![None; names.len()],
+            one_pass: true,
+            names,
         })
+    }
+
+    /// The same reader with every row read cell by cell, never in one pass:
+    /// for the checks that hold the one-pass reading to it.
+    #[cfg(any(test, feature = "unstable"))]
+    pub fn cell_by_cell(mut self) -> Self {
+        self.one_pass = false;
+        self
     }
 
     /// Whether the header has a column of this name.
@@ -256,6 +282,10 @@ impl<R: Read> LogReader<R> {
                 Ok(false) => return None,
                 Ok(true) => {
                     let line = self.rows.line();
+                    if let Some(s) = self.one_pass_sample() {
+                        return Some(Ok((line, s)));
+                    }
+                    self.rows.split();
                     self.text_check(line)
                         .and_then(|()| self.parse(line).map(|s| (line, s)))
                 }
@@ -359,47 +389,98 @@ impl<R: Read> LogReader<R> {
         })
     }
 
+    /// The current row as a sample, if it is a plain row of numbers within
+    /// their limits: read in one pass (`fast.rs`), without splitting it or
+    /// wording anything. `None` sends the row the cell-by-cell way, which
+    /// reads it to the same sample or words why not.
+    fn one_pass_sample(&mut self) -> Option<Sample> {
+        let text = self.rows.plain_text().filter(|_| self.one_pass)?;
+        if !fast::numbers(text, &mut self.values) {
+            return None;
+        }
+        let values = &self.values;
+        let number = |col: Option<usize>, bound: Bound| match col.and_then(|c| values[c]) {
+            None => Ok(None),
+            Some(v) if v.is_finite() && bound.admits(v) => Ok(Some(v)),
+            Some(_) => Err(()),
+        };
+        self.assemble(number, |_| ()).ok()
+    }
+
+    /// The current row as a sample, read cell by cell, or the first thing
+    /// wrong with it.
     fn parse(&self, line: usize) -> Result<Sample, LogError> {
         self.check_cell_count(line)?;
+        let refuse = |why: Refusal| match why {
+            Refusal::Empty(col) => LogError {
+                line,
+                column: Some(self.names[col].clone()),
+                position: None,
+                message: "empty, but this column is required".into(),
+            },
+            Refusal::NoAccelerometer => LogError {
+                line,
+                column: Some("acc_x/acc_y".into()),
+                position: None,
+                message: "no accelerometer reading".into(),
+            },
+        };
+        self.assemble(|col, bound| self.optional(line, col, bound), refuse)
+    }
+
+    /// A sample from the row's numbers, each read by `number` (column,
+    /// limit) in the schema's order; the first refusal, from `number` or
+    /// `refuse`, ends it. The one-pass and the cell-by-cell readings share
+    /// this, so both hold a row to the same rules in the same order.
+    fn assemble<E>(
+        &self,
+        number: impl Fn(Option<usize>, Bound) -> Result<Option<f64>, E>,
+        refuse: impl Fn(Refusal) -> E,
+    ) -> Result<Sample, E> {
         let c = &self.columns;
         let l = &self.limits;
         let bound = |max_abs: f64, key: &'static str| Bound { max_abs, key };
+        let required =
+            |col: usize, b: Bound| number(Some(col), b)?.ok_or_else(|| refuse(Refusal::Empty(col)));
+        let triple = |cols: [Option<usize>; 3], b: Bound| -> Result<Option<[f64; 3]>, E> {
+            let v = [
+                number(cols[0], b)?,
+                number(cols[1], b)?,
+                number(cols[2], b)?,
+            ];
+            Ok(match v {
+                [Some(a), Some(b), Some(c)] => Some([a, b, c]),
+                [Some(a), Some(b), None] => Some([a, b, f64::NAN]),
+                _ => None,
+            })
+        };
         let (gyro, acc) = (
             bound(l.gyro_rad_s, "gyro_rad_s"),
             bound(l.acc_m_s2, "acc_m_s2"),
         );
         let mut s = Sample {
-            t: self.required(line, c.t, bound(l.time_s, "time_s"))?,
+            t: required(c.t, bound(l.time_s, "time_s"))?,
             ..Sample::default()
         };
         for k in 0..3 {
-            s.gyro[k] = self.required(line, c.gyro[k], gyro)?;
-            s.acc[k] = self.optional(line, c.acc[k], acc)?;
+            s.gyro[k] = required(c.gyro[k], gyro)?;
+            s.acc[k] = number(c.acc[k], acc)?;
         }
         if s.acc[0].is_none() || s.acc[1].is_none() {
-            return Err(LogError {
-                line,
-                column: Some("acc_x/acc_y".into()),
-                position: None,
-                message: "no accelerometer reading".into(),
-            });
+            return Err(refuse(Refusal::NoAccelerometer));
         }
         let ir = bound(l.ir_range_m, "ir_range_m");
-        s.odo_dist = self.optional(line, c.odo, bound(l.odo_dist_m, "odo_dist_m"))?;
-        s.ir_front = self.optional(line, c.ir_front, ir)?;
-        s.ir_rear = self.optional(line, c.ir_rear, ir)?;
-        s.true_pos = self.triple(
-            line,
-            c.true_pos,
-            bound(l.true_position_m, "true_position_m"),
-        )?;
-        s.true_att = self.triple(line, c.true_att, bound(l.true_angle_rad, "true_angle_rad"))?;
+        s.odo_dist = number(c.odo, bound(l.odo_dist_m, "odo_dist_m"))?;
+        s.ir_front = number(c.ir_front, ir)?;
+        s.ir_rear = number(c.ir_rear, ir)?;
+        s.true_pos = triple(c.true_pos, bound(l.true_position_m, "true_position_m"))?;
+        s.true_att = triple(c.true_att, bound(l.true_angle_rad, "true_angle_rad"))?;
         let terrain = bound(l.true_terrain_pitch_rad, "true_terrain_pitch_rad");
-        s.true_terrain_pitch = self.optional(line, c.terrain, terrain)?;
+        s.true_terrain_pitch = number(c.terrain, terrain)?;
         let wheel = bound(l.wheel_yaw_rate_rad_s, "wheel_yaw_rate_rad_s");
-        s.wheel_yaw_rate = self.optional(line, c.wheel_yaw_rate, wheel)?;
+        s.wheel_yaw_rate = number(c.wheel_yaw_rate, wheel)?;
         let any = bound(f64::MAX, "");
-        s.movement = self.optional(line, c.movement, any)?.map(|v| v != 0.0);
+        s.movement = number(c.movement, any)?.map(|v| v != 0.0);
         Ok(s)
     }
 
@@ -469,16 +550,6 @@ impl<R: Read> LogReader<R> {
         std::str::from_utf8(cell).map_or(cell, |text| text.trim().as_bytes())
     }
 
-    fn required(&self, line: usize, col: usize, bound: Bound) -> Result<f64, LogError> {
-        self.optional(line, Some(col), bound)?
-            .ok_or_else(|| LogError {
-                line,
-                column: Some(self.names[col].clone()),
-                position: None,
-                message: "empty, but this column is required".into(),
-            })
-    }
-
     fn optional(
         &self,
         line: usize,
@@ -510,24 +581,6 @@ impl<R: Read> LogReader<R> {
             )));
         }
         Ok(Some(v))
-    }
-
-    fn triple(
-        &self,
-        line: usize,
-        cols: [Option<usize>; 3],
-        bound: Bound,
-    ) -> Result<Option<[f64; 3]>, LogError> {
-        let v = [
-            self.optional(line, cols[0], bound)?,
-            self.optional(line, cols[1], bound)?,
-            self.optional(line, cols[2], bound)?,
-        ];
-        Ok(match v {
-            [Some(a), Some(b), Some(c)] => Some([a, b, c]),
-            [Some(a), Some(b), None] => Some([a, b, f64::NAN]),
-            _ => None,
-        })
     }
 }
 
@@ -631,4 +684,78 @@ fn columns(names: &[String]) -> Result<Columns, LogError> {
         wheel_yaw_rate: find("wheel_yaw_rate"),
         movement: find("movement"),
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Everything a reader gives for `text`: each sample or refusal with
+    /// its line, then the count and list of rejected rows.
+    fn read(text: &[u8], one_pass: bool, strict: bool) -> String {
+        let mut reader = LogReader::new(text).expect("a header");
+        if !one_pass {
+            reader = reader.cell_by_cell();
+        }
+        let mut out = String::new();
+        while let Some(item) = reader.next_sample(strict) {
+            let stop = strict && item.is_err();
+            out += &format!("{}: {item:?}\n", reader.line());
+            if stop {
+                break;
+            }
+        }
+        out + &format!("{} rejected: {:?}", reader.rejected, reader.rejections)
+    }
+
+    #[test]
+    fn rows_read_in_one_pass_are_the_rows_read_cell_by_cell() {
+        let header = "t,gyro_x,gyro_y,gyro_z,acc_x,acc_y,acc_z,odo_dist,ir_front,true_x,true_y,true_z,movement\n";
+        let rows = [
+            "0.01,0.1,-0.2,0.003,0.5,-0.25,9.81,0,0.2,1,2,3,1",
+            "0.02,0.1,-0.2,0.003,0.5,-0.25,,0.01,,1,2,,0",
+            "0.03, 0.1,-0.2,0.003,0.5,-0.25,9.81,0.02,0.2,1,2,3,1",
+            "0.04,0.1 ,-0.2,0.003,0.5,-0.25,9.81,0.03,0.2,1,2,3,1",
+            "0.05,,-0.2,0.003,0.5,-0.25,9.81,0.04,0.2,1,2,3,1",
+            "0.06,0.1,-0.2,0.003,,,9.81,0.05,0.2,1,2,3,1",
+            "0.07,nan,-0.2,0.003,0.5,-0.25,9.81,0.06,0.2,1,2,3,1",
+            "0.08,inf,-0.2,0.003,0.5,-0.25,9.81,0.07,0.2,1,2,3,1",
+            "0.09,1e9,-0.2,0.003,0.5,-0.25,9.81,0.08,0.2,1,2,3,1",
+            "0.10,0.1,-0.2,0.003,0.5,-0.25,9.81,0.09,0.2,1,2,3",
+            "0.11,0.1,-0.2,0.003,0.5,-0.25,9.81,0.10,0.2,1,2,3,1,7",
+            "0.12,0.1,-0.2,x,0.5,-0.25,9.81,0.11,0.2,1,2,3,1",
+            "0.13,0.1,-0.2,1e-3,0.5,-0.25,9.81,0.12,0.2,1,2,3,1",
+            "0.12,0.1,-0.2,0.003,0.5,-0.25,9.81,0.13,0.2,1,2,3,1",
+            "0.14,\"0.1\",-0.2,0.003,0.5,-0.25,9.81,0.14,0.2,1,2,3,1",
+            "0.15,0.1,-0.2,0.003,0.5,-0.25,9.81,0.15,0.2,1,2,3,1\r",
+            "0.16,0.1,-0.2,0.003,0.5,-0.25,9.81,0.16,0.2,1,2,3,\u{a0}1",
+            "0.17,+.1,-0.2,0.003,0.5,-0.25,9.81,5.,0.2,1,2,3,1",
+            "0.18,0.1,-0.2,0.003,0.5,-0.25,9.81,0.18,-0.2,1,2,3,1",
+            "",
+            "0.19,0.1,-0.2,0.003,0.5,-0.25,9.81,0.19,0.2,1,2,3,1",
+        ];
+        let mut text = header.as_bytes().to_vec();
+        for row in rows {
+            text.extend_from_slice(row.as_bytes());
+            text.push(b'\n');
+        }
+        // A cell that is not UTF-8, and a last line without its newline.
+        text.extend_from_slice(b"0.20,0.1,-0.2,\xff,0.5,-0.25,9.81,0.2,0.2,1,2,3,1\n");
+        text.extend_from_slice(b"0.21,0.1,-0.2,0.003,0.5,-0.25,9.81,0.21,0.2,1,2,3,1");
+        for strict in [false, true] {
+            let one_pass = read(&text, true, strict);
+            assert_eq!(one_pass, read(&text, false, strict), "strict {strict}");
+        }
+        // The log has good rows and refused ones of every kind above.
+        let lax = read(&text, true, false);
+        assert!(lax.matches(": Ok(").count() >= 8, "{lax}");
+        assert!(
+            lax.contains("is not finite") && lax.contains("not UTF-8"),
+            "{lax}"
+        );
+        assert!(
+            lax.contains("plausible limit") && lax.contains("cells, the header has"),
+            "{lax}"
+        );
+    }
 }

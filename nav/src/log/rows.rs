@@ -41,8 +41,13 @@ pub struct Rows<R: Read> {
     at_file_start: bool,
     /// The current row's text: a range of `buf`, or `quoted`.
     row: Row,
-    /// The current row's cells, as ranges of its text.
+    /// The current row's cells, as ranges of its text, once
+    /// [`Rows::split`] has found them.
     cells: Vec<Range<usize>>,
+    /// Whether `cells` is the current row's: a plain line is split only
+    /// when asked, since a reader that can take its numbers in one pass
+    /// (`log::fast`) does not need its cells.
+    split: bool,
     /// The current row's line.
     line: usize,
     /// The state machine for the lines the fast split cannot take (boxed:
@@ -107,6 +112,7 @@ impl<R: Read> Rows<R> {
             at_file_start: true,
             row: Row::Plain(0..0),
             cells: Vec::with_capacity(64),
+            split: true,
             line: 1,
             csv: Box::new(Quoted {
                 core: csv_core::Reader::new(),
@@ -120,6 +126,7 @@ impl<R: Read> Rows<R> {
         if !rows.next_row().map_err(HeaderError::Io)? {
             return Ok((rows, Vec::new()));
         }
+        rows.split();
         let names = (0..rows.cells.len())
             .map(|i| {
                 let cell = rows.cell(i).unwrap_or_default();
@@ -166,7 +173,7 @@ impl<R: Read> Rows<R> {
                 return self.read_quoted();
             }
             self.line = self.next_line - 1;
-            split(&self.buf[line.clone()], &mut self.cells);
+            self.split = false;
             self.row = Row::Plain(line);
             return Ok(true);
         }
@@ -190,20 +197,42 @@ impl<R: Read> Rows<R> {
         }
     }
 
-    /// How many cells the current row has.
+    /// The current row's text when it is a plain line (no quote, no stray
+    /// carriage return): its cells are exactly the text between its
+    /// commas. `None` for a record read by `csv_core`.
+    pub fn plain_text(&self) -> Option<&[u8]> {
+        match &self.row {
+            Row::Plain(range) => Some(&self.buf[range.clone()]),
+            Row::Quoted => None,
+        }
+    }
+
+    /// Finds the current row's cells, which [`Rows::cell`] and the other
+    /// cell methods read (a row read by `csv_core` has them already).
+    pub fn split(&mut self) {
+        if let (false, Row::Plain(range)) = (self.split, &self.row) {
+            split(&self.buf[range.clone()], &mut self.cells);
+        }
+        self.split = true;
+    }
+
+    /// How many cells the current row has (after [`Rows::split`]).
     pub fn cell_count(&self) -> usize {
+        debug_assert!(self.split, "cells read before the row was split");
         self.cells.len()
     }
 
-    /// Cell `i` of the current row, untrimmed.
+    /// Cell `i` of the current row, untrimmed (after [`Rows::split`]).
     pub fn cell(&self, i: usize) -> Option<&[u8]> {
+        debug_assert!(self.split, "cells read before the row was split");
         let range = self.cells.get(i)?.clone();
         self.text().get(range)
     }
 
     /// Where cell `i` starts in its line, 1-based (exact for unquoted
-    /// cells, which sensor logs are).
+    /// cells, which sensor logs are; after [`Rows::split`]).
     pub fn position(&self, i: usize) -> Option<usize> {
+        debug_assert!(self.split, "cells read before the row was split");
         self.cells.get(i).map(|r| r.start + 1)
     }
 
@@ -344,6 +373,7 @@ impl<R: Read> Rows<R> {
             }
         }
         self.csv.join(out, ends, &mut self.cells);
+        self.split = true;
         self.row = Row::Quoted;
         Ok(true)
     }
@@ -466,6 +496,7 @@ pub mod check {
             rows: Vec::new(),
         };
         while rows.next_row().expect("no I/O error") {
+            rows.split();
             let cells = (0..rows.cell_count())
                 .map(|i| rows.cell(i).expect("a cell").to_vec())
                 .collect();
@@ -637,6 +668,7 @@ mod tests {
         assert_eq!(header, ["t", "x"]);
         let mut n = 0;
         while reader.next_row().expect("no I/O error") {
+            reader.split();
             assert_eq!(reader.cell(0), Some(n.to_string().as_bytes()));
             n += 1;
         }
