@@ -7,6 +7,7 @@
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use flexnav_engine::Table;
+use flexnav_nav::io_thread::spawn_pair;
 use flexnav_nav::log::{LogReader, Sample};
 use flexnav_nav::navigator::Mode;
 use flexnav_nav::read_ahead::{ReadAhead, SampleSource};
@@ -118,6 +119,23 @@ fn bench(c: &mut Criterion) {
                 write_row(&mut out, &e, 1).unwrap();
             }
             black_box(out.len())
+        })
+    });
+    // The same with the trajectory written behind on the reader's thread,
+    // as `flexnav run LOG -o TRAJ` does on two cores.
+    group.bench_function("csv_in_navigator_csv_out_one_io_thread", |b| {
+        let shared: Arc<[u8]> = log.clone().into();
+        b.iter(|| {
+            let mut session = session(&table, Mode::Flexnav);
+            let reader = LogReader::new(ArcBytes(shared.clone(), 0)).unwrap();
+            let out = Vec::with_capacity(shared.len() * 2);
+            let (mut ahead, mut behind) = spawn_pair(reader, true, out).unwrap();
+            while let Some(s) = ahead.next_sample(true) {
+                let e = session.step(&s.unwrap());
+                behind.push(&e, 1, None).unwrap();
+            }
+            behind.finish().unwrap();
+            black_box(ahead.finish().line())
         })
     });
     group.finish();

@@ -28,6 +28,7 @@ pub mod calibrate_ir;
 pub mod conformance;
 pub mod error;
 pub mod experiments;
+pub mod io_thread;
 pub mod ir;
 pub mod limits;
 pub mod log;

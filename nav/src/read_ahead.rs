@@ -1,4 +1,4 @@
-//! Reading a log on its own thread while the navigator runs on another.
+//! Reading a log on another thread while the navigator runs.
 //!
 //! Splitting and parsing the CSV costs about as much as navigating it, so a
 //! replay of a file on two cores runs the [`LogReader`] on a second thread
@@ -12,16 +12,18 @@
 //! `next_sample`, and [`ReadAhead::finish`] returns the reader with its
 //! counts once the consumer is done. A live stream should not use this: a
 //! block is handed over only when it is full, so a sample would wait for
-//! the next [`BLOCK`] - 1 behind it.
+//! the next [`BLOCK`] - 1 behind it. The thread is the reader's own
+//! ([`ReadAhead::spawn`]) or shared with the trajectory writer
+//! ([`crate::io_thread::spawn_pair`]).
 
+use crate::io_thread::{pass_on_panic, start, Job, ReadEnds, Thread};
 use crate::log::{LogError, LogReader, Sample};
 use std::io::Read;
-use std::sync::mpsc::{sync_channel, Receiver, SyncSender};
-use std::thread::JoinHandle;
+use std::sync::mpsc::{Receiver, SyncSender};
 
 /// Samples per hand-over: large enough that the channel costs nothing per
 /// sample, small enough that the blocks stay in cache (a sample is under
-/// 200 bytes).
+/// 250 bytes).
 pub const BLOCK: usize = 256;
 
 /// Blocks in circulation: one being filled, one being navigated, and one
@@ -29,7 +31,7 @@ pub const BLOCK: usize = 256;
 pub const BLOCKS: usize = 4;
 
 /// One sample as the reader returned it, with the line it came from.
-type Item = (Result<Sample, LogError>, usize);
+pub(crate) type Item = (Result<Sample, LogError>, usize);
 
 /// Where samples come from in a replay: a [`LogReader`] in this thread, or
 /// a [`ReadAhead`] reading it in another.
@@ -50,14 +52,15 @@ impl<R: Read> SampleSource for LogReader<R> {
     }
 }
 
-/// A [`LogReader`] running ahead on its own thread (module docs).
+/// A [`LogReader`] running ahead on another thread (module docs).
 pub struct ReadAhead<R: Read> {
+    jobs: SyncSender<Job>,
     full: Receiver<Vec<Item>>,
-    empty: SyncSender<Vec<Item>>,
+    back: Receiver<LogReader<R>>,
     block: Vec<Item>,
     next: usize,
     line: usize,
-    thread: Option<JoinHandle<LogReader<R>>>,
+    thread: Thread,
 }
 
 impl<R: Read> std::fmt::Debug for ReadAhead<R> {
@@ -70,39 +73,43 @@ impl<R: Read> std::fmt::Debug for ReadAhead<R> {
 }
 
 impl<R: Read + Send + 'static> ReadAhead<R> {
-    /// Starts reading `reader` on a new thread; `strict` as for
+    /// Starts reading `reader` on a new thread of its own; `strict` as for
     /// [`LogReader::next_sample`] (the reader stops after the first error).
+    /// [`crate::io_thread::spawn_pair`] reads on the trajectory writer's.
     pub fn spawn(reader: LogReader<R>, strict: bool) -> std::io::Result<Self> {
-        let (full_tx, full) = sync_channel(BLOCKS);
-        let (empty, empty_rx) = sync_channel(BLOCKS);
-        for _ in 0..BLOCKS {
-            empty
-                .send(Vec::with_capacity(BLOCK))
-                .expect("the receiver is still here");
-        }
-        let line = reader.line();
-        let thread = std::thread::Builder::new()
-            .name("log reader".into())
-            .spawn(move || fill(reader, strict, &full_tx, &empty_rx))?;
-        Ok(ReadAhead {
-            full,
-            empty,
+        let s = start::<R, std::io::Sink>(Some((reader, strict)), None, "log reader")?;
+        Ok(Self::from_parts(
+            s.jobs,
+            s.read.expect("asked for"),
+            s.thread,
+        ))
+    }
+}
+
+impl<R: Read> ReadAhead<R> {
+    /// The handle on a thread reading for it.
+    pub(crate) fn from_parts(jobs: SyncSender<Job>, ends: ReadEnds<R>, thread: Thread) -> Self {
+        ReadAhead {
+            jobs,
+            full: ends.full,
+            back: ends.back,
             block: Vec::new(),
             next: 0,
-            line,
-            thread: Some(thread),
-        })
+            line: 1,
+            thread,
+        }
     }
 
     /// Stops reading (if it has not ended) and returns the reader, with
     /// its rejected rows and counts as far as it read.
-    pub fn finish(mut self) -> LogReader<R> {
-        // Dropping our ends stops the reader at its next hand-over.
-        let thread = self.thread.take().expect("finish runs once");
-        drop(self);
-        match thread.join() {
+    pub fn finish(self) -> LogReader<R> {
+        let _ = self.jobs.send(Job::EndRead);
+        match self.back.recv() {
             Ok(reader) => reader,
-            Err(panic) => std::panic::resume_unwind(panic),
+            Err(_) => {
+                pass_on_panic(&self.thread);
+                panic!("the log reader thread ended without its reader")
+            }
         }
     }
 }
@@ -111,12 +118,13 @@ impl<R: Read> SampleSource for ReadAhead<R> {
     fn next_sample(&mut self, _strict: bool) -> Option<Result<Sample, LogError>> {
         if self.next == self.block.len() {
             let used = std::mem::take(&mut self.block);
-            // The reader may have ended and dropped its end: then the block
-            // is not needed any more. (Before the first block there is none
-            // to give back.)
+            // Before the first block there is none to give back; after the
+            // log has ended, a block given back is dropped there.
             if used.capacity() > 0 {
-                let _ = self.empty.try_send(used);
+                let _ = self.jobs.send(Job::Fill(used));
             }
+            // Closed when the log has ended (or the thread panicked, which
+            // `finish` passes on).
             self.block = self.full.recv().ok()?;
             self.next = 0;
         }
@@ -132,47 +140,11 @@ impl<R: Read> SampleSource for ReadAhead<R> {
     }
 }
 
-/// The reader thread: fills blocks until the log ends, the first error
-/// under `strict`, or the consumer hangs up.
-fn fill<R: Read>(
-    mut reader: LogReader<R>,
-    strict: bool,
-    full: &SyncSender<Vec<Item>>,
-    empty: &Receiver<Vec<Item>>,
-) -> LogReader<R> {
-    loop {
-        let Ok(mut block) = empty.recv() else {
-            return reader;
-        };
-        block.clear();
-        let mut ended = false;
-        while block.len() < BLOCK {
-            match reader.next_sample(strict) {
-                Some(item) => {
-                    let stop = strict && item.is_err();
-                    block.push((item, reader.line()));
-                    if stop {
-                        ended = true;
-                        break;
-                    }
-                }
-                None => {
-                    ended = true;
-                    break;
-                }
-            }
-        }
-        if (!block.is_empty() && full.send(block).is_err()) || ended {
-            return reader;
-        }
-    }
-}
-
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
 
-    fn log(rows: usize, bad_every: usize) -> String {
+    pub(crate) fn log(rows: usize, bad_every: usize) -> String {
         let mut text = String::from("t,gyro_x,gyro_y,gyro_z,acc_x,acc_y,acc_z\n");
         for i in 0..rows {
             let t = i as f64 * 0.01;
@@ -187,9 +159,9 @@ mod tests {
 
     /// Each sample (an error rendered) with its line, until the source
     /// ends or, under `strict`, stops at an error.
-    type Drained = Vec<(Result<Sample, String>, usize)>;
+    pub(crate) type Drained = Vec<(Result<Sample, String>, usize)>;
 
-    fn drain(source: &mut impl SampleSource, strict: bool) -> Drained {
+    pub(crate) fn drain(source: &mut impl SampleSource, strict: bool) -> Drained {
         let mut items = Vec::new();
         while let Some(item) = source.next_sample(strict) {
             let stop = strict && item.is_err();
@@ -201,7 +173,7 @@ mod tests {
         items
     }
 
-    fn direct(text: &str, strict: bool) -> (Drained, usize) {
+    pub(crate) fn direct(text: &str, strict: bool) -> (Drained, usize) {
         let mut reader = LogReader::new(text.as_bytes()).expect("header");
         (drain(&mut reader, strict), reader.rejected)
     }

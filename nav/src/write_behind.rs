@@ -1,4 +1,4 @@
-//! Writing the trajectory on its own thread while the navigator runs.
+//! Writing the trajectory on another thread while the navigator runs.
 //!
 //! Printing a trajectory row (a dozen shortest round-trip numbers) costs
 //! about as much as the navigator step that made it, so a replay can hand
@@ -12,25 +12,28 @@
 //! [`WriteBehind::push`] or [`WriteBehind::finish`] returns it. Live use
 //! should write directly: a row here waits until its block is full.
 
+use crate::io_thread::{pass_on_panic, start, Job, Thread, WriteEnds};
 use crate::log::Sample;
 use crate::navigator::Estimate;
 use crate::trajectory::Row;
 use std::io::{self, Write};
-use std::sync::mpsc::{sync_channel, Receiver, SyncSender};
-use std::thread::JoinHandle;
+use std::sync::mpsc::{Receiver, SyncSender};
 
 /// Rows per hand-over.
-pub const BLOCK: usize = 256;
+pub const BLOCK: usize = crate::read_ahead::BLOCK;
 
 /// Blocks in circulation (see [`crate::read_ahead::BLOCKS`]).
-pub const BLOCKS: usize = 4;
+pub const BLOCKS: usize = crate::read_ahead::BLOCKS;
 
-/// A trajectory writer on its own thread (module docs).
+/// A trajectory writer on another thread (module docs).
 pub struct WriteBehind {
-    full: Option<SyncSender<Vec<Row>>>,
+    jobs: SyncSender<Job>,
     empty: Receiver<Vec<Row>>,
+    done: Receiver<io::Result<()>>,
     block: Vec<Row>,
-    thread: Option<JoinHandle<io::Result<()>>>,
+    /// Whether the end has been asked for (by `finish` or a failed push).
+    ended: bool,
+    thread: Thread,
 }
 
 impl std::fmt::Debug for WriteBehind {
@@ -42,25 +45,28 @@ impl std::fmt::Debug for WriteBehind {
 }
 
 impl WriteBehind {
-    /// Starts a thread writing rows to `out` (which should be buffered),
-    /// flushing it at the end.
+    /// Starts a thread of its own writing rows to `out` (which should be
+    /// buffered), flushing it at the end. [`crate::io_thread::spawn_pair`]
+    /// writes on the log reader's.
     pub fn spawn<W: Write + Send + 'static>(out: W) -> io::Result<Self> {
-        let (full, full_rx) = sync_channel::<Vec<Row>>(BLOCKS);
-        let (empty_tx, empty) = sync_channel(BLOCKS);
-        for _ in 0..BLOCKS - 1 {
-            empty_tx
-                .send(Vec::with_capacity(BLOCK))
-                .expect("the receiver is still here");
-        }
-        let thread = std::thread::Builder::new()
-            .name("trajectory writer".into())
-            .spawn(move || drain(out, &full_rx, &empty_tx))?;
-        Ok(WriteBehind {
-            full: Some(full),
-            empty,
+        let s = start::<std::io::Empty, W>(None, Some(out), "trajectory writer")?;
+        Ok(Self::from_parts(
+            s.jobs,
+            s.write.expect("asked for"),
+            s.thread,
+        ))
+    }
+
+    /// The handle on a thread writing for it.
+    pub(crate) fn from_parts(jobs: SyncSender<Job>, ends: WriteEnds, thread: Thread) -> Self {
+        WriteBehind {
+            jobs,
+            empty: ends.empty,
+            done: ends.done,
             block: Vec::with_capacity(BLOCK),
-            thread: Some(thread),
-        })
+            ended: false,
+            thread,
+        }
     }
 
     /// Queues one row, as [`crate::trajectory::write_row_with`] would write it; the writer's
@@ -71,17 +77,20 @@ impl WriteBehind {
         generation: u64,
         truth: Option<&Sample>,
     ) -> io::Result<()> {
+        if self.ended {
+            return Err(io::Error::other("the trajectory writer stopped"));
+        }
         self.block.push(Row::new(estimate, generation, truth));
         if self.block.len() < BLOCK {
             return Ok(());
         }
+        // No block comes back once a write has failed: the end says why.
         let Ok(next) = self.empty.recv() else {
-            return Err(self.stopped());
+            return self.end();
         };
         let full = std::mem::replace(&mut self.block, next);
-        let sender = self.full.as_ref().expect("open until finish");
-        if sender.send(full).is_err() {
-            return Err(self.stopped());
+        if self.jobs.send(Job::Write(full)).is_err() {
+            return self.end();
         }
         Ok(())
     }
@@ -91,35 +100,29 @@ impl WriteBehind {
         self.close()
     }
 
-    /// Hands over the partial block, ends the writer and joins it.
+    /// Hands over the partial block and ends the writing.
     fn close(&mut self) -> io::Result<()> {
         let rest = std::mem::take(&mut self.block);
-        if let Some(sender) = self.full.take() {
-            // A failed send means the writer already stopped: its error
-            // comes from the join below.
-            if !rest.is_empty() {
-                let _ = sender.send(rest);
-            }
+        if !rest.is_empty() {
+            // A failed send means the thread is gone: `end` says why.
+            let _ = self.jobs.send(Job::Write(rest));
         }
-        self.join()
+        self.end()
     }
 
-    /// The writer's own error, once it has stopped early.
-    fn stopped(&mut self) -> io::Error {
-        self.full = None;
-        match self.join() {
-            Err(e) => e,
-            Ok(()) => io::Error::other("the trajectory writer stopped"),
-        }
-    }
-
-    fn join(&mut self) -> io::Result<()> {
-        let Some(thread) = self.thread.take() else {
+    /// Asks the thread to flush and waits for its verdict: the first write
+    /// error, or the flush's.
+    fn end(&mut self) -> io::Result<()> {
+        if std::mem::replace(&mut self.ended, true) {
             return Err(io::Error::other("the trajectory writer stopped"));
-        };
-        match thread.join() {
-            Ok(done) => done,
-            Err(panic) => std::panic::resume_unwind(panic),
+        }
+        let _ = self.jobs.send(Job::EndWrite);
+        match self.done.recv() {
+            Ok(result) => result,
+            Err(_) => {
+                pass_on_panic(&self.thread);
+                Err(io::Error::other("the trajectory writer stopped"))
+            }
         }
     }
 }
@@ -129,38 +132,21 @@ impl WriteBehind {
 /// written them, and the error, if any, is dropped with it.
 impl Drop for WriteBehind {
     fn drop(&mut self) {
-        if self.thread.is_some() {
+        if !self.ended {
             let _ = self.close();
         }
     }
 }
 
-/// The writer thread: every block in order, each returned for reuse.
-fn drain<W: Write>(
-    mut out: W,
-    full: &Receiver<Vec<Row>>,
-    empty: &SyncSender<Vec<Row>>,
-) -> io::Result<()> {
-    while let Ok(mut block) = full.recv() {
-        for row in &block {
-            row.write(&mut out)?;
-        }
-        block.clear();
-        // After the last block the main thread no longer takes any back.
-        let _ = empty.try_send(block);
-    }
-    out.flush()
-}
-
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
     use crate::trajectory::write_row_with;
     use std::sync::{Arc, Mutex};
 
     /// A writer into a shared buffer that fails after `limit` bytes.
     #[derive(Clone)]
-    struct Shared(Arc<Mutex<Vec<u8>>>, usize);
+    pub(crate) struct Shared(pub(crate) Arc<Mutex<Vec<u8>>>, pub(crate) usize);
 
     impl Write for Shared {
         fn write(&mut self, buf: &[u8]) -> io::Result<usize> {
@@ -176,7 +162,7 @@ mod tests {
         }
     }
 
-    fn estimates(n: usize) -> Vec<(Estimate, Option<Sample>)> {
+    pub(crate) fn estimates(n: usize) -> Vec<(Estimate, Option<Sample>)> {
         (0..n)
             .map(|i| {
                 let t = i as f64 * 0.01;

@@ -319,15 +319,13 @@ fn replay(
     identity: &Identity,
 ) -> Result<u8, CliError> {
     let mut summary = Summary::default();
-    let out = Trajectory::open(args)?;
     let looped = if reads_ahead(args) {
-        let mut ahead = ReadAhead::spawn(reader, args.strict).map_err(|e| {
-            CliError::Usage(format!("error: cannot start the log reader thread: {e}"))
-        })?;
+        let (out, mut ahead) = Trajectory::open_reading(args, reader)?;
         let looped = sample_loop(args, name, &mut ahead, out, &mut session, &mut summary);
         reader = ahead.finish();
         looped
     } else {
+        let out = Trajectory::open(args)?;
         sample_loop(args, name, &mut reader, out, &mut session, &mut summary)
     };
     report_rejections(name, &reader);
@@ -346,16 +344,20 @@ fn replay(
     print_summary(&args.summary, name, &summary, identity, to_stderr)
 }
 
-/// Whether to read the log on a second thread ([`ReadAhead`]) and write
-/// the trajectory on a third ([`flexnav_nav::write_behind::WriteBehind`]): a file replayed as fast as
+/// Whether to read the log ([`ReadAhead`]) and write the trajectory
+/// ([`flexnav_nav::write_behind::WriteBehind`]) on a second thread: a file replayed as fast as
 /// it goes (a path, or stdin redirected from a file), on a machine with a
 /// second core. Not stdin from a pipe, which may be a live robot whose
 /// samples must not wait for a block to fill, nor `--realtime` or
 /// `--watch`, which are live use.
 fn reads_ahead(args: &Args) -> bool {
-    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
     let file = args.log.as_os_str() != "-" || stdin_is_a_file();
-    cores > 1 && file && !args.realtime && !args.watch
+    cores() > 1 && file && !args.realtime && !args.watch
+}
+
+/// The cores this process may run on.
+fn cores() -> usize {
+    std::thread::available_parallelism().map_or(1, |n| n.get())
 }
 
 /// Whether stdin is a regular file (`flexnav run - < log.csv`) rather than

@@ -1,13 +1,15 @@
 //! Where `flexnav run` writes the trajectory: the output file or stdout,
 //! directly (live use) or through the writer thread (a file replay).
 
-use super::{reads_ahead, Args, Rows};
+use super::{cores, reads_ahead, Args, Rows};
 use crate::cli::CliError;
-use flexnav_nav::log::Sample;
+use flexnav_nav::io_thread::spawn_pair;
+use flexnav_nav::log::{LogReader, Sample};
 use flexnav_nav::navigator::Estimate;
+use flexnav_nav::read_ahead::ReadAhead;
 use flexnav_nav::trajectory::{header, write_row_with};
 use flexnav_nav::write_behind::WriteBehind;
-use std::io::{BufWriter, Write};
+use std::io::{BufWriter, Read, Write};
 use std::path::Path;
 
 /// Where the trajectory rows go: nowhere, straight to the output (live
@@ -31,16 +33,11 @@ impl Trajectory {
         } else {
             LIVE_BUFFER
         };
-        let Some(mut out) = open_output(args.output.as_deref(), buffer)? else {
+        let Some(out) = open_with_header(args, buffer)? else {
             return Ok(Trajectory::Nowhere);
         };
-        writeln!(out, "{}", header(args.header_units, args.with_truth)).map_err(write_err)?;
         if reads_ahead(args) {
-            let behind = WriteBehind::spawn(out).map_err(|e| {
-                CliError::Usage(format!(
-                    "error: cannot start the trajectory writer thread: {e}"
-                ))
-            })?;
+            let behind = WriteBehind::spawn(out).map_err(no_thread("trajectory writer"))?;
             return Ok(Trajectory::Behind(behind));
         }
         // A robot's stream may pause for any length of time after a row,
@@ -48,6 +45,43 @@ impl Trajectory {
         let flush_each = args.watch || args.realtime;
         Ok(Trajectory::Direct { out, flush_each })
     }
+
+    /// [`Trajectory::open`] for a CSV log read ahead ([`reads_ahead`]). On
+    /// two cores the log is read and the trajectory written on one thread
+    /// (`flexnav_nav::io_thread`), so the navigator has the other core to
+    /// itself; with more, each has a thread of its own (the navigator is
+    /// then the slowest of the three). Without a trajectory the reader runs
+    /// alone.
+    pub(in crate::cli) fn open_reading<R: Read + Send + 'static>(
+        args: &Args,
+        reader: LogReader<R>,
+    ) -> Result<(Trajectory, ReadAhead<R>), CliError> {
+        let read_ahead =
+            |reader| ReadAhead::spawn(reader, args.strict).map_err(no_thread("log reader"));
+        let Some(out) = open_with_header(args, REPLAY_BUFFER)? else {
+            return Ok((Trajectory::Nowhere, read_ahead(reader)?));
+        };
+        if cores() > 2 {
+            let behind = WriteBehind::spawn(out).map_err(no_thread("trajectory writer"))?;
+            return Ok((Trajectory::Behind(behind), read_ahead(reader)?));
+        }
+        let (ahead, behind) =
+            spawn_pair(reader, args.strict, out).map_err(no_thread("replay i/o"))?;
+        Ok((Trajectory::Behind(behind), ahead))
+    }
+}
+
+/// The trajectory output with its header written, if there is one.
+fn open_with_header(args: &Args, buffer: usize) -> Result<Option<Box<dyn Write + Send>>, CliError> {
+    let Some(mut out) = open_output(args.output.as_deref(), buffer)? else {
+        return Ok(None);
+    };
+    writeln!(out, "{}", header(args.header_units, args.with_truth)).map_err(write_err)?;
+    Ok(Some(out))
+}
+
+fn no_thread(which: &'static str) -> impl Fn(std::io::Error) -> CliError {
+    move |e| CliError::Usage(format!("error: cannot start the {which} thread: {e}"))
 }
 
 impl Trajectory {

@@ -11,13 +11,17 @@ pub(in crate::cli) struct Pacer {
     start: Option<(Instant, f64)>,
     enabled: bool,
     status: indicatif::ProgressBar,
+    /// Whether the status line is drawn: decided once (a hidden bar is
+    /// asked through a lock, on every sample of a replay).
+    shows: bool,
     shown_at: Option<Instant>,
 }
 
 impl Pacer {
     pub(in crate::cli) fn new(enabled: bool) -> Pacer {
         use std::io::IsTerminal;
-        let status = if enabled && std::io::stderr().is_terminal() {
+        let shows = enabled && std::io::stderr().is_terminal();
+        let status = if shows {
             indicatif::ProgressBar::new_spinner()
         } else {
             indicatif::ProgressBar::hidden()
@@ -26,13 +30,14 @@ impl Pacer {
             start: None,
             enabled,
             status,
+            shows,
             shown_at: None,
         }
     }
 
     /// Redraws the status line at most ten times a second.
     pub(in crate::cli) fn show(&mut self, s: &Sample, summary: &Summary, generation: u64) {
-        if self.status.is_hidden() {
+        if !self.shows {
             return;
         }
         let now = Instant::now();

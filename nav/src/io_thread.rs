@@ -1,0 +1,398 @@
+//! The thread that reads a replay's log ahead and writes its trajectory
+//! behind, beside the navigator's.
+//!
+//! A replay's work is three jobs: reading the log, navigating, and writing
+//! the trajectory. Navigating takes about as long as reading and writing
+//! together, so on two cores the navigator gets one and the text work the
+//! other. As three threads, the operating system shared the two cores
+//! among all three, and the navigator, the one that cannot wait, got two
+//! thirds of one (a 10-minute drive replayed in 83 ms instead of 60).
+//!
+//! The thread does what it is handed, in order: fill a block of samples
+//! ([`ReadAhead`] hands back the ones it has navigated) or write a block
+//! of rows ([`WriteBehind`] hands over the ones it has queued). Neither
+//! kind of job waits on the navigator, and the blocks in circulation are
+//! bounded ([`crate::read_ahead::BLOCKS`] of each), so the thread never
+//! blocks but on its next job. [`ReadAhead::spawn`] and
+//! [`WriteBehind::spawn`] each run a thread of their own doing only their
+//! half; [`spawn_pair`] runs both halves on one.
+
+use crate::log::LogReader;
+use crate::read_ahead::{Item, ReadAhead, BLOCK, BLOCKS};
+use crate::trajectory::Row;
+use crate::write_behind::WriteBehind;
+use std::io::{self, Read, Write};
+use std::sync::mpsc::{sync_channel, Receiver, SyncSender};
+use std::sync::{Arc, Mutex};
+use std::thread::JoinHandle;
+
+/// What the thread is asked to do.
+pub(crate) enum Job {
+    /// Fill this (used) block with the next samples.
+    Fill(Vec<Item>),
+    /// Reading is over: hand the reader back.
+    EndRead,
+    /// Write these rows.
+    Write(Vec<Row>),
+    /// Writing is over: flush and report.
+    EndWrite,
+}
+
+/// The thread's handle, shared by the halves that use it: joined only to
+/// pass on a panic (it ends by itself once both halves are done).
+pub(crate) type Thread = Arc<Mutex<Option<JoinHandle<()>>>>;
+
+/// Joins the thread after a channel closed without the answer it owes
+/// (the reader handed back, the writing's verdict), which only a panic in
+/// it does, and passes the panic on. `false` if the other half has joined
+/// it already. Not for a channel that closes in the normal course (the
+/// filled blocks, at the end of the log): the thread may be alive then,
+/// serving the other half, and the join would wait for it.
+pub(crate) fn pass_on_panic(thread: &Thread) -> bool {
+    let handle = thread.lock().map_or(None, |mut h| h.take());
+    match handle.map(JoinHandle::join) {
+        Some(Err(panic)) => std::panic::resume_unwind(panic),
+        Some(Ok(())) | None => false,
+    }
+}
+
+/// The reading half in the thread.
+struct Reading<R: Read> {
+    reader: LogReader<R>,
+    strict: bool,
+    /// Filled blocks go here; dropped once the log has ended, which ends
+    /// the navigator's [`ReadAhead`] after the last block.
+    full: Option<SyncSender<Vec<Item>>>,
+    back: SyncSender<LogReader<R>>,
+}
+
+/// The writing half in the thread.
+struct Writing<W: Write> {
+    out: W,
+    /// Written blocks go back here; dropped on the first write error, which
+    /// [`WriteBehind::push`] notices.
+    empty: Option<SyncSender<Vec<Row>>>,
+    error: Option<io::Error>,
+    done: SyncSender<io::Result<()>>,
+}
+
+/// The channels a [`ReadAhead`] handle holds.
+pub(crate) struct ReadEnds<R: Read> {
+    pub(crate) full: Receiver<Vec<Item>>,
+    pub(crate) back: Receiver<LogReader<R>>,
+}
+
+/// The channels a [`WriteBehind`] handle holds.
+pub(crate) struct WriteEnds {
+    pub(crate) empty: Receiver<Vec<Row>>,
+    pub(crate) done: Receiver<io::Result<()>>,
+}
+
+/// A started thread: where its jobs go, the ends of the halves it runs,
+/// and its handle.
+pub(crate) struct Started<R: Read> {
+    pub(crate) jobs: SyncSender<Job>,
+    pub(crate) read: Option<ReadEnds<R>>,
+    pub(crate) write: Option<WriteEnds>,
+    pub(crate) thread: Thread,
+}
+
+/// Starts one thread for `reading` (a reader, and whether it stops at the
+/// first error), `writing` (where rows go), or both, named `name`.
+pub(crate) fn start<R, W>(
+    reading: Option<(LogReader<R>, bool)>,
+    writing: Option<W>,
+    name: &str,
+) -> io::Result<Started<R>>
+where
+    R: Read + Send + 'static,
+    W: Write + Send + 'static,
+{
+    // Every block there is, and both ends, fit: a send never waits long.
+    let (jobs, job_rx) = sync_channel(2 * BLOCKS + 2);
+    let (read, read_ends) = match reading {
+        Some((reader, strict)) => {
+            let (full, full_rx) = sync_channel(BLOCKS);
+            let (back, back_rx) = sync_channel(1);
+            for _ in 0..BLOCKS {
+                jobs.send(Job::Fill(Vec::with_capacity(BLOCK)))
+                    .expect("the receiver is still here");
+            }
+            let reading = Reading {
+                reader,
+                strict,
+                full: Some(full),
+                back,
+            };
+            let ends = ReadEnds {
+                full: full_rx,
+                back: back_rx,
+            };
+            (Some(reading), Some(ends))
+        }
+        None => (None, None),
+    };
+    let (write, write_ends) = match writing {
+        Some(out) => {
+            let (empty, empty_rx) = sync_channel(BLOCKS);
+            let (done, done_rx) = sync_channel(1);
+            // The handle starts with one block of its own.
+            for _ in 0..BLOCKS - 1 {
+                empty
+                    .send(Vec::with_capacity(BLOCK))
+                    .expect("the receiver is still here");
+            }
+            let writing = Writing {
+                out,
+                empty: Some(empty),
+                error: None,
+                done,
+            };
+            let ends = WriteEnds {
+                empty: empty_rx,
+                done: done_rx,
+            };
+            (Some(writing), Some(ends))
+        }
+        None => (None, None),
+    };
+    let handle = std::thread::Builder::new()
+        .name(name.into())
+        .spawn(move || run(read, write, &job_rx))?;
+    Ok(Started {
+        jobs,
+        read: read_ends,
+        write: write_ends,
+        thread: Arc::new(Mutex::new(Some(handle))),
+    })
+}
+
+/// Reads `reader` ahead and writes rows to `out` (which should be
+/// buffered) on one thread: the navigator's source of samples and its
+/// sink of rows (module docs).
+pub fn spawn_pair<R, W>(
+    reader: LogReader<R>,
+    strict: bool,
+    out: W,
+) -> io::Result<(ReadAhead<R>, WriteBehind)>
+where
+    R: Read + Send + 'static,
+    W: Write + Send + 'static,
+{
+    let s = start(Some((reader, strict)), Some(out), "replay i/o")?;
+    let (read, write) = (s.read.expect("asked for"), s.write.expect("asked for"));
+    Ok((
+        ReadAhead::from_parts(s.jobs.clone(), read, s.thread.clone()),
+        WriteBehind::from_parts(s.jobs, write, s.thread),
+    ))
+}
+
+/// The thread: each job in turn, until both halves are done or nobody is
+/// left to ask.
+fn run<R: Read, W: Write>(
+    mut read: Option<Reading<R>>,
+    mut write: Option<Writing<W>>,
+    jobs: &Receiver<Job>,
+) {
+    while read.is_some() || write.is_some() {
+        let Ok(job) = jobs.recv() else { break };
+        match job {
+            Job::Fill(block) => {
+                if let Some(r) = &mut read {
+                    r.fill(block);
+                }
+            }
+            Job::EndRead => {
+                if let Some(r) = read.take() {
+                    let _ = r.back.try_send(r.reader);
+                }
+            }
+            Job::Write(block) => {
+                if let Some(w) = &mut write {
+                    w.write(block);
+                }
+            }
+            Job::EndWrite => {
+                if let Some(w) = write.take() {
+                    w.end();
+                }
+            }
+        }
+    }
+    // Handles dropped without ending: what was written is flushed.
+    if let Some(w) = write {
+        w.end();
+    }
+}
+
+impl<R: Read> Reading<R> {
+    /// Fills `block` with the next samples (to the end of the log, or the
+    /// first error under `strict`) and hands it over.
+    fn fill(&mut self, mut block: Vec<Item>) {
+        let Some(full) = &self.full else { return };
+        block.clear();
+        let mut ended = false;
+        while block.len() < BLOCK {
+            match self.reader.next_sample(self.strict) {
+                Some(item) => {
+                    let stop = self.strict && item.is_err();
+                    block.push((item, self.reader.line()));
+                    if stop {
+                        ended = true;
+                        break;
+                    }
+                }
+                None => {
+                    ended = true;
+                    break;
+                }
+            }
+        }
+        // The navigator may have stopped reading: then the block is not
+        // wanted, and there is nothing more to do for it.
+        let gone = !block.is_empty() && full.try_send(block).is_err();
+        if ended || gone {
+            self.full = None;
+        }
+    }
+}
+
+impl<W: Write> Writing<W> {
+    /// Writes `block` (unless an earlier write failed) and hands it back.
+    fn write(&mut self, mut block: Vec<Row>) {
+        if self.error.is_none() {
+            if let Err(e) = block.iter().try_for_each(|row| row.write(&mut self.out)) {
+                self.error = Some(e);
+                self.empty = None;
+            }
+        }
+        block.clear();
+        if let Some(empty) = &self.empty {
+            let _ = empty.try_send(block);
+        }
+    }
+
+    /// Flushes and reports the first error.
+    fn end(mut self) {
+        let result = match self.error.take() {
+            Some(e) => Err(e),
+            None => self.out.flush(),
+        };
+        let _ = self.done.try_send(result);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::read_ahead::tests::{direct, drain, log};
+    use crate::read_ahead::SampleSource;
+    use crate::trajectory::write_row_with;
+    use crate::write_behind::tests::{estimates, Shared};
+
+    /// Reads `text` and writes `rows` rows on one thread, a row after each
+    /// sample (and the rest after the log): what was read, what the reader
+    /// counted, what was written, and the writing's verdict.
+    fn pair(
+        text: &str,
+        strict: bool,
+        rows: usize,
+        limit: usize,
+    ) -> (Drained, usize, Vec<u8>, bool) {
+        let reader = LogReader::new(std::io::Cursor::new(text.to_string())).expect("header");
+        let shared = Shared(Arc::new(Mutex::new(Vec::new())), limit);
+        let (mut ahead, mut behind) = spawn_pair(reader, strict, shared.clone()).expect("thread");
+        let mut queued = estimates(rows).into_iter();
+        let mut pushed = true;
+        let mut read = Vec::new();
+        while let Some(item) = ahead.next_sample(strict) {
+            let stop = strict && item.is_err();
+            read.push((item.map_err(|e| e.render("error")), ahead.line()));
+            if let Some((e, s)) = queued.next() {
+                pushed &= behind.push(&e, 3, s.as_ref()).is_ok();
+            }
+            if stop {
+                break;
+            }
+        }
+        for (e, s) in queued {
+            pushed &= behind.push(&e, 3, s.as_ref()).is_ok();
+        }
+        let written_ok = pushed && behind.finish().is_ok();
+        let rejected = ahead.finish().rejected;
+        let written = shared.0.lock().expect("lock").clone();
+        (read, rejected, written, written_ok)
+    }
+
+    type Drained = crate::read_ahead::tests::Drained;
+
+    fn written_directly(rows: usize) -> Vec<u8> {
+        let mut out = Vec::new();
+        for (e, s) in estimates(rows) {
+            write_row_with(&mut out, &e, 3, s.as_ref()).expect("a Vec");
+        }
+        out
+    }
+
+    #[test]
+    fn one_thread_reads_and_writes_what_two_would() {
+        for (samples, rows) in [
+            (0, 0),
+            (1, 0),
+            (0, 5),
+            (BLOCK + 1, 3 * BLOCK + 7),
+            (5 * BLOCK, 17),
+        ] {
+            for bad_every in [0, 7] {
+                let text = log(samples, bad_every);
+                for strict in [false, true] {
+                    let (read, rejected, written, ok) = pair(&text, strict, rows, usize::MAX);
+                    assert_eq!(
+                        (read, rejected),
+                        direct(&text, strict),
+                        "{samples} samples, bad every {bad_every}, strict {strict}"
+                    );
+                    assert!(ok);
+                    assert_eq!(written, written_directly(rows), "{rows} rows");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn a_write_error_stops_the_writing_and_not_the_reading() {
+        let text = log(20 * BLOCK, 0);
+        let (read, rejected, written, ok) = pair(&text, false, 20 * BLOCK, 10_000);
+        assert!(!ok && written.len() <= 10_000);
+        assert_eq!((read, rejected), direct(&text, false));
+    }
+
+    #[test]
+    fn rows_queued_before_both_halves_are_dropped_are_written() {
+        let text = log(3 * BLOCK, 0);
+        let reader = LogReader::new(std::io::Cursor::new(text)).expect("header");
+        let shared = Shared(Arc::new(Mutex::new(Vec::new())), usize::MAX);
+        let (mut ahead, mut behind) = spawn_pair(reader, false, shared.clone()).expect("thread");
+        for (e, s) in estimates(BLOCK + 10) {
+            assert!(ahead.next_sample(false).is_some());
+            behind.push(&e, 3, s.as_ref()).expect("push");
+        }
+        drop(ahead);
+        drop(behind);
+        assert_eq!(
+            *shared.0.lock().expect("lock"),
+            written_directly(BLOCK + 10)
+        );
+    }
+
+    #[test]
+    fn a_reader_alone_runs_on_the_same_worker() {
+        // `ReadAhead::spawn` and `WriteBehind::spawn` start this worker with
+        // one half; their own modules test them fully.
+        let text = log(BLOCK + 3, 5);
+        let reader = LogReader::new(std::io::Cursor::new(text.clone())).expect("header");
+        let mut ahead = ReadAhead::spawn(reader, false).expect("thread");
+        let read = drain(&mut ahead, false);
+        assert_eq!((read, ahead.finish().rejected), direct(&text, false));
+    }
+}
