@@ -68,6 +68,9 @@ seed_all() {
         (cd "$root" && CARGO_TARGET_DIR="$root/target" cargo run --quiet --release -p flexnav-cli -- \
             simulate --scenario carpet | head -31 >"$log") || true
     fi
+    # A trajectory row is any 88 or 136 bytes (11 or 17 f64 bit patterns):
+    # libFuzzer starts from nothing.
+    mkdir -p "$here/corpus/trajectory_row"
     mkdir -p "$here/corpus/log_rows"
     [ -f "$log" ] && cp -n "$log" "$here/corpus/log_rows/"
     # Every kept regression case seeds its target too.
