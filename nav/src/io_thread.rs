@@ -4,9 +4,10 @@
 //! A replay's work is three jobs: reading the log, navigating, and writing
 //! the trajectory. Navigating takes about as long as reading and writing
 //! together, so on two cores the navigator gets one and the text work the
-//! other. As three threads, the operating system shared the two cores
-//! among all three, and the navigator, the one that cannot wait, got two
-//! thirds of one (a 10-minute drive replayed in 83 ms instead of 60).
+//! other. As three threads, the scheduler shared the two cores among all
+//! three: the 10-minute simulated drive took 85.4 ms against 80.9 on two
+//! (means of six alternating sets of ten), with twice the context
+//! switches.
 //!
 //! The thread does what it is handed, in order: fill a block of samples
 //! ([`ReadAhead`] hands back the ones it has navigated) or write a block
