@@ -21,7 +21,7 @@
 use crate::log::LogReader;
 use crate::read_ahead::{Item, ReadAhead, BLOCK, BLOCKS};
 use crate::trajectory::Row;
-use crate::write_behind::WriteBehind;
+use crate::write_behind::{WriteBehind, TEXTS};
 use std::io::{self, Read, Write};
 use std::sync::mpsc::{sync_channel, Receiver, SyncSender};
 use std::sync::{Arc, Mutex};
@@ -35,6 +35,9 @@ pub(crate) enum Job {
     EndRead,
     /// Write these rows.
     Write(Vec<Row>),
+    /// Write these rows, already printed by the navigator's thread (when
+    /// this one was behind: see [`WriteBehind::push`]).
+    WriteText(Vec<u8>),
     /// Writing is over: flush and report.
     EndWrite,
 }
@@ -73,6 +76,8 @@ struct Writing<W: Write> {
     /// Written blocks go back here; dropped on the first write error, which
     /// [`WriteBehind::push`] notices.
     empty: Option<SyncSender<Vec<Row>>>,
+    /// Written text buffers go back here.
+    texts: SyncSender<Vec<u8>>,
     error: Option<io::Error>,
     done: SyncSender<io::Result<()>>,
 }
@@ -86,6 +91,7 @@ pub(crate) struct ReadEnds<R: Read> {
 /// The channels a [`WriteBehind`] handle holds.
 pub(crate) struct WriteEnds {
     pub(crate) empty: Receiver<Vec<Row>>,
+    pub(crate) texts: Receiver<Vec<u8>>,
     pub(crate) done: Receiver<io::Result<()>>,
 }
 
@@ -109,8 +115,9 @@ where
     R: Read + Send + 'static,
     W: Write + Send + 'static,
 {
-    // Every block there is, and both ends, fit: a send never waits long.
-    let (jobs, job_rx) = sync_channel(2 * BLOCKS + 2);
+    // Every block and text there is, and both ends, fit: a send never waits
+    // long.
+    let (jobs, job_rx) = sync_channel(2 * BLOCKS + TEXTS + 2);
     let (read, read_ends) = match reading {
         Some((reader, strict)) => {
             let (full, full_rx) = sync_channel(BLOCKS);
@@ -136,6 +143,7 @@ where
     let (write, write_ends) = match writing {
         Some(out) => {
             let (empty, empty_rx) = sync_channel(BLOCKS);
+            let (texts, texts_rx) = sync_channel(TEXTS);
             let (done, done_rx) = sync_channel(1);
             // The handle starts with one block of its own.
             for _ in 0..BLOCKS - 1 {
@@ -146,11 +154,13 @@ where
             let writing = Writing {
                 out,
                 empty: Some(empty),
+                texts,
                 error: None,
                 done,
             };
             let ends = WriteEnds {
                 empty: empty_rx,
+                texts: texts_rx,
                 done: done_rx,
             };
             (Some(writing), Some(ends))
@@ -213,6 +223,11 @@ fn run<R: Read, W: Write>(
                     w.write(block);
                 }
             }
+            Job::WriteText(text) => {
+                if let Some(w) = &mut write {
+                    w.write_text(text);
+                }
+            }
             Job::EndWrite => {
                 if let Some(w) = write.take() {
                     w.end();
@@ -271,6 +286,18 @@ impl<W: Write> Writing<W> {
         if let Some(empty) = &self.empty {
             let _ = empty.try_send(block);
         }
+    }
+
+    /// Writes `text` (unless an earlier write failed) and hands it back.
+    fn write_text(&mut self, mut text: Vec<u8>) {
+        if self.error.is_none() {
+            if let Err(e) = self.out.write_all(&text) {
+                self.error = Some(e);
+                self.empty = None;
+            }
+        }
+        text.clear();
+        let _ = self.texts.try_send(text);
     }
 
     /// Flushes and reports the first error.

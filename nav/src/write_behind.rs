@@ -17,7 +17,7 @@ use crate::log::Sample;
 use crate::navigator::Estimate;
 use crate::trajectory::Row;
 use std::io::{self, Write};
-use std::sync::mpsc::{Receiver, SyncSender};
+use std::sync::mpsc::{Receiver, SyncSender, TryRecvError};
 
 /// Rows per hand-over.
 pub const BLOCK: usize = crate::read_ahead::BLOCK;
@@ -25,10 +25,20 @@ pub const BLOCK: usize = crate::read_ahead::BLOCK;
 /// Blocks in circulation (see [`crate::read_ahead::BLOCKS`]).
 pub const BLOCKS: usize = crate::read_ahead::BLOCKS;
 
+/// Blocks of rows printed here rather than on the writing thread, at most
+/// in circulation (see [`WriteBehind::push`]): one being written, one
+/// being filled.
+pub const TEXTS: usize = 2;
+
 /// A trajectory writer on another thread (module docs).
 pub struct WriteBehind {
     jobs: SyncSender<Job>,
     empty: Receiver<Vec<Row>>,
+    texts: Receiver<Vec<u8>>,
+    /// Text buffers made so far (at most [`TEXTS`]).
+    made_texts: usize,
+    /// Blocks printed on this thread (the writing thread was behind).
+    printed_here: usize,
     done: Receiver<io::Result<()>>,
     block: Vec<Row>,
     /// Whether the end has been asked for (by `finish` or a failed push).
@@ -62,6 +72,9 @@ impl WriteBehind {
         WriteBehind {
             jobs,
             empty: ends.empty,
+            texts: ends.texts,
+            made_texts: 0,
+            printed_here: 0,
             done: ends.done,
             block: Vec::with_capacity(BLOCK),
             ended: false,
@@ -78,21 +91,50 @@ impl WriteBehind {
         truth: Option<&Sample>,
     ) -> io::Result<()> {
         if self.ended {
-            return Err(io::Error::other("the trajectory writer stopped"));
+            return Err(stopped());
         }
         self.block.push(Row::new(estimate, generation, truth));
         if self.block.len() < BLOCK {
             return Ok(());
         }
-        // No block comes back once a write has failed: the end says why.
-        let Ok(next) = self.empty.recv() else {
-            return self.end();
+        // A free block means the writing keeps up: it prints this one. If
+        // none is free, every other block is waiting to be written, and
+        // rather than wait too, this thread prints the block itself, so on
+        // a machine where the writing thread is the slower one the two
+        // share the printing. The text is the same, in the same order.
+        let job = match self.empty.try_recv() {
+            Ok(next) => Job::Write(std::mem::replace(&mut self.block, next)),
+            Err(TryRecvError::Empty) => Job::WriteText(self.print_block()?),
+            // No block comes back once a write has failed: the end says why.
+            Err(TryRecvError::Disconnected) => return self.end(),
         };
-        let full = std::mem::replace(&mut self.block, next);
-        if self.jobs.send(Job::Write(full)).is_err() {
+        if self.jobs.send(job).is_err() {
             return self.end();
         }
         Ok(())
+    }
+
+    /// The queued rows printed into a text buffer (one handed back by the
+    /// writing thread, or a new one while fewer than [`TEXTS`] exist), and
+    /// the queue emptied. A row with a non-finite number is its error.
+    fn print_block(&mut self) -> io::Result<Vec<u8>> {
+        let mut text = match self.texts.try_recv() {
+            Ok(text) => text,
+            Err(_) if self.made_texts < TEXTS => {
+                self.made_texts += 1;
+                Vec::with_capacity(BLOCK * 256)
+            }
+            Err(_) => match self.texts.recv() {
+                Ok(text) => text,
+                Err(_) => return Err(self.end().err().unwrap_or_else(stopped)),
+            },
+        };
+        for row in &self.block {
+            row.write(&mut text)?;
+        }
+        self.block.clear();
+        self.printed_here += 1;
+        Ok(text)
     }
 
     /// Writes what is queued, flushes, and returns the first write error.
@@ -114,17 +156,22 @@ impl WriteBehind {
     /// error, or the flush's.
     fn end(&mut self) -> io::Result<()> {
         if std::mem::replace(&mut self.ended, true) {
-            return Err(io::Error::other("the trajectory writer stopped"));
+            return Err(stopped());
         }
         let _ = self.jobs.send(Job::EndWrite);
         match self.done.recv() {
             Ok(result) => result,
             Err(_) => {
                 pass_on_panic(&self.thread);
-                Err(io::Error::other("the trajectory writer stopped"))
+                Err(stopped())
             }
         }
     }
+}
+
+/// The error for a writer that has stopped without saying why.
+fn stopped() -> io::Error {
+    io::Error::other("the trajectory writer stopped")
 }
 
 /// Dropped without [`WriteBehind::finish`] (a run that stops on an error),
@@ -197,6 +244,47 @@ pub(crate) mod tests {
             behind.finish().expect("finish");
             assert_eq!(*shared.0.lock().expect("lock"), direct, "{n} rows");
         }
+    }
+
+    /// A writer whose writes wait until its gate is opened.
+    #[derive(Clone)]
+    struct Gated(Shared, Arc<(Mutex<bool>, std::sync::Condvar)>);
+
+    impl Write for Gated {
+        fn write(&mut self, buf: &[u8]) -> io::Result<usize> {
+            let (open, opened) = &*self.1;
+            let mut open = open.lock().expect("lock");
+            while !*open {
+                open = opened.wait(open).expect("lock");
+            }
+            self.0.write(buf)
+        }
+        fn flush(&mut self) -> io::Result<()> {
+            Ok(())
+        }
+    }
+
+    #[test]
+    fn rows_the_writer_is_behind_on_are_printed_here_in_order() {
+        let shared = Shared(Arc::new(Mutex::new(Vec::new())), usize::MAX);
+        let gate = Arc::new((Mutex::new(false), std::sync::Condvar::new()));
+        let mut behind = WriteBehind::spawn(Gated(shared.clone(), gate.clone())).expect("thread");
+        let rows = estimates(12 * BLOCK + 9);
+        let mut direct = Vec::new();
+        for (k, (e, s)) in rows.iter().enumerate() {
+            if k == (BLOCKS - 1 + TEXTS) * BLOCK {
+                // The blocks the writer had free are queued (the first stuck
+                // at the gate), the next ones printed here, and both texts
+                // are out: open the gate, or the next block waits forever.
+                assert_eq!(behind.printed_here, TEXTS);
+                *gate.0.lock().expect("lock") = true;
+                gate.1.notify_all();
+            }
+            behind.push(e, 2, s.as_ref()).expect("push");
+            write_row_with(&mut direct, e, 2, s.as_ref()).expect("write");
+        }
+        behind.finish().expect("finish");
+        assert_eq!(*shared.0.lock().expect("lock"), direct);
     }
 
     #[test]
