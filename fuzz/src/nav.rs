@@ -28,10 +28,8 @@ pub fn log_reader(data: &[u8]) {
     let Ok(mut reader) = LogReader::new(data) else {
         return;
     };
-    for strict in [false, true] {
-        let one_pass = everything(LogReader::new(data).expect("read once"), strict);
-        let by_cell = LogReader::new(data).expect("read once").cell_by_cell();
-        assert_eq!(one_pass, everything(by_cell, strict), "strict {strict}");
+    if let Err(e) = flexnav_nav::log::check::one_pass_against_cell_by_cell(data) {
+        panic!("{e}");
     }
     // As `flexnav run` picks: the IMU-only ruleset when there are no encoders.
     let rules = if reader.has_encoders() {
@@ -187,18 +185,4 @@ pub fn trajectory_row(data: &[u8]) {
     }
     line.finish().expect("a Vec");
     assert!(text.as_bytes().starts_with(&one_by_one), "{text}");
-}
-
-/// What a reader gives: each sample or refusal with its line, then its
-/// rejected rows.
-fn everything(mut reader: LogReader<&[u8]>, strict: bool) -> String {
-    let mut out = String::new();
-    while let Some(item) = reader.next_sample(strict) {
-        let stop = strict && item.is_err();
-        out += &format!("{}: {item:?}\n", reader.line());
-        if stop {
-            break;
-        }
-    }
-    out + &format!("{} rejected: {:?}", reader.rejected, reader.rejections)
 }

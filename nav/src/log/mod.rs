@@ -158,7 +158,7 @@ pub struct LogReader<R: Read> {
     /// A plain row's numbers by column, read in one pass (`fast.rs`).
     values: Vec<Option<f64>>,
     /// Whether rows may be read in one pass (always, but for the check
-    /// that holds that way against the cell-by-cell one).
+    /// that holds that way against the cell-by-cell one: `check`).
     one_pass: bool,
 }
 
@@ -207,14 +207,6 @@ impl<R: Read> LogReader<R> {
             one_pass: true,
             names,
         })
-    }
-
-    /// The same reader with every row read cell by cell, never in one pass:
-    /// for the checks that hold the one-pass reading to it.
-    #[cfg(any(test, feature = "unstable"))]
-    pub fn cell_by_cell(mut self) -> Self {
-        self.one_pass = false;
-        self
     }
 
     /// Whether the header has a column of this name.
@@ -686,17 +678,19 @@ fn columns(names: &[String]) -> Result<Columns, LogError> {
     })
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
+/// The one-pass reading held against the cell-by-cell one: for this
+/// module's tests and the `log_reader` fuzz target.
+#[cfg(any(test, feature = "unstable"))]
+pub mod check {
+    use super::LogReader;
 
-    /// Everything a reader gives for `text`: each sample or refusal with
-    /// its line, then the count and list of rejected rows.
-    fn read(text: &[u8], one_pass: bool, strict: bool) -> String {
-        let mut reader = LogReader::new(text).expect("a header");
-        if !one_pass {
-            reader = reader.cell_by_cell();
-        }
+    /// Everything the reader of `text` gives, read in one pass where it can
+    /// (or, with `one_pass` false, cell by cell): each sample or refusal
+    /// with its line, then the count and list of rejected rows. `None` when
+    /// the header is refused.
+    pub fn everything(text: &[u8], one_pass: bool, strict: bool) -> Option<String> {
+        let mut reader = LogReader::new(text).ok()?;
+        reader.one_pass = one_pass;
         let mut out = String::new();
         while let Some(item) = reader.next_sample(strict) {
             let stop = strict && item.is_err();
@@ -705,7 +699,33 @@ mod tests {
                 break;
             }
         }
-        out + &format!("{} rejected: {:?}", reader.rejected, reader.rejections)
+        Some(out + &format!("{} rejected: {:?}", reader.rejected, reader.rejections))
+    }
+
+    /// Whether both readings of `text` give the same, leniently and
+    /// strictly; the first difference otherwise.
+    pub fn one_pass_against_cell_by_cell(text: &[u8]) -> Result<(), String> {
+        for strict in [false, true] {
+            let (one_pass, by_cell) = (
+                everything(text, true, strict),
+                everything(text, false, strict),
+            );
+            if one_pass != by_cell {
+                return Err(format!(
+                    "strict {strict}:\none pass:\n{one_pass:?}\ncell by cell:\n{by_cell:?}"
+                ));
+            }
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::check::{everything, one_pass_against_cell_by_cell};
+
+    fn read(text: &[u8], one_pass: bool, strict: bool) -> String {
+        everything(text, one_pass, strict).expect("a header")
     }
 
     #[test]
@@ -742,10 +762,7 @@ mod tests {
         // A cell that is not UTF-8, and a last line without its newline.
         text.extend_from_slice(b"0.20,0.1,-0.2,\xff,0.5,-0.25,9.81,0.2,0.2,1,2,3,1\n");
         text.extend_from_slice(b"0.21,0.1,-0.2,0.003,0.5,-0.25,9.81,0.21,0.2,1,2,3,1");
-        for strict in [false, true] {
-            let one_pass = read(&text, true, strict);
-            assert_eq!(one_pass, read(&text, false, strict), "strict {strict}");
-        }
+        assert_eq!(one_pass_against_cell_by_cell(&text), Ok(()));
         // The log has good rows and refused ones of every kind above.
         let lax = read(&text, true, false);
         assert!(lax.matches(": Ok(").count() >= 8, "{lax}");
