@@ -11,10 +11,12 @@
 //!
 //! The thread does what it is handed, in order: fill a block of samples
 //! ([`ReadAhead`] hands back the ones it has navigated) or write a block
-//! of rows ([`WriteBehind`] hands over the ones it has queued). Neither
-//! kind of job waits on the navigator, and the blocks in circulation are
-//! bounded ([`crate::read_ahead::BLOCKS`] of each), so the thread never
-//! blocks but on its next job. [`ReadAhead::spawn`] and
+//! of rows ([`WriteBehind`] hands over the ones it has queued, or their
+//! text). Neither kind of job waits on the navigator, and the blocks in
+//! circulation are bounded (and fit the channels they go back through), so
+//! the thread waits only on its next job and on the file it reads or
+//! writes. On one thread the two halves wait on each other's I/O: a stalled
+//! output holds up the reading too. [`ReadAhead::spawn`] and
 //! [`WriteBehind::spawn`] each run a thread of their own doing only their
 //! half; [`spawn_pair`] runs both halves on one.
 
@@ -23,7 +25,7 @@ use crate::read_ahead::{Item, ReadAhead, BLOCK, BLOCKS};
 use crate::trajectory::Row;
 use crate::write_behind::{WriteBehind, TEXTS};
 use std::io::{self, Read, Write};
-use std::sync::mpsc::{sync_channel, Receiver, SyncSender};
+use std::sync::mpsc::{sync_channel, Receiver, SyncSender, TrySendError};
 use std::sync::{Arc, Mutex};
 use std::thread::JoinHandle;
 
@@ -48,15 +50,14 @@ pub(crate) type Thread = Arc<Mutex<Option<JoinHandle<()>>>>;
 
 /// Joins the thread after a channel closed without the answer it owes
 /// (the reader handed back, the writing's verdict), which only a panic in
-/// it does, and passes the panic on. `false` if the other half has joined
+/// it does, and passes the panic on; returns if the other half has joined
 /// it already. Not for a channel that closes in the normal course (the
 /// filled blocks, at the end of the log): the thread may be alive then,
 /// serving the other half, and the join would wait for it.
-pub(crate) fn pass_on_panic(thread: &Thread) -> bool {
+pub(crate) fn pass_on_panic(thread: &Thread) {
     let handle = thread.lock().map_or(None, |mut h| h.take());
-    match handle.map(JoinHandle::join) {
-        Some(Err(panic)) => std::panic::resume_unwind(panic),
-        Some(Ok(())) | None => false,
+    if let Some(Err(panic)) = handle.map(JoinHandle::join) {
+        std::panic::resume_unwind(panic)
     }
 }
 
@@ -265,8 +266,14 @@ impl<R: Read> Reading<R> {
             }
         }
         // The navigator may have stopped reading: then the block is not
-        // wanted, and there is nothing more to do for it.
-        let gone = !block.is_empty() && full.try_send(block).is_err();
+        // wanted, and there is nothing more to do for it. (The channel
+        // holds every block there is, so it is never full.)
+        let gone = !block.is_empty()
+            && match full.try_send(block) {
+                Ok(()) => false,
+                Err(TrySendError::Disconnected(_)) => true,
+                Err(TrySendError::Full(_)) => unreachable!("more blocks than the channel holds"),
+            };
         if ended || gone {
             self.full = None;
         }
@@ -284,7 +291,9 @@ impl<W: Write> Writing<W> {
         }
         block.clear();
         if let Some(empty) = &self.empty {
-            let _ = empty.try_send(block);
+            if let Err(TrySendError::Full(_)) = empty.try_send(block) {
+                unreachable!("more row blocks than the channel holds");
+            }
         }
     }
 
@@ -297,16 +306,22 @@ impl<W: Write> Writing<W> {
             }
         }
         text.clear();
-        let _ = self.texts.try_send(text);
+        // Gone only if the handle is; never full (it holds every text).
+        if let Err(TrySendError::Full(_)) = self.texts.try_send(text) {
+            unreachable!("more texts than the channel holds");
+        }
     }
 
-    /// Flushes and reports the first error.
+    /// Flushes, closes the output, and reports the first error: when
+    /// [`WriteBehind::finish`] returns, the output has been dropped.
     fn end(mut self) {
         let result = match self.error.take() {
             Some(e) => Err(e),
             None => self.out.flush(),
         };
-        let _ = self.done.try_send(result);
+        let Writing { out, done, .. } = self;
+        drop(out);
+        let _ = done.try_send(result);
     }
 }
 

@@ -1,6 +1,7 @@
 //! How far an estimated track is from the true one once the best 2-D rigid
 //! motion (a rotation and a translation) has been taken out, as a running
-//! fit: a replay of any length keeps six sums, not its whole track.
+//! fit: a replay of any length keeps a count and a dozen numbers, not
+//! its whole track.
 //!
 //! Dead reckoning starts with an arbitrary heading and origin, so the raw
 //! distance between the tracks mostly measures the initial heading. The
@@ -10,16 +11,20 @@
 //! For centred estimates `a_i` and truths `b_i`, rotating the `a_i` by θ
 //! leaves `Σ|R a − b|² = Σ|a|² + Σ|b|² − 2 (cos θ · D + sin θ · C)`, with
 //! `D = Σ a·b` and `C = Σ a×b`. The best θ makes the bracket `hypot(D, C)`,
-//! so the fit needs only the means, `Σ|a|²`, `Σ|b|²`, `D` and `C`. Those
-//! are updated sample by sample in Welford's form (each deviation taken
-//! from the running mean), so a track kilometres from its origin loses
-//! nothing to the size of its coordinates, as raw sums of squares would.
+//! so the fit needs only the count, the two means and the four sums
+//! `Σ|a|²`, `Σ|b|²`, `D` and `C`. Those are updated sample by sample in
+//! Welford's form (each deviation taken from the running mean), so a track
+//! kilometres from its origin loses nothing to the size of its coordinates,
+//! and each sum is compensated (Neumaier), so a million roundings do not
+//! add up.
 //!
-//! The residual is still a difference of spreads, so its error is about
-//! `1e-16` of the track's spread (`Σ|a|²`): on a 400 m random walk of
-//! 60 000 samples fitted to 2 cm, the RMS agrees with the three-pass fit
-//! (rotate each point, measure) to 1e-7 of itself, nanometres, where the
-//! summary prints millimetres.
+//! The residual is still a difference of spreads, so its error is a few
+//! roundings of the track's spread: on a walk of a million samples several
+//! kilometres wide, fitted to 0.41 mm, the RMS comes out 1 % high (without
+//! the compensation it came out 0: every digit lost); on a 400 m walk of
+//! 60 000 samples fitted to 2 cm, to 1e-7 of itself. Dead reckoning's
+//! residuals are centimetres to metres, where this is far below what the
+//! summary prints.
 
 /// The running fit (module docs).
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
@@ -28,10 +33,35 @@ pub struct TrackFit {
     mean_estimate: [f64; 2],
     mean_truth: [f64; 2],
     /// `Σ|a|²`, `Σ|b|²`, `D = Σ a·b`, `C = Σ a×b` about the means.
-    spread_estimate: f64,
-    spread_truth: f64,
-    dot: f64,
-    cross: f64,
+    spread_estimate: Sum,
+    spread_truth: Sum,
+    dot: Sum,
+    cross: Sum,
+}
+
+/// A sum with Neumaier's compensation: the rounding error of each addition
+/// is kept and added back at the end, so a sum of millions of terms is
+/// good to about one rounding of its value, not a rounding per term.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+struct Sum {
+    sum: f64,
+    compensation: f64,
+}
+
+impl Sum {
+    fn add(&mut self, x: f64) {
+        let t = self.sum + x;
+        self.compensation += if self.sum.abs() >= x.abs() {
+            (self.sum - t) + x
+        } else {
+            (x - t) + self.sum
+        };
+        self.sum = t;
+    }
+
+    fn value(self) -> f64 {
+        self.sum + self.compensation
+    }
 }
 
 impl TrackFit {
@@ -53,10 +83,11 @@ impl TrackFit {
         // new mean adds exactly what the sample adds about the final mean.
         let after_e = sub(estimate, self.mean_estimate);
         let after_t = sub(truth, self.mean_truth);
-        self.spread_estimate += dot(before_e, after_e);
-        self.spread_truth += dot(before_t, after_t);
-        self.dot += dot(before_e, after_t);
-        self.cross += before_e[0] * after_t[1] - before_e[1] * after_t[0];
+        self.spread_estimate.add(dot(before_e, after_e));
+        self.spread_truth.add(dot(before_t, after_t));
+        self.dot.add(dot(before_e, after_t));
+        self.cross
+            .add(before_e[0] * after_t[1] - before_e[1] * after_t[0]);
     }
 
     /// Pairs added so far.
@@ -75,9 +106,12 @@ impl TrackFit {
         if self.n < 3 {
             return None;
         }
-        let best = self.dot.hypot(self.cross);
-        // Rounding can leave a perfect fit a hair below zero.
-        let residual = (self.spread_estimate + self.spread_truth - 2.0 * best).max(0.0);
+        let best = self.dot.value().hypot(self.cross.value());
+        // Each spread less the best overlap first: for a close fit these
+        // are the small numbers. Rounding can leave a perfect fit a hair
+        // below zero.
+        let (e, t) = (self.spread_estimate, self.spread_truth);
+        let residual = ((e.sum - best) + (t.sum - best) + e.compensation + t.compensation).max(0.0);
         Some((residual / self.n as f64).sqrt())
     }
 }
@@ -140,12 +174,23 @@ mod tests {
     /// A wandering true track, and an estimate of it turned by `angle`,
     /// moved by `offset` and off by up to `noise_m` at each point.
     fn tracks(n: usize, angle: f64, offset: [f64; 2], noise_m: f64) -> Vec<Pair> {
+        tracks_with_step(n, angle, offset, noise_m, 3.0)
+    }
+
+    /// [`tracks`] with steps of up to `step_m` / 2 on each axis.
+    fn tracks_with_step(
+        n: usize,
+        angle: f64,
+        offset: [f64; 2],
+        noise_m: f64,
+        step_m: f64,
+    ) -> Vec<Pair> {
         let mut r = stream(0x2545_F491_4F6C_DD1D ^ n as u64);
         let (s, c) = angle.sin_cos();
         let mut p = [1_000.0, -2_000.0];
         (0..n)
             .map(|_| {
-                p = [p[0] + 3.0 * r(), p[1] + 3.0 * r()];
+                p = [p[0] + step_m * r(), p[1] + step_m * r()];
                 let turned = [c * p[0] - s * p[1], s * p[0] + c * p[1]];
                 let e = [
                     turned[0] + offset[0] + noise_m * r(),
@@ -185,6 +230,18 @@ mod tests {
         let pairs = tracks(60_000, -2.3, [5_000.0, 7_000.0], 0.0);
         let rmse = fit(&pairs).rmse_m().expect("n >= 3");
         assert!(rmse < 1e-5, "{rmse}");
+    }
+
+    #[test]
+    fn a_long_wide_drive_keeps_a_millimetre_fit() {
+        // A million samples over a walk kilometres wide, fitted to under a
+        // millimetre: the spreads are 1e14 times the residual.
+        let pairs = tracks_with_step(1_000_000, 1.1, [300.0, -700.0], 1e-3, 30.0);
+        let (running, direct) = (fit(&pairs).rmse_m().expect("n >= 3"), three_passes(&pairs));
+        assert!(
+            (running - direct).abs() <= 0.05 * direct,
+            "{running} vs {direct}"
+        );
     }
 
     #[test]

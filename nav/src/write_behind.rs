@@ -4,8 +4,9 @@
 //! about as much as the navigator step that made it, so a replay can hand
 //! its estimates to a writer thread in blocks of [`BLOCK`] and go on. As in
 //! [`crate::read_ahead`], the blocks go round between the two threads and
-//! are reused (nothing is allocated per row), and at most [`BLOCKS`] exist,
-//! so the writer is never more than that far behind.
+//! are reused (nothing is allocated per row): at most [`BLOCKS`] blocks of
+//! rows and [`TEXTS`] of rows printed here (see [`WriteBehind::push`]), so
+//! the writer is never more than that far behind.
 //!
 //! The text is exactly [`crate::trajectory::write_row_with`]'s, row after row in order. A
 //! write error (a closed pipe, a full disk) stops the writer; the next
@@ -130,7 +131,14 @@ impl WriteBehind {
             },
         };
         for row in &self.block {
-            row.write(&mut text)?;
+            if let Err(e) = row.write(&mut text) {
+                // As on the writing thread: the rows before it are
+                // written, and the writing stops for good.
+                self.block.clear();
+                let _ = self.jobs.send(Job::WriteText(text));
+                let _ = self.end();
+                return Err(e);
+            }
         }
         self.block.clear();
         self.printed_here += 1;
@@ -190,6 +198,7 @@ pub(crate) mod tests {
     use super::*;
     use crate::trajectory::write_row_with;
     use std::sync::{Arc, Mutex};
+    use std::time::Duration;
 
     /// A writer into a shared buffer that fails after `limit` bytes.
     #[derive(Clone)]
@@ -246,17 +255,43 @@ pub(crate) mod tests {
         }
     }
 
-    /// A writer whose writes wait until its gate is opened.
+    /// Opened to let a [`Gated`] writer write.
+    type Gate = Arc<(Mutex<bool>, std::sync::Condvar)>;
+
+    /// A writer whose writes wait until its gate is opened, or with a time
+    /// limit, until that has passed (then the gate opens by itself).
     #[derive(Clone)]
-    struct Gated(Shared, Arc<(Mutex<bool>, std::sync::Condvar)>);
+    struct Gated(Shared, Gate, Option<Duration>);
+
+    fn gated(limit: Option<Duration>) -> (Gated, Shared, Gate) {
+        let shared = Shared(Arc::new(Mutex::new(Vec::new())), usize::MAX);
+        let gate: Gate = Arc::new((Mutex::new(false), std::sync::Condvar::new()));
+        (Gated(shared.clone(), gate.clone(), limit), shared, gate)
+    }
+
+    fn open(gate: &Gate) {
+        *gate.0.lock().expect("lock") = true;
+        gate.1.notify_all();
+    }
 
     impl Write for Gated {
         fn write(&mut self, buf: &[u8]) -> io::Result<usize> {
             let (open, opened) = &*self.1;
             let mut open = open.lock().expect("lock");
-            while !*open {
-                open = opened.wait(open).expect("lock");
+            match self.2 {
+                None => {
+                    while !*open {
+                        open = opened.wait(open).expect("lock");
+                    }
+                }
+                Some(limit) => {
+                    (open, _) = opened
+                        .wait_timeout_while(open, limit, |o| !*o)
+                        .expect("lock");
+                    *open = true;
+                }
             }
+            drop(open);
             self.0.write(buf)
         }
         fn flush(&mut self) -> io::Result<()> {
@@ -266,9 +301,8 @@ pub(crate) mod tests {
 
     #[test]
     fn rows_the_writer_is_behind_on_are_printed_here_in_order() {
-        let shared = Shared(Arc::new(Mutex::new(Vec::new())), usize::MAX);
-        let gate = Arc::new((Mutex::new(false), std::sync::Condvar::new()));
-        let mut behind = WriteBehind::spawn(Gated(shared.clone(), gate.clone())).expect("thread");
+        let (writer, shared, gate) = gated(None);
+        let mut behind = WriteBehind::spawn(writer).expect("thread");
         let rows = estimates(12 * BLOCK + 9);
         let mut direct = Vec::new();
         for (k, (e, s)) in rows.iter().enumerate() {
@@ -277,13 +311,39 @@ pub(crate) mod tests {
                 // at the gate), the next ones printed here, and both texts
                 // are out: open the gate, or the next block waits forever.
                 assert_eq!(behind.printed_here, TEXTS);
-                *gate.0.lock().expect("lock") = true;
-                gate.1.notify_all();
+                open(&gate);
             }
             behind.push(e, 2, s.as_ref()).expect("push");
             write_row_with(&mut direct, e, 2, s.as_ref()).expect("write");
         }
         behind.finish().expect("finish");
+        assert_eq!(*shared.0.lock().expect("lock"), direct);
+    }
+
+    #[test]
+    fn a_bad_row_printed_here_stops_the_writing_as_on_the_writer() {
+        // The writer is stuck on its first block for half a second, long
+        // after the bad row's block is printed here; that push then waits
+        // for the writing to end, and says why it stopped.
+        let (writer, shared, _) = gated(Some(Duration::from_millis(500)));
+        let mut behind = WriteBehind::spawn(writer).expect("thread");
+        let mut rows = estimates(8 * BLOCK);
+        let bad = (BLOCKS - 1) * BLOCK + 5;
+        rows[bad].0.position[1] = f64::NAN;
+        // Every row before the bad one is written, none after.
+        let mut direct = Vec::new();
+        for (e, s) in &rows[..bad] {
+            write_row_with(&mut direct, e, 2, s.as_ref()).expect("write");
+        }
+        let mut failed = None;
+        for (k, (e, s)) in rows.iter().enumerate() {
+            if let Err(err) = behind.push(e, 2, s.as_ref()) {
+                failed.get_or_insert((k, err.kind()));
+            }
+        }
+        let first = Some((BLOCKS * BLOCK - 1, io::ErrorKind::InvalidData));
+        assert_eq!(failed, first);
+        assert!(behind.finish().is_err());
         assert_eq!(*shared.0.lock().expect("lock"), direct);
     }
 

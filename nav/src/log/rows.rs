@@ -46,8 +46,10 @@ pub struct Rows<R: Read> {
     cells: Vec<Range<usize>>,
     /// Whether `cells` is the current row's: a plain line is split only
     /// when asked, since a reader that can take its numbers in one pass
-    /// (`log::fast`) does not need its cells.
-    split: bool,
+    /// (`log::fast`) does not need its cells. Until then `cells` is empty,
+    /// so a reader that forgot to ask sees a row of no cells (which every
+    /// check refuses), not the row before's.
+    cells_current: bool,
     /// The current row's line.
     line: usize,
     /// The state machine for the lines the fast split cannot take (boxed:
@@ -112,7 +114,7 @@ impl<R: Read> Rows<R> {
             at_file_start: true,
             row: Row::Plain(0..0),
             cells: Vec::with_capacity(64),
-            split: true,
+            cells_current: true,
             line: 1,
             csv: Box::new(Quoted {
                 core: csv_core::Reader::new(),
@@ -173,7 +175,8 @@ impl<R: Read> Rows<R> {
                 return self.read_quoted();
             }
             self.line = self.next_line - 1;
-            self.split = false;
+            self.cells.clear();
+            self.cells_current = false;
             self.row = Row::Plain(line);
             return Ok(true);
         }
@@ -210,21 +213,21 @@ impl<R: Read> Rows<R> {
     /// Finds the current row's cells, which [`Rows::cell`] and the other
     /// cell methods read (a row read by `csv_core` has them already).
     pub fn split(&mut self) {
-        if let (false, Row::Plain(range)) = (self.split, &self.row) {
+        if let (false, Row::Plain(range)) = (self.cells_current, &self.row) {
             split(&self.buf[range.clone()], &mut self.cells);
         }
-        self.split = true;
+        self.cells_current = true;
     }
 
     /// How many cells the current row has (after [`Rows::split`]).
     pub fn cell_count(&self) -> usize {
-        debug_assert!(self.split, "cells read before the row was split");
+        debug_assert!(self.cells_current, "cells read before the row was split");
         self.cells.len()
     }
 
     /// Cell `i` of the current row, untrimmed (after [`Rows::split`]).
     pub fn cell(&self, i: usize) -> Option<&[u8]> {
-        debug_assert!(self.split, "cells read before the row was split");
+        debug_assert!(self.cells_current, "cells read before the row was split");
         let range = self.cells.get(i)?.clone();
         self.text().get(range)
     }
@@ -232,7 +235,7 @@ impl<R: Read> Rows<R> {
     /// Where cell `i` starts in its line, 1-based (exact for unquoted
     /// cells, which sensor logs are; after [`Rows::split`]).
     pub fn position(&self, i: usize) -> Option<usize> {
-        debug_assert!(self.split, "cells read before the row was split");
+        debug_assert!(self.cells_current, "cells read before the row was split");
         self.cells.get(i).map(|r| r.start + 1)
     }
 
@@ -373,7 +376,7 @@ impl<R: Read> Rows<R> {
             }
         }
         self.csv.join(out, ends, &mut self.cells);
-        self.split = true;
+        self.cells_current = true;
         self.row = Row::Quoted;
         Ok(true)
     }
