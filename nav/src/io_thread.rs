@@ -242,6 +242,16 @@ fn run<R: Read, W: Write>(
     }
 }
 
+/// Hands `block` back through `to`; `false` if the handle that takes it is
+/// gone. Never full: each channel holds every block of its kind there is.
+fn hand_back<T>(to: &SyncSender<T>, block: T) -> bool {
+    match to.try_send(block) {
+        Ok(()) => true,
+        Err(TrySendError::Disconnected(_)) => false,
+        Err(TrySendError::Full(_)) => unreachable!("more blocks than their channel holds"),
+    }
+}
+
 impl<R: Read> Reading<R> {
     /// Fills `block` with the next samples (to the end of the log, or the
     /// first error under `strict`) and hands it over.
@@ -266,14 +276,8 @@ impl<R: Read> Reading<R> {
             }
         }
         // The navigator may have stopped reading: then the block is not
-        // wanted, and there is nothing more to do for it. (The channel
-        // holds every block there is, so it is never full.)
-        let gone = !block.is_empty()
-            && match full.try_send(block) {
-                Ok(()) => false,
-                Err(TrySendError::Disconnected(_)) => true,
-                Err(TrySendError::Full(_)) => unreachable!("more blocks than the channel holds"),
-            };
+        // wanted, and there is nothing more to do for it.
+        let gone = !block.is_empty() && !hand_back(full, block);
         if ended || gone {
             self.full = None;
         }
@@ -283,32 +287,28 @@ impl<R: Read> Reading<R> {
 impl<W: Write> Writing<W> {
     /// Writes `block` (unless an earlier write failed) and hands it back.
     fn write(&mut self, mut block: Vec<Row>) {
-        if self.error.is_none() {
-            if let Err(e) = block.iter().try_for_each(|row| row.write(&mut self.out)) {
-                self.error = Some(e);
-                self.empty = None;
-            }
-        }
+        self.attempt(|out| block.iter().try_for_each(|row| row.write(out)));
         block.clear();
         if let Some(empty) = &self.empty {
-            if let Err(TrySendError::Full(_)) = empty.try_send(block) {
-                unreachable!("more row blocks than the channel holds");
-            }
+            hand_back(empty, block);
         }
     }
 
     /// Writes `text` (unless an earlier write failed) and hands it back.
     fn write_text(&mut self, mut text: Vec<u8>) {
+        self.attempt(|out| out.write_all(&text));
+        text.clear();
+        hand_back(&self.texts, text);
+    }
+
+    /// Runs `write` unless an earlier write failed; its error stops the
+    /// writing: no block goes back, which [`WriteBehind::push`] notices.
+    fn attempt(&mut self, write: impl FnOnce(&mut W) -> io::Result<()>) {
         if self.error.is_none() {
-            if let Err(e) = self.out.write_all(&text) {
+            if let Err(e) = write(&mut self.out) {
                 self.error = Some(e);
                 self.empty = None;
             }
-        }
-        text.clear();
-        // Gone only if the handle is; never full (it holds every text).
-        if let Err(TrySendError::Full(_)) = self.texts.try_send(text) {
-            unreachable!("more texts than the channel holds");
         }
     }
 

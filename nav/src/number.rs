@@ -96,17 +96,23 @@ impl<'a, W: Write> Line<'a, W> {
         if self.len + FIELD > LINE {
             self.flush_held()?;
         }
-        // Without an exponent zmij's text is `{v}`'s, but for the `.0` it
-        // puts on integers.
+        self.put_plain(text);
+        Ok(())
+    }
+
+    /// Copies zmij's text of a number without an exponent into the line,
+    /// which has [`FIELD`] bytes of room. Without an exponent zmij's text
+    /// is `{v}`'s, but for the `.0` it puts on integers. It goes straight
+    /// into the line: copied into a field on the stack first and then
+    /// moved whole, the move's load straddled the copy's two overlapping
+    /// stores, which the CPU cannot forward (a stall per number that was a
+    /// third of [`Line::number`]'s time).
+    #[inline]
+    fn put_plain(&mut self, text: &[u8]) {
         let text = text.strip_suffix(b".0").unwrap_or(text);
-        // Straight into the line: copied into a field on the stack first
-        // and then moved whole, the move's load straddled the copy's two
-        // overlapping stores, which the CPU cannot forward (a stall per
-        // number that was a third of this function's time).
         let field = (&mut self.buf[self.len..self.len + FIELD]).try_into();
         copy_short(field.expect("FIELD bytes"), text);
         self.len += text.len();
-        Ok(())
     }
 
     /// Appends `values` as [`Line::number`] would, each followed by `sep`.
@@ -140,11 +146,11 @@ impl<'a, W: Write> Line<'a, W> {
             return Ok(());
         }
         for text in texts {
-            let text = text.strip_suffix(b".0").unwrap_or(text);
-            let field = (&mut self.buf[self.len..self.len + FIELD]).try_into();
-            copy_short(field.expect("FIELD bytes"), text);
-            self.buf[self.len + text.len()] = sep;
-            self.len += text.len() + 1;
+            // FIELD bytes for the number, then one for `sep`: in the room
+            // checked above.
+            self.put_plain(text);
+            self.buf[self.len] = sep;
+            self.len += 1;
         }
         Ok(())
     }

@@ -347,16 +347,6 @@ impl Summary {
     }
 }
 
-/// RMS distance between estimated and true tracks after the best 2-D rigid
-/// alignment (rotation and translation), as [`TrackFit`] finds it.
-pub fn aligned_track_rmse(pairs: &[([f64; 2], [f64; 2])]) -> Option<f64> {
-    let mut fit = TrackFit::default();
-    for &(estimate, truth) in pairs {
-        fit.add(estimate, truth);
-    }
-    fit.rmse_m()
-}
-
 impl Report {
     /// The first summary field that is not a finite number (JSON would
     /// print it as `null`, text as `NaN`), with its name.

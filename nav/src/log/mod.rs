@@ -160,6 +160,8 @@ pub struct LogReader<R: Read> {
     /// Whether rows may be read in one pass (always, but for the check
     /// that holds that way against the cell-by-cell one: `check`).
     one_pass: bool,
+    /// Rows read in one pass so far (`check` makes sure the way is taken).
+    read_in_one_pass: usize,
 }
 
 impl<R: Read> fmt::Debug for LogReader<R> {
@@ -205,6 +207,7 @@ impl<R: Read> LogReader<R> {
             unlisted: Vec::new(),
             values: vec![None; names.len()],
             one_pass: true,
+            read_in_one_pass: 0,
             names,
         })
     }
@@ -275,6 +278,7 @@ impl<R: Read> LogReader<R> {
                 Ok(true) => {
                     let line = self.rows.line();
                     if let Some(s) = self.one_pass_sample() {
+                        self.read_in_one_pass += 1;
                         return Some(Ok((line, s)));
                     }
                     self.rows.split();
@@ -686,9 +690,9 @@ pub mod check {
 
     /// Everything the reader of `text` gives, read in one pass where it can
     /// (or, with `one_pass` false, cell by cell): each sample or refusal
-    /// with its line, then the count and list of rejected rows. `None` when
-    /// the header is refused.
-    pub fn everything(text: &[u8], one_pass: bool, strict: bool) -> Option<String> {
+    /// with its line, then the count and list of rejected rows; and how
+    /// many rows were read in one pass. `None` when the header is refused.
+    pub fn everything(text: &[u8], one_pass: bool, strict: bool) -> Option<(String, usize)> {
         let mut reader = LogReader::new(text).ok()?;
         reader.one_pass = one_pass;
         let mut out = String::new();
@@ -699,17 +703,16 @@ pub mod check {
                 break;
             }
         }
-        Some(out + &format!("{} rejected: {:?}", reader.rejected, reader.rejections))
+        let out = out + &format!("{} rejected: {:?}", reader.rejected, reader.rejections);
+        Some((out, reader.read_in_one_pass))
     }
 
     /// Whether both readings of `text` give the same, leniently and
     /// strictly; the first difference otherwise.
     pub fn one_pass_against_cell_by_cell(text: &[u8]) -> Result<(), String> {
         for strict in [false, true] {
-            let (one_pass, by_cell) = (
-                everything(text, true, strict),
-                everything(text, false, strict),
-            );
+            let text_of = |one_pass| everything(text, one_pass, strict).map(|(out, _)| out);
+            let (one_pass, by_cell) = (text_of(true), text_of(false));
             if one_pass != by_cell {
                 return Err(format!(
                     "strict {strict}:\none pass:\n{one_pass:?}\ncell by cell:\n{by_cell:?}"
@@ -723,10 +726,6 @@ pub mod check {
 #[cfg(test)]
 mod tests {
     use super::check::{everything, one_pass_against_cell_by_cell};
-
-    fn read(text: &[u8], one_pass: bool, strict: bool) -> String {
-        everything(text, one_pass, strict).expect("a header")
-    }
 
     #[test]
     fn rows_read_in_one_pass_are_the_rows_read_cell_by_cell() {
@@ -763,9 +762,12 @@ mod tests {
         text.extend_from_slice(b"0.20,0.1,-0.2,\xff,0.5,-0.25,9.81,0.2,0.2,1,2,3,1\n");
         text.extend_from_slice(b"0.21,0.1,-0.2,0.003,0.5,-0.25,9.81,0.21,0.2,1,2,3,1");
         assert_eq!(one_pass_against_cell_by_cell(&text), Ok(()));
-        // The log has good rows and refused ones of every kind above.
-        let lax = read(&text, true, false);
+        // The log has good rows and refused ones of every kind above, and
+        // the plain good ones were read in one pass.
+        let (lax, in_one_pass) = everything(&text, true, false).expect("a header");
         assert!(lax.matches(": Ok(").count() >= 8, "{lax}");
+        assert!(in_one_pass >= 8, "{in_one_pass} rows read in one pass");
+        assert_eq!(everything(&text, false, false).map(|(_, n)| n), Some(0));
         assert!(
             lax.contains("is not finite") && lax.contains("not UTF-8"),
             "{lax}"
