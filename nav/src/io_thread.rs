@@ -9,10 +9,12 @@
 //! (means of six alternating sets of ten), with twice the context
 //! switches.
 //!
-//! The thread does what it is handed, in order: fill a block of samples
+//! The thread does what it is handed: fill a block of samples
 //! ([`ReadAhead`] hands back the ones it has navigated) or write a block
 //! of rows ([`WriteBehind`] hands over the ones it has queued, or their
-//! text). Neither kind of job waits on the navigator, and the blocks in
+//! text). Fills go first, writes wait in order (see `run`): the navigator
+//! waits on its next samples, never on the rows behind it. Neither kind
+//! of job waits on the navigator, and the blocks in
 //! circulation are bounded (and fit the channels they go back through), so
 //! the thread waits only on its next job and on the file it reads or
 //! writes. On one thread the two halves wait on each other's I/O: a stalled
@@ -24,6 +26,7 @@ use crate::log::LogReader;
 use crate::read_ahead::{Item, ReadAhead, BLOCK, BLOCKS};
 use crate::trajectory::Row;
 use crate::write_behind::{WriteBehind, TEXTS};
+use std::collections::VecDeque;
 use std::io::{self, Read, Write};
 use std::sync::mpsc::{sync_channel, Receiver, SyncSender, TrySendError};
 use std::sync::{Arc, Mutex};
@@ -199,15 +202,40 @@ where
     ))
 }
 
-/// The thread: each job in turn, until both halves are done or nobody is
-/// left to ask.
+/// The thread: every job in turn, until both halves are done or nobody is
+/// left to ask, the reading first. A job of the writing waits in
+/// `writes` (in order) while a fill is asked for: the navigator waits on
+/// its next block of samples, and never on rows that are written behind
+/// it. The rows wait instead, and when none of their blocks is free the
+/// navigator prints the next itself ([`WriteBehind::push`]), so on two
+/// cores the two threads share the printing and neither waits on the
+/// other. Bounded: the writing has at most every block and text there is
+/// in circulation.
 fn run<R: Read, W: Write>(
     mut read: Option<Reading<R>>,
     mut write: Option<Writing<W>>,
     jobs: &Receiver<Job>,
 ) {
+    let mut writes = VecDeque::with_capacity(BLOCKS + TEXTS + 1);
     while read.is_some() || write.is_some() {
-        let Ok(job) = jobs.recv() else { break };
+        let job = if writes.is_empty() {
+            match jobs.recv() {
+                Ok(job) => job,
+                Err(_) => break,
+            }
+        } else {
+            match jobs.try_recv() {
+                Ok(job) => job,
+                // Nothing to read ahead for now (or nobody left to ask):
+                // the oldest waiting write.
+                Err(_) => {
+                    if let Some(job) = writes.pop_front() {
+                        do_write(&mut write, job);
+                    }
+                    continue;
+                }
+            }
+        };
         match job {
             Job::Fill(block) => {
                 if let Some(r) = &mut read {
@@ -219,26 +247,34 @@ fn run<R: Read, W: Write>(
                     let _ = r.back.try_send(r.reader);
                 }
             }
-            Job::Write(block) => {
-                if let Some(w) = &mut write {
-                    w.write(block);
-                }
-            }
-            Job::WriteText(text) => {
-                if let Some(w) = &mut write {
-                    w.write_text(text);
-                }
-            }
-            Job::EndWrite => {
-                if let Some(w) = write.take() {
-                    w.end();
-                }
-            }
+            job => writes.push_back(job),
         }
     }
     // Handles dropped without ending: what was written is flushed.
     if let Some(w) = write {
         w.end();
+    }
+}
+
+/// One job of the writing half (a fill or the end of the reading is not).
+fn do_write<W: Write>(write: &mut Option<Writing<W>>, job: Job) {
+    match job {
+        Job::Write(block) => {
+            if let Some(w) = write {
+                w.write(block);
+            }
+        }
+        Job::WriteText(text) => {
+            if let Some(w) = write {
+                w.write_text(text);
+            }
+        }
+        Job::EndWrite => {
+            if let Some(w) = write.take() {
+                w.end();
+            }
+        }
+        Job::Fill(_) | Job::EndRead => unreachable!("a job of the reading"),
     }
 }
 
@@ -426,6 +462,94 @@ mod tests {
             *shared.0.lock().expect("lock"),
             written_directly(BLOCK + 10)
         );
+    }
+
+    /// What a [`Journal`] saw: a read of the log or a write of rows.
+    #[derive(Debug, Clone, Copy, PartialEq)]
+    enum Event {
+        Read,
+        Write,
+    }
+
+    /// A log source or a trajectory sink that notes each call in order.
+    #[derive(Clone)]
+    struct Journal(Arc<Mutex<Vec<Event>>>, Arc<Mutex<std::io::Cursor<Vec<u8>>>>);
+
+    impl Read for Journal {
+        fn read(&mut self, buf: &mut [u8]) -> io::Result<usize> {
+            self.0.lock().expect("lock").push(Event::Read);
+            // A few hundred bytes per call, so that a fill reads many times.
+            let n = buf.len().min(300);
+            self.1.lock().expect("lock").read(&mut buf[..n])
+        }
+    }
+
+    impl Write for Journal {
+        fn write(&mut self, buf: &[u8]) -> io::Result<usize> {
+            self.0.lock().expect("lock").push(Event::Write);
+            Ok(buf.len())
+        }
+        fn flush(&mut self) -> io::Result<()> {
+            Ok(())
+        }
+    }
+
+    #[test]
+    fn fills_asked_for_go_before_rows_waiting_to_be_written() {
+        // Rows handed over first, then two fills: the fills are done first,
+        // so a navigator waiting on samples never waits on the writing.
+        let text = log(2 * BLOCK, 0).into_bytes();
+        let events = Arc::new(Mutex::new(Vec::new()));
+        let source = Journal(
+            events.clone(),
+            Arc::new(Mutex::new(std::io::Cursor::new(text))),
+        );
+        let reader = LogReader::new(source.clone()).expect("header");
+        events.lock().expect("lock").clear();
+        let (full, full_rx) = sync_channel(BLOCKS);
+        let (back, _back_rx) = sync_channel(1);
+        let (empty, _empty_rx) = sync_channel(BLOCKS);
+        let (texts, _texts_rx) = sync_channel(TEXTS);
+        let (done, done_rx) = sync_channel(1);
+        let reading = Reading {
+            reader,
+            strict: false,
+            full: Some(full),
+            back,
+        };
+        let writing = Writing {
+            out: source,
+            empty: Some(empty),
+            texts,
+            error: None,
+            done,
+        };
+        let (jobs, job_rx) = sync_channel(8);
+        let rows = estimates(BLOCK)
+            .iter()
+            .map(|(e, s)| Row::new(e, 3, s.as_ref()))
+            .collect();
+        jobs.send(Job::Write(rows)).expect("room");
+        for _ in 0..2 {
+            jobs.send(Job::Fill(Vec::with_capacity(BLOCK)))
+                .expect("room");
+        }
+        jobs.send(Job::EndRead).expect("room");
+        jobs.send(Job::EndWrite).expect("room");
+        drop(jobs);
+        run(Some(reading), Some(writing), &job_rx);
+        let events = events.lock().expect("lock").clone();
+        let first_write = events.iter().position(|&e| e == Event::Write);
+        let last_read = events.iter().rposition(|&e| e == Event::Read);
+        assert!(
+            matches!((first_write, last_read), (Some(w), Some(r)) if w > r),
+            "{events:?}"
+        );
+        assert_eq!(
+            full_rx.try_iter().map(|b| b.len()).sum::<usize>(),
+            2 * BLOCK
+        );
+        assert!(matches!(done_rx.try_recv(), Ok(Ok(()))));
     }
 
     #[test]
