@@ -235,8 +235,16 @@ impl Table {
         // lanes past `count`), then clamped a whole group at once.
         for (i, port) in self.signature.inputs.iter().enumerate() {
             let x = group_mut(&mut s.values, i);
-            for (l, x) in x.iter_mut().enumerate() {
-                *x = inputs[l.min(count - 1) * n_in + i];
+            if count == LANES {
+                // A whole group (all but a batch's last): a plain strided
+                // copy, without the clip to the last row.
+                for (x, row) in x.iter_mut().zip(inputs.chunks_exact(n_in)) {
+                    *x = row[i];
+                }
+            } else {
+                for (l, x) in x.iter_mut().enumerate() {
+                    *x = inputs[l.min(count - 1) * n_in + i];
+                }
             }
             if port.clamp {
                 for x in x {
