@@ -3,7 +3,7 @@
 //! export/import round trips.
 
 use flexnav_engine::export::{to_fcl, to_fll, ExportOptions};
-use flexnav_engine::{check, compile, compile_file, BatchScratch, Model, Scratch, Table};
+use flexnav_engine::{check, compile, compile_file, BatchScratch, Model, Scratch, Table, LANES};
 use flexnav_grammar::ast::File;
 use flexnav_grammar::{format, has_errors, import_fcl, import_fll, parse};
 
@@ -135,7 +135,9 @@ fn reimport(
 
 /// Every output at a few points: each input's range ends, middle, a point
 /// past each end, NaN, and points picked by the input's bytes, walked in
-/// sequence on one scratch (so `hold` is exercised).
+/// sequence on one scratch (so `hold` is exercised). The batch evaluator
+/// is held to the same rows and more: two whole lane groups and a partial
+/// one, so that both of its ways of taking a group's inputs are run.
 pub(crate) fn outputs(table: &Table, data: &[u8]) -> Vec<f64> {
     let sig = table.signature();
     let mut scratch = Scratch::new(table);
@@ -144,11 +146,15 @@ pub(crate) fn outputs(table: &Table, data: &[u8]) -> Vec<f64> {
     let fractions = fractions(data);
     let mut inputs = vec![0.0; sig.inputs.len()];
     let mut rows = Vec::new();
-    for k in 0..fractions.len() {
-        // Input i takes fraction k + i, so the inputs do not move in step;
-        // the NaN fraction gives NaN (a checked range is finite).
+    let returned = fractions.len();
+    for k in 0..returned.max(2 * LANES + 3) {
+        // Input i takes fraction k + i, so the inputs do not move in step
+        // (past the first pass, fraction 7k + i: other combinations); the
+        // NaN fraction gives NaN (a checked range is finite).
+        let n = fractions.len();
         for (i, (x, p)) in inputs.iter_mut().zip(&sig.inputs).enumerate() {
-            *x = p.at(fractions[(k + i) % fractions.len()]);
+            let f = if k < n { (k + i) % n } else { (7 * k + i) % n };
+            *x = p.at(fractions[f]);
         }
         table
             .eval(&inputs, &mut out, &mut scratch)
@@ -157,6 +163,7 @@ pub(crate) fn outputs(table: &Table, data: &[u8]) -> Vec<f64> {
         rows.extend_from_slice(&inputs);
     }
     batch_is_scalar(table, &rows, &all);
+    all.truncate(returned * sig.outputs.len());
     all
 }
 
