@@ -184,7 +184,10 @@ where
 
 /// Reads `reader` ahead and writes rows to `out` (which should be
 /// buffered) on one thread: the navigator's source of samples and its
-/// sink of rows (module docs).
+/// sink of rows (module docs). Both handles are for the one thread that
+/// navigates: the worker writes while no fill is asked for, so a reader
+/// on another thread that always had a fill waiting would hold the rows
+/// back until the log ends.
 pub fn spawn_pair<R, W>(
     reader: LogReader<R>,
     strict: bool,
@@ -247,7 +250,12 @@ fn run<R: Read, W: Write>(
                     let _ = r.back.try_send(r.reader);
                 }
             }
-            job => writes.push_back(job),
+            job => {
+                // Sized for every row block, text and end there can be: a
+                // push never allocates.
+                debug_assert!(writes.len() < writes.capacity(), "more writes than exist");
+                writes.push_back(job);
+            }
         }
     }
     // Handles dropped without ending: what was written is flushed.
