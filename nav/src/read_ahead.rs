@@ -30,8 +30,9 @@ pub const BLOCK: usize = 256;
 /// spare each way so neither thread waits on a hand-over.
 pub const BLOCKS: usize = 4;
 
-/// One sample as the reader returned it, with the line it came from.
-pub(crate) type Item = (Result<Sample, LogError>, usize);
+/// One sample as the reader returned it, with the line it came from and
+/// the rows the reader had rejected by then.
+pub(crate) type Item = (Result<Sample, LogError>, usize, usize);
 
 /// Where samples come from in a replay: a [`LogReader`] in this thread, or
 /// a [`ReadAhead`] reading it in another.
@@ -60,6 +61,10 @@ pub struct ReadAhead<R: Read> {
     block: Vec<Item>,
     next: usize,
     line: usize,
+    /// Rows the reader had rejected by the sample returned last.
+    rejected: usize,
+    /// Whether the log has ended (every sample read was taken).
+    ended: bool,
     thread: Thread,
 }
 
@@ -96,21 +101,30 @@ impl<R: Read> ReadAhead<R> {
             block: Vec::new(),
             next: 0,
             line: 1,
+            rejected: 0,
+            ended: false,
             thread,
         }
     }
 
     /// Stops reading (if it has not ended) and returns the reader, with
-    /// its rejected rows and counts as far as it read.
+    /// its rejected rows and counts as far as the samples taken from here:
+    /// rows it rejected while reading ahead of a navigator that stopped
+    /// early (on an error) are forgotten, as a reader in the navigator's
+    /// thread would never have read them.
     pub fn finish(self) -> LogReader<R> {
         let _ = self.jobs.send(Job::EndRead);
-        match self.back.recv() {
+        let mut reader = match self.back.recv() {
             Ok(reader) => reader,
             Err(_) => {
                 pass_on_panic(&self.thread);
                 panic!("the log reader thread ended without its reader")
             }
+        };
+        if !self.ended {
+            reader.forget_rejections_after(self.rejected);
         }
+        reader
     }
 }
 
@@ -125,13 +139,18 @@ impl<R: Read> SampleSource for ReadAhead<R> {
             }
             // Closed when the log has ended (or the thread panicked, which
             // `finish` passes on).
-            self.block = self.full.recv().ok()?;
+            let Ok(block) = self.full.recv() else {
+                self.ended = true;
+                return None;
+            };
+            self.block = block;
             self.next = 0;
         }
-        let (item, line) =
-            std::mem::replace(&mut self.block[self.next], (Ok(Sample::default()), 0));
+        let (item, line, rejected) =
+            std::mem::replace(&mut self.block[self.next], (Ok(Sample::default()), 0, 0));
         self.next += 1;
         self.line = line;
+        self.rejected = rejected;
         Some(item)
     }
 
@@ -182,6 +201,47 @@ pub(crate) mod tests {
         let reader = LogReader::new(std::io::Cursor::new(text.to_string())).expect("header");
         let mut ahead = ReadAhead::spawn(reader, strict).expect("thread");
         (drain(&mut ahead, strict), ahead.finish().rejected)
+    }
+
+    #[test]
+    fn a_navigator_that_stops_early_is_told_only_the_rejections_before_it() {
+        // A bad row every 7: the reader is blocks ahead (it fills every
+        // block there is before it hands itself back), yet the rejections
+        // are those a reader in the navigator's thread would have met.
+        let text = log(6 * BLOCK, 7);
+        for taken in [0, 1, 5, 60, BLOCK, 2 * BLOCK + 3] {
+            let mut direct = LogReader::new(text.as_bytes()).expect("header");
+            let reader = LogReader::new(std::io::Cursor::new(text.clone())).expect("header");
+            let mut ahead = ReadAhead::spawn(reader, false).expect("thread");
+            for _ in 0..taken {
+                assert!(direct.next_sample(false).is_some());
+                assert!(ahead.next_sample(false).is_some());
+            }
+            let back = ahead.finish();
+            assert!(back.line() > direct.line(), "{taken}: it read ahead");
+            let lines = |r: &[LogError]| r.iter().map(|e| e.line).collect::<Vec<_>>();
+            assert_eq!(back.rejected, direct.rejected, "{taken}");
+            assert_eq!(
+                lines(&back.rejections),
+                lines(&direct.rejections),
+                "{taken}"
+            );
+            // Past the listed ones the count stays, without the columns.
+            let more = direct.rejected.saturating_sub(crate::log::LISTED);
+            let expected = (more > 0).then(|| format!("... and {more} more rejected rows"));
+            assert_eq!(back.unlisted_summary(), expected, "{taken}");
+        }
+        // Taken to the end, nothing is forgotten.
+        let reader = LogReader::new(std::io::Cursor::new(text.clone())).expect("header");
+        let mut ahead = ReadAhead::spawn(reader, false).expect("thread");
+        drain(&mut ahead, false);
+        let back = ahead.finish();
+        let mut direct = LogReader::new(text.as_bytes()).expect("header");
+        drain(&mut direct, false);
+        assert_eq!(
+            (back.rejected, back.unlisted_summary()),
+            (direct.rejected, direct.unlisted_summary())
+        );
     }
 
     #[test]

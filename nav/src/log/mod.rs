@@ -110,7 +110,7 @@ enum Refusal {
 }
 
 /// The rejections listed one by one; the rest are counted by column.
-const LISTED: usize = 20;
+pub(crate) const LISTED: usize = 20;
 
 /// Column positions of the schema's fields in this log.
 #[derive(Debug, Clone, Default)]
@@ -236,6 +236,19 @@ impl<R: Read> LogReader<R> {
             "rows",
             "column",
         )
+    }
+
+    /// Forgets the rows rejected after the first `rejected`: the reader was
+    /// read ahead of a navigator that stopped before it reached them. The
+    /// listed ones are the first; which columns the unlisted rest were
+    /// refused for is not kept by row, so their count stays without it.
+    pub(crate) fn forget_rejections_after(&mut self, rejected: usize) {
+        if rejected >= self.rejected {
+            return;
+        }
+        self.rejections.truncate(rejected);
+        self.unlisted.clear();
+        self.rejected = rejected;
     }
 
     /// The next good row; bad rows are counted and skipped, or returned as
@@ -604,6 +617,9 @@ pub(crate) fn more_rejected(
 ) -> Option<String> {
     if more == 0 {
         return None;
+    }
+    if unlisted.is_empty() {
+        return Some(format!("... and {more} more rejected {what}"));
     }
     let counts: Vec<String> = unlisted.iter().map(|(c, n)| format!("{c} {n}")).collect();
     Some(format!(
