@@ -6,7 +6,7 @@
 
 use crate::error::ConformanceError;
 use flexnav_engine::load::{FisReading, Format};
-use flexnav_engine::{BatchScratch, Table};
+use flexnav_engine::{BatchScratch, Scratch, Table};
 use std::path::Path;
 
 /// Relative tolerance: |got - expected| <= TOLERANCE * max(1, |expected|).
@@ -23,6 +23,17 @@ pub struct Report {
     pub largest_error: f64,
     /// The first mismatch, described.
     pub first_mismatch: Option<String>,
+    /// The first row where the scalar evaluator's outputs differ in any bit
+    /// from the batch evaluator's (which the comparison uses), described:
+    /// the two must agree to the bit on every row.
+    pub paths_differ: Option<String>,
+}
+
+impl Report {
+    /// Every row matched fuzzylite's, and both evaluators agree.
+    pub fn passed(&self) -> bool {
+        self.matched == self.rows && self.paths_differ.is_none()
+    }
 }
 
 /// Loads a model (any rule format) and compares it with the `.fld` beside it.
@@ -72,6 +83,7 @@ pub fn compare(table: &Table, fld: &str) -> Result<Report, ConformanceError> {
         matched: 0,
         largest_error: 0.0,
         first_mismatch: None,
+        paths_differ: scalar_difference(table, &inputs, &all_outputs, &header, &binding),
     };
     for (n, cells) in rows.iter().enumerate() {
         let outputs = &all_outputs[n * n_out..(n + 1) * n_out];
@@ -101,6 +113,50 @@ pub fn compare(table: &Table, fld: &str) -> Result<Report, ConformanceError> {
         report.matched += usize::from(row_ok);
     }
     Ok(report)
+}
+
+/// The same rows through the scalar evaluator, in order on one scratch as
+/// the batch ran them: the first row whose outputs differ from `batch`'s
+/// in any bit (a NaN equals any NaN), described.
+fn scalar_difference(
+    table: &Table,
+    inputs: &[f64],
+    batch: &[f64],
+    header: &[&str],
+    binding: &Binding,
+) -> Option<String> {
+    let (n_in, n_out) = (
+        table.signature().inputs.len(),
+        table.signature().outputs.len(),
+    );
+    let mut scratch = Scratch::new(table);
+    let mut out = vec![0.0; n_out];
+    let rows = batch.len().checked_div(n_out).unwrap_or(0);
+    for r in 0..rows {
+        let row = &inputs[r * n_in..(r + 1) * n_in];
+        if let Err(e) = table.eval(row, &mut out, &mut scratch) {
+            return Some(format!(
+                "row {}: the scalar evaluator refused it: {e}",
+                r + 1
+            ));
+        }
+        let want = &batch[r * n_out..(r + 1) * n_out];
+        for (o, (&got, &want)) in out.iter().zip(want).enumerate() {
+            let same = got.to_bits() == want.to_bits() || (got.is_nan() && want.is_nan());
+            if !same {
+                let name = binding
+                    .outputs
+                    .iter()
+                    .find(|&&(_, output)| output == o)
+                    .map_or("?", |&(col, _)| header[col]);
+                return Some(format!(
+                    "row {} {name}: scalar {got:e}, batch {want:e}",
+                    r + 1
+                ));
+            }
+        }
+    }
+    None
 }
 
 /// One row's numbers; a cell that is not one is an error naming it (it
@@ -171,5 +227,40 @@ mod tests {
         // fuzzylite's own spellings of non-finite values are numbers.
         let report = compare(&table(), "x y\n0.5 nan\n").expect("nan is a number");
         assert_eq!(report.rows, 1);
+    }
+
+    #[test]
+    fn the_scalar_evaluator_is_held_to_the_batch_ones_bits() {
+        let table = table();
+        let inputs: Vec<f64> = (0..70).map(|i| f64::from(i) / 69.0).collect();
+        let mut batch = vec![0.0; inputs.len()];
+        table
+            .eval_batch(&inputs, &mut batch, &mut BatchScratch::new(&table))
+            .expect("sized");
+        let header = ["x", "y"];
+        let binding = Binding::new(&table, &header).expect("binds");
+        assert_eq!(
+            scalar_difference(&table, &inputs, &batch, &header, &binding),
+            None
+        );
+        // One bit off in row 41 is found, and named.
+        batch[40] = f64::from_bits(batch[40].to_bits() ^ 1);
+        let found = scalar_difference(&table, &inputs, &batch, &header, &binding);
+        assert!(
+            found
+                .as_deref()
+                .is_some_and(|d| d.starts_with("row 41 y: scalar")),
+            "{found:?}"
+        );
+        // A fuzzylite table run through `compare` reports it clean.
+        let fld: String = std::iter::once("x y".to_string())
+            .chain(inputs.iter().zip(&batch).map(|(x, y)| format!("{x} {y}")))
+            .collect::<Vec<_>>()
+            .join("\n");
+        let report = compare(&table, &fld).expect("compares");
+        assert!(
+            report.paths_differ.is_none() && report.rows == 70,
+            "{report:?}"
+        );
     }
 }

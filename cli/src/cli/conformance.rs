@@ -1,6 +1,7 @@
 //! `flexnav conformance DIR`: every X.fll (X.fcl, X.fis) evaluated on its
 //! X.fld inputs, rows in order with one state (as fuzzylite ran them), every
-//! output compared.
+//! output compared, and the scalar evaluator held to the batch one's bits
+//! on every row.
 
 use super::CliError;
 use flexnav_engine::load::FisReading;
@@ -24,10 +25,10 @@ pub fn run(dir: &Path, reading: FisReading) -> Result<u8, CliError> {
         let name = fll.strip_prefix(dir).unwrap_or(fll).with_extension("");
         match check_model_as(fll, reading) {
             Ok(r) => {
-                let ok = r.matched == r.rows;
+                let ok = r.passed();
                 passed += usize::from(ok);
                 outln!(
-                    "{} {}: {}/{} rows match, largest error {:.3e}{}",
+                    "{} {}: {}/{} rows match, largest error {:.3e}{}{}",
                     if ok { "ok  " } else { "FAIL" },
                     name.display(),
                     r.matched,
@@ -35,6 +36,9 @@ pub fn run(dir: &Path, reading: FisReading) -> Result<u8, CliError> {
                     r.largest_error,
                     r.first_mismatch
                         .map(|m| format!("; first mismatch: {m}"))
+                        .unwrap_or_default(),
+                    r.paths_differ
+                        .map(|m| format!("; scalar and batch differ: {m}"))
                         .unwrap_or_default()
                 );
             }
