@@ -3,7 +3,7 @@
 //! and defuzzifier, for every fixture and shipped ruleset, with NaN inputs,
 //! values past the ranges and batches that do not fill the last lane group.
 
-use flexnav_engine::{compile_source, BatchScratch, EvalError, Scratch, Table, LANES};
+use flexnav_engine::{compile_source, same_bits, BatchScratch, EvalError, Scratch, Table, LANES};
 use proptest::prelude::*;
 
 mod common;
@@ -63,7 +63,7 @@ fn batch(table: &Table, inputs: &[f64]) -> Vec<f64> {
 /// for, and a sum taken in another order shows up here.
 fn same(a: &[f64], b: &[f64]) -> Result<(), String> {
     for (i, (x, y)) in a.iter().zip(b).enumerate() {
-        if x.to_bits() != y.to_bits() && !(x.is_nan() && y.is_nan()) {
+        if !same_bits(*x, *y) {
             return Err(format!("value {i}: scalar {x}, batch {y}"));
         }
     }

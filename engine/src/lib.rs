@@ -77,7 +77,7 @@ mod table;
 mod trace;
 pub mod view;
 
-pub use batch::{BatchScratch, LANES};
+pub use batch::{same_bits, BatchScratch, LANES};
 pub use check::{check, Checked};
 pub use compile::compile;
 pub use eval::{EvalError, Scratch};

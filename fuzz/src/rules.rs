@@ -3,7 +3,9 @@
 //! export/import round trips.
 
 use flexnav_engine::export::{to_fcl, to_fll, ExportOptions};
-use flexnav_engine::{check, compile, compile_file, BatchScratch, Model, Scratch, Table, LANES};
+use flexnav_engine::{
+    check, compile, compile_file, same_bits, BatchScratch, Model, Scratch, Table, LANES,
+};
 use flexnav_grammar::ast::File;
 use flexnav_grammar::{format, has_errors, import_fcl, import_fll, parse};
 
@@ -146,12 +148,11 @@ pub(crate) fn outputs(table: &Table, data: &[u8]) -> Vec<f64> {
     let fractions = fractions(data);
     let mut inputs = vec![0.0; sig.inputs.len()];
     let mut rows = Vec::new();
-    let returned = fractions.len();
-    for k in 0..returned.max(2 * LANES + 3) {
+    let n = fractions.len();
+    for k in 0..n.max(2 * LANES + 3) {
         // Input i takes fraction k + i, so the inputs do not move in step
         // (past the first pass, fraction 7k + i: other combinations); the
         // NaN fraction gives NaN (a checked range is finite).
-        let n = fractions.len();
         for (i, (x, p)) in inputs.iter_mut().zip(&sig.inputs).enumerate() {
             let f = if k < n { (k + i) % n } else { (7 * k + i) % n };
             *x = p.at(fractions[f]);
@@ -163,7 +164,7 @@ pub(crate) fn outputs(table: &Table, data: &[u8]) -> Vec<f64> {
         rows.extend_from_slice(&inputs);
     }
     batch_is_scalar(table, &rows, &all);
-    all.truncate(returned * sig.outputs.len());
+    all.truncate(n * sig.outputs.len());
     all
 }
 
@@ -175,10 +176,7 @@ fn batch_is_scalar(table: &Table, rows: &[f64], scalar: &[f64]) {
         .eval_batch(rows, &mut batch, &mut BatchScratch::new(table))
         .expect("rows and outputs sized by the signature");
     for (i, (s, b)) in scalar.iter().zip(&batch).enumerate() {
-        assert!(
-            s.to_bits() == b.to_bits() || (s.is_nan() && b.is_nan()),
-            "value {i}: scalar {s:?}, batch {b:?}"
-        );
+        assert!(same_bits(*s, *b), "value {i}: scalar {s:?}, batch {b:?}");
     }
 }
 

@@ -6,7 +6,7 @@
 
 use crate::error::ConformanceError;
 use flexnav_engine::load::{FisReading, Format};
-use flexnav_engine::{BatchScratch, Scratch, Table};
+use flexnav_engine::{same_bits, BatchScratch, Scratch, Table};
 use std::path::Path;
 
 /// Relative tolerance: |got - expected| <= TOLERANCE * max(1, |expected|).
@@ -142,8 +142,7 @@ fn scalar_difference(
         }
         let want = &batch[r * n_out..(r + 1) * n_out];
         for (o, (&got, &want)) in out.iter().zip(want).enumerate() {
-            let same = got.to_bits() == want.to_bits() || (got.is_nan() && want.is_nan());
-            if !same {
+            if !same_bits(got, want) {
                 let name = binding
                     .outputs
                     .iter()

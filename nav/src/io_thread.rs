@@ -38,13 +38,19 @@ pub(crate) enum Job {
     Fill(Vec<Item>),
     /// Reading is over: hand the reader back.
     EndRead,
+    /// A job of the writing: these wait, in order, behind the fills.
+    Write(WriteJob),
+}
+
+/// A job of the writing half.
+pub(crate) enum WriteJob {
     /// Write these rows.
-    Write(Vec<Row>),
+    Rows(Vec<Row>),
     /// Write these rows, already printed by the navigator's thread (when
     /// this one was behind: see [`WriteBehind::push`]).
-    WriteText(Vec<u8>),
+    Text(Vec<u8>),
     /// Writing is over: flush and report.
-    EndWrite,
+    End,
 }
 
 /// The thread's handle, shared by the halves that use it: joined only to
@@ -250,7 +256,7 @@ fn run<R: Read, W: Write>(
                     let _ = r.back.try_send(r.reader);
                 }
             }
-            job => {
+            Job::Write(job) => {
                 // Sized for every row block, text and end there can be: a
                 // push never allocates.
                 debug_assert!(writes.len() < writes.capacity(), "more writes than exist");
@@ -264,25 +270,24 @@ fn run<R: Read, W: Write>(
     }
 }
 
-/// One job of the writing half (a fill or the end of the reading is not).
-fn do_write<W: Write>(write: &mut Option<Writing<W>>, job: Job) {
+/// One job of the writing half.
+fn do_write<W: Write>(write: &mut Option<Writing<W>>, job: WriteJob) {
     match job {
-        Job::Write(block) => {
+        WriteJob::Rows(block) => {
             if let Some(w) = write {
                 w.write(block);
             }
         }
-        Job::WriteText(text) => {
+        WriteJob::Text(text) => {
             if let Some(w) = write {
                 w.write_text(text);
             }
         }
-        Job::EndWrite => {
+        WriteJob::End => {
             if let Some(w) = write.take() {
                 w.end();
             }
         }
-        Job::Fill(_) | Job::EndRead => unreachable!("a job of the reading"),
     }
 }
 
@@ -537,13 +542,13 @@ mod tests {
             .iter()
             .map(|(e, s)| Row::new(e, 3, s.as_ref()))
             .collect();
-        jobs.send(Job::Write(rows)).expect("room");
+        jobs.send(Job::Write(WriteJob::Rows(rows))).expect("room");
         for _ in 0..2 {
             jobs.send(Job::Fill(Vec::with_capacity(BLOCK)))
                 .expect("room");
         }
         jobs.send(Job::EndRead).expect("room");
-        jobs.send(Job::EndWrite).expect("room");
+        jobs.send(Job::Write(WriteJob::End)).expect("room");
         drop(jobs);
         run(Some(reading), Some(writing), &job_rx);
         let events = events.lock().expect("lock").clone();

@@ -13,7 +13,7 @@
 //! [`WriteBehind::push`] or [`WriteBehind::finish`] returns it. Live use
 //! should write directly: a row here waits until its block is full.
 
-use crate::io_thread::{pass_on_panic, start, Job, Thread, WriteEnds};
+use crate::io_thread::{pass_on_panic, start, Job, Thread, WriteEnds, WriteJob};
 use crate::log::Sample;
 use crate::navigator::Estimate;
 use crate::trajectory::Row;
@@ -104,12 +104,12 @@ impl WriteBehind {
         // a machine where the writing thread is the slower one the two
         // share the printing. The text is the same, in the same order.
         let job = match self.empty.try_recv() {
-            Ok(next) => Job::Write(std::mem::replace(&mut self.block, next)),
-            Err(TryRecvError::Empty) => Job::WriteText(self.print_block()?),
+            Ok(next) => WriteJob::Rows(std::mem::replace(&mut self.block, next)),
+            Err(TryRecvError::Empty) => WriteJob::Text(self.print_block()?),
             // No block comes back once a write has failed: the end says why.
             Err(TryRecvError::Disconnected) => return self.end(),
         };
-        if self.jobs.send(job).is_err() {
+        if self.jobs.send(Job::Write(job)).is_err() {
             return self.end();
         }
         Ok(())
@@ -135,7 +135,7 @@ impl WriteBehind {
                 // As on the writing thread: the rows before it are
                 // written, and the writing stops for good.
                 self.block.clear();
-                let _ = self.jobs.send(Job::WriteText(text));
+                let _ = self.jobs.send(Job::Write(WriteJob::Text(text)));
                 let _ = self.end();
                 return Err(e);
             }
@@ -155,7 +155,7 @@ impl WriteBehind {
         let rest = std::mem::take(&mut self.block);
         if !rest.is_empty() {
             // A failed send means the thread is gone: `end` says why.
-            let _ = self.jobs.send(Job::Write(rest));
+            let _ = self.jobs.send(Job::Write(WriteJob::Rows(rest)));
         }
         self.end()
     }
@@ -166,7 +166,7 @@ impl WriteBehind {
         if std::mem::replace(&mut self.ended, true) {
             return Err(stopped());
         }
-        let _ = self.jobs.send(Job::EndWrite);
+        let _ = self.jobs.send(Job::Write(WriteJob::End));
         match self.done.recv() {
             Ok(result) => result,
             Err(_) => {

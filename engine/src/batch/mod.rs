@@ -176,6 +176,13 @@ fn group_mut(v: &mut [f64], slot: usize) -> &mut Lanes {
     at_mut(v, slot * LANES)
 }
 
+/// The equality [`Table::eval_batch`] promises with [`Table::eval`]: the
+/// same bits, any NaN equal to any NaN (a NaN's payload is not part of an
+/// output's meaning).
+pub fn same_bits(a: f64, b: f64) -> bool {
+    a.to_bits() == b.to_bits() || (a.is_nan() && b.is_nan())
+}
+
 impl Table {
     /// Evaluates many input rows: `inputs` holds the rows one after another
     /// (each in signature order), `outputs` receives theirs the same way.
