@@ -11,7 +11,8 @@ use crate::ops::{SNorm, TNorm};
 use crate::shape::Shape;
 use crate::table::{
     BlockEntry, ConclusionEntry, Facts, Grid, Instr, LiteralRules, MembershipId, MembershipSlot,
-    OutputPlan, Pieces, Port, RuleEntry, SampleRun, SideTables, Signature, Sizes, Table, ValueId,
+    OutputPlan, Pieces, Port, RuleEntry, SampleLine, SampleRun, SideTables, Signature, Sizes,
+    Table, ValueId,
 };
 use std::collections::HashMap;
 
@@ -406,7 +407,7 @@ fn infer_weighted(d: Defuzz, terms: &[Shape]) -> Defuzz {
     }
 }
 
-fn grid(terms: &[Shape], min: f64, max: f64, scheme: Scheme) -> Grid {
+pub(crate) fn grid(terms: &[Shape], min: f64, max: f64, scheme: Scheme) -> Grid {
     let xs: Vec<f64> = match scheme {
         Scheme::Midpoint(n) => {
             let dx = (max - min) / n as f64;
@@ -435,6 +436,11 @@ fn grid(terms: &[Shape], min: f64, max: f64, scheme: Scheme) -> Grid {
         .iter()
         .all(|&m| m.is_finite() && m.is_sign_positive());
     let (runs, run_terms) = sample_runs(&memberships, terms.len(), n);
+    let (runs, lines) = if plain {
+        line_runs(terms, &xs, &memberships, runs, &run_terms)
+    } else {
+        (runs, Vec::new())
+    };
     Grid {
         xs,
         memberships,
@@ -442,7 +448,100 @@ fn grid(terms: &[Shape], min: f64, max: f64, scheme: Scheme) -> Grid {
         plain,
         runs,
         run_terms,
+        lines,
     }
+}
+
+/// A line costs about as much as this many samples added one by one
+/// (two dozen vector operations against four a sample), so shorter
+/// stretches are added sample by sample.
+const MIN_LINE: usize = 8;
+
+/// How far a sample's membership or position may be from its line, in
+/// units of the largest on the stretch: a few dozen roundings, far below
+/// anything a rule or a centroid can tell apart.
+const LINE_TOLERANCE: f64 = 64.0 * f64::EPSILON;
+
+/// [`Grid::runs`] with every one-term run of a piecewise-linear term cut
+/// at the term's knots, and each stretch of at least [`MIN_LINE`] samples
+/// whose memberships lie on a line given that line ([`SampleLine`]).
+/// A stretch that is not on its line (a sample on a jump) stays sampled.
+fn line_runs(
+    terms: &[Shape],
+    xs: &[f64],
+    memberships: &[f64],
+    runs: Vec<SampleRun>,
+    run_terms: &[u32],
+) -> (Vec<SampleRun>, Vec<SampleLine>) {
+    let n = xs.len();
+    let (mut out, mut lines) = (Vec::with_capacity(runs.len()), Vec::new());
+    for run in runs {
+        let t = run_terms[run.terms.start as usize] as usize;
+        if run.terms.len() != 1 || !terms[t].kind.is_piecewise_linear() {
+            out.push(run);
+            continue;
+        }
+        let mu = &memberships[t * n..(t + 1) * n];
+        for (lo, hi) in stretches(xs, &terms[t].kind.knots(), run.lo as usize, run.hi as usize) {
+            let line = (hi - lo >= MIN_LINE)
+                .then(|| fit_line(&xs[lo..hi], &mu[lo..hi]))
+                .flatten();
+            out.push(SampleRun {
+                lo: lo as u32,
+                hi: hi as u32,
+                terms: run.terms.clone(),
+                line: line.map(|line| {
+                    lines.push(line);
+                    lines.len() as u32 - 1
+                }),
+            });
+        }
+    }
+    (out, lines)
+}
+
+/// Samples `lo..hi` cut wherever a knot lies after one sample and not
+/// after the next: each stretch is on one piece of the term.
+fn stretches(xs: &[f64], knots: &[f64], lo: usize, hi: usize) -> Vec<(usize, usize)> {
+    let mut cuts = vec![lo];
+    cuts.extend((lo + 1..hi).filter(|&c| knots.iter().any(|&k| xs[c - 1] < k && k <= xs[c])));
+    cuts.push(hi);
+    cuts.windows(2).map(|w| (w[0], w[1])).collect()
+}
+
+/// The line through a stretch's end samples, from the end with the smaller
+/// membership; `None` if a sample is off it by more than
+/// [`LINE_TOLERANCE`].
+fn fit_line(xs: &[f64], mu: &[f64]) -> Option<SampleLine> {
+    let m = xs.len();
+    let steps = (m - 1) as f64;
+    let (first, last) = if mu[m - 1] < mu[0] {
+        (m - 1, 0)
+    } else {
+        (0, m - 1)
+    };
+    let (a, x0) = (mu[first], xs[first]);
+    let (b, h) = ((mu[last] - a) / steps, (xs[last] - x0) / steps);
+    let scale = |v: &[f64]| v.iter().fold(0.0_f64, |s, v| s.max(v.abs()));
+    let (mu_tol, x_tol) = (LINE_TOLERANCE * scale(mu), LINE_TOLERANCE * scale(xs));
+    let on_line = (0..m).all(|c| {
+        let j = c.abs_diff(first) as f64;
+        (a + b * j - mu[c]).abs() <= mu_tol && (x0 + h * j - xs[c]).abs() <= x_tol
+    });
+    if !on_line {
+        return None;
+    }
+    let mut line = SampleLine {
+        m: m as f64,
+        a,
+        b,
+        inv_b: 1.0 / b,
+        x0,
+        h,
+        whole: (0.0, 0.0),
+    };
+    line.whole = crate::sampled::line_sums(&line, m as f64);
+    Some(line)
 }
 
 /// [`Grid::runs`]: sample after sample, the terms nonzero there; a new run
@@ -468,6 +567,7 @@ fn sample_runs(memberships: &[f64], terms: usize, n: usize) -> (Vec<SampleRun>, 
             lo: i as u32,
             hi: i as u32 + 1,
             terms: start..run_terms.len() as u32,
+            line: None,
         });
     }
     (runs, run_terms)

@@ -303,6 +303,9 @@ impl Table {
         let degrees = &s.term_degrees[offset..offset + plan.terms.len()];
         match plan.defuzz {
             Defuzz::Integral { method, .. } if plan.combine == SNorm::Maximum => {
+                if let Some(v) = defuzz::sampled_centroid(plan, method, degrees) {
+                    return v;
+                }
                 let activations = degrees.iter().copied().enumerate();
                 defuzz::integral(plan, method, activations, &mut s.work)
             }

@@ -66,6 +66,7 @@ mod model;
 pub mod ops;
 #[cfg(not(feature = "unstable"))]
 mod ops;
+mod sampled;
 #[cfg(feature = "unstable")]
 pub mod shape;
 #[cfg(not(feature = "unstable"))]

@@ -220,6 +220,36 @@ pub struct Grid {
     pub runs: Vec<SampleRun>,
     /// The terms of every run, `runs[k].terms` indexing into it.
     pub run_terms: Vec<u32>,
+    /// The lines of the runs that are one linear term ([`SampleRun::line`]),
+    /// on plain grids only.
+    pub lines: Vec<SampleLine>,
+}
+
+/// A run of `m` samples where one term alone is nonzero and linear: its
+/// memberships are `a + b * j` at positions `x0 + h * j`, `j = 0..m`, taken
+/// from the end where the membership is smallest (so `b >= 0`). Under min
+/// implication a degree `d` then clips the first `k` samples to nothing
+/// (they are not above `d`) and the others to `d`, and the run's area and
+/// moment are polynomials in `k` (see `sampled.rs`): a few operations for
+/// the whole run, where adding its samples took four per sample.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SampleLine {
+    /// Samples.
+    pub m: f64,
+    /// The smallest membership.
+    pub a: f64,
+    /// The membership's step from sample to sample, >= 0.
+    pub b: f64,
+    /// `1 / b` (infinite on a flat run).
+    pub inv_b: f64,
+    /// The position of the sample with the smallest membership.
+    pub x0: f64,
+    /// The position's step from sample to sample (negative where the
+    /// membership falls along the grid).
+    pub h: f64,
+    /// The area and the moment of the whole run at full degree, the
+    /// polynomials at `k = m` (what product implication scales).
+    pub whole: (f64, f64),
 }
 
 /// Consecutive grid samples `lo..hi` where exactly the terms
@@ -232,6 +262,9 @@ pub struct SampleRun {
     pub hi: u32,
     /// Its nonzero terms in [`Grid::run_terms`], ascending.
     pub terms: Range<u32>,
+    /// Its line in [`Grid::lines`], if it has one term and that term is
+    /// linear over it.
+    pub line: Option<u32>,
 }
 
 /// The output range cut at every term knot, with each term linear in between.

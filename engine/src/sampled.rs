@@ -1,0 +1,589 @@
+//! The sampled centroid of a plain grid under min or product implication
+//! and max aggregation, for `N` rows at once: the scalar evaluator runs it
+//! with one lane, the batch evaluator with a sub-group of eight. Both
+//! evaluators therefore add the same numbers in the same order and agree to
+//! the last bit.
+//!
+//! The grid's samples are visited run by run ([`Grid::runs`]): where one
+//! term alone is nonzero and on a line ([`SampleLine`]), the run's area and
+//! moment are closed sums in the count of samples the degree clips; where
+//! several terms overlap, or the term is a curve, each sample's aggregate is
+//! made from the terms nonzero there and added to [`PARTIALS`] partial
+//! sums. Nothing is zeroed, stored or read back, and a run no fired term
+//! reaches is not visited at all.
+//!
+//! The closed sums are the samples' sums with the memberships on their
+//! line, associated differently: they differ from adding sample after
+//! sample only by rounding (`a_line_s_sums_are_the_sums_of_its_samples`
+//! and `the_centroid_by_runs_and_lines_is_the_curve_s` below hold them to
+//! 1e-12).
+
+use crate::defuzz::{max, min, total, PARTIALS};
+use crate::table::{Grid, SampleLine};
+
+/// At most this many terms of an output are aggregated sample by sample in
+/// [`centroid`] (the ones fired are listed on the stack); more take the
+/// curve.
+pub(crate) const FUSED_TERMS: usize = 16;
+
+/// Each term's degree in `N` lanes: `N` values from `base + t * stride`.
+/// The batch evaluator's lane groups have a stride of a group and a base at
+/// the sub-group; the scalar evaluator's degrees have a stride of one.
+#[derive(Clone, Copy)]
+pub(crate) struct Degrees<'a> {
+    /// The degrees.
+    pub(crate) values: &'a [f64],
+    /// Where term 0's lanes start.
+    pub(crate) base: usize,
+    /// From one term's lanes to the next's.
+    pub(crate) stride: usize,
+}
+
+impl<'a> Degrees<'a> {
+    /// Term `t`'s degrees.
+    #[inline(always)]
+    fn of<const N: usize>(self, t: usize) -> &'a [f64; N] {
+        self.values[self.base + t * self.stride..][..N]
+            .try_into()
+            .expect("the slice is N long")
+    }
+}
+
+/// A sample's aggregate in `N` lanes, from its index on the grid. A trait
+/// with inlined methods rather than a closure: a closure is a function of
+/// its own, compiled once without the vector instruction sets the batch
+/// kernel is built for (`batch/kernel.rs`), and each sample then called it
+/// and read its result back from memory.
+pub(crate) trait Sample<const N: usize> {
+    /// The aggregate at sample `c`.
+    fn at(&self, c: usize) -> [f64; N];
+}
+
+/// One fired term.
+struct One<'a, const PRODUCT: bool, const N: usize> {
+    d: &'a [f64; N],
+    mu: &'a [f64],
+}
+
+impl<const PRODUCT: bool, const N: usize> Sample<N> for One<'_, PRODUCT, N> {
+    #[inline(always)]
+    fn at(&self, c: usize) -> [f64; N] {
+        first::<PRODUCT, N>(self.d, self.mu[c])
+    }
+}
+
+/// Two fired terms (most overlaps: two neighbours), their degrees and
+/// memberships held outside the sample loop.
+struct Two<'a, const PRODUCT: bool, const N: usize> {
+    d: [&'a [f64; N]; 2],
+    mu: [&'a [f64]; 2],
+}
+
+impl<const PRODUCT: bool, const N: usize> Sample<N> for Two<'_, PRODUCT, N> {
+    #[inline(always)]
+    fn at(&self, c: usize) -> [f64; N] {
+        let y = first::<PRODUCT, N>(self.d[0], self.mu[0][c]);
+        implied::<PRODUCT, N>(&y, self.d[1], self.mu[1][c])
+    }
+}
+
+/// Any number of fired terms, through their list.
+struct Many<'a, const PRODUCT: bool> {
+    terms: &'a [usize],
+    degrees: Degrees<'a>,
+    memberships: &'a [f64],
+    n: usize,
+}
+
+impl<const PRODUCT: bool, const N: usize> Sample<N> for Many<'_, PRODUCT> {
+    #[inline(always)]
+    fn at(&self, c: usize) -> [f64; N] {
+        self.terms.iter().fold([0.0; N], |y, &t| {
+            let mu = self.memberships[t * self.n + c];
+            implied::<PRODUCT, N>(&y, self.degrees.of(t), mu)
+        })
+    }
+}
+
+/// The centroid of every lane of a plain grid, from each term's degrees,
+/// under min (`PRODUCT` false) or product implication and max aggregation;
+/// NaN in a lane where nothing fired. False, and nothing written, for more
+/// than [`FUSED_TERMS`] terms.
+///
+/// The numbers are exact to the scheme: a term left out of an overlap adds
+/// `max(y, +0) = y` (a plain grid is finite and >= +0 everywhere, and so
+/// are the degrees), a run left out adds +0 to sums that are never -0, and
+/// every overlap sample goes to the partial sum [`run_sums`] gives it.
+#[inline(always)]
+pub(crate) fn centroid<const PRODUCT: bool, const N: usize>(
+    grid: &Grid,
+    terms: usize,
+    degrees: Degrees<'_>,
+    raw: &mut [f64; N],
+) -> bool {
+    let n = grid.xs.len();
+    if terms > FUSED_TERMS {
+        return false;
+    }
+    let mut fired = [false; FUSED_TERMS];
+    for (t, fired) in fired.iter_mut().enumerate().take(terms) {
+        *fired = degrees
+            .of::<N>(t)
+            .iter()
+            .fold(false, |any, &d| any | (d != 0.0));
+    }
+    let (mut area, mut moment) = ([[0.0; N]; PARTIALS], [[0.0; N]; PARTIALS]);
+    let mut solo = ([0.0; N], [0.0; N]);
+    let mu = |t: usize| &grid.memberships[t * n..(t + 1) * n];
+    let mut fired_here = [0usize; FUSED_TERMS];
+    for run in &grid.runs {
+        let mut count = 0;
+        for &t in &grid.run_terms[run.terms.start as usize..run.terms.end as usize] {
+            fired_here[count] = t as usize;
+            count += usize::from(fired[t as usize]);
+        }
+        if count == 0 {
+            continue;
+        }
+        let (lo, hi) = (run.lo as usize, run.hi as usize);
+        if let Some(i) = run.line {
+            let d = degrees.of(fired_here[0]);
+            line::<PRODUCT, N>(&grid.lines[i as usize], d, &mut solo);
+            continue;
+        }
+        let sums = (&mut area, &mut moment);
+        match fired_here[..count] {
+            [t] => {
+                let one = One::<PRODUCT, N> {
+                    d: degrees.of(t),
+                    mu: mu(t),
+                };
+                run_sums(&grid.xs, lo, hi, &one, sums);
+            }
+            [t0, t1] => {
+                let two = Two::<PRODUCT, N> {
+                    d: [degrees.of(t0), degrees.of(t1)],
+                    mu: [mu(t0), mu(t1)],
+                };
+                run_sums(&grid.xs, lo, hi, &two, sums);
+            }
+            _ => {
+                let many = Many::<PRODUCT> {
+                    terms: &fired_here[..count],
+                    degrees,
+                    memberships: &grid.memberships,
+                    n,
+                };
+                run_sums(&grid.xs, lo, hi, &many, sums);
+            }
+        }
+    }
+    centroid_of_sums((&area, &moment), solo, raw);
+    true
+}
+
+/// Each lane's centroid from its partial sums, added in
+/// `crate::defuzz::grid_statistic`'s order, and its one-term runs' sums
+/// (`solo`). With no such runs `solo` is +0, which leaves the totals as
+/// they are: an area or moment sum that starts at +0 is never -0.
+#[inline(always)]
+pub(crate) fn centroid_of_sums<const N: usize>(
+    (area, moment): (&[[f64; N]; PARTIALS], &[[f64; N]; PARTIALS]),
+    solo: ([f64; N], [f64; N]),
+    raw: &mut [f64; N],
+) {
+    for l in 0..N {
+        let lane = |sums: &[[f64; N]; PARTIALS]| std::array::from_fn(|p| sums[p][l]);
+        let a = total(&lane(area)) + solo.0[l];
+        raw[l] = (total(&lane(moment)) + solo.1[l]) / a;
+    }
+}
+
+/// Adds a linear run's area and moment under degree `d` to `solo`, lane by
+/// lane ([`SampleLine`]): under product implication `d` times the whole
+/// run's, under min the first `k` samples' own and `d` for each of the rest.
+#[inline(always)]
+fn line<const PRODUCT: bool, const N: usize>(
+    line: &SampleLine,
+    d: &[f64; N],
+    (area, moment): &mut ([f64; N], [f64; N]),
+) {
+    if PRODUCT {
+        // `max(+0, d * mu)` is `d * mu`: the run is `d` times its sums.
+        for l in 0..N {
+            area[l] += d[l] * line.whole.0;
+            moment[l] += d[l] * line.whole.1;
+        }
+        return;
+    }
+    let t1_m = triangular(line.m);
+    for l in 0..N {
+        let k = not_above(line, d[l]);
+        let (below_area, below_moment) = line_sums(line, k);
+        let rest = line.m - k;
+        // The positions of the clipped samples, `x0 + h * j` for `j = k..m`.
+        let rest_x = line.x0 * rest + line.h * (t1_m - triangular(k));
+        // A choice, not `d * 0`: an infinite degree times no samples would
+        // be NaN.
+        let (clipped_area, clipped_moment) = if rest > 0.0 {
+            (d[l] * rest, d[l] * rest_x)
+        } else {
+            (0.0, 0.0)
+        };
+        area[l] += below_area + clipped_area;
+        moment[l] += below_moment + clipped_moment;
+    }
+}
+
+/// How many of a line's samples are not above `d` (`min(d, mu)` is then
+/// `mu`): `floor((d - a) / b) + 1` held to `0..=m`, as a whole number in an
+/// `f64`. A flat line gives all of them when `d` is above it and none when
+/// below; `d` on it gives none, the same numbers either way.
+#[inline(always)]
+fn not_above(line: &SampleLine, d: f64) -> f64 {
+    let v = (d - line.a) * line.inv_b + 1.0;
+    // `max` then `min`, which also send a NaN (a flat line at `d`) to 0.
+    let v = min(max(v, 0.0), line.m);
+    // `floor` of 0 <= v < 2^51 without a library call: rounded to a whole
+    // number by adding and taking away 2^52, then one less if that went up.
+    const ROUND: f64 = 4_503_599_627_370_496.0;
+    let r = (v + ROUND) - ROUND;
+    if r > v {
+        r - 1.0
+    } else {
+        r
+    }
+}
+
+/// `0 + 1 + ... + (k - 1)`, exact for any `k` a grid can have.
+#[inline(always)]
+fn triangular(k: f64) -> f64 {
+    k * (k - 1.0) * 0.5
+}
+
+/// The area and moment of a line's first `k` samples at their own
+/// memberships: `sum a + b j` and `sum (x0 + h j)(a + b j)` over `j < k`,
+/// from the sums of `j` and `j^2` (exact whole numbers).
+#[inline(always)]
+pub(crate) fn line_sums(line: &SampleLine, k: f64) -> (f64, f64) {
+    // `sum j^2 = t1 (2k - 1) / 3`, the third taken with the constant
+    // factor: no division per lane.
+    let t1 = triangular(k);
+    let (x0, a, b, h) = (line.x0, line.a, line.b, line.h);
+    let area = a * k + b * t1;
+    let moment = x0 * a * k + (x0 * b + h * a) * t1 + (h * b / 3.0) * (t1 * (2.0 * k - 1.0));
+    (area, moment)
+}
+
+/// `max(y, d * mu)` (`PRODUCT`) or `max(y, min(d, mu))` lane by lane: one
+/// term's implied set added to a sample's aggregate.
+#[inline(always)]
+pub(crate) fn implied<const PRODUCT: bool, const N: usize>(
+    y: &[f64; N],
+    d: &[f64; N],
+    mu: f64,
+) -> [f64; N] {
+    let mut next = [0.0; N];
+    for l in 0..N {
+        let v = if PRODUCT { d[l] * mu } else { min(d[l], mu) };
+        next[l] = max(y[l], v);
+    }
+    next
+}
+
+/// [`implied`] on an empty aggregate: the implied value itself, which is
+/// `max(+0, v)` to the bit (`v` is >= +0 and never NaN on a plain grid).
+#[inline(always)]
+fn first<const PRODUCT: bool, const N: usize>(d: &[f64; N], mu: f64) -> [f64; N] {
+    let mut y = [0.0; N];
+    for l in 0..N {
+        y[l] = if PRODUCT { d[l] * mu } else { min(d[l], mu) };
+    }
+    y
+}
+
+/// Adds the samples `lo..hi` to the partial sums in ascending order, each
+/// to the one `crate::defuzz::grid_statistic` gives it: sample `c` of `n`
+/// to `c mod PARTIALS`, except the last `n mod PARTIALS` samples (its
+/// tail), which go to the first (its summed range starts at a multiple of
+/// `PARTIALS`, so this does not depend on where it starts). Whole groups
+/// are added with constant indices, so the sums stay in registers.
+#[inline(always)]
+#[allow(clippy::needless_range_loop)] // `c` is the sample's index for `sample` too
+pub(crate) fn run_sums<const N: usize>(
+    xs: &[f64],
+    lo: usize,
+    hi: usize,
+    sample: &impl Sample<N>,
+    (area_sums, moment_sums): (&mut [[f64; N]; PARTIALS], &mut [[f64; N]; PARTIALS]),
+) {
+    // Worked on as copies and written back at the end: sums that nothing
+    // else can point at stay in registers through the loop (3 % fewer
+    // instructions per anchor row than through the references).
+    let (mut area, mut moment) = (*area_sums, *moment_sums);
+    let whole = xs.len() / PARTIALS * PARTIALS;
+    let end = hi.min(whole);
+    let mut group = lo / PARTIALS * PARTIALS;
+    while group < end {
+        for p in 0..PARTIALS {
+            let c = group + p;
+            if c >= lo && c < end {
+                let (x, y) = (xs[c], sample.at(c));
+                for l in 0..N {
+                    area[p][l] += y[l];
+                    moment[p][l] += x * y[l];
+                }
+            }
+        }
+        group += PARTIALS;
+    }
+    for c in lo.max(whole)..hi {
+        let (x, y) = (xs[c], sample.at(c));
+        for l in 0..N {
+            area[0][l] += y[l];
+            moment[0][l] += x * y[l];
+        }
+    }
+    (*area_sums, *moment_sums) = (area, moment);
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::defuzz::aligned;
+    use crate::model::{IntegralMethod, Scheme};
+    use crate::shape::{Shape, ShapeKind};
+
+    /// A small xorshift: the same cases on every run.
+    struct Rng(u64);
+
+    impl Rng {
+        fn next(&mut self) -> f64 {
+            self.0 ^= self.0 << 13;
+            self.0 ^= self.0 >> 7;
+            self.0 ^= self.0 << 17;
+            (self.0 >> 11) as f64 / (1u64 << 53) as f64
+        }
+
+        fn below(&mut self, n: usize) -> usize {
+            (self.next() * n as f64) as usize
+        }
+    }
+
+    /// A line's area and moment under min and product implication are its
+    /// samples' sums added one by one, to rounding: for rising, falling and
+    /// flat lines, on positions of either sign, at degrees of 0, below,
+    /// on, between and above the samples.
+    #[test]
+    fn a_line_s_sums_are_the_sums_of_its_samples() {
+        let mut rng = Rng(0x2545_F491_4F6C_DD1D);
+        for case in 0..2000 {
+            let m = 1 + rng.below(300);
+            let a = rng.next() * 0.3;
+            let b = if case % 7 == 0 {
+                0.0
+            } else {
+                rng.next() * 0.7 / m as f64
+            };
+            let (x0, h) = (rng.next() * 20.0 - 10.0, (rng.next() - 0.5) * 0.2);
+            let mu = |j: usize| a + b * j as f64;
+            let d = match case % 5 {
+                0 => 0.0,
+                1 => mu(rng.below(m)),
+                2 => a * rng.next(),
+                _ => rng.next() * (mu(m - 1) * 1.2),
+            };
+            let mut fitted = SampleLine {
+                m: m as f64,
+                a,
+                b,
+                inv_b: 1.0 / b,
+                x0,
+                h,
+                whole: (0.0, 0.0),
+            };
+            fitted.whole = line_sums(&fitted, m as f64);
+            for product in [false, true] {
+                let (mut area, mut moment) = (0.0, 0.0);
+                let mut scale = 0.0;
+                for j in 0..m {
+                    let y = if product { d * mu(j) } else { min(d, mu(j)) };
+                    let x = x0 + h * j as f64;
+                    area += y;
+                    moment += x * y;
+                    scale += x.abs() * y;
+                }
+                let mut got = ([0.0], [0.0]);
+                if product {
+                    line::<true, 1>(&fitted, &[d], &mut got);
+                } else {
+                    line::<false, 1>(&fitted, &[d], &mut got);
+                }
+                let what = format!("case {case}: m {m} a {a} b {b} d {d} product {product}");
+                assert!((got.0[0] - area).abs() <= 1e-12 * area, "area, {what}");
+                assert!((got.1[0] - moment).abs() <= 1e-12 * scale, "moment, {what}");
+            }
+        }
+    }
+
+    /// Some terms of each kind the grid handles: lines with knots between
+    /// and on samples, a jump, a flat top, and curves that are not lines.
+    fn random_terms(rng: &mut Rng) -> Vec<Shape> {
+        let mut terms = Vec::new();
+        for _ in 0..2 + rng.below(4) {
+            let mut p: Vec<f64> = (0..4)
+                .map(|_| (rng.next() * 12.0 - 2.0).round() / 2.0)
+                .collect();
+            p.sort_by(f64::total_cmp);
+            let [a, b, c, d] = [p[0], p[1], p[2], p[3]];
+            let kind = match rng.below(5) {
+                0 => ShapeKind::Triangle { a, b, c: d },
+                1 => ShapeKind::Trapezoid { a, b, c, d },
+                2 => ShapeKind::Rectangle { start: a, end: d },
+                3 => ShapeKind::Gaussian {
+                    mean: b,
+                    sd: 0.2 + rng.next(),
+                },
+                _ => ShapeKind::Ramp { start: a, end: c },
+            };
+            let height = if rng.below(3) == 0 {
+                0.5 + rng.next()
+            } else {
+                1.0
+            };
+            terms.push(Shape { kind, height });
+        }
+        terms
+    }
+
+    /// The centroid by runs and lines is the summed aggregate curve's to
+    /// rounding, for random terms, grids of both schemes and degrees (some
+    /// terms not fired), under both implications.
+    #[test]
+    fn the_centroid_by_runs_and_lines_is_the_curve_s() {
+        let mut rng = Rng(0x9E37_79B9_7F4A_7C15);
+        let mut lines = 0;
+        for case in 0..400 {
+            let terms = random_terms(&mut rng);
+            let resolution = 10 + rng.below(400);
+            let scheme = if case % 2 == 0 {
+                Scheme::Midpoint(resolution)
+            } else {
+                Scheme::Endpoint(resolution)
+            };
+            let grid = crate::compile::grid(&terms, -1.0, 5.0, scheme);
+            if !grid.plain {
+                continue;
+            }
+            lines += grid.lines.len();
+            let n = grid.xs.len();
+            for _ in 0..5 {
+                let degrees: Vec<f64> = (0..terms.len())
+                    .map(|_| if rng.below(3) == 0 { 0.0 } else { rng.next() })
+                    .collect();
+                let view = Degrees {
+                    values: &degrees,
+                    base: 0,
+                    stride: 1,
+                };
+                for product in [false, true] {
+                    let curve: Vec<f64> = (0..n)
+                        .map(|c| {
+                            (0..terms.len()).fold(0.0, |y, t| {
+                                let mu = grid.memberships[t * n + c];
+                                max(
+                                    y,
+                                    if product {
+                                        degrees[t] * mu
+                                    } else {
+                                        min(degrees[t], mu)
+                                    },
+                                )
+                            })
+                        })
+                        .collect();
+                    let want =
+                        crate::defuzz::grid_statistic(IntegralMethod::Centroid, &grid.xs, &curve);
+                    let mut got = [0.0];
+                    let fused = if product {
+                        centroid::<true, 1>(&grid, terms.len(), view, &mut got)
+                    } else {
+                        centroid::<false, 1>(&grid, terms.len(), view, &mut got)
+                    };
+                    assert!(fused);
+                    let what = format!("case {case}: {terms:?} {degrees:?} product {product}");
+                    if want.is_nan() {
+                        assert!(got[0].is_nan(), "{what}");
+                    } else {
+                        assert!(
+                            (got[0] - want).abs() <= 1e-12 * 5.0,
+                            "{} vs {want}, {what}",
+                            got[0]
+                        );
+                    }
+                }
+            }
+        }
+        // The cases reached the lines, not only the sampled runs.
+        assert!(lines > 100, "{lines} lines");
+    }
+
+    /// Disjoint runs summed by [`run_sums`] give the scalar centroid of
+    /// the same samples (zero elsewhere) to the bit, on grids whose size is
+    /// and is not a multiple of 4, with runs starting and ending anywhere.
+    #[test]
+    fn run_sums_add_as_the_scalar_centroid_does() {
+        const W: usize = 8;
+        let mut state = 0x9E37_79B9_7F4A_7C15_u64;
+        let mut next = |m: usize| {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state % m as u64) as usize
+        };
+        for n in [1, 3, 4, 5, 8, 37, 100, 101, 102, 103] {
+            let xs: Vec<f64> = (0..n).map(|i| -3.0 + (i as f64 + 0.5) * 0.37).collect();
+            for _ in 0..50 {
+                let mut runs = Vec::new();
+                let mut c = next(3);
+                while c < n {
+                    let hi = (c + 1 + next(9)).min(n);
+                    runs.push((c, hi));
+                    c = hi + next(4);
+                }
+                let value = |c: usize, l: usize| ((c * 7 + l * 3) % 11) as f64 / 7.0 + 0.01;
+                let (mut area, mut moment) = ([[0.0; W]; PARTIALS], [[0.0; W]; PARTIALS]);
+                struct Values<F>(F);
+                impl<F: Fn(usize, usize) -> f64> Sample<W> for Values<F> {
+                    fn at(&self, c: usize) -> [f64; W] {
+                        std::array::from_fn(|l| (self.0)(c, l))
+                    }
+                }
+                for &(lo, hi) in &runs {
+                    run_sums(&xs, lo, hi, &Values(value), (&mut area, &mut moment));
+                }
+                for l in 0..W {
+                    let lane = |sums: &[[f64; W]; PARTIALS]| std::array::from_fn(|p| sums[p][l]);
+                    let got = total(&lane(&moment)) / total(&lane(&area));
+                    let mut curve = vec![0.0; n];
+                    for &(lo, hi) in &runs {
+                        for (c, y) in curve.iter_mut().enumerate().take(hi).skip(lo) {
+                            *y = value(c, l);
+                        }
+                    }
+                    let (lo, hi) = (runs.first(), runs.last());
+                    let Some((&(lo, _), &(_, hi))) = lo.zip(hi) else {
+                        continue;
+                    };
+                    let (lo, hi) = aligned(lo, hi, n);
+                    let want = crate::defuzz::grid_statistic(
+                        IntegralMethod::Centroid,
+                        &xs[lo..hi],
+                        &curve[lo..hi],
+                    );
+                    assert_eq!(got.to_bits(), want.to_bits(), "n {n}, runs {runs:?}");
+                }
+            }
+        }
+    }
+}
