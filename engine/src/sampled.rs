@@ -98,10 +98,13 @@ struct Many<'a, const PRODUCT: bool> {
 impl<const PRODUCT: bool, const N: usize> Sample<N> for Many<'_, PRODUCT> {
     #[inline(always)]
     fn at(&self, c: usize) -> [f64; N] {
-        self.terms.iter().fold([0.0; N], |y, &t| {
+        // A loop, not a fold: `fold` is a function of its own too.
+        let mut y = [0.0; N];
+        for &t in self.terms {
             let mu = self.memberships[t * self.n + c];
-            implied::<PRODUCT, N>(&y, self.degrees.of(t), mu)
-        })
+            y = implied::<PRODUCT, N>(&y, self.degrees.of(t), mu);
+        }
+        y
     }
 }
 
