@@ -453,8 +453,9 @@ pub(crate) fn grid(terms: &[Shape], min: f64, max: f64, scheme: Scheme) -> Grid 
 }
 
 /// A line costs about as much as this many samples added one by one
-/// (two dozen vector operations against four a sample), so shorter
-/// stretches are added sample by sample.
+/// (some 37 vector operations for a group of lanes, against 4 or 5 a
+/// sample: a minimum, two adds, a multiply, a load), so shorter stretches
+/// are added sample by sample.
 const MIN_LINE: usize = 8;
 
 /// How far a sample's membership or position may be from its line, in

@@ -266,7 +266,9 @@ fn triangular(k: f64) -> f64 {
 
 /// The area and moment of a line's first `k` samples at their own
 /// memberships: `sum a + b j` and `sum (x0 + h j)(a + b j)` over `j < k`,
-/// from the sums of `j` and `j^2` (exact whole numbers).
+/// from the sums of `j` and `j^2`. Those are whole numbers, exact in an
+/// `f64` up to 2^53 (the sum of `j` for any grid the checker allows, the
+/// sum of `j^2` up to about 200 000 samples) and within a rounding beyond.
 #[inline(always)]
 pub(crate) fn line_sums(line: &SampleLine, k: f64) -> (f64, f64) {
     // `sum j^2 = t1 (2k - 1) / 3`, the third taken with the constant
