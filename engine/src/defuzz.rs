@@ -52,15 +52,20 @@ pub(crate) struct Activated {
     pub(crate) right: f64,
 }
 
-/// Defuzzifies an integral output from its (term, degree) activations.
+/// Defuzzifies an integral output from its (term, degree) activations and,
+/// under max aggregation, the same as one degree per term (which the
+/// sampled centroid by runs reads).
 pub(crate) fn integral(
     plan: &OutputPlan,
     method: IntegralMethod,
-    activations: impl Iterator<Item = (usize, f64)> + Clone,
+    (activations, degrees): (impl Iterator<Item = (usize, f64)> + Clone, Option<&[f64]>),
     work: &mut Work,
 ) -> f64 {
     match (&plan.grid, &plan.pieces) {
         (Some(grid), _) => {
+            if let Some(v) = degrees.and_then(|d| sampled_centroid(plan, grid, method, d)) {
+                return v;
+            }
             let n = grid.xs.len();
             let curve = &mut work.curve[..n];
             let (lo, hi) = sample_curve(grid, plan.implication, plan.combine, activations, curve);
@@ -85,12 +90,12 @@ pub(crate) fn integral(
 /// and max aggregation, run by run (`sampled.rs`), from the output's term
 /// degrees: the one the batch evaluator computes for each lane. `None`
 /// where that scheme does not apply and the curve is summed instead.
-pub(crate) fn sampled_centroid(
+fn sampled_centroid(
     plan: &OutputPlan,
+    grid: &Grid,
     method: IntegralMethod,
     degrees: &[f64],
 ) -> Option<f64> {
-    let grid = plan.grid.as_ref()?;
     if !grid.plain || method != IntegralMethod::Centroid || plan.combine != SNorm::Maximum {
         return None;
     }

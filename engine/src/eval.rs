@@ -303,11 +303,8 @@ impl Table {
         let degrees = &s.term_degrees[offset..offset + plan.terms.len()];
         match plan.defuzz {
             Defuzz::Integral { method, .. } if plan.combine == SNorm::Maximum => {
-                if let Some(v) = defuzz::sampled_centroid(plan, method, degrees) {
-                    return v;
-                }
                 let activations = degrees.iter().copied().enumerate();
-                defuzz::integral(plan, method, activations, &mut s.work)
+                defuzz::integral(plan, method, (activations, Some(degrees)), &mut s.work)
             }
             Defuzz::Integral { method, .. } => {
                 let list = &self.output_conclusions[o];
@@ -317,7 +314,7 @@ impl Table {
                         s.conclusion_degrees[c as usize],
                     )
                 });
-                defuzz::integral(plan, method, activations, &mut s.work)
+                defuzz::integral(plan, method, (activations, None), &mut s.work)
             }
             Defuzz::WeightedAverage(kind) => defuzz::weighted(plan, kind, degrees, &s.values, true),
             Defuzz::WeightedSum(kind) => defuzz::weighted(plan, kind, degrees, &s.values, false),

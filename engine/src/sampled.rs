@@ -140,22 +140,34 @@ pub(crate) fn centroid<const PRODUCT: bool, const N: usize>(
     let mu = |t: usize| &grid.memberships[t * n..(t + 1) * n];
     let mut fired_here = [0usize; FUSED_TERMS];
     for run in &grid.runs {
+        let (lo, hi) = (run.lo as usize, run.hi as usize);
+        let run_terms = &grid.run_terms[run.terms.start as usize..run.terms.end as usize];
+        let sums = (&mut area, &mut moment);
+        // Most runs have one term: it fired or not, without a list.
+        if let &[t] = run_terms {
+            let t = t as usize;
+            match (fired[t], run.line) {
+                (false, _) => {}
+                (true, Some(i)) => {
+                    line::<PRODUCT, N>(&grid.lines[i as usize], degrees.of(t), &mut solo)
+                }
+                (true, None) => {
+                    let one = One::<PRODUCT, N> {
+                        d: degrees.of(t),
+                        mu: mu(t),
+                    };
+                    run_sums(&grid.xs, lo, hi, &one, sums);
+                }
+            }
+            continue;
+        }
         let mut count = 0;
-        for &t in &grid.run_terms[run.terms.start as usize..run.terms.end as usize] {
+        for &t in run_terms {
             fired_here[count] = t as usize;
             count += usize::from(fired[t as usize]);
         }
-        if count == 0 {
-            continue;
-        }
-        let (lo, hi) = (run.lo as usize, run.hi as usize);
-        if let Some(i) = run.line {
-            let d = degrees.of(fired_here[0]);
-            line::<PRODUCT, N>(&grid.lines[i as usize], d, &mut solo);
-            continue;
-        }
-        let sums = (&mut area, &mut moment);
         match fired_here[..count] {
+            [] => {}
             [t] => {
                 let one = One::<PRODUCT, N> {
                     d: degrees.of(t),
