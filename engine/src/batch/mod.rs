@@ -411,12 +411,14 @@ impl Table {
     fn record_lanes(&self, block: &BlockEntry, s: &mut BatchScratch) {
         for c in block.conclusions.start as usize..block.conclusions.end as usize {
             let entry = &self.conclusions[c];
-            let mut d = *group(&s.rule_degrees, entry.rule as usize);
             let slot = group_mut(&mut s.term_degrees, entry.degree_slot as usize);
             if block.plain_max {
-                *slot = lane_max(slot, &d);
+                // Read where it is: a copy of the group is a 256-byte move
+                // per conclusion.
+                *slot = lane_max(slot, group(&s.rule_degrees, entry.rule as usize));
                 continue;
             }
+            let mut d = *group(&s.rule_degrees, entry.rule as usize);
             if !entry.hedges.is_empty() {
                 let hedges = &self.hedges[entry.hedges.start as usize..entry.hedges.end as usize];
                 for v in &mut d {
