@@ -174,6 +174,27 @@ fn an_output_with_many_active_terms_evaluates_alike_in_batches() {
 /// A formula term that is infinite at one sample (`1 / |x - 5|` at 5). A
 /// row in which it did not fire must not see `0 * inf`, which is NaN (and
 /// is not covered up by a later term's `max`: SPIKE comes last).
+/// A lane whose rule did not fire, in a group where others did, adds
+/// nothing from the term's line: here the line's smallest membership is
+/// 1e-300 of its step (a knot next to a sample), where the count of
+/// samples below a zero degree rounded to one. The scalar evaluator says
+/// "no rule fired" (0.25) for those rows, and so must the batch.
+#[test]
+fn a_lane_that_fired_nothing_beside_one_that_fired_evaluates_alike() {
+    let source = "input a [0, 10]\n  HI = ramp(0, 10)\n\
+        output y [-1, 1]\n  T = triangle(-1e-300, 0.5, 1)\n  \
+        defuzzify centroid(endpoint, 201)\n  no rule fired => 0.25\n\
+        rules (and: min, or: max, implication: min, aggregation: max)\n  \
+        if a is HI then y is T\n";
+    let table = compile_source(source).expect("compiles").table;
+    let inputs: Vec<f64> = (0..LANES).map(|l| [0.0, 5.0][l % 2]).collect();
+    let scalar = scalar(&table, &inputs);
+    assert_eq!(scalar[0], 0.25);
+    if let Err(e) = same(&scalar, &batch(&table, &inputs)) {
+        panic!("{e}");
+    }
+}
+
 #[test]
 fn an_infinite_output_membership_evaluates_alike_in_batches() {
     let src = "input a [0, 10]\n  LO = ramp(10, 0)\n  HI = ramp(0, 10)\n\n\

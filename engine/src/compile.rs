@@ -502,10 +502,16 @@ fn line_runs(
 }
 
 /// Samples `lo..hi` cut wherever a knot lies after one sample and not
-/// after the next: each stretch is on one piece of the term.
+/// after the next: each stretch is on one piece of the term. The knots are
+/// sorted once and each sample placed among them by a search (a discrete
+/// term may have thousands, and a grid a million samples).
 fn stretches(xs: &[f64], knots: &[f64], lo: usize, hi: usize) -> Vec<(usize, usize)> {
+    let mut knots = knots.to_vec();
+    knots.sort_by(f64::total_cmp);
+    // How many knots are at or before `x`.
+    let placed = |x: f64| knots.partition_point(|&k| k <= x);
     let mut cuts = vec![lo];
-    cuts.extend((lo + 1..hi).filter(|&c| knots.iter().any(|&k| xs[c - 1] < k && k <= xs[c])));
+    cuts.extend((lo + 1..hi).filter(|&c| placed(xs[c]) > placed(xs[c - 1])));
     cuts.push(hi);
     cuts.windows(2).map(|w| (w[0], w[1])).collect()
 }

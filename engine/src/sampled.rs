@@ -253,7 +253,13 @@ fn line<const PRODUCT: bool, const N: usize>(
 /// How many of a line's samples are not above `d` (`min(d, mu)` is then
 /// `mu`): `floor((d - a) / b) + 1` held to `0..=m`, as a whole number in an
 /// `f64`. A flat line gives all of them when `d` is above it and none when
-/// below; `d` on it gives none, the same numbers either way.
+/// below; `d` on it gives none (the same sums but for rounding).
+///
+/// A degree below the smallest membership gives none, whatever the
+/// rounding: `(0 - a) / b + 1` is exactly 1 when `a / b` is below 2^-54,
+/// and a lane whose term did not fire must add nothing, as the scalar
+/// evaluator, which skips that term, does (a group of lanes sums a term's
+/// line in every lane once one of them fired it).
 #[inline(always)]
 fn not_above(line: &SampleLine, d: f64) -> f64 {
     let v = (d - line.a) * line.inv_b + 1.0;
@@ -263,10 +269,11 @@ fn not_above(line: &SampleLine, d: f64) -> f64 {
     // number by adding and taking away 2^52, then one less if that went up.
     const ROUND: f64 = 4_503_599_627_370_496.0;
     let r = (v + ROUND) - ROUND;
-    if r > v {
-        r - 1.0
+    let k = if r > v { r - 1.0 } else { r };
+    if d < line.a {
+        0.0
     } else {
-        r
+        k
     }
 }
 
@@ -489,9 +496,7 @@ mod tests {
                 Scheme::Endpoint(resolution)
             };
             let grid = crate::compile::grid(&terms, -1.0, 5.0, scheme);
-            if !grid.plain {
-                continue;
-            }
+            assert!(grid.plain, "these shapes are finite and >= 0");
             lines += grid.lines.len();
             let n = grid.xs.len();
             for _ in 0..5 {
@@ -602,5 +607,124 @@ mod tests {
                 }
             }
         }
+    }
+
+    /// The centroid of each of eight lanes is the one-lane centroid of its
+    /// own degrees, to the bit, with lanes that fired nothing beside lanes
+    /// that fired: a group sums a term's runs in every lane once one lane
+    /// fired it, so a lane at degree 0 must add exactly nothing. The first
+    /// grid has a line whose smallest membership is 1e-300 times its step
+    /// (a knot next to a sample), where `(0 - a) / b + 1` rounds to 1.
+    #[test]
+    fn eight_lanes_give_each_lane_s_own_centroid() {
+        let mut rng = Rng(0xD1B5_4A32_D192_ED03);
+        let tiny = vec![Shape {
+            kind: ShapeKind::Triangle {
+                a: -1e-300,
+                b: 0.5,
+                c: 1.0,
+            },
+            height: 1.0,
+        }];
+        let mut cases = vec![(tiny, -1.0, 1.0, Scheme::Endpoint(201))];
+        for case in 0..300 {
+            let resolution = 10 + rng.below(300);
+            let scheme = if case % 2 == 0 {
+                Scheme::Midpoint(resolution)
+            } else {
+                Scheme::Endpoint(resolution)
+            };
+            cases.push((random_terms(&mut rng), -1.0, 5.0, scheme));
+        }
+        for (case, (terms, lo, hi, scheme)) in cases.into_iter().enumerate() {
+            let grid = crate::compile::grid(&terms, lo, hi, scheme);
+            let n_terms = terms.len();
+            // `degrees[t * 8 + l]`; half the lanes fire nothing at all.
+            let degrees: Vec<f64> = (0..n_terms * 8)
+                .map(|i| match (i % 8) % 2 {
+                    0 => 0.0,
+                    _ if rng.below(3) == 0 => 0.0,
+                    _ => rng.next(),
+                })
+                .collect();
+            for product in [false, true] {
+                let lanes = Degrees {
+                    values: &degrees,
+                    base: 0,
+                    stride: 8,
+                };
+                let mut got = [0.0; 8];
+                if product {
+                    centroid::<true, 8>(&grid, n_terms, lanes, &mut got);
+                } else {
+                    centroid::<false, 8>(&grid, n_terms, lanes, &mut got);
+                }
+                for (l, got) in got.into_iter().enumerate() {
+                    let own: Vec<f64> = (0..n_terms).map(|t| degrees[t * 8 + l]).collect();
+                    let one = Degrees {
+                        values: &own,
+                        base: 0,
+                        stride: 1,
+                    };
+                    let mut want = [0.0];
+                    if product {
+                        centroid::<true, 1>(&grid, n_terms, one, &mut want);
+                    } else {
+                        centroid::<false, 1>(&grid, n_terms, one, &mut want);
+                    }
+                    assert!(
+                        crate::same_bits(got, want[0]),
+                        "case {case}, lane {l}, product {product}: {got} vs {}",
+                        want[0]
+                    );
+                }
+            }
+        }
+    }
+
+    /// A triangle's one-term stretches are cut at its peak and become
+    /// lines; a stretch with a sample on a rectangle's jump is not on a
+    /// line and stays sampled; a Gaussian has no lines.
+    #[test]
+    fn lines_are_cut_at_knots_and_only_where_the_samples_lie_on_them() {
+        let shape = |kind| Shape { kind, height: 1.0 };
+        let triangle = [shape(ShapeKind::Triangle {
+            a: 0.0,
+            b: 0.5,
+            c: 1.0,
+        })];
+        let grid = crate::compile::grid(&triangle, 0.0, 1.0, Scheme::Midpoint(100));
+        let lines: Vec<(u32, u32)> = grid
+            .runs
+            .iter()
+            .filter(|r| r.line.is_some())
+            .map(|r| (r.lo, r.hi))
+            .collect();
+        assert_eq!(lines, [(0, 50), (50, 100)]);
+        // Rising from the left end, falling from the right: both lines
+        // start at their smallest membership.
+        assert!(grid.lines.iter().all(|l| l.b > 0.0 && l.a < 0.02));
+        assert!(grid.lines[1].h < 0.0 && grid.lines[0].h > 0.0);
+
+        // Endpoint samples at 0, 0.1, ..., 1: the rectangle's jump at 0.3
+        // is on a sample. Its membership there is the top's, so the
+        // stretch that ends on it is on no line; the top is.
+        let rectangle = [shape(ShapeKind::Rectangle {
+            start: 0.3,
+            end: 0.9,
+        })];
+        let grid = crate::compile::grid(&rectangle, 0.0, 1.0, Scheme::Endpoint(101));
+        for run in &grid.runs {
+            let (lo, hi) = (run.lo as usize, run.hi as usize);
+            let flat = grid.memberships[lo..hi]
+                .iter()
+                .all(|&m| m == grid.memberships[lo]);
+            assert_eq!(run.line.is_some(), flat && hi - lo >= 8, "{run:?}");
+        }
+        assert!(grid.runs.iter().any(|r| r.line.is_some()));
+
+        let gaussian = [shape(ShapeKind::Gaussian { mean: 0.5, sd: 0.2 })];
+        let grid = crate::compile::grid(&gaussian, 0.0, 1.0, Scheme::Midpoint(100));
+        assert!(grid.lines.is_empty());
     }
 }

@@ -228,10 +228,10 @@ pub struct Grid {
 /// A run of `m` samples where one term alone is nonzero and linear: its
 /// memberships are `a + b * j` at positions `x0 + h * j`, `j = 0..m`, taken
 /// from the end where the membership is smallest (so `b >= 0`). Under min
-/// implication a degree `d` then clips the first `k` samples to nothing
-/// (they are not above `d`) and the others to `d`, and the run's area and
-/// moment are polynomials in `k` (see `sampled.rs`): a few operations for
-/// the whole run, where adding its samples took four per sample.
+/// implication a degree `d` then leaves the first `k` samples as they are
+/// (they are not above `d`) and clips the others to `d`, and the run's area
+/// and moment are polynomials in `k` (see `sampled.rs`): a few operations
+/// for the whole run, where adding its samples took four per sample.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SampleLine {
     /// Samples.
