@@ -173,13 +173,16 @@ pub(super) fn exact_centroid(
     let terms = plan.terms.len();
     let offset = plan.degree_offset as usize;
     let (mut area, mut moment) = ([0.0; LANES], [0.0; LANES]);
-    let mut fired = [false; LANES];
+    // The largest degree of each lane so far, > 0 where a term fired: a
+    // vector maximum (degrees are >= +0 and never NaN), where a `bool`
+    // per lane was compiled differently from one build to the next.
+    let mut fired = [0.0; LANES];
     for t in 0..terms {
         let d = *group(degrees, offset + t);
         // Every lane tested, no early exit: the loop is vector compares.
         let mut any = false;
         for l in 0..LANES {
-            fired[l] |= d[l] > 0.0;
+            fired[l] = max(fired[l], d[l]);
             any |= d[l] > 0.0;
         }
         if !any {
@@ -202,7 +205,7 @@ pub(super) fn exact_centroid(
         // No interval holds two terms: the single-term sums are the moments
         // (`shared_moments` would add nothing).
         for l in 0..LANES {
-            raw[l] = if fired[l] {
+            raw[l] = if fired[l] > 0.0 {
                 centroid_of(area[l], moment[l])
             } else {
                 f64::NAN
@@ -211,7 +214,7 @@ pub(super) fn exact_centroid(
         return;
     }
     for l in 0..LANES {
-        if !fired[l] {
+        if !(fired[l] > 0.0) {
             raw[l] = f64::NAN;
             continue;
         }
