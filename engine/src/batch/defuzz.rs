@@ -214,7 +214,7 @@ pub(super) fn exact_centroid(
         return;
     }
     for l in 0..LANES {
-        if !(fired[l] > 0.0) {
+        if fired[l] <= 0.0 {
             raw[l] = f64::NAN;
             continue;
         }
