@@ -348,27 +348,60 @@ pub(crate) fn run_sums<const N: usize>(
     let whole = xs.len() / PARTIALS * PARTIALS;
     let end = hi.min(whole);
     let mut group = lo / PARTIALS * PARTIALS;
-    while group < end {
-        for p in 0..PARTIALS {
-            let c = group + p;
-            if c >= lo && c < end {
-                let (x, y) = (xs[c], sample.at(c));
-                for l in 0..N {
-                    area[p][l] += y[l];
-                    moment[p][l] += x * y[l];
-                }
+    let sums = (&mut area, &mut moment);
+    let first = lo.div_ceil(PARTIALS) * PARTIALS;
+    let last = end / PARTIALS * PARTIALS;
+    if N == 1 && first < last {
+        // One lane: the groups that lie wholly in the run are added without
+        // the per-sample test, so their four samples go to the four sums as
+        // one vector operation; the same additions in the same order. (For
+        // eight lanes this third copy of the body compiled worse.)
+        if group < first {
+            add_partial_group(xs, (lo, end), group, sample, (&mut *sums.0, &mut *sums.1));
+        }
+        for g in (first..last).step_by(PARTIALS) {
+            for p in 0..PARTIALS {
+                let (x, y) = (xs[g + p], sample.at(g + p));
+                sums.0[p][0] += y[0];
+                sums.1[p][0] += x * y[0];
             }
         }
+        group = last;
+    }
+    while group < end {
+        add_partial_group(xs, (lo, end), group, sample, (&mut *sums.0, &mut *sums.1));
         group += PARTIALS;
     }
     for c in lo.max(whole)..hi {
         let (x, y) = (xs[c], sample.at(c));
         for l in 0..N {
-            area[0][l] += y[l];
-            moment[0][l] += x * y[l];
+            sums.0[0][l] += y[l];
+            sums.1[0][l] += x * y[l];
         }
     }
     (*area_sums, *moment_sums) = (area, moment);
+}
+
+/// The samples of group `group` that are in `lo..end`, each to its
+/// partial sum (what [`run_sums`]'s loop does for a group).
+#[inline(always)]
+fn add_partial_group<const N: usize>(
+    xs: &[f64],
+    (lo, end): (usize, usize),
+    group: usize,
+    sample: &impl Sample<N>,
+    (area, moment): (&mut [[f64; N]; PARTIALS], &mut [[f64; N]; PARTIALS]),
+) {
+    for p in 0..PARTIALS {
+        let c = group + p;
+        if c >= lo && c < end {
+            let (x, y) = (xs[c], sample.at(c));
+            for l in 0..N {
+                area[p][l] += y[l];
+                moment[p][l] += x * y[l];
+            }
+        }
+    }
 }
 
 #[cfg(test)]
