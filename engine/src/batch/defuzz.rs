@@ -1,6 +1,8 @@
 //! The integral defuzzifiers over lane groups: the grid curve and the exact
 //! centroid's single-term intervals for all lanes at once, each lane adding
-//! its numbers in the order `crate::defuzz` adds them for one row.
+//! its numbers in the order `crate::defuzz` adds them for one row. The
+//! sampled centroid of a plain grid is `crate::sampled`'s, which both
+//! evaluators run.
 //!
 //! The grid routines run [`W`] lanes at a time: a sample's running sums for
 //! a whole lane group ([`PARTIALS`] partial sums of area and moment, the
