@@ -86,32 +86,22 @@ pub(crate) fn integral(
     }
 }
 
-/// The sampled centroid of a plain grid under min or product implication
-/// and max aggregation, run by run (`sampled.rs`), from the output's term
-/// degrees: the one the batch evaluator computes for each lane. `None`
-/// where that scheme does not apply and the curve is summed instead.
+/// The sampled centroid of a plain grid by runs (`sampled.rs`), from the
+/// output's term degrees: the one the batch evaluator computes for each
+/// lane. `None` where that scheme does not apply and the curve is summed.
 fn sampled_centroid(
     plan: &OutputPlan,
     grid: &Grid,
     method: IntegralMethod,
     degrees: &[f64],
 ) -> Option<f64> {
-    if !grid.plain || method != IntegralMethod::Centroid || plan.combine != SNorm::Maximum {
-        return None;
-    }
-    let terms = plan.terms.len();
     let degrees = crate::sampled::Degrees {
         values: degrees,
         base: 0,
         stride: 1,
     };
     let mut raw = [f64::NAN];
-    let fused = match plan.implication {
-        TNorm::Minimum => crate::sampled::centroid::<false, 1>(grid, terms, degrees, &mut raw),
-        TNorm::Product => crate::sampled::centroid::<true, 1>(grid, terms, degrees, &mut raw),
-        _ => false,
-    };
-    fused.then_some(raw[0])
+    crate::sampled::try_centroid(plan, grid, method, degrees, &mut raw).then_some(raw[0])
 }
 
 /// How many partial sums a sampled centroid keeps: sample `c` of a grid of

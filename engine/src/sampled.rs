@@ -19,7 +19,9 @@
 //! 1e-12).
 
 use crate::defuzz::{max, min, total, PARTIALS};
-use crate::table::{Grid, SampleLine};
+use crate::model::IntegralMethod;
+use crate::ops::{SNorm, TNorm};
+use crate::table::{Grid, OutputPlan, SampleLine};
 
 /// At most this many terms of an output are aggregated sample by sample in
 /// [`centroid`] (the ones fired are listed on the stack); more take the
@@ -108,6 +110,29 @@ impl<const PRODUCT: bool, const N: usize> Sample<N> for Many<'_, PRODUCT> {
     }
 }
 
+/// [`centroid`] where this scheme applies: a centroid of a plain grid under
+/// max aggregation and min or product implication. False, and nothing
+/// written, elsewhere: then the curve is summed. Both evaluators ask here,
+/// so they take the same way for the same output.
+#[inline(always)]
+pub(crate) fn try_centroid<const N: usize>(
+    plan: &OutputPlan,
+    grid: &Grid,
+    method: IntegralMethod,
+    degrees: Degrees<'_>,
+    raw: &mut [f64; N],
+) -> bool {
+    if !grid.plain || method != IntegralMethod::Centroid || plan.combine != SNorm::Maximum {
+        return false;
+    }
+    let terms = plan.terms.len();
+    match plan.implication {
+        TNorm::Minimum => centroid::<false, N>(grid, terms, degrees, raw),
+        TNorm::Product => centroid::<true, N>(grid, terms, degrees, raw),
+        _ => false,
+    }
+}
+
 /// The centroid of every lane of a plain grid, from each term's degrees,
 /// under min (`PRODUCT` false) or product implication and max aggregation;
 /// NaN in a lane where nothing fired. False, and nothing written, for more
@@ -118,7 +143,7 @@ impl<const PRODUCT: bool, const N: usize> Sample<N> for Many<'_, PRODUCT> {
 /// are the degrees), a run left out adds +0 to sums that are never -0, and
 /// every overlap sample goes to the partial sum [`run_sums`] gives it.
 #[inline(always)]
-pub(crate) fn centroid<const PRODUCT: bool, const N: usize>(
+fn centroid<const PRODUCT: bool, const N: usize>(
     grid: &Grid,
     terms: usize,
     degrees: Degrees<'_>,
@@ -361,9 +386,12 @@ pub(crate) fn run_sums<const N: usize>(
         }
         for g in (first..last).step_by(PARTIALS) {
             for p in 0..PARTIALS {
-                let (x, y) = (xs[g + p], sample.at(g + p));
-                sums.0[p][0] += y[0];
-                sums.1[p][0] += x * y[0];
+                add_to(
+                    p,
+                    xs[g + p],
+                    &sample.at(g + p),
+                    (&mut *sums.0, &mut *sums.1),
+                );
             }
         }
         group = last;
@@ -373,11 +401,7 @@ pub(crate) fn run_sums<const N: usize>(
         group += PARTIALS;
     }
     for c in lo.max(whole)..hi {
-        let (x, y) = (xs[c], sample.at(c));
-        for l in 0..N {
-            sums.0[0][l] += y[l];
-            sums.1[0][l] += x * y[l];
-        }
+        add_to(0, xs[c], &sample.at(c), (&mut *sums.0, &mut *sums.1));
     }
     (*area_sums, *moment_sums) = (area, moment);
 }
@@ -395,12 +419,22 @@ fn add_partial_group<const N: usize>(
     for p in 0..PARTIALS {
         let c = group + p;
         if c >= lo && c < end {
-            let (x, y) = (xs[c], sample.at(c));
-            for l in 0..N {
-                area[p][l] += y[l];
-                moment[p][l] += x * y[l];
-            }
+            add_to(p, xs[c], &sample.at(c), (&mut *area, &mut *moment));
         }
+    }
+}
+
+/// One sample `y` at `x` added to partial sum `p` of every lane.
+#[inline(always)]
+fn add_to<const N: usize>(
+    p: usize,
+    x: f64,
+    y: &[f64; N],
+    (area, moment): (&mut [[f64; N]; PARTIALS], &mut [[f64; N]; PARTIALS]),
+) {
+    for l in 0..N {
+        area[p][l] += y[l];
+        moment[p][l] += x * y[l];
     }
 }
 

@@ -45,23 +45,15 @@ pub(super) fn grid(
     (curve, column): (&mut [f64], &mut [f64]),
     raw: &mut Sub,
 ) {
-    let centroid = method == IntegralMethod::Centroid;
-    if centroid && grid.plain {
-        let lanes = sampled::Degrees {
-            values: degrees,
-            base: plan.degree_offset as usize * LANES + k * W,
-            stride: LANES,
-        };
-        let terms = plan.terms.len();
-        let fused = match plan.implication {
-            TNorm::Minimum => sampled::centroid::<false, W>(grid, terms, lanes, raw),
-            TNorm::Product => sampled::centroid::<true, W>(grid, terms, lanes, raw),
-            _ => false,
-        };
-        if fused {
-            return;
-        }
+    let lanes = sampled::Degrees {
+        values: degrees,
+        base: plan.degree_offset as usize * LANES + k * W,
+        stride: LANES,
+    };
+    if sampled::try_centroid(plan, grid, method, lanes, raw) {
+        return;
     }
+    let centroid = method == IntegralMethod::Centroid;
     let n = grid.xs.len();
     let offset = plan.degree_offset as usize;
     let active = |t: usize| sub(degrees, offset + t, k).iter().any(|&d| d != 0.0);
