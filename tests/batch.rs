@@ -171,9 +171,6 @@ fn an_output_with_many_active_terms_evaluates_alike_in_batches() {
     }
 }
 
-/// A formula term that is infinite at one sample (`1 / |x - 5|` at 5). A
-/// row in which it did not fire must not see `0 * inf`, which is NaN (and
-/// is not covered up by a later term's `max`: SPIKE comes last).
 /// A lane whose rule did not fire, in a group where others did, adds
 /// nothing from the term's line: here the line's smallest membership is
 /// 1e-300 of its step (a knot next to a sample), where the count of
@@ -195,6 +192,9 @@ fn a_lane_that_fired_nothing_beside_one_that_fired_evaluates_alike() {
     }
 }
 
+/// A formula term that is infinite at one sample (`1 / |x - 5|` at 5). A
+/// row in which it did not fire must not see `0 * inf`, which is NaN (and
+/// is not covered up by a later term's `max`: SPIKE comes last).
 #[test]
 fn an_infinite_output_membership_evaluates_alike_in_batches() {
     let src = "input a [0, 10]\n  LO = ramp(10, 0)\n  HI = ramp(0, 10)\n\n\
