@@ -302,18 +302,27 @@ fn up([roll, pitch, _]: Euler) -> Vector3<f64> {
 }
 
 /// `a - b` wrapped into (-π, π].
+///
+/// Past one turn the whole turns are taken off by rounding `(a - b) / 2π`
+/// rather than by `rem_euclid`, whose `fmod` (a software loop of some 75
+/// instructions) ran twice a sample in the summary of a log whose truth
+/// yaw is unwrapped. One turn off the result is exact (`d ∓ 2π` loses
+/// nothing there, where `rem_euclid`'s sum rounded negative differences);
+/// past it, it is within rounding of the exact remainder.
 pub fn angle_difference(a: f64, b: f64) -> f64 {
-    use std::f64::consts::PI;
+    use std::f64::consts::{PI, TAU};
     let d = a - b;
     // The common case, every sample: already in range, no division.
     if d > -PI && d <= PI {
         return d;
     }
-    let d = d.rem_euclid(std::f64::consts::TAU);
-    if d > std::f64::consts::PI {
-        d - std::f64::consts::TAU
+    let r = d - (d / TAU).round() * TAU;
+    if r > PI {
+        r - TAU
+    } else if r <= -PI {
+        r + TAU
     } else {
-        d
+        r
     }
 }
 
@@ -597,5 +606,45 @@ mod tests {
             assert_eq!(up(a), by_matrix, "{a:?}");
         }
         assert!((angle_difference(3.1, -3.1) - (6.2 - std::f64::consts::TAU)).abs() < 1e-12);
+    }
+
+    /// The remainder as `rem_euclid` defines it, wrapped into (-π, π].
+    fn exact_wrap(d: f64) -> f64 {
+        use std::f64::consts::{PI, TAU};
+        let r = d.rem_euclid(TAU);
+        if r > PI {
+            r - TAU
+        } else {
+            r
+        }
+    }
+
+    #[test]
+    fn differences_past_a_turn_wrap_to_the_remainder() {
+        use std::f64::consts::PI;
+        // In range and one turn off the wrap is exact; over many turns (an
+        // unwrapped truth yaw after hours of loops) within rounding of
+        // `rem_euclid`'s, and always in range.
+        for i in 0..20_000 {
+            let d = -400.0 + 0.04 * i as f64 + 1e-7 * (i % 7) as f64;
+            let (got, exact) = (angle_difference(d, 0.0), exact_wrap(d));
+            assert!(got > -PI && got <= PI, "{d}: {got}");
+            if d > -PI && d <= PI {
+                assert_eq!(got.to_bits(), d.to_bits(), "{d}");
+            } else if d.abs() < 3.0 * PI {
+                // One turn off, exactly (Sterbenz: no rounding in d - 2π).
+                let one_turn = d - std::f64::consts::TAU.copysign(d);
+                assert_eq!(got.to_bits(), one_turn.to_bits(), "{d}");
+            } else {
+                assert!(
+                    angle_difference(got, exact).abs() < 1e-12,
+                    "{d}: {got} {exact}"
+                );
+            }
+        }
+        for d in [PI, -PI, 3.0 * PI, -3.0 * PI, 2.0 * PI, 1e6] {
+            let got = angle_difference(d, 0.0);
+            assert!(got > -PI && got <= PI, "{d}: {got}");
+        }
     }
 }

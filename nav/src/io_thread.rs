@@ -23,7 +23,7 @@
 //! half; [`spawn_pair`] runs both halves on one.
 
 use crate::log::LogReader;
-use crate::read_ahead::{Item, ReadAhead, BLOCK, BLOCKS};
+use crate::read_ahead::{Block, ReadAhead, BLOCK, BLOCKS};
 use crate::trajectory::Row;
 use crate::write_behind::{WriteBehind, TEXTS};
 use std::collections::VecDeque;
@@ -35,7 +35,7 @@ use std::thread::JoinHandle;
 /// What the thread is asked to do.
 pub(crate) enum Job {
     /// Fill this (used) block with the next samples.
-    Fill(Vec<Item>),
+    Fill(Block),
     /// Reading is over: hand the reader back.
     EndRead,
     /// A job of the writing: these wait, in order, behind the fills.
@@ -76,7 +76,7 @@ struct Reading<R: Read> {
     strict: bool,
     /// Filled blocks go here; dropped once the log has ended, which ends
     /// the navigator's [`ReadAhead`] after the last block.
-    full: Option<SyncSender<Vec<Item>>>,
+    full: Option<SyncSender<Block>>,
     back: SyncSender<LogReader<R>>,
 }
 
@@ -94,7 +94,7 @@ struct Writing<W: Write> {
 
 /// The channels a [`ReadAhead`] handle holds.
 pub(crate) struct ReadEnds<R: Read> {
-    pub(crate) full: Receiver<Vec<Item>>,
+    pub(crate) full: Receiver<Block>,
     pub(crate) back: Receiver<LogReader<R>>,
 }
 
@@ -133,7 +133,7 @@ where
             let (full, full_rx) = sync_channel(BLOCKS);
             let (back, back_rx) = sync_channel(1);
             for _ in 0..BLOCKS {
-                jobs.send(Job::Fill(Vec::with_capacity(BLOCK)))
+                jobs.send(Job::Fill(Block::with_capacity(BLOCK)))
                     .expect("the receiver is still here");
             }
             let reading = Reading {
@@ -304,7 +304,7 @@ fn hand_back<T>(to: &SyncSender<T>, block: T) -> bool {
 impl<R: Read> Reading<R> {
     /// Fills `block` with the next samples (to the end of the log, or the
     /// first error under `strict`) and hands it over.
-    fn fill(&mut self, mut block: Vec<Item>) {
+    fn fill(&mut self, mut block: Block) {
         let Some(full) = &self.full else { return };
         block.clear();
         let mut ended = false;
@@ -312,7 +312,7 @@ impl<R: Read> Reading<R> {
             match self.reader.next_sample(self.strict) {
                 Some(item) => {
                     let stop = self.strict && item.is_err();
-                    block.push((item, self.reader.line(), self.reader.rejected));
+                    block.push_back((item, self.reader.line(), self.reader.rejected));
                     if stop {
                         ended = true;
                         break;
@@ -336,7 +336,7 @@ impl<R: Read> Reading<R> {
 impl<W: Write> Writing<W> {
     /// Writes `block` (unless an earlier write failed) and hands it back.
     fn write(&mut self, mut block: Vec<Row>) {
-        self.attempt(|out| block.iter().try_for_each(|row| row.write(out)));
+        self.attempt(|out| Row::write_all(&block, out));
         block.clear();
         if let Some(empty) = &self.empty {
             hand_back(empty, block);
@@ -544,7 +544,7 @@ mod tests {
             .collect();
         jobs.send(Job::Write(WriteJob::Rows(rows))).expect("room");
         for _ in 0..2 {
-            jobs.send(Job::Fill(Vec::with_capacity(BLOCK)))
+            jobs.send(Job::Fill(Block::with_capacity(BLOCK)))
                 .expect("room");
         }
         jobs.send(Job::EndRead).expect("room");

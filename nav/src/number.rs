@@ -50,18 +50,21 @@ pub fn write_f64(out: &mut impl Write, v: f64) -> io::Result<()> {
 /// per number (and another per comma) cost as much as finding the digits.
 /// Numbers are copied in with fixed-size moves, not a `memcpy` call each.
 /// [`Line::finish`] writes what is held; a line dropped without it loses
-/// that (a write in `drop` could not report its error).
-pub struct Line<'a, W: Write> {
+/// that (a write in `drop` could not report its error). `CAP` is the bytes
+/// held: one line's worth, or many lines' for a block of rows (see
+/// [`Line::make_room`]), which spares each row zeroing a buffer of its own
+/// and a `write_all` of its own.
+pub struct Line<'a, W: Write, const CAP: usize = LINE> {
     out: &'a mut W,
-    buf: [u8; LINE],
+    buf: [u8; CAP],
     len: usize,
 }
 
 /// Bytes a [`Line`] holds before it writes them out: a trajectory row
 /// with its truth columns is under 600 (a longer line goes out in parts).
-const LINE: usize = 640;
+pub const LINE: usize = 640;
 
-impl<W: Write> std::fmt::Debug for Line<'_, W> {
+impl<W: Write, const CAP: usize> std::fmt::Debug for Line<'_, W, CAP> {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_struct("Line").field("len", &self.len).finish()
     }
@@ -71,11 +74,29 @@ impl<'a, W: Write> Line<'a, W> {
     /// An empty line that will go to `out`.
     #[inline]
     pub fn new(out: &'a mut W) -> Self {
+        Line::with_room(out)
+    }
+}
+
+impl<'a, W: Write, const CAP: usize> Line<'a, W, CAP> {
+    /// An empty buffer of `CAP` bytes that will go to `out`.
+    #[inline]
+    pub fn with_room(out: &'a mut W) -> Self {
         Line {
             out,
-            buf: [0; LINE],
+            buf: [0; CAP],
             len: 0,
         }
+    }
+
+    /// Writes out what is held unless `bytes` more fit after it: called
+    /// before each line of many, so that a line goes out whole.
+    #[inline]
+    pub fn make_room(&mut self, bytes: usize) -> io::Result<()> {
+        if self.len + bytes > CAP {
+            self.flush_held()?;
+        }
+        Ok(())
     }
 
     /// Appends `v` as [`write_f64`] writes it.
@@ -93,7 +114,7 @@ impl<'a, W: Write> Line<'a, W> {
             self.flush_held()?;
             return write_exponent_free(self.out, text);
         }
-        if self.len + FIELD > LINE {
+        if self.len + FIELD > CAP {
             self.flush_held()?;
         }
         self.put_plain(text);
@@ -136,7 +157,7 @@ impl<'a, W: Write> Line<'a, W> {
             *text = buffer.format_finite(v).as_bytes();
             plain &= !has_exponent(text);
         }
-        if !plain || self.len + N * (FIELD + 1) > LINE {
+        if !plain || self.len + N * (FIELD + 1) > CAP {
             // A rare number (non-finite, or with its exponent written out)
             // or a long line: one at a time.
             for &v in values {
@@ -158,7 +179,7 @@ impl<'a, W: Write> Line<'a, W> {
     /// Appends raw bytes (separators, integers).
     #[inline]
     pub fn bytes(&mut self, bytes: &[u8]) -> io::Result<()> {
-        if self.len + bytes.len() > LINE {
+        if self.len + bytes.len() > CAP {
             self.flush_held()?;
             return self.out.write_all(bytes);
         }
@@ -170,7 +191,7 @@ impl<'a, W: Write> Line<'a, W> {
     /// Appends one byte (a comma, the newline).
     #[inline]
     pub fn byte(&mut self, b: u8) -> io::Result<()> {
-        if self.len == LINE {
+        if self.len == CAP {
             self.flush_held()?;
         }
         self.buf[self.len] = b;

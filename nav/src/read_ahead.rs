@@ -34,6 +34,12 @@ pub const BLOCKS: usize = 4;
 /// the rows the reader had rejected by then.
 pub(crate) type Item = (Result<Sample, LogError>, usize, usize);
 
+/// A block of samples in circulation. A queue, so the navigator takes each
+/// sample out without writing anything back into the block: a
+/// placeholder written there would make the reader's core fetch the line
+/// back from the navigator's before it fills it again.
+pub(crate) type Block = std::collections::VecDeque<Item>;
+
 /// Where samples come from in a replay: a [`LogReader`] in this thread, or
 /// a [`ReadAhead`] reading it in another.
 pub trait SampleSource {
@@ -56,10 +62,9 @@ impl<R: Read> SampleSource for LogReader<R> {
 /// A [`LogReader`] running ahead on another thread (module docs).
 pub struct ReadAhead<R: Read> {
     jobs: SyncSender<Job>,
-    full: Receiver<Vec<Item>>,
+    full: Receiver<Block>,
     back: Receiver<LogReader<R>>,
-    block: Vec<Item>,
-    next: usize,
+    block: Block,
     line: usize,
     /// Rows the reader had rejected by the sample returned last.
     rejected: usize,
@@ -72,7 +77,7 @@ impl<R: Read> std::fmt::Debug for ReadAhead<R> {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_struct("ReadAhead")
             .field("line", &self.line)
-            .field("buffered", &(self.block.len() - self.next))
+            .field("buffered", &self.block.len())
             .finish()
     }
 }
@@ -98,8 +103,7 @@ impl<R: Read> ReadAhead<R> {
             jobs,
             full: ends.full,
             back: ends.back,
-            block: Vec::new(),
-            next: 0,
+            block: Block::new(),
             line: 1,
             rejected: 0,
             ended: false,
@@ -130,7 +134,7 @@ impl<R: Read> ReadAhead<R> {
 
 impl<R: Read> SampleSource for ReadAhead<R> {
     fn next_sample(&mut self, _strict: bool) -> Option<Result<Sample, LogError>> {
-        if self.next == self.block.len() {
+        if self.block.is_empty() {
             let used = std::mem::take(&mut self.block);
             // Before the first block there is none to give back; after the
             // log has ended, a block given back is dropped there.
@@ -144,11 +148,8 @@ impl<R: Read> SampleSource for ReadAhead<R> {
                 return None;
             };
             self.block = block;
-            self.next = 0;
         }
-        let (item, line, rejected) =
-            std::mem::replace(&mut self.block[self.next], (Ok(Sample::default()), 0, 0));
-        self.next += 1;
+        let (item, line, rejected) = self.block.pop_front()?;
         self.line = line;
         self.rejected = rejected;
         Some(item)

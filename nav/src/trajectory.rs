@@ -3,7 +3,7 @@
 use crate::attitude::{angle_difference, inclination_error};
 use crate::log::Sample;
 use crate::navigator::Estimate;
-use crate::number::Line;
+use crate::number::{Line, LINE};
 use crate::track_fit::TrackFit;
 use serde::Serialize;
 use std::io::Write;
@@ -137,6 +137,30 @@ impl Row {
     /// non-finite field is an `InvalidData` error naming it, and nothing
     /// is written.
     pub fn write(&self, out: &mut impl Write) -> std::io::Result<()> {
+        let mut line = Line::new(out);
+        self.put(&mut line)?;
+        line.finish()
+    }
+
+    /// Writes `rows` as [`Row::write`] writes each, through one buffer of
+    /// [`ROWS_TEXT`] bytes: a block of rows zeroes one buffer and makes a
+    /// `write_all` per few dozen rows, not one of each per row. A row with
+    /// a non-finite number is the error, after the rows before it.
+    pub fn write_all(rows: &[Row], out: &mut impl Write) -> std::io::Result<()> {
+        let mut text = Line::<_, ROWS_TEXT>::with_room(out);
+        for row in rows {
+            if let Err(e) = row.put(&mut text) {
+                text.finish()?;
+                return Err(e);
+            }
+        }
+        text.finish()
+    }
+
+    /// Appends the row and its newline to `line`, whole unless a number
+    /// needs its exponent written out; nothing of it if a field is not
+    /// finite (the error names it).
+    fn put<W: Write, const CAP: usize>(&self, line: &mut Line<W, CAP>) -> std::io::Result<()> {
         if let Some((field, v)) = first_non_finite(&self.numbers) {
             return Err(std::io::Error::new(
                 std::io::ErrorKind::InvalidData,
@@ -146,7 +170,7 @@ impl Row {
                 ),
             ));
         }
-        let mut line = Line::new(out);
+        line.make_room(LINE)?;
         line.numbers(&self.numbers, b',')?;
         line.bytes(decimal(self.generation, &mut [0u8; 20]))?;
         for v in self.truth.iter().flatten() {
@@ -155,10 +179,13 @@ impl Row {
                 line.number(v)?;
             }
         }
-        line.byte(b'\n')?;
-        line.finish()
+        line.byte(b'\n')
     }
 }
+
+/// Bytes [`Row::write_all`] holds before it writes them out: some thirty
+/// rows (a dozen of the widest kind, with truth).
+const ROWS_TEXT: usize = 8 * 1024;
 
 /// `n` in decimal, in the end of `digits`.
 fn decimal(mut n: u64, digits: &mut [u8; 20]) -> &[u8] {
@@ -414,5 +441,59 @@ impl Report {
             out.push_str(&format!("track error after 2-D alignment {a:.3} m RMS\n"));
         }
         out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn rows(n: usize) -> Vec<Row> {
+        (0..n)
+            .map(|i| {
+                let t = i as f64 * 0.01;
+                let e = Estimate {
+                    t,
+                    position: [t.sin(), t.cos() * 3.0, 1e-9 * t],
+                    ..Estimate::default()
+                };
+                let s = Sample {
+                    t,
+                    true_pos: Some([t, -t, 1e30 * t]),
+                    true_att: (i % 2 == 0).then_some([0.1, -0.2, t]),
+                    ..Sample::default()
+                };
+                Row::new(&e, 1 + i as u64 / 50, (i % 3 > 0).then_some(&s))
+            })
+            .collect()
+    }
+
+    fn one_by_one(rows: &[Row]) -> (Vec<u8>, Option<String>) {
+        let mut text = Vec::new();
+        let error = rows.iter().find_map(|r| r.write(&mut text).err());
+        (text, error.map(|e| e.to_string()))
+    }
+
+    #[test]
+    fn a_block_of_rows_is_the_rows_written_one_by_one() {
+        // Enough rows to go out in several parts, with long truth numbers.
+        let rows = rows(300);
+        let mut block = Vec::new();
+        Row::write_all(&rows, &mut block).expect("written");
+        assert!(block.len() > 3 * ROWS_TEXT, "{}", block.len());
+        assert_eq!(block, one_by_one(&rows).0);
+    }
+
+    #[test]
+    fn a_row_that_is_not_finite_stops_the_block_after_the_rows_before_it() {
+        let mut rows = rows(100);
+        rows[60].numbers[2] = f64::NAN;
+        let mut block = Vec::new();
+        let error = Row::write_all(&rows, &mut block).expect_err("a NaN");
+        let (text, expected) = one_by_one(&rows[..61]);
+        assert_eq!(Some(error.to_string()), expected);
+        assert!(error.to_string().contains("`y` is NaN"), "{error}");
+        assert_eq!(block, text);
+        assert_eq!(block.iter().filter(|&&b| b == b'\n').count(), 60);
     }
 }

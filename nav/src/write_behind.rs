@@ -130,15 +130,13 @@ impl WriteBehind {
                 Err(_) => return Err(self.end().err().unwrap_or_else(stopped)),
             },
         };
-        for row in &self.block {
-            if let Err(e) = row.write(&mut text) {
-                // As on the writing thread: the rows before it are
-                // written, and the writing stops for good.
-                self.block.clear();
-                let _ = self.jobs.send(Job::Write(WriteJob::Text(text)));
-                let _ = self.end();
-                return Err(e);
-            }
+        if let Err(e) = Row::write_all(&self.block, &mut text) {
+            // As on the writing thread: the rows before it are written,
+            // and the writing stops for good.
+            self.block.clear();
+            let _ = self.jobs.send(Job::Write(WriteJob::Text(text)));
+            let _ = self.end();
+            return Err(e);
         }
         self.block.clear();
         self.printed_here += 1;
