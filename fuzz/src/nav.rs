@@ -185,4 +185,10 @@ pub fn trajectory_row(data: &[u8]) {
     }
     line.finish().expect("a Vec");
     assert!(text.as_bytes().starts_with(&one_by_one), "{text}");
+    // A block of such rows goes through one buffer of a few kilobytes and
+    // out in parts: the same text as the rows one by one.
+    let rows = vec![row; 40];
+    let mut block = Vec::new();
+    flexnav_nav::trajectory::Row::write_all(&rows, &mut block).expect("a Vec");
+    assert_eq!(block, text.repeat(40).into_bytes());
 }

@@ -312,7 +312,7 @@ impl<R: Read> Reading<R> {
             match self.reader.next_sample(self.strict) {
                 Some(item) => {
                     let stop = self.strict && item.is_err();
-                    block.push_back((item, self.reader.line(), self.reader.rejected));
+                    block.push((item, self.reader.line(), self.reader.rejected));
                     if stop {
                         ended = true;
                         break;

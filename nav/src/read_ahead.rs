@@ -34,11 +34,13 @@ pub const BLOCKS: usize = 4;
 /// the rows the reader had rejected by then.
 pub(crate) type Item = (Result<Sample, LogError>, usize, usize);
 
-/// A block of samples in circulation. A queue, so the navigator takes each
-/// sample out without writing anything back into the block: a
-/// placeholder written there would make the reader's core fetch the line
-/// back from the navigator's before it fills it again.
-pub(crate) type Block = std::collections::VecDeque<Item>;
+/// A block of samples in circulation. The navigator reads each sample
+/// where it lies ([`ReadAhead::next_in_place`]) and writes nothing into
+/// the block: a placeholder moved in would make the reader's core fetch
+/// the line back from the navigator's before it fills it again, and each
+/// move of a sample out of it was a 240-byte copy. The reader's thread
+/// drops the samples when it refills the block.
+pub(crate) type Block = Vec<Item>;
 
 /// Where samples come from in a replay: a [`LogReader`] in this thread, or
 /// a [`ReadAhead`] reading it in another.
@@ -65,6 +67,8 @@ pub struct ReadAhead<R: Read> {
     full: Receiver<Block>,
     back: Receiver<LogReader<R>>,
     block: Block,
+    /// The next sample of `block` to hand out.
+    next: usize,
     line: usize,
     /// Rows the reader had rejected by the sample returned last.
     rejected: usize,
@@ -77,7 +81,7 @@ impl<R: Read> std::fmt::Debug for ReadAhead<R> {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_struct("ReadAhead")
             .field("line", &self.line)
-            .field("buffered", &self.block.len())
+            .field("buffered", &(self.block.len() - self.next))
             .finish()
     }
 }
@@ -104,6 +108,7 @@ impl<R: Read> ReadAhead<R> {
             full: ends.full,
             back: ends.back,
             block: Block::new(),
+            next: 0,
             line: 1,
             rejected: 0,
             ended: false,
@@ -132,9 +137,13 @@ impl<R: Read> ReadAhead<R> {
     }
 }
 
-impl<R: Read> SampleSource for ReadAhead<R> {
-    fn next_sample(&mut self, _strict: bool) -> Option<Result<Sample, LogError>> {
-        if self.block.is_empty() {
+impl<R: Read> ReadAhead<R> {
+    /// The next sample, as [`SampleSource::next_sample`] returns it, where
+    /// it lies in its block: valid until the next call, and not copied.
+    pub fn next_in_place(&mut self) -> Option<&Result<Sample, LogError>> {
+        // Blocks are handed over with at least one sample; a loop all the
+        // same, so an empty one could not end the log early.
+        while self.next == self.block.len() {
             let used = std::mem::take(&mut self.block);
             // Before the first block there is none to give back; after the
             // log has ended, a block given back is dropped there.
@@ -148,11 +157,19 @@ impl<R: Read> SampleSource for ReadAhead<R> {
                 return None;
             };
             self.block = block;
+            self.next = 0;
         }
-        let (item, line, rejected) = self.block.pop_front()?;
-        self.line = line;
-        self.rejected = rejected;
+        let (item, line, rejected) = &self.block[self.next];
+        self.next += 1;
+        self.line = *line;
+        self.rejected = *rejected;
         Some(item)
+    }
+}
+
+impl<R: Read> SampleSource for ReadAhead<R> {
+    fn next_sample(&mut self, _strict: bool) -> Option<Result<Sample, LogError>> {
+        self.next_in_place().cloned()
     }
 
     fn line(&self) -> usize {

@@ -65,10 +65,13 @@ pub fn non_finite_field(e: &Estimate) -> Option<(&'static str, f64)> {
 }
 
 fn first_non_finite(numbers: &[f64; 11]) -> Option<(&'static str, f64)> {
+    // By reference: `FIELDS.into_iter()` copied the eleven names (176
+    // bytes) twice a row.
     FIELDS
-        .into_iter()
-        .zip(numbers.iter().copied())
+        .iter()
+        .zip(numbers)
         .find(|(_, v)| !v.is_finite())
+        .map(|(&name, &v)| (name, v))
 }
 
 /// The numbers of `e`'s row, in [`FIELDS`]' order.

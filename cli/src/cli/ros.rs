@@ -60,8 +60,8 @@ impl Source {
     }
 }
 
-impl run::Samples for Source {
-    fn next(&mut self, name: &str, strict: bool) -> Option<Result<Sample, CliError>> {
+impl run::OwnedSamples for Source {
+    fn next_owned(&mut self, name: &str, strict: bool) -> Option<Result<Sample, CliError>> {
         Some(match self {
             Source::Csv(r) => r
                 .next_sample(strict)?
@@ -207,7 +207,8 @@ fn replay(
 ) -> Result<u8, CliError> {
     let mut summary = Summary::default();
     let sink = Sink::open(args)?;
-    let looped = run::sample_loop(args, name, &mut source, sink, &mut session, &mut summary);
+    let mut held = run::Held::new(&mut source);
+    let looped = run::sample_loop(args, name, &mut held, sink, &mut session, &mut summary);
     source.report(name);
     looped?;
     summary.reloads = session.generation() as usize - 1;

@@ -326,7 +326,8 @@ fn replay(
         looped
     } else {
         let out = Trajectory::open(args)?;
-        sample_loop(args, name, &mut reader, out, &mut session, &mut summary)
+        let mut held = Held::new(&mut reader);
+        sample_loop(args, name, &mut held, out, &mut session, &mut summary)
     };
     report_rejections(name, &reader);
     looped?;
@@ -370,15 +371,59 @@ fn stdin_is_a_file() -> bool {
 /// Where the shared sample loop takes samples from: a CSV log read here or
 /// ahead on its own thread, or a ROS 2 bag (`ros.rs`).
 pub(super) trait Samples {
-    /// The next sample; an error is already rendered with the log's name.
-    fn next(&mut self, name: &str, strict: bool) -> Option<Result<Sample, CliError>>;
+    /// The next sample, lent until the next call (a [`ReadAhead`] lends it
+    /// where it lies in its block, so the loop copies no sample); an error
+    /// is already rendered with the log's name.
+    fn next(&mut self, name: &str, strict: bool) -> Option<Result<&Sample, CliError>>;
     /// Where the last sample came from, after `LOG:` in a diagnostic.
     fn at(&self) -> String;
 }
 
-impl<R: Read> Samples for LogReader<R> {
-    fn next(&mut self, name: &str, strict: bool) -> Option<Result<Sample, CliError>> {
-        csv_next(self, name, strict)
+/// A source that returns its samples by value; [`Held`] lends them to the
+/// loop.
+pub(super) trait OwnedSamples {
+    /// The next sample; an error is already rendered with the log's name.
+    fn next_owned(&mut self, name: &str, strict: bool) -> Option<Result<Sample, CliError>>;
+    /// Where the last sample came from, after `LOG:` in a diagnostic.
+    fn at(&self) -> String;
+}
+
+/// An [`OwnedSamples`] source with its last sample kept, to lend.
+pub(super) struct Held<'a, S> {
+    source: &'a mut S,
+    last: Sample,
+}
+
+impl<'a, S> Held<'a, S> {
+    pub(super) fn new(source: &'a mut S) -> Self {
+        Held {
+            source,
+            last: Sample::default(),
+        }
+    }
+}
+
+impl<S: OwnedSamples> Samples for Held<'_, S> {
+    fn next(&mut self, name: &str, strict: bool) -> Option<Result<&Sample, CliError>> {
+        match self.source.next_owned(name, strict)? {
+            Ok(sample) => {
+                self.last = sample;
+                Some(Ok(&self.last))
+            }
+            Err(e) => Some(Err(e)),
+        }
+    }
+    fn at(&self) -> String {
+        self.source.at()
+    }
+}
+
+impl<R: Read> OwnedSamples for LogReader<R> {
+    fn next_owned(&mut self, name: &str, strict: bool) -> Option<Result<Sample, CliError>> {
+        Some(
+            self.next_sample(strict)?
+                .map_err(|e| CliError::Invalid(format!("{name}:{e}"))),
+        )
     }
     fn at(&self) -> String {
         self.line().to_string()
@@ -386,24 +431,16 @@ impl<R: Read> Samples for LogReader<R> {
 }
 
 impl<R: Read> Samples for ReadAhead<R> {
-    fn next(&mut self, name: &str, strict: bool) -> Option<Result<Sample, CliError>> {
-        csv_next(self, name, strict)
+    fn next(&mut self, name: &str, _strict: bool) -> Option<Result<&Sample, CliError>> {
+        Some(
+            self.next_in_place()?
+                .as_ref()
+                .map_err(|e| CliError::Invalid(format!("{name}:{e}"))),
+        )
     }
     fn at(&self) -> String {
         SampleSource::line(self).to_string()
     }
-}
-
-fn csv_next(
-    source: &mut impl SampleSource,
-    name: &str,
-    strict: bool,
-) -> Option<Result<Sample, CliError>> {
-    Some(
-        source
-            .next_sample(strict)?
-            .map_err(|e| CliError::Invalid(format!("{name}:{e}"))),
-    )
 }
 
 /// Where the shared sample loop writes trajectory rows: a CSV (`output.rs`)
@@ -433,21 +470,21 @@ pub(super) fn sample_loop(
     let mut pace = Pacer::new(args.realtime);
     while let Some(sample) = source.next(name, args.strict) {
         let sample = sample?;
-        pace.wait(&sample);
-        let estimate = session.step(&sample);
-        pace.show(&sample, summary, session.generation());
+        pace.wait(sample);
+        let estimate = session.step(sample);
+        pace.show(sample, summary, session.generation());
         if let Some((field, v)) = non_finite_field(&estimate) {
+            let t = sample.t;
             return Err(CliError::Invalid(format!(
-                "{name}:{}: error: the estimate's `{field}` is {v} at t = {}; stopping rather than writing a non-finite trajectory",
+                "{name}:{}: error: the estimate's `{field}` is {v} at t = {t}; stopping rather than writing a non-finite trajectory",
                 source.at(),
-                sample.t
             )));
         }
-        summary.add(&sample, &estimate);
+        summary.add(sample, &estimate);
         out.row(
             &estimate,
             session.generation(),
-            args.with_truth.then_some(&sample),
+            args.with_truth.then_some(sample),
         )?;
     }
     out.finish()
