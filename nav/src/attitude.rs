@@ -308,7 +308,8 @@ fn up([roll, pitch, _]: Euler) -> Vector3<f64> {
 /// instructions) ran twice a sample in the summary of a log whose truth
 /// yaw is unwrapped. One turn off the result is exact (`d ∓ 2π` loses
 /// nothing there, where `rem_euclid`'s sum rounded negative differences);
-/// past it, it is within rounding of the exact remainder.
+/// past it, within 2e-10 rad of the exact remainder
+/// (`ROUNDED_TURNS_UP_TO`).
 pub fn angle_difference(a: f64, b: f64) -> f64 {
     use std::f64::consts::{PI, TAU};
     let d = a - b;
@@ -316,15 +317,31 @@ pub fn angle_difference(a: f64, b: f64) -> f64 {
     if d > -PI && d <= PI {
         return d;
     }
-    let r = d - (d / TAU).round() * TAU;
+    if d.abs() < ROUNDED_TURNS_UP_TO {
+        let r = d - (d / TAU).round() * TAU;
+        return if r > PI {
+            r - TAU
+        } else if r <= -PI {
+            r + TAU
+        } else {
+            r
+        };
+    }
+    // The exact remainder (and NaN for a NaN or an infinity).
+    let r = d.rem_euclid(TAU);
     if r > PI {
         r - TAU
-    } else if r <= -PI {
-        r + TAU
     } else {
         r
     }
 }
+
+/// Up to this |a - b| (rad, some 160 000 turns: a robot turning at 1 rad/s
+/// for eleven days) [`angle_difference`] takes the turns off by a rounded
+/// product, which is then within 2e-10 rad of the exact remainder; past it
+/// the rounding error of the product grows with the difference (at 2^53
+/// turns it is larger than a turn), and the exact remainder is taken.
+const ROUNDED_TURNS_UP_TO: f64 = 1e6;
 
 #[cfg(test)]
 mod tests {
@@ -642,9 +659,21 @@ mod tests {
                 );
             }
         }
-        for d in [PI, -PI, 3.0 * PI, -3.0 * PI, 2.0 * PI, 1e6] {
+        for d in [PI, -PI, 3.0 * PI, -3.0 * PI, 2.0 * PI, 999_999.9] {
             let got = angle_difference(d, 0.0);
             assert!(got > -PI && got <= PI, "{d}: {got}");
+            assert!(
+                angle_difference(got, exact_wrap(d)).abs() < 1e-9,
+                "{d}: {got}"
+            );
         }
+        // Far out a rounded product is no use: the exact remainder.
+        for d in [1e6, 1e17, -1e300, f64::MAX] {
+            let got = angle_difference(d, 0.0);
+            assert!(got > -PI && got <= PI, "{d}: {got}");
+            assert_eq!(got.to_bits(), exact_wrap(d).to_bits(), "{d}");
+        }
+        assert!(angle_difference(f64::INFINITY, 0.0).is_nan());
+        assert!(angle_difference(f64::NAN, 0.0).is_nan());
     }
 }
