@@ -10,7 +10,7 @@ use flexnav_engine::Table;
 use flexnav_nav::io_thread::spawn_pair;
 use flexnav_nav::log::{LogReader, Sample};
 use flexnav_nav::navigator::Mode;
-use flexnav_nav::read_ahead::{ReadAhead, SampleSource};
+use flexnav_nav::read_ahead::ReadAhead;
 use flexnav_nav::robot::{Platform, Robot};
 use flexnav_nav::session::Session;
 use flexnav_nav::sim::{simulate, Noise, Spec};
@@ -114,8 +114,8 @@ fn bench(c: &mut Criterion) {
             let mut session = session(&table, Mode::Flexnav);
             let reader = LogReader::new(ArcBytes(shared.clone(), 0)).unwrap();
             let mut ahead = ReadAhead::spawn(reader, true).unwrap();
-            while let Some(s) = ahead.next_sample(true) {
-                let e = session.step(&s.unwrap());
+            while let Some(s) = ahead.next_in_place() {
+                let e = session.step(s.as_ref().unwrap());
                 write_row(&mut out, &e, 1).unwrap();
             }
             black_box(out.len())
@@ -130,8 +130,8 @@ fn bench(c: &mut Criterion) {
             let reader = LogReader::new(ArcBytes(shared.clone(), 0)).unwrap();
             let out = Vec::with_capacity(shared.len() * 2);
             let (mut ahead, mut behind) = spawn_pair(reader, true, out).unwrap();
-            while let Some(s) = ahead.next_sample(true) {
-                let e = session.step(&s.unwrap());
+            while let Some(s) = ahead.next_in_place() {
+                let e = session.step(s.as_ref().unwrap());
                 behind.push(&e, 1, None).unwrap();
             }
             behind.finish().unwrap();

@@ -34,7 +34,7 @@ fn zeros(out: &mut impl Write, mut n: usize) -> io::Result<()> {
 }
 
 /// Room for zmij's longest text (24 bytes) and a separator after it.
-const FIELD: usize = 32;
+pub(crate) const FIELD: usize = 32;
 
 /// Writes a finite `v` as `{v}` would (module docs), without allocating. A non-finite one
 /// is written as `{v}` writes it too (`NaN`, `inf`).
@@ -46,7 +46,7 @@ pub fn write_f64(out: &mut impl Write, v: f64) -> io::Result<()> {
 
 /// A CSV line assembled on the stack and handed to its writer in one
 /// `write_all` (more only for a number whose exponent must be written out,
-/// or a line past 640 bytes): a row is a dozen numbers, and a write
+/// or a line past `CAP` bytes): a row is a dozen numbers, and a write
 /// per number (and another per comma) cost as much as finding the digits.
 /// Numbers are copied in with fixed-size moves, not a `memcpy` call each.
 /// [`Line::finish`] writes what is held; a line dropped without it loses
@@ -62,7 +62,7 @@ pub struct Line<'a, W: Write, const CAP: usize = LINE> {
 
 /// Bytes a [`Line`] holds before it writes them out: a trajectory row
 /// with its truth columns is under 600 (a longer line goes out in parts).
-pub const LINE: usize = 640;
+pub(crate) const LINE: usize = 640;
 
 impl<W: Write, const CAP: usize> std::fmt::Debug for Line<'_, W, CAP> {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
@@ -82,6 +82,9 @@ impl<'a, W: Write, const CAP: usize> Line<'a, W, CAP> {
     /// An empty buffer of `CAP` bytes that will go to `out`.
     #[inline]
     pub fn with_room(out: &'a mut W) -> Self {
+        // Room for one number and its separator, which `number` and
+        // `put_plain` assume of an emptied buffer.
+        const { assert!(CAP > FIELD) };
         Line {
             out,
             buf: [0; CAP],
@@ -389,7 +392,7 @@ mod tests {
 
     #[test]
     fn a_line_longer_than_its_buffer_keeps_every_field_in_order() {
-        // 200 numbers of up to 24 bytes overflow the 1 KiB line several
+        // 200 numbers of up to 24 bytes overflow the 640-byte line several
         // times; every fifth one takes the slow way (an exponent to write
         // out), and the commas go between them as single bytes.
         let values: Vec<f64> = (0..200)

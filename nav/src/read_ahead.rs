@@ -145,6 +145,7 @@ impl<R: Read> ReadAhead<R> {
         // same, so an empty one could not end the log early.
         while self.next == self.block.len() {
             let used = std::mem::take(&mut self.block);
+            self.next = 0;
             // Before the first block there is none to give back; after the
             // log has ended, a block given back is dropped there.
             if used.capacity() > 0 {
@@ -276,6 +277,25 @@ pub(crate) mod tests {
                     );
                 }
             }
+        }
+    }
+
+    #[test]
+    fn after_the_end_of_the_log_it_stays_ended() {
+        for rows in [0, 3, BLOCK] {
+            let reader = LogReader::new(std::io::Cursor::new(log(rows, 0))).expect("header");
+            let mut ahead = ReadAhead::spawn(reader, false).expect("thread");
+            let mut taken = 0;
+            while ahead.next_in_place().is_some() {
+                taken += 1;
+            }
+            assert_eq!(taken, rows);
+            // As a reader in this thread: asked again, still nothing, and
+            // nothing is left buffered.
+            assert!(ahead.next_in_place().is_none());
+            assert!(ahead.next_sample(false).is_none());
+            assert!(format!("{ahead:?}").contains("buffered: 0"), "{ahead:?}");
+            assert_eq!(ahead.finish().line(), rows + 1);
         }
     }
 

@@ -146,7 +146,7 @@ impl Row {
     }
 
     /// Writes `rows` as [`Row::write`] writes each, through one buffer of
-    /// [`ROWS_TEXT`] bytes: a block of rows zeroes one buffer and makes a
+    /// `ROWS_TEXT` bytes: a block of rows zeroes one buffer and makes a
     /// `write_all` per few dozen rows, not one of each per row. A row with
     /// a non-finite number is the error, after the rows before it.
     pub fn write_all(rows: &[Row], out: &mut impl Write) -> std::io::Result<()> {
@@ -173,6 +173,9 @@ impl Row {
                 ),
             ));
         }
+        // A row without exponents takes at most 11 + 1 + 6 numbers of
+        // FIELD bytes of checked room: whole within LINE.
+        const { assert!(18 * (crate::number::FIELD + 1) <= LINE) };
         line.make_room(LINE)?;
         line.numbers(&self.numbers, b',')?;
         line.bytes(decimal(self.generation, &mut [0u8; 20]))?;
@@ -187,7 +190,7 @@ impl Row {
 }
 
 /// Bytes [`Row::write_all`] holds before it writes them out: some thirty
-/// rows (a dozen of the widest kind, with truth).
+/// rows (seventeen of the widest kind, with truth).
 const ROWS_TEXT: usize = 8 * 1024;
 
 /// `n` in decimal, in the end of `digits`.

@@ -63,9 +63,7 @@ impl Source {
 impl run::OwnedSamples for Source {
     fn next_owned(&mut self, name: &str, strict: bool) -> Option<Result<Sample, CliError>> {
         Some(match self {
-            Source::Csv(r) => r
-                .next_sample(strict)?
-                .map_err(|e| CliError::Invalid(format!("{name}:{e}"))),
+            Source::Csv(r) => r.next_sample(strict)?.map_err(|e| run::in_log(name, e)),
             Source::Bag(r) => r.next_sample(strict)?.map_err(|e| bag_error(name, e)),
         })
     }

@@ -260,7 +260,7 @@ pub(super) fn open_log(
             |e| CliError::Usage(format!("{name}: error: cannot read: {e}")),
         )?))
     };
-    LogReader::with_limits(input, limits).map_err(|e| CliError::Invalid(format!("{name}:{e}")))
+    LogReader::with_limits(input, limits).map_err(|e| in_log(name, e))
 }
 
 /// Starts the watcher; every attempt prints one line (or the diagnostics) on stderr.
@@ -379,6 +379,11 @@ pub(super) trait Samples {
     fn at(&self) -> String;
 }
 
+/// A refusal of the log `name`'s reader, `LOG:LINE...` as diagnostics go.
+pub(super) fn in_log(name: &str, e: impl std::fmt::Display) -> CliError {
+    CliError::Invalid(format!("{name}:{e}"))
+}
+
 /// A source that returns its samples by value; [`Held`] lends them to the
 /// loop.
 pub(super) trait OwnedSamples {
@@ -420,10 +425,7 @@ impl<S: OwnedSamples> Samples for Held<'_, S> {
 
 impl<R: Read> OwnedSamples for LogReader<R> {
     fn next_owned(&mut self, name: &str, strict: bool) -> Option<Result<Sample, CliError>> {
-        Some(
-            self.next_sample(strict)?
-                .map_err(|e| CliError::Invalid(format!("{name}:{e}"))),
-        )
+        Some(self.next_sample(strict)?.map_err(|e| in_log(name, e)))
     }
     fn at(&self) -> String {
         self.line().to_string()
@@ -432,11 +434,7 @@ impl<R: Read> OwnedSamples for LogReader<R> {
 
 impl<R: Read> Samples for ReadAhead<R> {
     fn next(&mut self, name: &str, _strict: bool) -> Option<Result<&Sample, CliError>> {
-        Some(
-            self.next_in_place()?
-                .as_ref()
-                .map_err(|e| CliError::Invalid(format!("{name}:{e}"))),
-        )
+        Some(self.next_in_place()?.as_ref().map_err(|e| in_log(name, e)))
     }
     fn at(&self) -> String {
         SampleSource::line(self).to_string()
