@@ -454,22 +454,19 @@ impl Report {
 mod tests {
     use super::*;
 
+    /// The writer's test rows, with wide truth numbers (1e30 m is written
+    /// out digit by digit) on the rows that have truth.
     fn rows(n: usize) -> Vec<Row> {
-        (0..n)
-            .map(|i| {
-                let t = i as f64 * 0.01;
-                let e = Estimate {
-                    t,
-                    position: [t.sin(), t.cos() * 3.0, 1e-9 * t],
-                    ..Estimate::default()
-                };
-                let s = Sample {
-                    t,
-                    true_pos: Some([t, -t, 1e30 * t]),
-                    true_att: (i % 2 == 0).then_some([0.1, -0.2, t]),
-                    ..Sample::default()
-                };
-                Row::new(&e, 1 + i as u64 / 50, (i % 3 > 0).then_some(&s))
+        crate::write_behind::tests::estimates(n)
+            .into_iter()
+            .enumerate()
+            .map(|(i, (e, s))| {
+                let s = s.map(|s| Sample {
+                    true_pos: Some([s.t, -s.t, 1e30 * s.t]),
+                    true_att: (i % 4 == 0).then_some([0.1, -0.2, s.t]),
+                    ..s
+                });
+                Row::new(&e, 1 + i as u64 / 50, s.as_ref())
             })
             .collect()
     }
