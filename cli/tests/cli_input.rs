@@ -4,7 +4,7 @@
 
 mod support;
 
-use support::{flexnav_stdin, text};
+use support::{flexnav, flexnav_stdin, text};
 
 const HEADER: &str =
     "t,gyro_x,gyro_y,gyro_z,acc_x,acc_y,acc_z,odo_dist,true_x,true_y,true_z,true_roll,true_pitch,true_yaw";
@@ -84,6 +84,43 @@ fn huge_cells_are_rejected_and_the_summary_stays_finite() {
         text(&strict.stderr).contains("<stdin>:652:1: error: column `t`"),
         "{}",
         text(&strict.stderr)
+    );
+}
+
+/// A file is read ahead on another thread (on a machine with two cores or
+/// more), a pipe row by row on this one: under `--strict` both stop at the
+/// first bad row, with the same error and the same trajectory up to it,
+/// though the file's reader has read blocks past it (and past more bad
+/// rows) by then.
+#[test]
+fn strict_stops_a_file_replay_where_it_stops_a_pipe() {
+    let mut rows = rows();
+    rows[600][1] = "oops".into();
+    for k in 0..5 {
+        rows[650 + 7 * k][2] = "x".into();
+    }
+    let log = log_of(&rows);
+    let dir = tempfile::tempdir().expect("tempdir");
+    let path = dir.path().join("log.csv");
+    std::fs::write(&path, &log).expect("written");
+    let (file_out, pipe_out) = (dir.path().join("file.csv"), dir.path().join("pipe.csv"));
+    let s = |p: &std::path::Path| p.to_str().expect("UTF-8").to_string();
+    let file = flexnav(&["run", &s(&path), "--strict", "-o", &s(&file_out)]);
+    let pipe = flexnav_stdin(&["run", "-", "--strict", "-o", &s(&pipe_out)], &log);
+    assert_eq!(file.status.code(), Some(1), "{}", text(&file.stderr));
+    assert_eq!(pipe.status.code(), Some(1), "{}", text(&pipe.stderr));
+    let err = text(&pipe.stderr);
+    assert!(err.contains("<stdin>:602:"), "{err}");
+    assert_eq!(text(&file.stderr).replace(&s(&path), "<stdin>"), err);
+    let (file_rows, pipe_rows) = (
+        std::fs::read_to_string(&file_out).expect("file trajectory"),
+        std::fs::read_to_string(&pipe_out).expect("pipe trajectory"),
+    );
+    assert_eq!(file_rows, pipe_rows);
+    assert_eq!(
+        pipe_rows.lines().count(),
+        1 + 600,
+        "the header and the rows before it"
     );
 }
 
