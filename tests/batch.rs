@@ -428,6 +428,34 @@ fn hold_outputs_see_the_rows_before_them_in_a_batch() {
     assert_eq!(scalar(&table, &inputs), out);
 }
 
+/// A term of an input whose formula reads an output sees that output's
+/// value from the row before, so the rows go in order, as under `hold`. (A
+/// fuzz find, `formula` with `6+y`: the batch evaluated such rows side by
+/// side, each lane without the row before it.)
+#[test]
+fn an_input_term_that_reads_an_output_sees_the_rows_before_it_in_a_batch() {
+    let src = "input a [0, 10]\n  F = function(6 + y)\n  LO = ramp(10, 0)\n\n\
+               input b [-1, 1]\n  ANY = triangle(-1, 0, 1)\n\n\
+               output y [0, 1]\n  LO = triangle(0, 0, 1)\n  HI = triangle(0, 1, 1)\n  \
+               defuzzify centroid(midpoint, 50)\n  aggregation max\n  no rule fired => 0\n\n\
+               rules\n  if a is F and b is ANY then y is HI\n  if a is LO then y is LO\n";
+    let table = compile_source(src).expect("compiles").table;
+    assert!(BatchScratch::new(&table).in_order());
+    let inputs = rows(&table, 3 * LANES + 5, 7);
+    if let Err(e) = same(&scalar(&table, &inputs), &batch(&table, &inputs)) {
+        panic!("{e}");
+    }
+    // A formula that reads only inputs keeps rows apart.
+    let apart = compile_source(&src.replace("6 + y", "b * b"))
+        .expect("compiles")
+        .table;
+    assert!(!BatchScratch::new(&apart).in_order());
+    let inputs = rows(&apart, 3 * LANES + 5, 7);
+    if let Err(e) = same(&scalar(&apart, &inputs), &batch(&apart, &inputs)) {
+        panic!("{e}");
+    }
+}
+
 /// A scratch made for one table and passed with another of the same sizes
 /// must not carry the first one's facts over: here the second table holds
 /// its output (so its rows go in order) and the first does not.

@@ -21,6 +21,7 @@ mod defuzz;
 mod kernel;
 
 use crate::eval::{activate, key, nan_min, EvalError, Scratch, ScratchKey};
+use crate::formula::FormulaOp;
 use crate::model::{Defuzz, IntegralMethod};
 use crate::ops::{apply_hedge, fired, Activation, SNorm, TNorm};
 use crate::shape::{at_most_one, ShapeKind};
@@ -143,11 +144,24 @@ pub(crate) fn carries_state(table: &Table) -> bool {
                 && o.terms.iter().any(|t| reads_outputs(&t.kind))
         })
         || table.memberships.iter().any(|m| match m {
-            MembershipSlot::Shape { value, .. } | MembershipSlot::Trapezoid { value, .. } => {
-                value.0 as usize >= n_in
+            // A term of an output, or one whose formula reads an output (a
+            // term of an input may: it sees the value of the row before).
+            MembershipSlot::Shape { value, shape } => {
+                value.0 as usize >= n_in || formula_reads_an_output(&shape.kind, n_in)
             }
+            MembershipSlot::Trapezoid { value, .. } => value.0 as usize >= n_in,
             MembershipSlot::Not(_) => false,
         })
+}
+
+/// Whether `kind` is a formula that reads a value past the `n_in` inputs.
+fn formula_reads_an_output(kind: &ShapeKind, n_in: usize) -> bool {
+    match kind {
+        ShapeKind::Function { code, .. } => code
+            .iter()
+            .any(|op| matches!(op, FormulaOp::Value(i) if *i as usize >= n_in)),
+        _ => false,
+    }
 }
 
 /// The `N` values from `start` on, as an array (a lane group, a sub-group).
