@@ -271,13 +271,13 @@ impl<'a> Compiler<'a> {
         self.table
             .memberships
             .push(match shape.kind.as_trapezoid() {
-                Some(points) => MembershipSlot::Trapezoid {
+                Some(points) if crate::shape::slopes_hold(points) => MembershipSlot::Trapezoid {
                     value,
                     points,
                     slopes: crate::shape::slopes(points),
                     height: shape.height,
                 },
-                None => MembershipSlot::Shape { value, shape },
+                _ => MembershipSlot::Shape { value, shape },
             });
         self.slots.insert((var, term), id);
         id

@@ -490,6 +490,26 @@ pub(crate) fn slopes([a, b, c, d]: [f64; 4]) -> [f64; 2] {
     [1.0 / (b - a), 1.0 / (d - c)]
 }
 
+/// Whether [`trapezoid_by_slopes`] stands for [`trapezoid`] on these
+/// points: every edge is open (an infinite end), vertical, or of a width
+/// whose reciprocal and itself are finite. An edge narrower than
+/// 1 / `f64::MAX` has an infinite reciprocal, and one wider than `f64::MAX`
+/// a zero one; then `0 * inf` or `inf * 0` is a NaN at an end of the edge
+/// from a finite input, where the quotient is 0 (or 1). The compiled
+/// table keeps such a term in its general form: both evaluators, and the
+/// tables' "a trapezoid of a finite input is finite" fast paths, rely on
+/// it (a fuzz-style audit found the batch and the scalar evaluator apart
+/// on `ramp(1e-310, 0)` at `1e-310`).
+pub(crate) fn slopes_hold(points: [f64; 4]) -> bool {
+    let [rise, fall] = slopes(points);
+    let edge = |lo: f64, hi: f64, slope: f64| {
+        !(lo.is_finite() && hi.is_finite())
+            || lo == hi
+            || ((hi - lo).is_finite() && slope.is_finite())
+    };
+    edge(points[0], points[1], rise) && edge(points[2], points[3], fall)
+}
+
 /// [`trapezoid`] with the edges' divisions replaced by products with
 /// [`slopes`]: within an ulp of it, and capped at 1 so that a point just
 /// below `b` (where `x - a` rounds to `b - a`) cannot exceed full

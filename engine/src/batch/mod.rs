@@ -245,6 +245,15 @@ impl Table {
             let chunk_out = &mut outputs[first * n_out..(first + count) * n_out];
             kernel::eval_group(self, chunk_in, count, chunk_out, scratch);
         }
+        // As `eval` leaves its scratch: the last row's outputs are the
+        // previous ones, for a table of the same sizes that holds or reads
+        // them next on this scratch.
+        if let Some(last) = rows.checked_sub(1) {
+            scratch
+                .lane
+                .previous
+                .copy_from_slice(&outputs[last * n_out..rows * n_out]);
+        }
         Ok(())
     }
 
