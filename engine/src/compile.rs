@@ -213,7 +213,12 @@ impl<'a> Compiler<'a> {
         })
     }
 
-    /// The antecedent as a conjunction of plain or negated memberships, if it is one.
+    /// The antecedent as a conjunction of plain or negated memberships, if it
+    /// is one. A condition on an output is no membership: it reads how
+    /// strongly the rules before it concluded the term (`LoadDegree`), so
+    /// a rule with one keeps its program. (As a literal it read a
+    /// membership of the output's value, the evaluation before's, under
+    /// every activation but `general`, whose blocks run their programs.)
     fn literals(&mut self, c: &Condition) -> Option<std::ops::Range<u32>> {
         let props: Vec<&Condition> = match c {
             Condition::And(ops) if !ops.is_empty() => ops.iter().collect(),
@@ -223,7 +228,7 @@ impl<'a> Compiler<'a> {
         let mut literals = Vec::with_capacity(props.len());
         for p in props {
             let Condition::Prop {
-                var,
+                var: var @ VarRef::Input(_),
                 term: Some(term),
                 hedges,
             } = p

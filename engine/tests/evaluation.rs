@@ -240,6 +240,42 @@ fn activation_methods_select_rules() {
     assert_eq!(eval(&last, &[0.25, 0.5]), vec![1.5]);
 }
 
+/// A condition on an output reads how strongly the blocks before it
+/// concluded that term (fuzzylite's chained variables), under every
+/// activation: a selection that keeps every rule of the cooling block
+/// (`highest(2)`, `lowest(2)`, `threshold(>=, 0)`) gives what `general`
+/// gives. (It read a membership of the output's value from the evaluation
+/// before instead, under any activation but `general`.)
+#[test]
+fn a_condition_on_an_output_reads_its_degree_under_every_activation() {
+    let source = include_str!("../../rulesets/examples/chained_dimmer.fuzz");
+    let with = |activation: &str| {
+        let src = source.replace(
+            "rules cooling (aggregation: max)",
+            &format!("rules cooling (activation: {activation}, aggregation: max)"),
+        );
+        assert_ne!(src, source, "the block header is where it was");
+        table(&src)
+    };
+    let general = with("general");
+    for activation in ["highest(2)", "lowest(2)", "threshold(>=, 0)"] {
+        let other = with(activation);
+        let (mut a, mut b) = (Scratch::new(&general), Scratch::new(&other));
+        for k in 0..=40 {
+            // Up and down the range, so the evaluation before differs.
+            let ambient = [f64::from(k) / 40.0, 1.0 - f64::from(k) / 40.0][k as usize % 2];
+            let (mut x, mut y) = ([0.0; 2], [0.0; 2]);
+            general.eval(&[ambient], &mut x, &mut a).expect("eval");
+            other.eval(&[ambient], &mut y, &mut b).expect("eval");
+            assert_eq!(
+                x.map(f64::to_bits),
+                y.map(f64::to_bits),
+                "{activation} at ambient {ambient}: general {x:?}, {activation} {y:?}"
+            );
+        }
+    }
+}
+
 #[test]
 fn hedges_and_weights_shape_the_degree() {
     let terms = "  C = constant(1)";
