@@ -289,9 +289,24 @@ fn what_is_suspicious_is_said() {
     let header_only = "t,gyro_x,gyro_y,gyro_z,acc_x,acc_y,acc_z,odo_dist\n";
     let out = flexnav_stdin(&["run", "-"], header_only);
     assert!(
-        text(&out.stderr).contains("header and no usable rows"),
+        text(&out.stderr).contains("error: the log has a header and no usable rows"),
         "{}",
         text(&out.stderr)
+    );
+    assert_eq!(out.status.code(), Some(1), "nothing navigated is a refusal");
+    // Every row refused: the same, after the rows are named.
+    let all_bad = format!("{header_only}0.01,x,0,0,0,0,9.8,0\n0.02,y,0,0,0,0,9.8,0\n");
+    let out = flexnav_stdin(&["run", "-", "--summary", "json"], &all_bad);
+    let err = text(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert!(
+        err.contains("<stdin>:3:") && err.contains("no usable rows"),
+        "{err}"
+    );
+    assert!(
+        out.stdout.is_empty(),
+        "no summary of zeros: {}",
+        text(&out.stdout)
     );
 }
 
@@ -511,4 +526,37 @@ fn a_file_replay_on_three_threads_gives_what_stdin_gives_on_one() {
     };
     assert!(!warnings(&by_file).is_empty());
     assert_eq!(warnings(&by_file), warnings(&by_stdin));
+}
+
+/// An output that is one of the inputs is refused before anything is
+/// written: `run LOG -o LOG` truncated the log, navigated the little left
+/// of it and exited 0. Another spelling of the path and a hard link are
+/// the same file; the log is untouched each time.
+#[test]
+fn an_output_that_would_overwrite_its_input_is_refused() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let log = simulated(dir.path(), "carpet");
+    let before = std::fs::read(&log).expect("log");
+    let linked = dir.path().join("linked.csv");
+    std::fs::hard_link(&log, &linked).expect("hard link");
+    let respelled = dir.path().join(".").join("carpet.csv");
+    for out in [
+        log.clone(),
+        respelled.display().to_string(),
+        linked.display().to_string(),
+    ] {
+        let refused = flexnav(&["run", &log, "-o", &out]);
+        let err = text(&refused.stderr);
+        assert_eq!(refused.status.code(), Some(2), "{out}: {err}");
+        assert!(err.contains("would overwrite the input"), "{err}");
+        assert_eq!(std::fs::read(&log).expect("log"), before, "{out}");
+    }
+    // A trajectory plotted onto itself, likewise.
+    let traj = dir.path().join("traj.csv").display().to_string();
+    let ran = flexnav(&["run", &log, "-o", &traj]);
+    assert_eq!(ran.status.code(), Some(0), "{}", text(&ran.stderr));
+    let traj_before = std::fs::read(&traj).expect("trajectory");
+    let plotted = flexnav(&["plot", "run", &traj, "-o", &traj]);
+    assert_eq!(plotted.status.code(), Some(2), "{}", text(&plotted.stderr));
+    assert_eq!(std::fs::read(&traj).expect("trajectory"), traj_before);
 }

@@ -42,7 +42,7 @@ mod tune;
 use clap::{Parser, Subcommand};
 use flexnav_engine::load::LoadError;
 use std::fmt as stdfmt;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 /// FLEXnav: fuzzy expert-rule dead reckoning.
 #[derive(Debug, Parser)]
@@ -257,6 +257,44 @@ enum Command {
         /// The bag (.mcap).
         bag: PathBuf,
     },
+}
+
+/// Refuses an output path that is one of the inputs: `run LOG -o LOG`
+/// truncated the log before reading it, navigated the little that was left
+/// and said nothing. The same file is the same device and inode (a hard
+/// link or another spelling of the path included); `-` is never a file.
+pub(crate) fn refuse_overwriting(output: Option<&Path>, inputs: &[&Path]) -> Result<(), CliError> {
+    let Some(out) = output.filter(|p| p.as_os_str() != "-") else {
+        return Ok(());
+    };
+    match inputs
+        .iter()
+        .find(|input| input.as_os_str() != "-" && same_file(out, input))
+    {
+        Some(input) => Err(CliError::Usage(format!(
+            "{}: error: the output would overwrite the input `{}` (the same file); write it elsewhere",
+            out.display(),
+            input.display()
+        ))),
+        None => Ok(()),
+    }
+}
+
+/// Whether two paths name one existing file.
+fn same_file(a: &Path, b: &Path) -> bool {
+    let (Ok(x), Ok(y)) = (std::fs::metadata(a), std::fs::metadata(b)) else {
+        return false;
+    };
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::MetadataExt;
+        x.dev() == y.dev() && x.ino() == y.ino()
+    }
+    #[cfg(not(unix))]
+    {
+        let _ = (x, y);
+        std::fs::canonicalize(a).ok() == std::fs::canonicalize(b).ok()
+    }
 }
 
 /// A failure that ends the command.

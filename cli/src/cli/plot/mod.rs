@@ -63,11 +63,13 @@ pub enum Command {
 pub fn run(command: &Command) -> Result<u8, CliError> {
     match command {
         Command::Mf { file, var, output } => {
+            super::refuse_overwriting(Some(output), &[file])?;
             let target = Target::create(output)?;
             let svg = mf::draw(file, var.as_deref())?;
             target.finish(&svg)
         }
         Command::Rules { file, set, output } => {
+            super::refuse_overwriting(Some(output), &[file])?;
             let target = Target::create(output)?;
             let svg = rules::draw(file, set)?;
             target.finish(&svg)
@@ -77,6 +79,10 @@ pub fn run(command: &Command) -> Result<u8, CliError> {
             log,
             output,
         } => {
+            let inputs: Vec<&Path> = std::iter::once(trajectory.as_path())
+                .chain(log.as_deref())
+                .collect();
+            super::refuse_overwriting(Some(output), &inputs)?;
             let target = Target::create(output)?;
             let svg = run::draw(trajectory, log.as_deref())?;
             target.finish(&svg)

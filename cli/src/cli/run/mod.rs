@@ -72,6 +72,7 @@ pub const DEFAULT_RULES: &str = "flexnav";
 pub const DEFAULT_IMU_RULES: &str = "flexnav-imu";
 
 pub fn run(args: &Args) -> Result<u8, CliError> {
+    super::refuse_overwriting(args.output.as_deref(), &[&args.log])?;
     if super::ros::wants(args) {
         return super::ros::run(args);
     }
@@ -335,9 +336,11 @@ fn replay(
     summary.rows_rejected = reader.rejected;
     summary.note_calibration(session.navigator());
     if summary.report().samples == 0 {
-        eprintln!(
-            "{name}: warning: the log has a header and no usable rows; nothing was navigated"
-        );
+        // A refusal, as `lint`, `diff` and `tune` make it: a script must not
+        // take a summary of zeros for a navigated log.
+        return Err(CliError::Invalid(format!(
+            "{name}: error: the log has a header and no usable rows; nothing was navigated"
+        )));
     }
     // With the trajectory on stdout the summary goes to stderr, so the pipe
     // carries one clean CSV table.
