@@ -560,3 +560,38 @@ fn an_output_that_would_overwrite_its_input_is_refused() {
     assert_eq!(plotted.status.code(), Some(2), "{}", text(&plotted.stderr));
     assert_eq!(std::fs::read(&traj).expect("trajectory"), traj_before);
 }
+
+/// A grid asked for by hand is held to `diff::GRID_MAX_POINTS`: a hundred
+/// million steps aborted `surface` and `snapshot` (an allocation of 160 PB)
+/// and ran `lint` for hours. `surface` and `snapshot` refuse, naming the
+/// flag; `lint` says it skips the never-fires check and does the rest.
+#[test]
+fn a_grid_too_fine_to_build_is_refused() {
+    let fuzz = support::root()
+        .join("rulesets/flexnav.fuzz")
+        .display()
+        .to_string();
+    let huge = "100000000";
+    for args in [
+        vec![
+            "surface", &fuzz, "--x", "omega_t", "--y", "dax", "--output", "phi_tau", "--steps",
+            huge,
+        ],
+        vec!["snapshot", &fuzz, "--steps", huge],
+    ] {
+        let out = flexnav(&args);
+        let err = text(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+        assert!(err.contains("--steps 100000000 makes a grid past"), "{err}");
+    }
+    let out = flexnav(&["lint", &fuzz, "--steps", huge]);
+    let stdout = text(&out.stdout);
+    assert!(
+        stdout.contains("rules that never fire are not looked for"),
+        "{stdout}"
+    );
+    assert!(
+        stdout.contains("no term of `omega_t` covers"),
+        "the other checks ran: {stdout}"
+    );
+}

@@ -237,6 +237,20 @@ pub enum SurfaceDiffError {
 /// per axis shrinks until the grid fits (a second or so of evaluation).
 pub const DIFF_MAX_POINTS: usize = 1 << 20;
 
+/// The most points a grid asked for by hand (`--steps`, a snapshot's
+/// `steps`) may have: some 17 million evaluations, seconds in batches. A
+/// finer grid is refused, not run for hours or until its buffers cannot be
+/// allocated.
+pub const GRID_MAX_POINTS: usize = 1 << 24;
+
+/// `steps` points on each of `axes` axes, if the grid is within
+/// [`GRID_MAX_POINTS`].
+pub fn grid_points(steps: usize, axes: usize) -> Option<usize> {
+    steps
+        .checked_pow(u32::try_from(axes).ok()?)
+        .filter(|&p| p <= GRID_MAX_POINTS)
+}
+
 /// The densest grid that fits [`DIFF_MAX_POINTS`] for `inputs` inputs, at
 /// most 101 points per input (every 1 % of the range): 32 for Table II's
 /// four inputs, 101 for two.

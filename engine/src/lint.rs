@@ -101,8 +101,17 @@ fn grid_findings(
 ) {
     let sig = table.signature();
     let n_in = sig.inputs.len();
+    let Some(points) = crate::diff::grid_points(steps, n_in) else {
+        out.push(Diagnostic::warning(
+            flexnav_grammar::Span { start: 0, end: 0 },
+            format!(
+                "the grid of {steps} steps per input over {n_in} inputs is past {} points: rules that never fire are not looked for (take fewer steps)",
+                crate::diff::GRID_MAX_POINTS
+            ),
+        ));
+        return;
+    };
     let fractions = crate::even_fractions(steps);
-    let points = steps.saturating_pow(n_in as u32);
     let writers: Vec<Vec<usize>> = (0..sig.outputs.len())
         .map(|o| {
             model

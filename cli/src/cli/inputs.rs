@@ -69,3 +69,16 @@ pub fn number(v: f64) -> String {
         flexnav_grammar::format_f64(v)
     }
 }
+
+/// Refuses `--steps` whose grid over `axes` axes is past
+/// `diff::GRID_MAX_POINTS` (a hundred million steps were an allocation of
+/// 160 PB and an abort).
+pub fn grid_within_limits(steps: usize, axes: usize) -> Result<(), CliError> {
+    match flexnav_engine::diff::grid_points(steps, axes) {
+        Some(_) => Ok(()),
+        None => Err(CliError::Usage(format!(
+            "error: --steps {steps} makes a grid past {} points over {axes} axes; take fewer steps",
+            flexnav_engine::diff::GRID_MAX_POINTS
+        ))),
+    }
+}

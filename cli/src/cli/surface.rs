@@ -36,6 +36,7 @@ pub fn run(args: &Args) -> Result<u8, CliError> {
     if args.steps < 2 {
         return Err(CliError::Usage("error: --steps must be at least 2".into()));
     }
+    super::inputs::grid_within_limits(args.steps, 2)?;
     if x == y {
         return Err(CliError::Usage(format!(
             "error: --x and --y are both `{}`; a surface needs two different inputs",

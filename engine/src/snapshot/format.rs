@@ -169,11 +169,12 @@ pub fn parse(text: &str) -> Result<Snapshot, ParseError> {
         return Err(error(n, "a tolerance >= 0", t));
     }
     let (n, s) = lines.take("steps", "`steps N` (points per axis, at least 2)")?;
+    // Slices are two-dimensional: at most GRID_MAX_POINTS points each.
     let steps = s
         .parse::<usize>()
         .ok()
-        .filter(|&s| s >= 2)
-        .ok_or_else(|| error(n, "a whole number of steps, at least 2", s))?;
+        .filter(|&s| s >= 2 && crate::diff::grid_points(s, 2).is_some())
+        .ok_or_else(|| error(n, "a whole number of steps, from 2 to 4096", s))?;
     let mut logs = Vec::new();
     while lines.peek() == Some("log") {
         logs.push(log(&mut lines)?);

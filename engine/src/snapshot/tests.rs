@@ -175,8 +175,12 @@ fn a_malformed_file_names_the_line_and_what_was_expected() {
     let row = text.lines().position(|l| l == "steps 3").expect("steps") + 1;
     assert_eq!(
         e.to_string(),
-        format!("line {row}: expected a whole number of steps, at least 2, found `three`")
+        format!("line {row}: expected a whole number of steps, from 2 to 4096, found `three`")
     );
+    // A grid too fine to build is refused there, not allocated.
+    let e = broken("steps 3", "steps 100000000");
+    assert_eq!(e.line, row);
+    assert!(e.expected.contains("from 2 to 4096"), "{e}");
     let e = broken("x 0 5 10", "x 0 five 10");
     assert!(
         e.to_string()
