@@ -88,6 +88,19 @@ fn check_variable(
             v.range_span,
             format!("the range of `{}` must be finite", v.name.name),
         ));
+    } else if !(max - min).is_finite() {
+        // Every grid, plot and sampled output divides the width: past
+        // f64::MAX it is infinite, and they gave NaN or never ended.
+        cx.push(
+            Diagnostic::error(
+                v.range_span,
+                format!(
+                    "the range of `{}` is wider than the largest number: max - min is not finite",
+                    v.name.name
+                ),
+            )
+            .with_hint("narrow the range (its width must be below 1.8e308)"),
+        );
     } else if min >= max {
         let d = Diagnostic::error(
             v.range_span,
