@@ -286,3 +286,29 @@ fn output_bag_holds_one_odometry_and_one_gains_message_per_sample() {
         }
     }
 }
+
+/// A record whose length field is garbage is refused as a damaged bag: the
+/// reader allocated what the field said (a capacity overflow panic, or an
+/// abort on exabytes). Now no record may be longer than the file allows.
+#[test]
+fn a_bag_with_a_garbage_record_length_is_refused_not_a_crash() {
+    let f = Files::new();
+    let robot = f.robot(ROBOT);
+    let magic = b"\x89MCAP0\r\n";
+    for (name, record) in [
+        ("huge.mcap", &b"\x01\xff\xff\xff\xff\xff\xff\xff\x7f"[..]),
+        ("garbage.mcap", &b"\x00\x01\x02\x03\x04\x05\x06\x07\x08"[..]),
+    ] {
+        let bag = f.put(name, &[&magic[..], record].concat());
+        for args in [
+            vec!["inspect", s(&bag)],
+            vec!["run", s(&bag), "--robot", s(&robot)],
+        ] {
+            let out = flexnav(&args);
+            let err = text(&out.stderr);
+            assert_eq!(out.status.code(), Some(1), "{args:?}: {err}");
+            assert!(err.contains("not a readable MCAP bag"), "{args:?}: {err}");
+            assert!(!err.contains("panicked"), "{err}");
+        }
+    }
+}

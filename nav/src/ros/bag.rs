@@ -115,18 +115,56 @@ pub fn open(
 ) -> Result<BagReader<BufReader<std::fs::File>>, BagError> {
     let io = |e: std::io::Error| BagError::Io(e.to_string());
     let mut file = std::fs::File::open(path).map_err(io)?;
-    if let Some(summary) = read_summary(&mut file) {
+    let size = file.metadata().map_err(io)?.len();
+    if let Some(summary) = read_summary_sized(&mut file, Some(size)) {
         check_topics(&config, &summary)?;
     }
     file.seek(SeekFrom::Start(0)).map_err(io)?;
-    Ok(BagReader::new(BufReader::new(file), config, limits))
+    let mut reader = BagReader::new(BufReader::new(file), config, limits);
+    reader.messages = message_reader(reader.messages.into_inner(), Some(size));
+    Ok(reader)
+}
+
+/// The longest record a reader of a bag of `size` bytes takes (a corrupt
+/// length is then an error, not an allocation of exabytes that aborts the
+/// process): the file, eight times over for a record inside a compressed
+/// chunk (sensor messages compress less than that), and at least 64 MiB;
+/// 256 MiB when the size is not known (a stream).
+fn record_limit(size: Option<u64>) -> usize {
+    const AT_LEAST: usize = 64 << 20;
+    const UNSIZED: usize = 256 << 20;
+    size.map_or(UNSIZED, |n| {
+        usize::try_from(n.saturating_mul(8))
+            .unwrap_or(usize::MAX)
+            .max(AT_LEAST)
+    })
+}
+
+/// A message reader over `input` whose records are held to
+/// [`record_limit`].
+pub(crate) fn message_reader<R: Read>(input: R, size: Option<u64>) -> mcap::io::MessageReader<R> {
+    let options =
+        mcap::sans_io::LinearReaderOptions::default().with_record_length_limit(record_limit(size));
+    mcap::io::MessageReader::new_with_options(input, options)
 }
 
 /// The summary section, if the bag has a readable one (a truncated bag
 /// has none; its topics are then checked as they appear).
 pub fn read_summary<F: Read + Seek>(file: &mut F) -> Option<mcap::Summary> {
-    use mcap::sans_io::{SummaryReadEvent, SummaryReader};
-    let mut reader = SummaryReader::new();
+    let size = file.seek(SeekFrom::End(0)).ok();
+    file.seek(SeekFrom::Start(0)).ok()?;
+    read_summary_sized(file, size)
+}
+
+/// [`read_summary`] of a file of `size` bytes: no summary record is
+/// longer than the file (a corrupt footer is then no summary, not an
+/// allocation that aborts).
+fn read_summary_sized<F: Read + Seek>(file: &mut F, size: Option<u64>) -> Option<mcap::Summary> {
+    use mcap::sans_io::{SummaryReadEvent, SummaryReader, SummaryReaderOptions};
+    let mut reader = SummaryReader::new_with_options(SummaryReaderOptions {
+        file_size: size,
+        record_length_limit: size.and_then(|n| usize::try_from(n).ok()),
+    });
     while let Some(event) = reader.next_event() {
         match event.ok()? {
             SummaryReadEvent::ReadRequest(need) => {
@@ -219,7 +257,7 @@ impl<R: Read> BagReader<R> {
     /// an error at the end).
     pub fn new(input: R, config: RosConfig, limits: Limits) -> BagReader<R> {
         BagReader {
-            messages: mcap::io::MessageReader::new(input),
+            messages: message_reader(input, None),
             odometer: Odometer::new(config.odometry_gap_s),
             config,
             limits,

@@ -46,7 +46,7 @@ pub struct Inspection {
 pub fn inspect<R: Read>(input: R) -> Result<Inspection, BagError> {
     let mut topics: BTreeMap<u16, TopicStats> = BTreeMap::new();
     let mut truncated = None;
-    for (read, m) in mcap::io::MessageReader::new(input).enumerate() {
+    for (read, m) in super::bag::message_reader(input, None).enumerate() {
         let m = match m {
             Ok(m) => m,
             Err(mcap::McapError::UnexpectedEof | mcap::McapError::UnexpectedEoc) => {
