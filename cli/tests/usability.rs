@@ -595,3 +595,32 @@ fn a_grid_too_fine_to_build_is_refused() {
         "the other checks ran: {stdout}"
     );
 }
+
+/// A robot file's `rules` may name a built-in ruleset, wherever the robot
+/// file is: the robot's directory was put before the name, so it worked
+/// only for a robot file in the current directory. A file of that name
+/// beside the robot file still wins.
+#[test]
+fn a_robot_file_anywhere_may_name_a_built_in_ruleset() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let log = simulated(dir.path(), "carpet");
+    let robots = dir.path().join("robots");
+    std::fs::create_dir(&robots).expect("dir");
+    let robot = robots.join("builtin-rules.toml");
+    std::fs::write(
+        &robot,
+        "platform = \"segway\"\nterrain = \"platform\"\nrules = \"flexnav\"\n[calibration]\nstill_window_s = 5.0\n[site]\nlatitude_deg = 42\n",
+    )
+    .expect("robot");
+    let out = flexnav(&["run", &log, "--robot", &robot.display().to_string()]);
+    let stdout = text(&out.stdout);
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    assert!(stdout.contains("ruleset built-in flexnav"), "{stdout}");
+    // A file of that name beside the robot file is the one meant.
+    let beside = support::root().join("rulesets/flexnav.fuzz");
+    std::fs::copy(beside, robots.join("flexnav")).expect("copy");
+    let out = flexnav(&["run", &log, "--robot", &robot.display().to_string()]);
+    let stdout = text(&out.stdout);
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    assert!(!stdout.contains("ruleset built-in"), "{stdout}");
+}

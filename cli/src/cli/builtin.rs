@@ -132,7 +132,8 @@ pub fn load_rules_as(path: &Path, reading: FisReading) -> Result<Loaded, CliErro
 /// shipped ruleset of that file name, so it resolves to the built-in too.
 pub fn load_robot(path: &Path) -> Result<Robot, CliError> {
     if !is_name(path) {
-        let robot = Robot::load(path)?;
+        let mut robot = Robot::load(path)?;
+        keep_builtin_rules(path, &mut robot);
         check_sections(path, &robot)?;
         return Ok(robot);
     }
@@ -145,6 +146,21 @@ pub fn load_robot(path: &Path) -> Result<Robot, CliError> {
         .and_then(Path::file_stem)
         .map(|stem| PathBuf::from(stem.to_string_lossy().into_owned()));
     Ok(robot)
+}
+
+/// A bare name in a robot file's `rules` (`rules = "flexnav-imu"`) is the
+/// built-in ruleset of that name, unless a file of that name lies beside
+/// the robot file: `Robot::load` puts the robot's directory before it,
+/// which made it a missing file for every robot path with a directory.
+fn keep_builtin_rules(path: &Path, robot: &mut Robot) {
+    let (Some(joined), Some(dir)) = (&robot.rules, path.parent()) else {
+        return;
+    };
+    if let Ok(raw) = joined.strip_prefix(dir) {
+        if is_name(raw) && !joined.exists() {
+            robot.rules = Some(raw.to_path_buf());
+        }
+    }
 }
 
 /// The sections a robot's platform needs that its file leaves to the
