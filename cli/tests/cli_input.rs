@@ -111,7 +111,18 @@ fn strict_stops_a_file_replay_where_it_stops_a_pipe() {
     assert_eq!(pipe.status.code(), Some(1), "{}", text(&pipe.stderr));
     let err = text(&pipe.stderr);
     assert!(err.contains("<stdin>:602:"), "{err}");
-    assert_eq!(text(&file.stderr).replace(&s(&path), "<stdin>"), err);
+    // The output says what it holds: the rows before the stop.
+    let note = format!(
+        "note: {} holds the trajectory of the 600 samples before the stop",
+        s(&pipe_out)
+    );
+    assert!(err.contains(&note), "{err}");
+    assert_eq!(
+        text(&file.stderr)
+            .replace(&s(&path), "<stdin>")
+            .replace(&s(&file_out), &s(&pipe_out)),
+        err
+    );
     let (file_rows, pipe_rows) = (
         std::fs::read_to_string(&file_out).expect("file trajectory"),
         std::fs::read_to_string(&pipe_out).expect("pipe trajectory"),

@@ -208,7 +208,7 @@ fn replay(
     let mut held = run::Held::new(&mut source);
     let looped = run::sample_loop(args, name, &mut held, sink, &mut session, &mut summary);
     source.report(name);
-    looped?;
+    looped.map_err(|e| run::partial_output(e, args, &summary))?;
     summary.reloads = session.generation() as usize - 1;
     summary.rows_rejected = source.rejected();
     summary.note_calibration(session.navigator());

@@ -331,7 +331,7 @@ fn replay(
         sample_loop(args, name, &mut held, out, &mut session, &mut summary)
     };
     report_rejections(name, &reader);
-    looped?;
+    looped.map_err(|e| partial_output(e, args, &summary))?;
     summary.reloads = session.generation() as usize - 1;
     summary.rows_rejected = reader.rejected;
     summary.note_calibration(session.navigator());
@@ -346,6 +346,19 @@ fn replay(
     // carries one clean CSV table.
     let to_stderr = args.output.as_deref().is_some_and(|p| p.as_os_str() == "-");
     print_summary(&args.summary, name, &summary, identity, to_stderr)
+}
+
+/// A replay that stopped early says what its output file holds: the rows
+/// of the samples navigated before the stop, not the whole log.
+pub(super) fn partial_output(e: CliError, args: &Args, summary: &Summary) -> CliError {
+    match args.output.as_deref().filter(|p| p.as_os_str() != "-") {
+        Some(out) => e.with_note(&format!(
+            "{} holds the trajectory of the {} samples before the stop, not of the whole log",
+            out.display(),
+            summary.samples()
+        )),
+        None => e,
+    }
 }
 
 /// Whether to read the log ([`ReadAhead`]) and write the trajectory
