@@ -784,6 +784,22 @@ mod tests {
     /// `KEYWORDS` restates the `keyword` rule of `fuzz.pest` (pest cannot
     /// export it); the importers' renaming trusts the two to agree.
     #[test]
+    fn a_byte_order_mark_before_the_file_is_skipped() {
+        let text = "input a [0, 1]\n  T = ramp(0, 1)\n";
+        let plain = parse(text).expect("parses");
+        let marked = parse(&format!("\u{FEFF}{text}")).expect("a BOM first is no error");
+        assert_eq!(marked.items.len(), plain.items.len());
+        // Spans stay in the text as read: the BOM is three bytes before them.
+        let span = |f: &crate::ast::File| match &f.items[0] {
+            crate::ast::Item::Variable(v) => v.name.span.start,
+            crate::ast::Item::Rules(_) => unreachable!(),
+        };
+        assert_eq!(span(&marked), span(&plain) + 3);
+        // Anywhere else it is a stray character, as before.
+        assert!(parse(&format!("{text}\u{FEFF}")).is_err());
+    }
+
+    #[test]
     fn keywords_are_the_grammars_keyword_rule() {
         let pest = include_str!("fuzz.pest");
         let rule = &pest[pest.find("\nkeyword = ").expect("keyword rule")..];

@@ -94,6 +94,14 @@ pub fn export(
     resolution: Option<usize>,
     reading: FisReading,
 ) -> Result<u8, CliError> {
+    // The resolutions a rule file may have: a file written with another
+    // would be refused by `check` itself.
+    if let Some(r) = resolution.filter(|r| !(2..=1_000_000).contains(r)) {
+        return Err(CliError::Usage(format!(
+            "error: --resolution {r}: a sampled defuzzifier takes a whole number from 2 to 1000000"
+        )));
+    }
+    super::refuse_overwriting(output, &[path])?;
     let (_, model, source) = checked(path, Format::of(path).with_fis_reading(reading))?;
     let options = ExportOptions { resolution };
     let text = match to {
