@@ -624,3 +624,18 @@ fn a_robot_file_anywhere_may_name_a_built_in_ruleset() {
     assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
     assert!(!stdout.contains("ruleset built-in"), "{stdout}");
 }
+
+/// `--rules` in a mode that takes none is said to be unread (it was
+/// silently ignored, even a file that does not exist).
+#[test]
+fn rules_in_a_mode_without_rules_are_said_to_be_unread() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let log = simulated(dir.path(), "carpet");
+    let out = flexnav(&["run", &log, "--mode", "gyro3d", "--rules", "nosuch.fuzz"]);
+    let err = text(&out.stderr);
+    assert_eq!(out.status.code(), Some(0), "{err}");
+    assert!(
+        err.contains("--rules nosuch.fuzz is not read: --mode gyro3d takes no rules"),
+        "{err}"
+    );
+}

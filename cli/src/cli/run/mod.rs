@@ -96,6 +96,17 @@ pub fn run(args: &Args) -> Result<u8, CliError> {
             rules_path.display()
         )));
     }
+    if mode != Mode::Flexnav {
+        if let Some(rules) = &args.rules {
+            // As --watch is refused: only the fuzzy mode reads rules, and a
+            // user who gave a file should not think it was used.
+            eprintln!(
+                "{name}: warning: --rules {} is not read: --mode {} takes no rules (only --mode flexnav does)",
+                rules.display(),
+                mode.name()
+            );
+        }
+    }
     let loaded = if mode == Mode::Flexnav {
         let l = builtin::load_rules(&rules_path).map_err(|e| {
             if from_robot {
