@@ -3,10 +3,12 @@
 //! and defuzzifier, for every fixture and shipped ruleset, with NaN inputs,
 //! values past the ranges and batches that do not fill the last lane group.
 
-use flexnav_engine::{compile_source, same_bits, BatchScratch, EvalError, Scratch, Table, LANES};
+use flexnav_engine::{compile_source, BatchScratch, EvalError, Scratch, Table, LANES};
 use proptest::prelude::*;
 
 mod common;
+
+use common::lanes::{batch, batch_degrees, same, scalar, scalar_degrees};
 
 /// Rows over (and past) every input's range, a few NaN, from a fixed seed.
 fn rows(table: &Table, count: usize, seed: u64) -> Vec<f64> {
@@ -31,45 +33,6 @@ fn rows(table: &Table, count: usize, seed: u64) -> Vec<f64> {
     out
 }
 
-/// Every row through `eval` on one scratch, in order.
-fn scalar(table: &Table, inputs: &[f64]) -> Vec<f64> {
-    let (n_in, n_out) = (
-        table.signature().inputs.len(),
-        table.signature().outputs.len(),
-    );
-    let mut scratch = Scratch::new(table);
-    let mut out = vec![0.0; inputs.len() / n_in * n_out];
-    for (row, o) in inputs.chunks(n_in).zip(out.chunks_mut(n_out)) {
-        table.eval(row, o, &mut scratch).expect("eval");
-    }
-    out
-}
-
-fn batch(table: &Table, inputs: &[f64]) -> Vec<f64> {
-    let (n_in, n_out) = (
-        table.signature().inputs.len(),
-        table.signature().outputs.len(),
-    );
-    let mut scratch = BatchScratch::new(table);
-    let mut out = vec![0.0; inputs.len() / n_in * n_out];
-    table
-        .eval_batch(inputs, &mut out, &mut scratch)
-        .expect("eval_batch");
-    out
-}
-
-/// Equal to the bit (any NaN equals any NaN): each lane does the scalar
-/// evaluator's arithmetic in its order, so there is no rounding to allow
-/// for, and a sum taken in another order shows up here.
-fn same(a: &[f64], b: &[f64]) -> Result<(), String> {
-    for (i, (x, y)) in a.iter().zip(b).enumerate() {
-        if !same_bits(*x, *y) {
-            return Err(format!("value {i}: scalar {x}, batch {y}"));
-        }
-    }
-    Ok(())
-}
-
 fn check_table(table: &Table, what: &str) {
     // 3 full lane groups and a partial one.
     let inputs = rows(table, 3 * LANES + 5, 0x5EED);
@@ -82,43 +45,6 @@ fn check_table(table: &Table, what: &str) {
     ) {
         panic!("{what}: rule degrees: {e}");
     }
-}
-
-/// Every rule's degree for every row, through `eval` in order.
-fn scalar_degrees(table: &Table, inputs: &[f64]) -> Vec<f64> {
-    let n_in = table.signature().inputs.len();
-    let mut scratch = Scratch::new(table);
-    let mut out = vec![0.0; table.signature().outputs.len()];
-    let mut degrees = Vec::new();
-    for row in inputs.chunks(n_in) {
-        table.eval(row, &mut out, &mut scratch).expect("eval");
-        degrees.extend_from_slice(scratch.rule_degrees());
-    }
-    degrees
-}
-
-/// The same through `eval_batch`, as many rows per call as the scratch
-/// keeps degrees for (`BatchScratch::rule_degree`).
-fn batch_degrees(table: &Table, inputs: &[f64]) -> Vec<f64> {
-    let (n_in, n_out) = (
-        table.signature().inputs.len(),
-        table.signature().outputs.len(),
-    );
-    let mut scratch = BatchScratch::new(table);
-    let chunk = scratch.rows_with_degrees();
-    let mut degrees = Vec::new();
-    for rows in inputs.chunks(n_in * chunk) {
-        let mut out = vec![0.0; rows.len() / n_in * n_out];
-        table
-            .eval_batch(rows, &mut out, &mut scratch)
-            .expect("eval_batch");
-        for row in 0..rows.len() / n_in {
-            degrees.extend(
-                (0..table.rule_count()).map(|r| scratch.rule_degree(r, row).expect("kept")),
-            );
-        }
-    }
-    degrees
 }
 
 #[test]

@@ -5,84 +5,17 @@
 //! Five of them held a real disagreement when an audit wrote them (their
 //! doc comments say what it was and where it is fixed); the others held up.
 
-use flexnav_engine::{compile_source, same_bits, BatchScratch, Scratch, Table, LANES};
+use flexnav_engine::{compile_source, BatchScratch, Scratch, Table, LANES};
 
 mod common;
+
+use common::lanes::{batch, batch_degrees, same, scalar, scalar_degrees};
 
 fn table(src: &str) -> Table {
     match compile_source(src) {
         Ok(c) => c.table,
         Err(d) => panic!("{}", flexnav_grammar::render(&d, "test.fuzz", src)),
     }
-}
-
-fn dims(table: &Table) -> (usize, usize) {
-    (
-        table.signature().inputs.len(),
-        table.signature().outputs.len(),
-    )
-}
-
-/// Every row through `eval` on one scratch, in order.
-fn scalar(table: &Table, inputs: &[f64]) -> Vec<f64> {
-    let (n_in, n_out) = dims(table);
-    let mut scratch = Scratch::new(table);
-    let mut out = vec![0.0; inputs.len() / n_in * n_out];
-    for (row, o) in inputs.chunks(n_in).zip(out.chunks_mut(n_out)) {
-        table.eval(row, o, &mut scratch).expect("eval");
-    }
-    out
-}
-
-fn batch(table: &Table, inputs: &[f64]) -> Vec<f64> {
-    let (n_in, n_out) = dims(table);
-    let mut scratch = BatchScratch::new(table);
-    let mut out = vec![0.0; inputs.len() / n_in * n_out];
-    table
-        .eval_batch(inputs, &mut out, &mut scratch)
-        .expect("eval_batch");
-    out
-}
-
-fn same(a: &[f64], b: &[f64]) -> Result<(), String> {
-    for (i, (x, y)) in a.iter().zip(b).enumerate() {
-        if !same_bits(*x, *y) {
-            return Err(format!("value {i}: scalar {x:e}, batch {y:e}"));
-        }
-    }
-    Ok(())
-}
-
-/// Every rule's degree for every row, through `eval` in order.
-fn scalar_degrees(table: &Table, inputs: &[f64]) -> Vec<f64> {
-    let n_in = table.signature().inputs.len();
-    let mut scratch = Scratch::new(table);
-    let mut out = vec![0.0; table.signature().outputs.len()];
-    let mut degrees = Vec::new();
-    for row in inputs.chunks(n_in) {
-        table.eval(row, &mut out, &mut scratch).expect("eval");
-        degrees.extend_from_slice(scratch.rule_degrees());
-    }
-    degrees
-}
-
-fn batch_degrees(table: &Table, inputs: &[f64]) -> Vec<f64> {
-    let (n_in, n_out) = dims(table);
-    let mut scratch = BatchScratch::new(table);
-    let chunk = scratch.rows_with_degrees();
-    let mut degrees = Vec::new();
-    for rows in inputs.chunks(n_in * chunk) {
-        let mut out = vec![0.0; rows.len() / n_in * n_out];
-        table
-            .eval_batch(rows, &mut out, &mut scratch)
-            .expect("eval_batch");
-        for row in 0..rows.len() / n_in {
-            degrees.extend(
-                (0..table.rule_count()).map(|r| scratch.rule_degree(r, row).expect("kept")),
-            );
-        }
-    }
-    degrees
 }
 
 fn check(table: &Table, inputs: &[f64], what: &str) {
@@ -161,6 +94,13 @@ fn a_trapezoid_with_a_subnormal_fall_is_zero_at_its_end_in_both() {
     assert!(failures.is_empty(), "{failures:#?}");
 }
 
+/// A ramp whose rise is subnormally short, and a second input beside it.
+const SUBNORMAL_RISE: &str = "input a [-1, 1]\n  T = ramp(0, 1e-310)\n\
+    input b [0, 1]\n  B = triangle(0, 0.5, 1)\n\
+    output y [0, 1]\n  HI = triangle(0, 1, 1)\n  LO = triangle(0, 0, 1)\n  \
+    defuzzify centroid(midpoint, 50)\n  aggregation max\n  no rule fired => 0.25\n\
+    rules\n  if a is T then y is HI\n  if b is B then y is LO\n";
+
 /// A trapezoid that was NaN at a finite input: `ramp(0, 1e-310)` at
 /// `x = 0` was `(x - a) * (1 / (b - a)) = 0 * inf` in both evaluators, and
 /// they chose their minimum differently: the scalar the plain one (which
@@ -171,12 +111,7 @@ fn a_trapezoid_with_a_subnormal_fall_is_zero_at_its_end_in_both() {
 /// trapezoid of a finite input is NaN, which both fast paths assume.
 #[test]
 fn a_subnormal_rise_beside_an_infinite_input_evaluates_alike() {
-    let src = "input a [-1, 1]\n  T = ramp(0, 1e-310)\n\
-               input b [0, 1]\n  B = triangle(0, 0.5, 1)\n\
-               output y [0, 1]\n  HI = triangle(0, 1, 1)\n  LO = triangle(0, 0, 1)\n  \
-               defuzzify centroid(midpoint, 50)\n  aggregation max\n  no rule fired => 0.25\n\
-               rules\n  if a is T then y is HI\n  if b is B then y is LO\n";
-    let table = table(src);
+    let table = table(SUBNORMAL_RISE);
     assert!(!BatchScratch::new(&table).in_order());
     check(&table, &[0.0, f64::INFINITY], "a = 0, b = inf");
 }
@@ -185,12 +120,7 @@ fn a_subnormal_rise_beside_an_infinite_input_evaluates_alike() {
 /// batch's answer for a row depended on the rows beside it.
 #[test]
 fn a_subnormal_rise_beside_a_nan_row_evaluates_alike() {
-    let src = "input a [-1, 1]\n  T = ramp(0, 1e-310)\n\
-               input b [0, 1]\n  B = triangle(0, 0.5, 1)\n\
-               output y [0, 1]\n  HI = triangle(0, 1, 1)\n  LO = triangle(0, 0, 1)\n  \
-               defuzzify centroid(midpoint, 50)\n  aggregation max\n  no rule fired => 0.25\n\
-               rules\n  if a is T then y is HI\n  if b is B then y is LO\n";
-    let table = table(src);
+    let table = table(SUBNORMAL_RISE);
     // Alone, the row agrees (the whole group is finite: both take the
     // plain minimum).
     check(&table, &[0.0, 0.0], "a = 0, b = 0 alone");
@@ -238,6 +168,17 @@ fn a_batch_scratch_passes_its_last_outputs_on_to_a_holding_table_of_the_same_siz
     same(&a, &c).expect("the plain table's row");
     same(&b, &d).expect("the holding table's row, after the plain table's");
 }
+
+/// One of every kind of activation, some with their options.
+const ACTIVATIONS: [&str; 7] = [
+    "general",
+    "proportional",
+    "first(2, 0.1)",
+    "last",
+    "highest(2)",
+    "lowest",
+    "threshold(>=, 0.3)",
+];
 
 // ---------------------------------------------------------------------
 // Suspicions that held up
@@ -357,15 +298,7 @@ fn integral_output_formula_terms() {
 /// plain conjunctions or not, for outputs declared before and after.
 #[test]
 fn chained_blocks_under_every_activation() {
-    let activations = [
-        "general",
-        "proportional",
-        "first(2, 0.1)",
-        "last",
-        "highest(2)",
-        "lowest",
-        "threshold(>=, 0.3)",
-    ];
+    let activations = ACTIVATIONS;
     let conditions = [
         "y is HI",
         "y is HI and a is MID",
@@ -540,15 +473,7 @@ fn engine(seed: &[u32]) -> String {
         "sum",
     ];
     let hedges = ["", "not ", "very ", "somewhat ", "extremely ", "seldom "];
-    let activations = [
-        "general",
-        "proportional",
-        "first(2, 0.1)",
-        "last",
-        "highest(2)",
-        "lowest",
-        "threshold(>=, 0.3)",
-    ];
+    let activations = ACTIVATIONS;
     let n_in = 1 + pick(3) as usize;
     let mut s = String::from("system random\n");
     for i in 0..n_in {

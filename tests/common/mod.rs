@@ -1,6 +1,8 @@
 //! Helpers shared by the integration tests.
 #![allow(dead_code)]
 
+pub mod lanes;
+
 use flexnav_engine::{compile_source, Table};
 use std::path::{Path, PathBuf};
 
