@@ -193,14 +193,34 @@ pub enum WatchError {
 /// (accepted or not) is not an edit either.
 fn attempt(path: &Path, last: &Mutex<Option<String>>, live: &LiveTable, policy: &Policy) {
     let started = Instant::now();
-    let Ok(text) = std::fs::read_to_string(path) else {
-        return;
+    let bytes = match std::fs::read(path) {
+        Ok(bytes) => bytes,
+        Err(_) if !path.exists() => return,
+        Err(e) => return reject(path, live, policy, format!("cannot read the edit: {e}")),
+    };
+    let (text, unreadable) = match String::from_utf8(bytes) {
+        Ok(text) => (text, None),
+        Err(e) => {
+            let at = e.utf8_error().valid_up_to();
+            let lossy = String::from_utf8_lossy(e.as_bytes()).into_owned();
+            (lossy, Some(at))
+        }
     };
     let mut last = last.lock().unwrap_or_else(|p| p.into_inner());
     if last.as_deref() == Some(text.as_str()) {
         return;
     }
     *last = Some(text.clone());
+    if let Some(at) = unreadable {
+        // An edit all the same, said as one, not dropped in silence.
+        let before = &text.as_bytes()[..at];
+        let line = 1 + before.iter().filter(|&&b| b == b'\n').count();
+        let column = 1 + before.iter().rev().take_while(|&&b| b != b'\n').count();
+        let why = format!(
+            "{line}:{column}: error: the edit is not UTF-8 text (a byte that is not, here)"
+        );
+        return reject(path, live, policy, why);
+    }
     let result = (policy.compile)(path, text)
         .and_then(|t| (policy.accept)(t.signature()).map(|()| t))
         .and_then(|t| smoke_test(&t).map(|()| t).map_err(|e| e.to_string()));
@@ -213,6 +233,15 @@ fn attempt(path: &Path, last: &Mutex<Option<String>>, live: &LiveTable, policy: 
             diagnostics,
             keeping: live.load().number,
         },
+    };
+    (policy.report)(&report);
+}
+
+/// Reports an edit that could not even be compiled, keeping the live table.
+fn reject(path: &Path, live: &LiveTable, policy: &Policy, why: String) {
+    let report = Reload::Rejected {
+        diagnostics: format!("{}:{why}\n", path.display()),
+        keeping: live.load().number,
     };
     (policy.report)(&report);
 }

@@ -148,6 +148,25 @@ fn a_syntax_error_keeps_the_last_good_table() {
     );
 }
 
+/// An edit that is not UTF-8 text is rejected with where, not dropped in
+/// silence (the watcher returned on a failed read as on a missing file).
+#[test]
+fn an_edit_that_is_not_text_is_rejected_with_its_position() {
+    let f = start();
+    let mut bytes = source(2, "b").into_bytes();
+    let at = bytes.iter().position(|&b| b == b'\n').expect("a line") + 3;
+    bytes[at] = 0xff;
+    std::fs::write(&f.path, &bytes).unwrap();
+    let (why, keeping) = f.rejected();
+    assert!(
+        why.contains("rules.fuzz:2:3: error: the edit is not UTF-8 text"),
+        "{why}"
+    );
+    assert_eq!((keeping, f.name()), (1, "v1".to_string()));
+    std::fs::write(&f.path, source(3, "b")).unwrap();
+    assert_eq!(f.until_live(3), 2);
+}
+
 #[test]
 fn a_semantic_error_is_rejected_with_its_diagnostic() {
     let f = start();
