@@ -639,3 +639,25 @@ fn rules_in_a_mode_without_rules_are_said_to_be_unread() {
         "{err}"
     );
 }
+
+/// A write error names the file it could not write (it said
+/// `<trajectory>` or `<output>`). `/dev/full` fails every write, where
+/// there is one.
+#[test]
+fn a_write_error_names_the_output() {
+    let full = Path::new("/dev/full");
+    if !full.exists() {
+        return;
+    }
+    let dir = tempfile::tempdir().expect("tempdir");
+    let log = simulated(dir.path(), "carpet");
+    for args in [
+        vec!["run", log.as_str(), "-o", "/dev/full"],
+        vec!["simulate", "--scenario", "carpet", "-o", "/dev/full"],
+    ] {
+        let out = flexnav(&args);
+        let err = text(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+        assert!(err.contains("/dev/full: error:"), "{args:?}: {err}");
+    }
+}

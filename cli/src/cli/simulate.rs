@@ -48,6 +48,9 @@ pub fn run(
         // A reader that stopped early (`| head`) is not an error.
         Err(SimError::Io(e)) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(0),
         Err(e @ SimError::UnknownScenario { .. }) => Err(CliError::Usage(format!("error: {e}"))),
-        Err(e) => Err(CliError::Usage(format!("<output>: error: {e}"))),
+        Err(e) => Err(CliError::Usage(format!(
+            "{}: error: {e}",
+            output.map_or("<stdout>".to_string(), |p| p.display().to_string())
+        ))),
     }
 }

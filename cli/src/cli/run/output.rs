@@ -20,8 +20,18 @@ pub(in crate::cli) enum Trajectory {
     Direct {
         out: Box<dyn Write + Send>,
         flush_each: bool,
+        /// The output's name in an error: its path, or `<stdout>`.
+        shown: String,
     },
-    Behind(WriteBehind),
+    Behind(WriteBehind, String),
+}
+
+/// How an error names the output `args` writes to.
+fn shown(args: &Args) -> String {
+    match args.output.as_deref() {
+        Some(p) if p.as_os_str() != "-" => p.display().to_string(),
+        _ => "<stdout>".to_string(),
+    }
 }
 
 impl Trajectory {
@@ -38,12 +48,16 @@ impl Trajectory {
         };
         if reads_ahead(args) {
             let behind = WriteBehind::spawn(out).map_err(no_thread("trajectory writer"))?;
-            return Ok(Trajectory::Behind(behind));
+            return Ok(Trajectory::Behind(behind, shown(args)));
         }
         // A robot's stream may pause for any length of time after a row,
         // so live use flushes each (100 small writes a second at 100 Hz).
         let flush_each = args.watch || args.realtime;
-        Ok(Trajectory::Direct { out, flush_each })
+        Ok(Trajectory::Direct {
+            out,
+            flush_each,
+            shown: shown(args),
+        })
     }
 
     /// [`Trajectory::open`] for a CSV log read ahead ([`reads_ahead`]). On
@@ -63,11 +77,11 @@ impl Trajectory {
         };
         if cores() > 2 {
             let behind = WriteBehind::spawn(out).map_err(no_thread("trajectory writer"))?;
-            return Ok((Trajectory::Behind(behind), read_ahead(reader)?));
+            return Ok((Trajectory::Behind(behind, shown(args)), read_ahead(reader)?));
         }
         let (ahead, behind) =
             spawn_pair(reader, args.strict, out).map_err(no_thread("replay i/o"))?;
-        Ok((Trajectory::Behind(behind), ahead))
+        Ok((Trajectory::Behind(behind, shown(args)), ahead))
     }
 }
 
@@ -76,7 +90,8 @@ fn open_with_header(args: &Args, buffer: usize) -> Result<Option<Box<dyn Write +
     let Some(mut out) = open_output(args.output.as_deref(), buffer)? else {
         return Ok(None);
     };
-    writeln!(out, "{}", header(args.header_units, args.with_truth)).map_err(write_err)?;
+    writeln!(out, "{}", header(args.header_units, args.with_truth))
+        .map_err(|e| write_err(&shown(args), e))?;
     Ok(Some(out))
 }
 
@@ -93,14 +108,16 @@ impl Trajectory {
     ) -> std::io::Result<()> {
         match self {
             Trajectory::Nowhere => Ok(()),
-            Trajectory::Direct { out, flush_each } => {
+            Trajectory::Direct {
+                out, flush_each, ..
+            } => {
                 write_row_with(out, e, generation, truth)?;
                 if *flush_each {
                     out.flush()?;
                 }
                 Ok(())
             }
-            Trajectory::Behind(behind) => behind.push(e, generation, truth),
+            Trajectory::Behind(behind, _) => behind.push(e, generation, truth),
         }
     }
 }
@@ -112,24 +129,36 @@ impl Rows for Trajectory {
         generation: u64,
         truth: Option<&Sample>,
     ) -> Result<(), CliError> {
-        self.write(e, generation, truth).map_err(write_err)
+        self.write(e, generation, truth)
+            .map_err(|error| write_err(self.name(), error))
     }
 
     fn finish(self) -> Result<(), CliError> {
+        let shown = self.name().to_string();
         match self {
             Trajectory::Nowhere => Ok(()),
             Trajectory::Direct { mut out, .. } => out.flush(),
-            Trajectory::Behind(behind) => behind.finish(),
+            Trajectory::Behind(behind, _) => behind.finish(),
         }
-        .map_err(write_err)
+        .map_err(|e| write_err(&shown, e))
     }
 }
 
-fn write_err(e: std::io::Error) -> CliError {
+impl Trajectory {
+    /// The output's name in an error.
+    fn name(&self) -> &str {
+        match self {
+            Trajectory::Nowhere => "<trajectory>",
+            Trajectory::Direct { shown, .. } | Trajectory::Behind(_, shown) => shown,
+        }
+    }
+}
+
+fn write_err(shown: &str, e: std::io::Error) -> CliError {
     if e.kind() == std::io::ErrorKind::BrokenPipe {
         std::process::exit(0);
     }
-    CliError::Usage(format!("<trajectory>: error: {e}"))
+    CliError::Usage(format!("{shown}: error: {e}"))
 }
 
 fn open_output(
