@@ -661,3 +661,21 @@ fn a_write_error_names_the_output() {
         assert!(err.contains("/dev/full: error:"), "{args:?}: {err}");
     }
 }
+
+/// A Segway's IR geometry in part is refused, naming what it lacks: the
+/// rest was taken from defaults that describe no real robot, in silence.
+#[test]
+fn a_partial_ir_geometry_names_what_it_lacks() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let log = simulated(dir.path(), "carpet");
+    let robot = dir.path().join("partial.toml");
+    std::fs::write(
+        &robot,
+        "platform = \"segway\"\nterrain = \"ir\"\n[geometry]\nH_CR = 0.2462\n[calibration]\n[site]\n",
+    )
+    .expect("robot");
+    let out = flexnav(&["run", &log, "--robot", &robot.display().to_string()]);
+    let err = text(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert!(err.contains("[geometry] lacks H_S, R_D, F_D"), "{err}");
+}

@@ -182,6 +182,22 @@ fn check_sections(path: &Path, robot: &Robot) -> Result<(), CliError> {
             path.display()
         )));
     }
+    if segway && ir {
+        // A partial table took the rest from the defaults in silence, which
+        // describe no real robot either.
+        let geometry = doc.get("geometry").and_then(|g| g.as_table_like());
+        let missing: Vec<&str> = ["H_CR", "H_S", "R_D", "F_D"]
+            .into_iter()
+            .filter(|k| !geometry.is_some_and(|g| g.contains_key(k)))
+            .collect();
+        if !missing.is_empty() {
+            return Err(CliError::Invalid(format!(
+                "{}: error: [geometry] lacks {}: the IR terrain pitch needs all four of H_CR, H_S, R_D, F_D (`flexnav calibrate-ir` measures them)",
+                path.display(),
+                missing.join(", ")
+            )));
+        }
+    }
     let needed: &[(&str, &str)] = &[
         ("calibration", "the still window and stillness thresholds"),
         ("site", "latitude and gravity"),
