@@ -83,7 +83,7 @@ pub use check::{check, Checked};
 pub use compile::compile;
 pub use eval::{EvalError, Scratch};
 pub use grid::even_fractions;
-pub use model::Model;
+pub use model::{Model, RESOLUTIONS};
 pub use surface::{surface, Surface, SurfaceSpec};
 pub use table::{describe_defuzz, InputId, OutputId, Port, RuleId, Signature, Table};
 pub use trace::{InputTrace, OutputTrace, RuleTrace, Trace};

@@ -192,3 +192,7 @@ pub struct ConclusionModel {
     /// Hedges applied to the degree, outermost first.
     pub hedges: Vec<Hedge>,
 }
+
+/// The sample counts a sampled defuzzifier may take: fewer than two is no
+/// grid, more than a million a grid of megabytes per evaluation.
+pub const RESOLUTIONS: std::ops::RangeInclusive<usize> = 2..=1_000_000;

@@ -158,7 +158,6 @@ impl<R: Read> ReadAhead<R> {
                 return None;
             };
             self.block = block;
-            self.next = 0;
         }
         let (item, line, rejected) = &self.block[self.next];
         self.next += 1;

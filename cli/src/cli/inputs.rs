@@ -70,10 +70,13 @@ pub fn number(v: f64) -> String {
     }
 }
 
-/// Refuses `--steps` whose grid over `axes` axes is past
-/// `diff::GRID_MAX_POINTS` (a hundred million steps were an allocation of
-/// 160 PB and an abort).
+/// Refuses `--steps` below 2 (no grid), or whose grid over `axes` axes is
+/// past `diff::GRID_MAX_POINTS` (a hundred million steps were an
+/// allocation of 160 PB and an abort).
 pub fn grid_within_limits(steps: usize, axes: usize) -> Result<(), CliError> {
+    if steps < 2 {
+        return Err(CliError::Usage("error: --steps must be at least 2".into()));
+    }
     match flexnav_engine::diff::grid_points(steps, axes) {
         Some(_) => Ok(()),
         None => Err(CliError::Usage(format!(

@@ -96,9 +96,12 @@ pub fn export(
 ) -> Result<u8, CliError> {
     // The resolutions a rule file may have: a file written with another
     // would be refused by `check` itself.
-    if let Some(r) = resolution.filter(|r| !(2..=1_000_000).contains(r)) {
+    let allowed = flexnav_engine::RESOLUTIONS;
+    if let Some(r) = resolution.filter(|r| !allowed.contains(r)) {
         return Err(CliError::Usage(format!(
-            "error: --resolution {r}: a sampled defuzzifier takes a whole number from 2 to 1000000"
+            "error: --resolution {r}: a sampled defuzzifier takes a whole number from {} to {}",
+            allowed.start(),
+            allowed.end()
         )));
     }
     super::refuse_overwriting(output, &[path])?;

@@ -62,10 +62,10 @@ impl Source {
 
 impl run::OwnedSamples for Source {
     fn next_owned(&mut self, name: &str, strict: bool) -> Option<Result<Sample, CliError>> {
-        Some(match self {
-            Source::Csv(r) => r.next_sample(strict)?.map_err(|e| run::in_log(name, e)),
-            Source::Bag(r) => r.next_sample(strict)?.map_err(|e| bag_error(name, e)),
-        })
+        match self {
+            Source::Csv(r) => r.next_owned(name, strict),
+            Source::Bag(r) => Some(r.next_sample(strict)?.map_err(|e| bag_error(name, e))),
+        }
     }
 
     /// Where the last sample came from, for an error about it.

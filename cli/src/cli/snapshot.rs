@@ -59,9 +59,6 @@ pub fn run(args: &Args) -> Result<u8, CliError> {
         ));
     }
     let steps = args.steps.unwrap_or(DEFAULT_STEPS);
-    if steps < 2 {
-        return Err(CliError::Usage("error: --steps must be at least 2".into()));
-    }
     super::inputs::grid_within_limits(steps, 2)?;
     if args.robot.is_none() && !args.logs.is_empty() {
         return Err(CliError::Usage(

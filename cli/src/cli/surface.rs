@@ -33,9 +33,6 @@ pub fn run(args: &Args) -> Result<u8, CliError> {
     let output = sig
         .output(&args.output)
         .ok_or_else(|| CliError::Usage(format!("error: unknown output `{}`", args.output)))?;
-    if args.steps < 2 {
-        return Err(CliError::Usage("error: --steps must be at least 2".into()));
-    }
     super::inputs::grid_within_limits(args.steps, 2)?;
     if x == y {
         return Err(CliError::Usage(format!(

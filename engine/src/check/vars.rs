@@ -523,6 +523,8 @@ const DEFUZZIFIERS: &[&str] = &[
 ];
 
 /// fuzzylite's default resolution, used when a file names none.
+use crate::model::RESOLUTIONS;
+
 const DEFAULT_RESOLUTION: usize = 1000;
 
 fn check_defuzzify(cx: &mut Context, o: &OpValue) -> Option<Defuzz> {
@@ -557,11 +559,12 @@ fn check_scheme(cx: &mut Context, o: &OpValue) -> Option<Scheme> {
         None
     };
     let resolution = |cx: &mut Context, n: &flexnav_grammar::ast::Number| {
-        let ok = n.value.fract() == 0.0 && (2.0..=1_000_000.0).contains(&n.value);
+        let (lo, hi) = (*RESOLUTIONS.start(), *RESOLUTIONS.end());
+        let ok = n.value.fract() == 0.0 && (lo as f64..=hi as f64).contains(&n.value);
         if !ok {
             cx.push(Diagnostic::error(
                 n.span,
-                "resolution must be a whole number from 2 to 1000000",
+                format!("resolution must be a whole number from {lo} to {hi}"),
             ));
         }
         ok.then_some(n.value as usize)

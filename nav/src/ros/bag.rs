@@ -120,9 +120,12 @@ pub fn open(
         check_topics(&config, &summary)?;
     }
     file.seek(SeekFrom::Start(0)).map_err(io)?;
-    let mut reader = BagReader::new(BufReader::new(file), config, limits);
-    reader.messages = message_reader(reader.messages.into_inner(), Some(size));
-    Ok(reader)
+    Ok(BagReader::sized(
+        BufReader::new(file),
+        Some(size),
+        config,
+        limits,
+    ))
 }
 
 /// The longest record a reader of a bag of `size` bytes takes (a corrupt
@@ -256,8 +259,14 @@ impl<R: Read> BagReader<R> {
     /// as their channels appear, and a configured topic that never does is
     /// an error at the end).
     pub fn new(input: R, config: RosConfig, limits: Limits) -> BagReader<R> {
+        BagReader::sized(input, None, config, limits)
+    }
+
+    /// [`BagReader::new`] over `size` bytes, when known: no record is read
+    /// longer than [`record_limit`] of it.
+    fn sized(input: R, size: Option<u64>, config: RosConfig, limits: Limits) -> BagReader<R> {
         BagReader {
-            messages: message_reader(input, None),
+            messages: message_reader(input, size),
             odometer: Odometer::new(config.odometry_gap_s),
             config,
             limits,
