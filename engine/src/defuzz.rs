@@ -81,7 +81,12 @@ pub(crate) fn integral(
                 grid_statistic(method, &grid.xs, curve)
             }
         }
-        (None, Some(pieces)) => exact(plan, pieces, method, activations, work),
+        (None, Some(pieces)) => match degrees {
+            Some(degrees) if method == IntegralMethod::Centroid => {
+                exact_centroid_of_degrees(plan, pieces, degrees, work)
+            }
+            _ => exact(plan, pieces, method, activations, work),
+        },
         (None, None) => f64::NAN,
     }
 }
@@ -365,6 +370,52 @@ fn exact_centroid(plan: &OutputPlan, pieces: &Pieces, work: &mut Work) -> f64 {
         }
     }
     let (area, moment) = shared_moments(plan, pieces, work, (area, moment));
+    centroid_of(area, moment)
+}
+
+/// [`exact_centroid`] from one degree per term (max aggregation), read in
+/// place: the replay's hot path (Table II defuzzifies two outputs a
+/// sample). The terms and intervals are visited in the order the entries
+/// would visit them, so the sums are the same to the bit; the entries are
+/// only built when an interval is shared.
+fn exact_centroid_of_degrees(
+    plan: &OutputPlan,
+    pieces: &Pieces,
+    degrees: &[f64],
+    work: &mut Work,
+) -> f64 {
+    let terms = plan.terms.len();
+    let (mut area, mut moment, mut fired) = (0.0, 0.0, false);
+    for (t, &degree) in degrees.iter().enumerate() {
+        if !is_positive(degree) {
+            continue;
+        }
+        fired = true;
+        let (j0, j1) = pieces.spans[t];
+        for j in (j0 as usize..j1 as usize).filter(|&j| !pieces.shared[j]) {
+            let (left, right) = pieces.lines[j * terms + t];
+            let a = Activated {
+                degree,
+                left,
+                right,
+            };
+            let (xa, xb) = (pieces.knots[j], pieces.knots[j + 1]);
+            let run = pieces.runs[j * terms + t];
+            let (da, dm) = single_term_moments(&a, plan.implication, xa, xb, run);
+            area += da;
+            moment += dm;
+        }
+    }
+    if !fired {
+        return f64::NAN;
+    }
+    if !pieces.shared_list.is_empty() {
+        work.entries.clear();
+        let positive = degrees.iter().copied().enumerate();
+        work.entries
+            .extend(positive.filter(|&(_, d)| is_positive(d)));
+        (area, moment) = shared_moments(plan, pieces, work, (area, moment));
+    }
     centroid_of(area, moment)
 }
 
