@@ -348,28 +348,11 @@ fn exact(
 /// is alone its clipped pieces integrate in closed form; only the intervals
 /// that several terms share go through the general break-point routine.
 fn exact_centroid(plan: &OutputPlan, pieces: &Pieces, work: &mut Work) -> f64 {
-    let terms = plan.terms.len();
-    let (mut area, mut moment) = (0.0, 0.0);
+    let mut sums = (0.0, 0.0);
     for &(t, degree) in &work.entries {
-        let (j0, j1) = pieces.spans[t];
-        for j in j0 as usize..j1 as usize {
-            if pieces.shared[j] {
-                continue;
-            }
-            let (left, right) = pieces.lines[j * terms + t];
-            let a = Activated {
-                degree,
-                left,
-                right,
-            };
-            let (xa, xb) = (pieces.knots[j], pieces.knots[j + 1]);
-            let run = pieces.runs[j * terms + t];
-            let (da, dm) = single_term_moments(&a, plan.implication, xa, xb, run);
-            area += da;
-            moment += dm;
-        }
+        sums = add_lone_intervals(plan, pieces, (t, degree), sums);
     }
-    let (area, moment) = shared_moments(plan, pieces, work, (area, moment));
+    let (area, moment) = shared_moments(plan, pieces, work, sums);
     centroid_of(area, moment)
 }
 
@@ -384,39 +367,52 @@ fn exact_centroid_of_degrees(
     degrees: &[f64],
     work: &mut Work,
 ) -> f64 {
-    let terms = plan.terms.len();
-    let (mut area, mut moment, mut fired) = (0.0, 0.0, false);
-    for (t, &degree) in degrees.iter().enumerate() {
-        if !is_positive(degree) {
-            continue;
-        }
+    let positive = || {
+        let degrees = degrees.iter().copied().enumerate();
+        degrees.filter(|&(_, d)| is_positive(d))
+    };
+    let mut fired = false;
+    let mut sums = (0.0, 0.0);
+    for entry in positive() {
         fired = true;
-        let (j0, j1) = pieces.spans[t];
-        for j in (j0 as usize..j1 as usize).filter(|&j| !pieces.shared[j]) {
-            let (left, right) = pieces.lines[j * terms + t];
-            let a = Activated {
-                degree,
-                left,
-                right,
-            };
-            let (xa, xb) = (pieces.knots[j], pieces.knots[j + 1]);
-            let run = pieces.runs[j * terms + t];
-            let (da, dm) = single_term_moments(&a, plan.implication, xa, xb, run);
-            area += da;
-            moment += dm;
-        }
+        sums = add_lone_intervals(plan, pieces, entry, sums);
     }
     if !fired {
         return f64::NAN;
     }
     if !pieces.shared_list.is_empty() {
         work.entries.clear();
-        let positive = degrees.iter().copied().enumerate();
-        work.entries
-            .extend(positive.filter(|&(_, d)| is_positive(d)));
-        (area, moment) = shared_moments(plan, pieces, work, (area, moment));
+        work.entries.extend(positive());
+        sums = shared_moments(plan, pieces, work, sums);
     }
-    centroid_of(area, moment)
+    centroid_of(sums.0, sums.1)
+}
+
+/// Adds to `(area, moment)` the moments of term `t` clipped at `degree` on
+/// each interval of its span that no other term shares.
+#[inline(always)]
+fn add_lone_intervals(
+    plan: &OutputPlan,
+    pieces: &Pieces,
+    (t, degree): (usize, f64),
+    (mut area, mut moment): (f64, f64),
+) -> (f64, f64) {
+    let terms = plan.terms.len();
+    let (j0, j1) = pieces.spans[t];
+    for j in (j0 as usize..j1 as usize).filter(|&j| !pieces.shared[j]) {
+        let (left, right) = pieces.lines[j * terms + t];
+        let a = Activated {
+            degree,
+            left,
+            right,
+        };
+        let (xa, xb) = (pieces.knots[j], pieces.knots[j + 1]);
+        let run = pieces.runs[j * terms + t];
+        let (da, dm) = single_term_moments(&a, plan.implication, xa, xb, run);
+        area += da;
+        moment += dm;
+    }
+    (area, moment)
 }
 
 /// The centroid from [`trapezoid_moments`]' scaled sums (twice the area,
