@@ -9,6 +9,7 @@ use proptest::prelude::*;
 mod common;
 
 use common::lanes::{batch, batch_degrees, same, scalar, scalar_degrees};
+use common::random_engine::{engine, Reach};
 
 /// Rows over (and past) every input's range, a few NaN, from a fixed seed.
 fn rows(table: &Table, count: usize, seed: u64) -> Vec<f64> {
@@ -143,171 +144,11 @@ fn an_infinite_output_membership_evaluates_alike_in_batches() {
     check_table(&table, "1 / |x - 5|");
 }
 
-const SNORMS: &[&str] = &[
-    "max",
-    "probabilistic",
-    "bounded_sum",
-    "normalized_sum",
-    "drastic",
-    "einstein",
-    "hamacher",
-    "nilpotent",
-    "sum",
-];
-
-/// A random engine in `.fuzz`, from the choices proptest draws.
-fn engine(seed: &[u32]) -> String {
-    let mut k = 0;
-    let mut pick = |n: u32| {
-        k += 1;
-        seed[k % seed.len()]
-            .wrapping_mul(2654435761)
-            .rotate_left(k as u32 % 31)
-            % n
-    };
-    let shapes = [
-        "triangle(0, 2, 5)",
-        "trapezoid(1, 3, 5, 8)",
-        "ramp(6, 2)",
-        "ramp(3, 9)",
-        "rectangle(2, 6)",
-        "gaussian(5, 2)",
-        "gaussian_product(3, 1, 6, 2)",
-        "bell(6, 2, 2)",
-        "sigmoid(5, 1.5)",
-        "sigmoid_difference(2, 3, 3, 8)",
-        "sigmoid_product(2, 3, -3, 8)",
-        "pi(1, 3, 5, 9)",
-        "s(2, 8)",
-        "z(2, 8)",
-        "cosine(4, 6)",
-        "spike(5, 4)",
-        "concave(4, 6)",
-        "binary(5, 1)",
-        "discrete((0, 0), (4, 1), (10, 0.5))",
-        "semi_ellipse(2, 8)",
-        "arc(2, 8)",
-        "function(x / 10)",
-        "triangle(0, 2, 5) height 0.7",
-    ];
-    let tnorms = [
-        "min",
-        "product",
-        "bounded_difference",
-        "drastic",
-        "einstein",
-        "hamacher",
-        "nilpotent",
-    ];
-    let snorms = SNORMS;
-    let hedges = ["", "not ", "very ", "somewhat ", "extremely ", "seldom "];
-    let activations = [
-        "general",
-        "proportional",
-        "first(2, 0.1)",
-        "last",
-        "highest(2)",
-        "lowest",
-        "threshold(>=, 0.3)",
-    ];
-    let n_in = 1 + pick(3) as usize;
-    let mut s = String::from("system random\n");
-    for i in 0..n_in {
-        let clamp = if pick(4) == 0 { " clamp" } else { "" };
-        s += &format!("input i{i} [0, 10]{clamp}\n");
-        for t in 0..3 {
-            s += &format!("  T{t} = {}\n", shapes[pick(shapes.len() as u32) as usize]);
-        }
-    }
-    for o in 0..2 {
-        s += &output(o, n_in, &mut pick);
-    }
-    let block = |p: &mut dyn FnMut(u32) -> u32| {
-        format!(
-            "rules (and: {}, or: {}, implication: {}, activation: {})\n",
-            tnorms[p(tnorms.len() as u32) as usize],
-            snorms[p(snorms.len() as u32) as usize],
-            tnorms[p(2) as usize],
-            activations[p(activations.len() as u32) as usize],
-        )
-    };
-    for _ in 0..(1 + pick(2)) {
-        s += &block(&mut pick);
-        for _ in 0..(2 + pick(5)) {
-            let prop = |p: &mut dyn FnMut(u32) -> u32| {
-                let hedge = hedges[p(hedges.len() as u32) as usize];
-                format!("i{} is {hedge}T{}", p(n_in as u32), p(3))
-            };
-            let mut cond = prop(&mut pick);
-            for _ in 0..pick(3) {
-                let op = if pick(2) == 0 { "and" } else { "or" };
-                cond = format!("{cond} {op} {}", prop(&mut pick));
-            }
-            let weight = if pick(4) == 0 { " with 0.5" } else { "" };
-            let o = pick(2);
-            let hedge = ["", "very "][pick(3).min(1) as usize * pick(2) as usize];
-            s += &format!("  if {cond} then y{o} is {hedge}O{}{weight}\n", pick(3));
-        }
-    }
-    s
-}
-
-/// One output with its terms, defuzzifier and fallback.
-fn output(o: usize, n_in: usize, pick: &mut dyn FnMut(u32) -> u32) -> String {
-    let kind = pick(4);
-    let coefficients = vec!["0.05"; n_in + 1].join(", ");
-    let linear = format!("linear({coefficients})");
-    let terms: [&str; 3] = match kind {
-        0 => ["constant(0.2)", &linear, "constant(0.9)"],
-        1 => ["ramp(0, 1)", "s(0.2, 0.9)", "concave(0.3, 0.8)"],
-        2 => [
-            "triangle(0, 0, 0.5)",
-            "ramp(0.8, 0.2)",
-            "trapezoid(0.4, 0.6, 1, 1)",
-        ],
-        _ => ["gaussian(0.2, 0.1)", "ramp(0.8, 0.2)", "sigmoid(0.7, 12)"],
-    };
-    let exact = kind == 2 && pick(2) == 0;
-    let defuzz = if kind < 2 {
-        let weighted = ["weighted_average", "weighted_sum"][pick(2) as usize];
-        let of = ["(takagi_sugeno)", "(tsukamoto)"][kind as usize];
-        format!("{weighted}{of}")
-    } else {
-        let method = ["centroid", "bisector", "mean_of_maximum", "som", "lom"][pick(5) as usize];
-        let scheme = match pick(3) {
-            _ if exact => "exact".to_string(),
-            0 => format!("endpoint, {}", 21 + pick(80)),
-            _ => format!("midpoint, {}", 50 + pick(150)),
-        };
-        format!("{method}({scheme})")
-    };
-    let fallback = ["0.5", "nan", "0.5", "hold", "hold else 0.1"][pick(5) as usize];
-    let mut s = format!("output y{o} [0, 1]\n");
-    for (t, shape) in terms.iter().enumerate() {
-        s += &format!("  O{t} = {shape}\n");
-    }
-    s += &format!("  defuzzify {defuzz}\n  no rule fired => {fallback}\n");
-    let aggregations = if exact { &SNORMS[..1] } else { SNORMS };
-    let aggregation = aggregations[pick(aggregations.len() as u32) as usize];
-    s += &format!(
-        "  aggregation {}\n",
-        if exact && pick(2) == 0 {
-            "sum"
-        } else {
-            aggregation
-        }
-    );
-    if pick(3) == 0 {
-        s += "  clamp\n";
-    }
-    s
-}
-
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(256))]
     #[test]
     fn random_engines_evaluate_alike_in_batches(seed in prop::collection::vec(any::<u32>(), 8)) {
-        let src = engine(&seed);
+        let src = engine(&seed, Reach::Everything);
         let compiled = compile_source(&src);
         prop_assume!(compiled.is_ok());
         let table = compiled.unwrap().table;
@@ -328,7 +169,7 @@ fn the_random_engines_mostly_compile_and_reach_the_lane_path() {
         let seed: Vec<u32> = (0..8)
             .map(|i| k.wrapping_mul(7919) ^ (i * 104729))
             .collect();
-        if let Ok(c) = compile_source(&engine(&seed)) {
+        if let Ok(c) = compile_source(&engine(&seed, Reach::Everything)) {
             compiled += 1;
             lanes += usize::from(!BatchScratch::new(&c.table).in_order());
         }

@@ -10,6 +10,7 @@ use flexnav_engine::{compile_source, BatchScratch, Scratch, Table, LANES};
 mod common;
 
 use common::lanes::{batch, batch_degrees, same, scalar, scalar_degrees};
+use common::random_engine::{engine, Reach, ACTIVATIONS};
 
 fn table(src: &str) -> Table {
     match compile_source(src) {
@@ -170,16 +171,6 @@ fn a_batch_scratch_passes_its_last_outputs_on_to_a_holding_table_of_the_same_siz
 }
 
 /// One of every kind of activation, some with their options.
-const ACTIVATIONS: [&str; 7] = [
-    "general",
-    "proportional",
-    "first(2, 0.1)",
-    "last",
-    "highest(2)",
-    "lowest",
-    "threshold(>=, 0.3)",
-];
-
 // ---------------------------------------------------------------------
 // Suspicions that held up
 // ---------------------------------------------------------------------
@@ -407,170 +398,6 @@ fn every_fixture_and_ruleset_on_awkward_rows() {
     assert!(compared >= 15, "only {compared} rule files compared");
 }
 
-/// `tests/batch.rs`'s random engine, widened: formula terms reading
-/// another input or an output, chained conditions on an output, and the
-/// awkward rows. (Subnormal breakpoints are left to the tests above, which
-/// were written while they still hid everything else.)
-fn engine(seed: &[u32]) -> String {
-    let mut k = 0;
-    let mut pick = |n: u32| {
-        k += 1;
-        seed[k % seed.len()]
-            .wrapping_mul(2654435761)
-            .rotate_left(k as u32 % 31)
-            % n
-    };
-    let shapes = [
-        "triangle(0, 2, 5)",
-        "trapezoid(1, 3, 5, 8)",
-        "ramp(6, 2)",
-        "ramp(3, 9)",
-        "rectangle(2, 6)",
-        "gaussian(5, 2)",
-        "gaussian_product(3, 1, 6, 2)",
-        "bell(6, 2, 2)",
-        "sigmoid(5, 1.5)",
-        "sigmoid_difference(2, 3, 3, 8)",
-        "sigmoid_product(2, 3, -3, 8)",
-        "pi(1, 3, 5, 9)",
-        "s(2, 8)",
-        "z(2, 8)",
-        "cosine(4, 6)",
-        "spike(5, 4)",
-        "concave(4, 6)",
-        "binary(5, 1)",
-        "discrete((0, 0), (4, 1), (10, 0.5))",
-        "semi_ellipse(2, 8)",
-        "arc(2, 8)",
-        "function(x / 10)",
-        "function(x / 10 + i0 / 20)",
-        "function(x / 10 - y1)",
-        "function(1 / (x - 5))",
-        "triangle(0, 2, 5) height 0.7",
-        "trapezoid(-inf, -inf, 2, 4)",
-        "triangle(6, 8, inf)",
-        "triangle(2, 2, 2.5)",
-        "trapezoid(0, 0, 10, 10)",
-    ];
-    let tnorms = [
-        "min",
-        "product",
-        "bounded_difference",
-        "drastic",
-        "einstein",
-        "hamacher",
-        "nilpotent",
-    ];
-    let snorms = [
-        "max",
-        "probabilistic",
-        "bounded_sum",
-        "normalized_sum",
-        "drastic",
-        "einstein",
-        "hamacher",
-        "nilpotent",
-        "sum",
-    ];
-    let hedges = ["", "not ", "very ", "somewhat ", "extremely ", "seldom "];
-    let activations = ACTIVATIONS;
-    let n_in = 1 + pick(3) as usize;
-    let mut s = String::from("system random\n");
-    for i in 0..n_in {
-        let clamp = if pick(4) == 0 { " clamp" } else { "" };
-        s += &format!("input i{i} [0, 10]{clamp}\n");
-        for t in 0..3 {
-            s += &format!("  T{t} = {}\n", shapes[pick(shapes.len() as u32) as usize]);
-        }
-    }
-    for o in 0..2 {
-        s += &output(o, n_in, &mut pick, &snorms);
-    }
-    let block = |p: &mut dyn FnMut(u32) -> u32| {
-        format!(
-            "rules (and: {}, or: {}, implication: {}, activation: {})\n",
-            tnorms[p(tnorms.len() as u32) as usize],
-            snorms[p(snorms.len() as u32) as usize],
-            tnorms[p(2) as usize],
-            activations[p(activations.len() as u32) as usize],
-        )
-    };
-    for b in 0..(1 + pick(3)) {
-        s += &block(&mut pick);
-        for _ in 0..(2 + pick(5)) {
-            let prop = |p: &mut dyn FnMut(u32) -> u32| {
-                let hedge = hedges[p(hedges.len() as u32) as usize];
-                if b > 0 && p(4) == 0 {
-                    format!("y{} is {hedge}O{}", p(2), p(3))
-                } else {
-                    format!("i{} is {hedge}T{}", p(n_in as u32), p(3))
-                }
-            };
-            let mut cond = prop(&mut pick);
-            for _ in 0..pick(3) {
-                let op = if pick(2) == 0 { "and" } else { "or" };
-                cond = format!("{cond} {op} {}", prop(&mut pick));
-            }
-            let weight = if pick(4) == 0 { " with 0.5" } else { "" };
-            let o = pick(2);
-            let hedge = ["", "very "][pick(3).min(1) as usize * pick(2) as usize];
-            s += &format!("  if {cond} then y{o} is {hedge}O{}{weight}\n", pick(3));
-        }
-    }
-    s
-}
-
-fn output(o: usize, n_in: usize, pick: &mut dyn FnMut(u32) -> u32, snorms: &[&str]) -> String {
-    let kind = pick(5);
-    let coefficients = vec!["0.05"; n_in + 1].join(", ");
-    let linear = format!("linear({coefficients})");
-    let terms: [&str; 3] = match kind {
-        0 => ["constant(0.2)", &linear, "constant(0.9)"],
-        1 => ["ramp(0, 1)", "s(0.2, 0.9)", "concave(0.3, 0.8)"],
-        2 => [
-            "triangle(0, 0, 0.5)",
-            "ramp(0.8, 0.2)",
-            "trapezoid(0.4, 0.6, 1, 1)",
-        ],
-        3 => ["gaussian(0.2, 0.1)", "ramp(0.8, 0.2)", "sigmoid(0.7, 12)"],
-        _ => ["constant(0.2)", "function(x / 2 + 0.1)", "function(1 / x)"],
-    };
-    let exact = kind == 2 && pick(2) == 0;
-    let defuzz = if kind < 2 || kind == 4 {
-        let weighted = ["weighted_average", "weighted_sum"][pick(2) as usize];
-        let of = ["(takagi_sugeno)", "(tsukamoto)", "", "", "(takagi_sugeno)"][kind as usize];
-        format!("{weighted}{of}")
-    } else {
-        let method = ["centroid", "bisector", "mean_of_maximum", "som", "lom"][pick(5) as usize];
-        let scheme = match pick(3) {
-            _ if exact => "exact".to_string(),
-            0 => format!("endpoint, {}", 21 + pick(80)),
-            _ => format!("midpoint, {}", 50 + pick(150)),
-        };
-        format!("{method}({scheme})")
-    };
-    let fallback = ["0.5", "nan", "0.5", "0.7", "2"][pick(5) as usize];
-    let mut s = format!("output y{o} [0, 1]\n");
-    for (t, shape) in terms.iter().enumerate() {
-        s += &format!("  O{t} = {shape}\n");
-    }
-    s += &format!("  defuzzify {defuzz}\n  no rule fired => {fallback}\n");
-    let aggregations = if exact { &snorms[..1] } else { snorms };
-    let aggregation = aggregations[pick(aggregations.len() as u32) as usize];
-    s += &format!(
-        "  aggregation {}\n",
-        if exact && pick(2) == 0 {
-            "sum"
-        } else {
-            aggregation
-        }
-    );
-    if pick(3) == 0 {
-        s += "  clamp\n";
-    }
-    s
-}
-
 #[test]
 fn widened_random_engines_on_awkward_rows() {
     let (mut compiled, mut lanes) = (0, 0);
@@ -578,7 +405,7 @@ fn widened_random_engines_on_awkward_rows() {
         let seed: Vec<u32> = (0..8)
             .map(|i| k.wrapping_mul(7919) ^ (i * 104729) ^ 0xA5A5)
             .collect();
-        let src = engine(&seed);
+        let src = engine(&seed, Reach::Widened);
         let Ok(c) = compile_source(&src) else {
             continue;
         };

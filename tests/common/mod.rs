@@ -2,6 +2,7 @@
 #![allow(dead_code)]
 
 pub mod lanes;
+pub mod random_engine;
 
 use flexnav_engine::{compile_source, Table};
 use std::path::{Path, PathBuf};
