@@ -13,13 +13,7 @@ use common::random_engine::{engine, Reach};
 
 /// Rows over (and past) every input's range, a few NaN, from a fixed seed.
 fn rows(table: &Table, count: usize, seed: u64) -> Vec<f64> {
-    let mut state = seed | 1;
-    let mut next = || {
-        state ^= state << 13;
-        state ^= state >> 7;
-        state ^= state << 17;
-        (state >> 11) as f64 / (1u64 << 53) as f64
-    };
+    let mut next = common::lanes::unit_draws(seed);
     let mut out = Vec::new();
     for _ in 0..count {
         for p in &table.signature().inputs {

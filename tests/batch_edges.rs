@@ -13,10 +13,7 @@ use common::lanes::{batch, batch_degrees, same, scalar, scalar_degrees};
 use common::random_engine::{engine, Reach, ACTIVATIONS};
 
 fn table(src: &str) -> Table {
-    match compile_source(src) {
-        Ok(c) => c.table,
-        Err(d) => panic!("{}", flexnav_grammar::render(&d, "test.fuzz", src)),
-    }
+    common::compile_text(src, "test.fuzz")
 }
 
 fn check(table: &Table, inputs: &[f64], what: &str) {
@@ -35,13 +32,7 @@ fn check(table: &Table, inputs: &[f64], what: &str) {
 /// NaN, both infinities, both zeros, the ends, even fractions of the range
 /// (where breakpoints sit), subnormals, huge values.
 fn special_rows(table: &Table, count: usize, seed: u64) -> Vec<f64> {
-    let mut state = seed | 1;
-    let mut next = || {
-        state ^= state << 13;
-        state ^= state >> 7;
-        state ^= state << 17;
-        (state >> 11) as f64 / (1u64 << 53) as f64
-    };
+    let mut next = common::lanes::unit_draws(seed);
     let mut out = Vec::new();
     for _ in 0..count {
         for p in &table.signature().inputs {
@@ -170,7 +161,6 @@ fn a_batch_scratch_passes_its_last_outputs_on_to_a_holding_table_of_the_same_siz
     same(&b, &d).expect("the holding table's row, after the plain table's");
 }
 
-/// One of every kind of activation, some with their options.
 // ---------------------------------------------------------------------
 // Suspicions that held up
 // ---------------------------------------------------------------------

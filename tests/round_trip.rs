@@ -267,14 +267,7 @@ fn empty_engine_names_and_fcl_labels_are_renamed() {
 
 /// A random engine in `.fuzz`, built from the choices proptest draws.
 fn engine(seed: &[u32]) -> String {
-    let mut k = 0;
-    let mut pick = |n: u32| {
-        k += 1;
-        seed[k % seed.len()]
-            .wrapping_mul(2654435761)
-            .rotate_left(k as u32 % 31)
-            % n
-    };
+    let mut pick = common::random_engine::picker(seed);
     let shapes = [
         "triangle(0, 2, 5)",
         "trapezoid(1, 3, 5, 8)",

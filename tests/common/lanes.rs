@@ -80,3 +80,15 @@ pub fn batch_degrees(table: &Table, inputs: &[f64]) -> Vec<f64> {
     }
     degrees
 }
+
+/// Draws in [0, 1) from a fixed seed (xorshift64): the rows the batch
+/// tests feed, reproducible without a random-number crate.
+pub fn unit_draws(seed: u64) -> impl FnMut() -> f64 {
+    let mut state = seed | 1;
+    move || {
+        state ^= state << 13;
+        state ^= state >> 7;
+        state ^= state << 17;
+        (state >> 11) as f64 / (1u64 << 53) as f64
+    }
+}

@@ -88,17 +88,23 @@ const SHAPES: [(&str, bool); 30] = [
     ("trapezoid(0, 0, 10, 10)", true),
 ];
 
-/// A random engine in `.fuzz`, from the choices `seed` stands for.
-pub fn engine(seed: &[u32], reach: Reach) -> String {
-    let widened = reach == Reach::Widened;
+/// The draws a seed stands for: `pick(n)` is in `0..n`, each draw mixing
+/// the next seed word, so proptest shrinks an engine by shrinking words.
+pub fn picker(seed: &[u32]) -> impl FnMut(u32) -> u32 + '_ {
     let mut k = 0;
-    let mut pick = |n: u32| {
+    move |n: u32| {
         k += 1;
         seed[k % seed.len()]
             .wrapping_mul(2654435761)
             .rotate_left(k as u32 % 31)
             % n
-    };
+    }
+}
+
+/// A random engine in `.fuzz`, from the choices `seed` stands for.
+pub fn engine(seed: &[u32], reach: Reach) -> String {
+    let widened = reach == Reach::Widened;
+    let mut pick = picker(seed);
     let shapes: Vec<&str> = SHAPES
         .iter()
         .filter(|&&(_, wide)| widened || !wide)
