@@ -34,6 +34,13 @@ pub struct Limits {
     /// robot's odometer does not jump by 100 m in one sample: even after a
     /// one-second dropout at 30 m/s it moves 30 m.
     pub odo_step_m: f64,
+    /// Largest speed an odometer increment may imply, m/s. 30 m/s (108
+    /// km/h) is past any ground robot's top speed, so a faster increment is
+    /// no motion: the count was reset (a driver restart, two logs joined),
+    /// and the navigator counts on from the new reading instead of moving
+    /// the robot by the jump. `odo_step_m` cannot tell: a count reset from
+    /// 50 m to 0 is a step it allows.
+    pub odo_speed_m_s: f64,
     /// Largest |ir_front|, |ir_rear|, m. The downward rangers read 0.1-0.8 m
     /// (GP2D12) and out-of-range readings are simply unused; ten metres is no
     /// downward range on a robot.
@@ -61,6 +68,7 @@ impl Default for Limits {
             acc_m_s2: 490.0,
             odo_dist_m: 1e6,
             odo_step_m: 100.0,
+            odo_speed_m_s: 30.0,
             ir_range_m: 10.0,
             true_position_m: 1e8,
             true_angle_rad: 1e4,
@@ -72,7 +80,7 @@ impl Default for Limits {
 
 impl Limits {
     /// Every limit with its `[limits]` key, for validation and messages.
-    pub fn entries(&self) -> [(&'static str, f64); 11] {
+    pub fn entries(&self) -> [(&'static str, f64); 12] {
         [
             ("time_s", self.time_s),
             ("max_time_step_s", self.max_time_step_s),
@@ -80,6 +88,7 @@ impl Limits {
             ("acc_m_s2", self.acc_m_s2),
             ("odo_dist_m", self.odo_dist_m),
             ("odo_step_m", self.odo_step_m),
+            ("odo_speed_m_s", self.odo_speed_m_s),
             ("ir_range_m", self.ir_range_m),
             ("true_position_m", self.true_position_m),
             ("true_angle_rad", self.true_angle_rad),

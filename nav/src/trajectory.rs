@@ -231,6 +231,8 @@ pub struct Summary {
     pub calibration: String,
     /// Rule 2 bias re-estimations.
     pub bias_updates: usize,
+    /// Encoder readings taken as a reset of the count, not as motion.
+    pub odometer_resets: usize,
 }
 
 /// The summary as printed.
@@ -253,6 +255,8 @@ pub struct Report {
     pub calibration: String,
     /// Rule 2 bias re-estimations.
     pub bias_updates: usize,
+    /// Encoder readings taken as a reset of the count, not as motion.
+    pub odometer_resets: usize,
     /// Final estimate minus final truth, when the log has truth positions.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub return_error: Option<Xy>,
@@ -333,6 +337,7 @@ impl Summary {
     pub fn note_calibration(&mut self, nav: &crate::navigator::Navigator) {
         self.calibration = nav.calibration().to_string();
         self.bias_updates = nav.bias_updates;
+        self.odometer_resets = nav.odometer_resets;
     }
 
     /// The report.
@@ -356,6 +361,7 @@ impl Summary {
             reloads: self.reloads,
             calibration: self.calibration.clone(),
             bias_updates: self.bias_updates,
+            odometer_resets: self.odometer_resets,
             error_pct_of_distance: return_error
                 .filter(|_| e.distance > 0.0)
                 .map(|r| 100.0 * r.x.hypot(r.y) / e.distance),
@@ -423,6 +429,12 @@ impl Report {
             "gyro bias: {}; Rule 2 updates {}\n",
             self.calibration, self.bias_updates
         ));
+        if self.odometer_resets > 0 {
+            out.push_str(&format!(
+                "odometer resets {} (each counted on from its new reading, not as motion)\n",
+                self.odometer_resets
+            ));
+        }
         if let Some(r) = self.return_error {
             let what = if self.returns == Some(true) {
                 "return error"

@@ -142,9 +142,25 @@ fn a_missing_required_cell_is_rejected_but_an_optional_one_is_no_reading() {
         Some("gyro_x"),
         "required",
     );
-    let (times, errors) = read_with("0.005,0.001,0.002,0.003,0.01,0.02,,");
+    let (times, errors) = read_with("0.005,0.001,0.002,0.003,0.01,0.02,9.8,");
     assert!(errors.is_empty(), "{errors:?}");
     assert_eq!(times, [0.0, 0.005, 0.01, 0.02]);
+}
+
+#[test]
+fn a_log_with_acc_z_needs_it_in_every_row() {
+    // Without it the row's gravity would be made up from g (as for a
+    // two-axis log) and trusted as unaccelerated.
+    assert_rejected(
+        "0.005,0.001,0.002,0.003,0.01,0.02,,0.0",
+        Some("acc_z"),
+        "required",
+    );
+    // A log without the column is a two-axis one, and reads.
+    let text = "t,gyro_x,gyro_y,gyro_z,acc_x,acc_y\n0,0.001,0.002,0.003,0.01,0.02\n";
+    let (times, errors) = read_leniently(text.as_bytes());
+    assert!(errors.is_empty(), "{errors:?}");
+    assert_eq!(times, [0.0]);
 }
 
 #[test]

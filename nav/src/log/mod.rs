@@ -478,6 +478,11 @@ impl<R: Read> LogReader<R> {
         if s.acc[0].is_none() || s.acc[1].is_none() {
             return Err(refuse(Refusal::NoAccelerometer));
         }
+        // A log with `acc_z` measures it every row: without it this row's
+        // gravity direction would be made up from g, and trusted.
+        if let (Some(col), None) = (c.acc[2], s.acc[2]) {
+            return Err(refuse(Refusal::Empty(col)));
+        }
         let ir = bound(l.ir_range_m, "ir_range_m");
         s.odo_dist = number(c.odo, bound(l.odo_dist_m, "odo_dist_m"))?;
         s.ir_front = number(c.ir_front, ir)?;

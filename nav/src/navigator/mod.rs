@@ -70,6 +70,9 @@ pub struct Navigator {
     f_norm_count: f64,
     /// How many times Rule 2 re-estimated the bias.
     pub bias_updates: usize,
+    /// How many encoder readings were taken as a reset of the count (see
+    /// `Limits::odo_speed_m_s`) rather than as motion.
+    pub odometer_resets: usize,
     /// Samples whose table did not match the binding (see `binding.rs`).
     stale_table_samples: u64,
 }
@@ -143,6 +146,7 @@ impl Navigator {
             f_norm_lp: None,
             f_norm_count: 0.0,
             bias_updates: 0,
+            odometer_resets: 0,
             stale_table_samples: 0,
         })
     }
@@ -200,6 +204,9 @@ impl Navigator {
     /// flexnav mode, and only if it is the table the navigator was bound to:
     /// any other counts as no table (gyro-only gains, and one more
     /// [`Navigator::stale_table_samples`]), never as wrong slots.
+    /// A sample that is not later than the last one (a repeated or
+    /// backward stamp, which the log readers never pass on) changes
+    /// nothing: the estimate is returned as it was.
     pub fn step(&mut self, s: &Sample, rules: Option<(&Table, &mut Scratch)>) -> Estimate {
         self.fed = false;
         let g = self.g_ref_m_s2;
@@ -214,18 +221,19 @@ impl Navigator {
             return self.est;
         };
         let dt = s.t - prev.t;
-        // The encoder increment since its last reading: an empty cell is no
-        // reading, and the distance it covered arrives with the next one.
-        let odo_step = s
-            .odo_dist
-            .zip(self.last_odo)
-            .map(|(d, (t0, d0))| (d - d0, s.t - t0));
-        if let Some(d) = s.odo_dist {
-            self.last_odo = Some((s.t, d));
+        if dt.is_nan() || dt <= 0.0 {
+            // No time to integrate over, and a rate over it would be 0/0.
+            return self.est;
         }
+        let odo_step = self.odometer_step(s);
         let speed = self.encoder_speed(odo_step);
         let f_lp = self.f_norm_filtered(f_norm, dt);
-        let still = is_still(&self.robot.calibration, s.gyro, f_lp, speed);
+        // Still means not rotating, and the bias is no rotation: once it is
+        // estimated, a gyro whose turn-on bias is near the threshold (MEMS
+        // biases differ by tenths of a deg/s from one power-up to the next)
+        // is judged on what it measures.
+        let rates = self.corrected_rates(s.gyro);
+        let still = is_still(&self.robot.calibration, rates, f_lp, speed);
         if self.calibration == Calibrated::Pending {
             self.calibrate(s, acc, still);
         }
@@ -310,6 +318,24 @@ impl Navigator {
         Some((*fast, *slow))
     }
 
+    /// The encoder increment since its last reading and the time it took:
+    /// an empty cell is no reading, and the distance it covered arrives
+    /// with the next one. An increment faster than any ground robot moves
+    /// is a reset of the count, not motion: none this sample, and the count
+    /// goes on from the new reading (the robot does not jump by the old
+    /// total).
+    fn odometer_step(&mut self, s: &Sample) -> Option<(f64, f64)> {
+        let d = s.odo_dist?;
+        let last = self.last_odo.replace((s.t, d));
+        let (t0, d0) = last?;
+        let (step, dt) = (d - d0, s.t - t0);
+        if step.abs() > self.robot.limits.odo_speed_m_s * dt {
+            self.odometer_resets += 1;
+            return None;
+        }
+        Some((step, dt))
+    }
+
     fn encoder_speed(&mut self, odo_step: Option<(f64, f64)>) -> Option<f64> {
         let (step, dt) = odo_step?;
         let v = step / dt;
@@ -319,11 +345,21 @@ impl Navigator {
         Some(v)
     }
 
-    /// Section 2.3: average the gyros while still before the mission.
+    /// Section 2.3: average the gyros while still before the mission. A
+    /// still start that ends before the window is full is still taken if it
+    /// lasted Rule 2's window: mid-mission, Rule 2 trusts that long a
+    /// stretch for the bias, and the start's is no worse.
     fn calibrate(&mut self, s: &Sample, acc: [f64; 3], still: bool) {
         let window = self.robot.calibration.still_window_s;
+        let run = self.calib_run;
         if !self.calib_run.update(s.t, still, s.gyro, acc) {
-            self.calibration = Calibrated::SkippedMoving;
+            let over = run.length();
+            self.calibration = if over > 0.0 && over >= self.robot.calibration.rule2_window_s {
+                self.settle_on(run);
+                Calibrated::Done(over)
+            } else {
+                Calibrated::SkippedMoving
+            };
             return;
         }
         let elapsed = self.calib_run.duration(s.t);

@@ -74,6 +74,11 @@ impl StillRun {
         [slope(0), slope(1), mean[2]]
     }
 
+    /// Seconds from the stretch's first sample to its last.
+    pub fn length(&self) -> f64 {
+        self.since.map_or(0.0, |s| self.last_t - s)
+    }
+
     /// Seconds of uninterrupted stillness at `t`.
     pub fn duration(&self, t: f64) -> f64 {
         self.since.map_or(0.0, |s| t - s)

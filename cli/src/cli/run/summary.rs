@@ -90,7 +90,7 @@ impl Identity {
 /// contract's names (`final`, `return_error`, counts) carry no suffix, so
 /// the JSON says each unit here instead of renaming fields other tools read.
 fn units_of(map: &serde_json::Map<String, serde_json::Value>) -> serde_json::Value {
-    const UNITS: [(&str, &str); 13] = [
+    const UNITS: [(&str, &str); 14] = [
         ("samples", "count"),
         ("duration_s", "s"),
         ("distance_m", "m"),
@@ -98,6 +98,7 @@ fn units_of(map: &serde_json::Map<String, serde_json::Value>) -> serde_json::Val
         ("rows_rejected", "count"),
         ("reloads", "count"),
         ("bias_updates", "count"),
+        ("odometer_resets", "count"),
         ("return_error", "m"),
         ("final_error", "m"),
         ("error_pct_of_distance", "%"),
