@@ -233,6 +233,7 @@ fn plot_rules_on_weighted_outputs_draws_each_vote_as_a_stem() {
         "omega_t=120",
         "af=0.1",
         "tilt_gap=1",
+        "tilt_gap_mean=7",
         "yaw_rate_wheel=0.5",
         "yaw_rate_gap=2",
     ];
@@ -247,7 +248,7 @@ fn plot_rules_on_weighted_outputs_draws_each_vote_as_a_stem() {
         .map(|r| t.rule_premises(RuleId(r as u32)).len())
         .sum();
     let conclusions = t
-        .implied(&[120.0, 0.1, 1.0, 0.5, 2.0], 11)
+        .implied(&[120.0, 0.1, 1.0, 7.0, 0.5, 2.0], 11)
         .expect("eval")
         .len();
     // No areas: weighted outputs have no sets; premises are areas.

@@ -1,14 +1,15 @@
 //! What the navigator does with what a real log can hold and a simulated
 //! one does not: an odometer whose count is reset mid-drive, a still start
 //! too short for the static calibration, a gyro bias that drifts toward the
-//! stillness threshold, and (through the library, which no reader guards)
-//! a repeated timestamp.
+//! stillness threshold, a gyro glitch that throws the attitude far off,
+//! and (through the library, which no reader guards) a repeated timestamp.
 
 use flexnav_nav::log::{LogReader, Sample};
 use flexnav_nav::navigator::{Calibrated, Estimate, Mode};
 use flexnav_nav::robot::{Platform, Robot};
 use flexnav_nav::session::Session;
 use flexnav_nav::sim::{simulate, Noise, Spec};
+use std::sync::Arc;
 
 /// The samples of a simulated rigid-robot drive.
 fn drive() -> Vec<Sample> {
@@ -164,4 +165,66 @@ fn rule_2_judges_stillness_on_the_rates_without_the_bias_it_knows() {
         (bias_deg_s - after).abs() < 0.005,
         "bias {bias_deg_s} deg/s, drifted to {after}"
     );
+}
+
+/// The worst angle between estimated and true gravity, deg, over the
+/// samples from `from_s` on.
+fn worst_tilt_after(samples: &[Sample], estimates: &[Estimate], from_s: f64) -> f64 {
+    let up = |[r, p, _]: [f64; 3]| [-r.sin() * p.cos(), p.sin(), r.cos() * p.cos()];
+    samples
+        .iter()
+        .zip(estimates)
+        .filter(|(s, _)| s.t >= from_s)
+        .map(|(s, e)| {
+            let (a, b) = (up(e.attitude), up(s.true_att.expect("truth")));
+            let dot = a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+            dot.clamp(-1.0, 1.0).acos().to_degrees()
+        })
+        .fold(0.0, f64::max)
+}
+
+#[test]
+fn the_imu_rules_pull_an_attitude_thrown_far_off_back_to_gravity() {
+    // One second of a gyro reading 30 deg/s about body x that the body did
+    // not turn (a glitch; a dropout or an unknown bias does the same): the
+    // estimate leans 30 degrees, and from then on every sample disagrees
+    // with it by that much, as an acceleration would.
+    let mut samples = drive();
+    let glitch_s = samples[samples.len() / 3].t;
+    for s in samples
+        .iter_mut()
+        .filter(|s| (glitch_s..glitch_s + 1.0).contains(&s.t))
+    {
+        s.gyro[0] += 30f64.to_radians();
+    }
+    let source = std::fs::read_to_string(
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../rulesets/flexnav-imu.fuzz"),
+    )
+    .expect("the shipped IMU rules");
+    let run = |source: &str| {
+        let mut robot = Robot::default_for(Platform::Rigid);
+        // Rule 2 would re-level at the robot's next stop: keep it out, so
+        // only the rules can bring the attitude back.
+        robot.calibration.rule2_window_s = 1e9;
+        let table = flexnav_engine::compile_source(source)
+            .expect("compiles")
+            .table;
+        let mut session = Session::new(robot, Mode::Flexnav, Some(Arc::new(table))).expect("bind");
+        let estimates: Vec<Estimate> = samples.iter().map(|s| session.step(s)).collect();
+        worst_tilt_after(&samples, &estimates, glitch_s + 30.0)
+    };
+    let shipped = run(&source);
+    assert!(
+        shipped < 2.0,
+        "30 s after the glitch the tilt is {shipped} deg off"
+    );
+    // Without the rule on the mean gravity the gyros carry the error on.
+    let without: String = source
+        .lines()
+        .filter(|l| !l.trim_start().starts_with("R5:"))
+        .map(|l| format!("{l}\n"))
+        .collect();
+    assert_ne!(without, source);
+    let stuck = run(&without);
+    assert!(stuck > 10.0, "without R5 the tilt is {stuck} deg off");
 }

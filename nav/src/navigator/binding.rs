@@ -35,6 +35,9 @@ pub struct Binding {
     /// `tilt_gap`, deg: the angle between the gravity the gyro-propagated
     /// attitude predicts and the measured specific force.
     pub tilt_gap: Option<InputId>,
+    /// `tilt_gap_mean`, deg: the lean of the measured gravity in nav over
+    /// the last seconds (see `mean_gravity.rs`).
+    pub tilt_gap_mean: Option<InputId>,
     /// `yaw_rate_wheel`, deg/s: |wheel-odometry yaw rate|.
     pub yaw_rate_wheel: Option<InputId>,
     /// `yaw_rate_gap`, deg/s: |gyro yaw rate − wheel yaw rate|.
@@ -51,13 +54,14 @@ pub struct Binding {
 
 const ACCEL_UNIT: &str = "m/s^2";
 /// Every input the navigator computes, with its unit.
-const FED: [(&str, &str); 8] = [
+const FED: [(&str, &str); 9] = [
     ("omega_t", "deg/s"),
     ("dax", ACCEL_UNIT),
     ("day", ACCEL_UNIT),
     ("ae", ACCEL_UNIT),
     ("af", ACCEL_UNIT),
     ("tilt_gap", "deg"),
+    ("tilt_gap_mean", "deg"),
     ("yaw_rate_wheel", "deg/s"),
     ("yaw_rate_gap", "deg/s"),
 ];
@@ -166,6 +170,7 @@ impl Binding {
             day: sig.input("day"),
             accel,
             tilt_gap: sig.input("tilt_gap"),
+            tilt_gap_mean: sig.input("tilt_gap_mean"),
             yaw_rate_wheel: sig.input("yaw_rate_wheel"),
             yaw_rate_gap: sig.input("yaw_rate_gap"),
             phi_tau,

@@ -24,6 +24,7 @@ pub(super) struct Cues {
     /// Angle between the predicted and the measured gravity, rad (the 3-D
     /// modes, when the ruleset reads it).
     pub gap_rad: Option<f64>,
+    pub gap_mean_rad: Option<f64>,
     /// Yaw rate about nav up from the gyros (bias removed), rad/s.
     pub yaw_rate_gyro: f64,
     /// The wheel odometry's yaw rate, rad/s, when the log has one.
@@ -122,6 +123,10 @@ impl Navigator {
         feed(b.dax, dax);
         feed(b.day, day);
         feed(b.tilt_gap, cues.gap_rad.unwrap_or(0.0).to_degrees());
+        feed(
+            b.tilt_gap_mean,
+            cues.gap_mean_rad.unwrap_or(0.0).to_degrees(),
+        );
         let wheel = cues.yaw_rate_wheel.unwrap_or(0.0);
         feed(b.yaw_rate_wheel, wheel.abs().to_degrees());
         feed(

@@ -14,6 +14,7 @@ mod bias;
 mod binding;
 mod fusion;
 pub mod inputs;
+pub mod mean_gravity;
 mod still;
 mod terrain;
 mod types;
@@ -28,6 +29,7 @@ use crate::error::BindError;
 use crate::log::Sample;
 use crate::robot::{Platform, Robot};
 use flexnav_engine::{Scratch, Table};
+use mean_gravity::MeanGravity;
 use still::{is_still, StillRun};
 
 /// The navigator's state between samples.
@@ -68,6 +70,8 @@ pub struct Navigator {
     f_norm_lp: Option<(f64, f64)>,
     /// Samples the low-passes have seen.
     f_norm_count: f64,
+    /// The measured gravity's lean in nav, over seconds (`tilt_gap_mean`).
+    mean_gravity: MeanGravity,
     /// How many times Rule 2 re-estimated the bias.
     pub bias_updates: usize,
     /// How many encoder readings were taken as a reset of the count (see
@@ -145,6 +149,7 @@ impl Navigator {
             g_ref_m_s2: robot_g,
             f_norm_lp: None,
             f_norm_count: 0.0,
+            mean_gravity: MeanGravity::default(),
             bias_updates: 0,
             odometer_resets: 0,
             stale_table_samples: 0,
@@ -244,6 +249,10 @@ impl Navigator {
         // Computed once: the gap, the nav yaw rate (up · ω) and the
         // correction all need it.
         let up = attitude::body_up(&predicted.unwrap_or(self.q));
+        let gap_mean_rad = match (predicted, self.binding.and_then(|b| b.tilt_gap_mean)) {
+            (Some(q), Some(_)) => Some(self.mean_gravity.update(&q, &f, dt)),
+            _ => None,
+        };
         let cues = fusion::Cues {
             w,
             acc,
@@ -254,6 +263,7 @@ impl Navigator {
             gap_rad: predicted
                 .filter(|_| self.binding.is_some_and(|b| b.tilt_gap.is_some()))
                 .map(|_| attitude::gravity_gap(&up, &f)),
+            gap_mean_rad,
             yaw_rate_gyro: up.dot(&nalgebra::Vector3::from(w)),
             yaw_rate_wheel: s.wheel_yaw_rate,
             dt,
