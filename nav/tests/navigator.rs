@@ -158,6 +158,24 @@ fn a_log_that_starts_moving_calibrates_at_its_first_still_stretch() {
         "{}",
         report.calibration
     );
+    // The bias it found is the one the whole log's still start gives.
+    let bias = |text: &[u8]| {
+        let robot = Robot::default_for(Platform::Rigid);
+        let mut session = Session::new(robot, Mode::Gyro3d, None).expect("bind");
+        let mut reader = LogReader::new(text).expect("header");
+        while let Some(s) = reader.next_sample(true) {
+            session.step(&s.expect("simulated rows are valid"));
+        }
+        session.navigator().bias()
+    };
+    let (late, early) = (bias(cut.as_bytes()), bias(text.as_bytes()));
+    for k in 0..3 {
+        let gap_deg_s = (late[k] - early[k]).abs().to_degrees();
+        assert!(
+            gap_deg_s < 0.01,
+            "axis {k}: the late bias is {gap_deg_s} deg/s off"
+        );
+    }
 }
 
 fn rounded(r: &Report) -> String {
