@@ -99,8 +99,7 @@ fn grid_findings(
     steps: usize,
     out: &mut Vec<Diagnostic>,
 ) {
-    let sig = table.signature();
-    let n_in = sig.inputs.len();
+    let n_in = table.signature().inputs.len();
     let Some(points) = crate::diff::grid_points(steps, n_in) else {
         out.push(Diagnostic::warning(
             flexnav_grammar::Span { start: 0, end: 0 },
@@ -111,8 +110,41 @@ fn grid_findings(
         ));
         return;
     };
-    let fractions = crate::even_fractions(steps);
-    let writers: Vec<Vec<usize>> = (0..sig.outputs.len())
+    let Some(sweep) = sweep(model, table, steps, points) else {
+        return;
+    };
+    let outputs_ast = file.variables().filter(|v| v.kind == VarKind::Output);
+    for ((o, hole), ast) in sweep.holes.iter().enumerate().zip(outputs_ast) {
+        if hole.count > 0 {
+            let name = &model.outputs[o].var.name;
+            let sig = table.signature();
+            out.push(hole.diagnostic(name, ast.name.span, sig, points, model, o));
+        }
+    }
+    for (r, &p) in sweep.peak.iter().enumerate() {
+        if p <= 0.0 {
+            let id = RuleId(r as u32);
+            out.push(Diagnostic::warning(
+                table.rule_span(id),
+                format!(
+                    "rule {} never fires over the grid ({points} points, {steps} per input)",
+                    table.rule_label(id)
+                ),
+            ));
+        }
+    }
+}
+
+/// What a sweep of the grid found: each rule's largest degree, and per
+/// output where no rule concluding it fired.
+struct Sweep {
+    peak: Vec<f64>,
+    holes: Vec<Hole>,
+}
+
+/// Per output, the rules that conclude it.
+fn writers(model: &Model, outputs: usize) -> Vec<Vec<usize>> {
+    (0..outputs)
         .map(|o| {
             model
                 .blocks
@@ -123,31 +155,39 @@ fn grid_findings(
                 .map(|(i, _)| i)
                 .collect()
         })
-        .collect();
+        .collect()
+}
+
+/// Evaluates the `points` of the grid of `steps` per input, `None` if the
+/// batch evaluator refuses the table.
+fn sweep(model: &Model, table: &Table, steps: usize, points: usize) -> Option<Sweep> {
+    let sig = table.signature();
+    let (n_in, n_out) = (sig.inputs.len(), sig.outputs.len());
+    let fractions = crate::even_fractions(steps);
+    let writers = writers(model, n_out);
     // The points go through `eval_batch` a lane group at a time, the
     // largest call whose rule degrees the scratch keeps.
     let mut scratch = BatchScratch::new(table);
     let chunk = scratch.rows_with_degrees();
-    let n_out = sig.outputs.len();
     let (mut inputs, mut outputs) = (vec![0.0; n_in * chunk], vec![0.0; n_out * chunk]);
-    let mut peak = vec![0.0f64; table.rule_count()];
-    let mut holes: Vec<Hole> = (0..n_out).map(|_| Hole::new(n_in)).collect();
+    let mut sweep = Sweep {
+        peak: vec![0.0f64; table.rule_count()],
+        holes: (0..n_out).map(|_| Hole::new(n_in)).collect(),
+    };
     for first in (0..points).step_by(chunk) {
         let rows = chunk.min(points - first);
         for (row, point) in inputs.chunks_mut(n_in).take(rows).enumerate() {
             sig.grid_point(&fractions, first + row, point);
         }
         let (batch_in, batch_out) = (&inputs[..rows * n_in], &mut outputs[..rows * n_out]);
-        if table.eval_batch(batch_in, batch_out, &mut scratch).is_err() {
-            return;
-        }
+        table.eval_batch(batch_in, batch_out, &mut scratch).ok()?;
         for row in 0..rows {
             let degree = |r: usize| scratch.rule_degree(r, row).unwrap_or(0.0);
-            for (r, p) in peak.iter_mut().enumerate() {
+            for (r, p) in sweep.peak.iter_mut().enumerate() {
                 // `f64::max` drops a NaN degree: a NaN rule does not fire.
                 *p = p.max(degree(r));
             }
-            for (o, hole) in holes.iter_mut().enumerate() {
+            for (o, hole) in sweep.holes.iter_mut().enumerate() {
                 // A NaN degree does not fire (see the NaN semantics in ARCHITECTURE.md).
                 if writers[o]
                     .iter()
@@ -161,34 +201,7 @@ fn grid_findings(
             }
         }
     }
-    let outputs_ast: Vec<&Variable> = file
-        .variables()
-        .filter(|v| v.kind == VarKind::Output)
-        .collect();
-    for ((o, hole), ast) in holes.iter().enumerate().zip(outputs_ast) {
-        if hole.count > 0 {
-            out.push(hole.diagnostic(
-                &model.outputs[o].var.name,
-                ast.name.span,
-                sig,
-                points,
-                model,
-                o,
-            ));
-        }
-    }
-    for (r, &p) in peak.iter().enumerate() {
-        if p <= 0.0 {
-            let id = RuleId(r as u32);
-            out.push(Diagnostic::warning(
-                table.rule_span(id),
-                format!(
-                    "rule {} never fires over the grid ({points} points, {steps} per input)",
-                    table.rule_label(id)
-                ),
-            ));
-        }
-    }
+    Some(sweep)
 }
 
 /// Each rule's largest firing strength over points shown one after another,
