@@ -239,10 +239,13 @@ impl Navigator {
         // is judged on what it measures.
         let rates = self.corrected_rates(s.gyro);
         let still = is_still(&self.robot.calibration, rates, f_lp, speed);
-        if self.calibration == Calibrated::Pending {
+        let w = if self.calibration == Calibrated::Pending {
             self.calibrate(s, acc, still);
-        }
-        let w = self.corrected_rates(s.gyro);
+            // The calibration may have just found the bias (and the tilt).
+            self.corrected_rates(s.gyro)
+        } else {
+            rates
+        };
         let before = self.est.attitude;
         let predicted = self.predict(s, w, dt);
         let f = self.measured_gravity(acc, s.acc[2].is_some());
