@@ -71,72 +71,19 @@ pub fn solve(
 ) -> Result<IrCalibration, CalibrationError> {
     let rear: Vec<(f64, f64)> = pick(observations, |o| o.rear_m);
     let front: Vec<(f64, f64)> = pick(observations, |o| o.front_m);
-    if rear.len() + front.len() < 10 {
-        return Err(CalibrationError::TooFewReadings {
-            count: rear.len() + front.len(),
-        });
-    }
-    let span = pitch_span_deg(rear.iter().chain(&front));
-    if span < MIN_PITCH_SPAN_DEG {
-        return Err(CalibrationError::TooLittlePitch {
-            span_deg: span,
-            min_deg: MIN_PITCH_SPAN_DEG,
-        });
-    }
-    // Columns: H_CR, then (plane height, distance) for each sensor with rows.
-    let (has_r, has_f) = (!rear.is_empty(), !front.is_empty());
-    let front_col = if has_r { 3 } else { 1 };
-    let cols = 1 + 2 * (has_r as usize + has_f as usize);
-    let n = rear.len() + front.len();
-    let mut a = DMatrix::zeros(n, cols);
-    let mut b = DVector::zeros(n);
-    for (i, (theta, range, is_front)) in rows(&rear, &front).enumerate() {
-        let (s, c) = theta.sin_cos();
-        let col = if is_front { front_col } else { 1 };
-        a[(i, 0)] = 1.0 - c;
-        a[(i, col)] = c;
-        a[(i, col + 1)] = if is_front { s } else { -s };
-        b[i] = range * c;
-    }
-    let svd = a.clone().svd(true, true);
-    let x = svd
-        .solve(&b, 1e-12)
-        .map_err(|e| CalibrationError::LeastSquares(e.to_string()))?;
-    let sv = &svd.singular_values;
-    let condition = sv.max() / sv.min();
-    let residual = &b - &a * &x;
-    let dof = (n as f64 - cols as f64).max(1.0);
-    let sigma2 = residual.norm_squared() / dof;
-    let cov = (a.transpose() * &a)
-        .try_inverse()
-        .ok_or(CalibrationError::Singular)?;
-    let se = |k: usize| (sigma2 * cov[(k, k)]).sqrt();
-    let mut geometry = *prior;
-    geometry.H_CR = x[0];
-    let mut std_error_m = [Some(se(0)), None, None, None, None];
-    if has_r {
-        (geometry.H_S, geometry.R_D) = (x[1], x[2]);
-        (std_error_m[1], std_error_m[2]) = (Some(se(1)), Some(se(2)));
-    }
-    if has_f {
-        let k = front_col;
-        geometry.H_S_F = Some(x[k]);
-        geometry.F_D = x[k + 1];
-        (std_error_m[3], std_error_m[4]) = (Some(se(k)), Some(se(k + 1)));
-        if !has_r {
-            // One sensor: its plane height is the robot's.
-            geometry.H_S = x[k];
-            geometry.H_S_F = None;
-        }
-    }
+    let span = enough_to_solve(&rear, &front)?;
+    let layout = Layout::of(&rear, &front);
+    let (a, b) = layout.system(&rear, &front);
+    let fit = least_squares(&a, &b)?;
+    let (geometry, std_error_m) = layout.geometry(&fit, prior);
     let rms = |from: usize, len: usize| {
-        (len > 0).then(|| (residual.rows(from, len).norm_squared() / len as f64).sqrt())
+        (len > 0).then(|| (fit.residual.rows(from, len).norm_squared() / len as f64).sqrt())
     };
     let worst = std_error_m.iter().flatten().fold(0.0f64, |m, &e| m.max(e));
     if worst > MAX_STD_ERROR_M {
         return Err(CalibrationError::Undetermined {
             std_error_mm: worst * 1e3,
-            condition,
+            condition: fit.condition,
         });
     }
     Ok(IrCalibration {
@@ -144,8 +91,121 @@ pub fn solve(
         std_error_m,
         rows: [rear.len(), front.len()],
         residual_rms_m: [rms(0, rear.len()), rms(rear.len(), front.len())],
-        condition,
+        condition: fit.condition,
         pitch_span_deg: span,
+    })
+}
+
+/// The pitch span of the readings, deg, if they are enough readings over
+/// enough pitch to separate the heights.
+fn enough_to_solve(rear: &[(f64, f64)], front: &[(f64, f64)]) -> Result<f64, CalibrationError> {
+    if rear.len() + front.len() < 10 {
+        return Err(CalibrationError::TooFewReadings {
+            count: rear.len() + front.len(),
+        });
+    }
+    let span = pitch_span_deg(rear.iter().chain(front));
+    if span < MIN_PITCH_SPAN_DEG {
+        return Err(CalibrationError::TooLittlePitch {
+            span_deg: span,
+            min_deg: MIN_PITCH_SPAN_DEG,
+        });
+    }
+    Ok(span)
+}
+
+/// The unknowns' columns: H_CR, then (plane height, distance) for each
+/// sensor that read.
+struct Layout {
+    has_rear: bool,
+    has_front: bool,
+    front_col: usize,
+    cols: usize,
+}
+
+/// A least-squares solution with what its quality is judged by.
+struct Fit {
+    x: DVector<f64>,
+    residual: DVector<f64>,
+    /// Standard error of each unknown, m.
+    std_error: Vec<f64>,
+    condition: f64,
+}
+
+impl Layout {
+    fn of(rear: &[(f64, f64)], front: &[(f64, f64)]) -> Layout {
+        let (has_rear, has_front) = (!rear.is_empty(), !front.is_empty());
+        Layout {
+            has_rear,
+            has_front,
+            front_col: if has_rear { 3 } else { 1 },
+            cols: 1 + 2 * (has_rear as usize + has_front as usize),
+        }
+    }
+
+    /// A x = b, a row per reading: range · cos θ = H_CR (1 − cos θ) +
+    /// H cos θ ± D sin θ.
+    fn system(&self, rear: &[(f64, f64)], front: &[(f64, f64)]) -> (DMatrix<f64>, DVector<f64>) {
+        let n = rear.len() + front.len();
+        let mut a = DMatrix::zeros(n, self.cols);
+        let mut b = DVector::zeros(n);
+        for (i, (theta, range, is_front)) in rows(rear, front).enumerate() {
+            let (s, c) = theta.sin_cos();
+            let col = if is_front { self.front_col } else { 1 };
+            a[(i, 0)] = 1.0 - c;
+            a[(i, col)] = c;
+            a[(i, col + 1)] = if is_front { s } else { -s };
+            b[i] = range * c;
+        }
+        (a, b)
+    }
+
+    /// The prior with the solved values in it, and their standard errors.
+    fn geometry(&self, fit: &Fit, prior: &Geometry) -> (Geometry, [Option<f64>; 5]) {
+        let (x, se) = (&fit.x, &fit.std_error);
+        let mut geometry = *prior;
+        geometry.H_CR = x[0];
+        let mut std_error_m = [Some(se[0]), None, None, None, None];
+        if self.has_rear {
+            (geometry.H_S, geometry.R_D) = (x[1], x[2]);
+            (std_error_m[1], std_error_m[2]) = (Some(se[1]), Some(se[2]));
+        }
+        if self.has_front {
+            let k = self.front_col;
+            geometry.H_S_F = Some(x[k]);
+            geometry.F_D = x[k + 1];
+            (std_error_m[3], std_error_m[4]) = (Some(se[k]), Some(se[k + 1]));
+            if !self.has_rear {
+                // One sensor: its plane height is the robot's.
+                geometry.H_S = x[k];
+                geometry.H_S_F = None;
+            }
+        }
+        (geometry, std_error_m)
+    }
+}
+
+fn least_squares(a: &DMatrix<f64>, b: &DVector<f64>) -> Result<Fit, CalibrationError> {
+    let svd = a.clone().svd(true, true);
+    let x = svd
+        .solve(b, 1e-12)
+        .map_err(|e| CalibrationError::LeastSquares(e.to_string()))?;
+    let sv = &svd.singular_values;
+    let condition = sv.max() / sv.min();
+    let residual = b - a * &x;
+    let dof = (a.nrows() as f64 - a.ncols() as f64).max(1.0);
+    let sigma2 = residual.norm_squared() / dof;
+    let cov = (a.transpose() * a)
+        .try_inverse()
+        .ok_or(CalibrationError::Singular)?;
+    let std_error = (0..a.ncols())
+        .map(|k| (sigma2 * cov[(k, k)]).sqrt())
+        .collect();
+    Ok(Fit {
+        x,
+        residual,
+        std_error,
+        condition,
     })
 }
 
