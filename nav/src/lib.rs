@@ -40,6 +40,7 @@ pub mod robot;
 pub mod ros;
 pub mod session;
 pub mod sim;
+mod timeline;
 pub mod track_fit;
 pub mod trajectory;
 pub mod tune;

@@ -324,6 +324,77 @@ fn out_of_order_and_repeated_stamps_are_reported_and_skipped() {
     assert!(matches!(results.last(), Some(Err(BagError::Message(r))) if r.index == 3));
 }
 
+/// IMU stamps at 100 Hz from `t0`, with the message at each `(k, t)` of
+/// `odd` stamped `t` instead.
+fn imu_bag(t0: f64, n: usize, odd: &[(usize, f64)]) -> Vec<u8> {
+    let mut b = BagBuilder::new();
+    for k in 0..n {
+        let t = odd
+            .iter()
+            .find(|(j, _)| *j == k)
+            .map_or(t0 + 0.01 * k as f64, |(_, t)| *t);
+        b.imu(IMU, t, STILL_GYRO, LEVEL_ACC);
+    }
+    b.finish()
+}
+
+#[test]
+fn a_stamp_in_the_future_costs_its_own_message_not_the_rest_of_the_bag() {
+    // One message 1000 s ahead (a clock glitch), another at the end that
+    // nothing confirms: the CSV log's rule for `t` (`timeline.rs`).
+    let bytes = imu_bag(100.0, 300, &[(40, 1140.0), (299, 2000.0)]);
+    let mut r = reader(bytes.clone(), RosConfig::imu_only(IMU));
+    let s = samples(&mut r);
+    assert_eq!(s.len(), 298, "{:#?}", r.rejections);
+    assert!(s.iter().all(|x| x.t < 104.0));
+    let indices: Vec<u64> = r.rejections.iter().map(|x| x.index).collect();
+    assert_eq!(indices, [41, 300], "{:#?}", r.rejections);
+    let (a, b) = (&r.rejections[0], &r.rejections[1]);
+    assert_eq!(a.field.as_deref(), Some("header.stamp"));
+    assert!(
+        a.message.contains("more than max_time_step_s = 1")
+            && a.message.contains("the next message (message 42")
+            && a.message.contains("an outlier"),
+        "{a}"
+    );
+    assert!(b.message.contains("no message follows"), "{b}");
+
+    // A real dropout is kept: the messages after it follow at the rate.
+    let dropout = imu_bag(
+        100.0,
+        100,
+        &(50..100)
+            .map(|k| (k, 105.0 + 0.01 * k as f64))
+            .collect::<Vec<_>>(),
+    );
+    let mut r = reader(dropout, RosConfig::imu_only(IMU));
+    assert_eq!(samples(&mut r).len(), 100, "{:#?}", r.rejections);
+
+    // Under --strict the outlier is the error, once the next message shows it.
+    let mut strict = reader(bytes, RosConfig::imu_only(IMU));
+    let results: Vec<_> = std::iter::from_fn(|| strict.next_sample(true)).collect();
+    assert!(matches!(results.last(), Some(Err(BagError::Message(r))) if r.index == 41));
+}
+
+#[test]
+fn the_robot_files_max_time_step_holds_for_bags() {
+    // Stamps 2 s apart are a jump by the default step and confirmed by
+    // none of their successors; a robot whose IMU logs at 0.5 Hz says so.
+    let mut b = BagBuilder::new();
+    for k in 0..10 {
+        b.imu(IMU, 1.0 + 2.0 * k as f64, STILL_GYRO, LEVEL_ACC);
+    }
+    let bytes = b.finish();
+    let mut r = reader(bytes.clone(), RosConfig::imu_only(IMU));
+    assert_eq!(samples(&mut r).len(), 1);
+    let limits = Limits {
+        max_time_step_s: 3.0,
+        ..Limits::default()
+    };
+    let mut r = BagReader::new(Cursor::new(bytes), RosConfig::imu_only(IMU), limits);
+    assert_eq!(samples(&mut r).len(), 10, "{:#?}", r.rejections);
+}
+
 #[test]
 fn implausible_values_and_bad_payloads_are_refused_by_field() {
     let mut b = BagBuilder::new();

@@ -20,6 +20,7 @@
 //!   and an odometer reset costs one row instead of the rest of the log.
 
 use crate::limits::{Bound, Limits};
+use crate::timeline::{Step, Timeline, Words};
 use rows::{HeaderError, Rows};
 use std::fmt;
 use std::io::Read;
@@ -98,6 +99,12 @@ impl fmt::Display for LogError {
     }
 }
 
+/// How a refusal of the time order names a row (`timeline.rs`).
+const ROW_WORDS: Words = Words {
+    item: "row",
+    time: "time",
+};
+
 const REQUIRED: &[&str] = &["t", "gyro_x", "gyro_y", "gyro_z", "acc_x", "acc_y"];
 
 /// Why [`LogReader::assemble`] refuses a row when every number in it is
@@ -129,9 +136,9 @@ struct Columns {
 }
 
 /// What the last accepted rows left behind for the order checks.
-#[derive(Debug, Clone, Copy, Default)]
+#[derive(Debug, Clone, Copy)]
 struct Order {
-    last_t: Option<f64>,
+    time: Timeline,
     last_odo: Option<f64>,
     prev_odo: Option<f64>,
 }
@@ -199,7 +206,11 @@ impl<R: Read> LogReader<R> {
             rows,
             columns,
             limits,
-            order: Order::default(),
+            order: Order {
+                time: Timeline::new(limits.max_time_step_s),
+                last_odo: None,
+                prev_odo: None,
+            },
             pending: None,
             line: 1,
             rejected: 0,
@@ -276,7 +287,7 @@ impl<R: Read> LogReader<R> {
 
     fn accept(&mut self, line: usize, s: &Sample) {
         self.line = line;
-        self.order.last_t = Some(s.t);
+        self.order.time.accept(s.t);
         if s.odo_dist.is_some() {
             self.order.last_odo = s.odo_dist;
         }
@@ -328,15 +339,13 @@ impl<R: Read> LogReader<R> {
 
     /// Time and odometer order against the accepted rows (module docs).
     fn check_order(&mut self, line: usize, s: &Sample, strict: bool) -> Result<(), LogError> {
-        let max_step = self.limits.max_time_step_s;
-        if let Some(last) = self.order.last_t {
-            if s.t <= last {
+        match self.order.time.step(s.t) {
+            Step::Back(last) => {
                 let message = format!("time {} does not increase (last accepted row: {last})", s.t);
                 return Err(time_error(line, message));
             }
-            if s.t - last <= max_step {
-                return self.check_odo(line, s);
-            }
+            Step::Within => return self.check_odo(line, s),
+            Step::Judge => {}
         }
         // The first row, or a jump: the next row decides. A strict error
         // there is kept for the next call, after this row's verdict.
@@ -345,36 +354,11 @@ impl<R: Read> LogReader<R> {
             Some(Ok((next_line, next))) => Some((*next_line, next.t)),
             _ => None,
         };
-        self.time_verdict(line, s.t, next)?;
-        self.check_odo(line, s)
-    }
-
-    /// The first row is refused only when the next one is more than a
-    /// step behind it (it is the outlier, not its successor); a jump only
-    /// stands when the next row follows it within a step.
-    fn time_verdict(
-        &self,
-        line: usize,
-        t: f64,
-        next: Option<(usize, f64)>,
-    ) -> Result<(), LogError> {
-        let max_step = self.limits.max_time_step_s;
-        let Some(last) = self.order.last_t else {
-            return match next {
-                Some((next_line, next_t)) if t - next_t > max_step => Err(time_error(line, format!(
-                    "time {t} of the first row is an outlier: the next row (line {next_line}, t = {next_t}) is more than max_time_step_s = {max_step} behind it"
-                ))),
-                _ => Ok(()),
-            };
-        };
-        let jump = format!("time {t} is {} s after the last accepted row ({last}), more than max_time_step_s = {max_step}", t - last);
-        match next {
-            Some((_, next_t)) if next_t > t && next_t - t <= max_step => Ok(()),
-            Some((next_line, next_t)) => Err(time_error(line, format!(
-                "{jump}, and the next row (line {next_line}, t = {next_t}) does not follow it within a step: an outlier"
-            ))),
-            None => Err(time_error(line, format!("{jump}, and no row follows to confirm it"))),
+        if let Err(fault) = self.order.time.verdict(s.t, next.map(|(_, t)| t)) {
+            let at = format_args!("line {}", next.map_or(0, |(l, _)| l));
+            return Err(time_error(line, fault.message(ROW_WORDS, &at)));
         }
+        self.check_odo(line, s)
     }
 
     fn check_odo(&mut self, line: usize, s: &Sample) -> Result<(), LogError> {

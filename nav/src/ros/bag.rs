@@ -9,9 +9,12 @@
 //! and a fix attached to the first IMU sample at or after it (a fix that
 //! another follows within one IMU period gives way to it). Per topic,
 //! a stamp that does not increase is refused, as is a value that is not
-//! finite or past its plausibility limit ([`Limits`]); a refused message is
-//! reported with its topic, number and log time and never reaches the
-//! estimate.
+//! finite or past its plausibility limit ([`Limits`]); the IMU stamps are
+//! the samples' `t` and are held to the CSV log's whole rule (`timeline.rs`:
+//! a stamp that jumps past `max_time_step_s` stands only if the next IMU
+//! message follows it, so one stamp in the future costs its own message).
+//! A refused message is reported with its topic, number and log time and
+//! never reaches the estimate.
 
 use super::config::RosConfig;
 use super::error::{BagError, Rejection};
@@ -20,6 +23,7 @@ use super::msgs::{self, Imu, NavSatFix, Odometry};
 use super::odometer::Odometer;
 use crate::limits::Limits;
 use crate::log::Sample;
+use crate::timeline::{Step, Timeline, Words};
 use std::collections::{HashMap, VecDeque};
 use std::io::{BufReader, Read, Seek, SeekFrom};
 use std::path::Path;
@@ -68,6 +72,21 @@ struct Fix {
 /// What a refused message is blamed on: the field (if one) and why.
 type Refusal = (Option<String>, String);
 
+/// An IMU sample whose stamp is the first or jumps past `max_time_step_s`,
+/// held until the next IMU message decides it (`timeline.rs`).
+#[derive(Debug, Clone, Copy)]
+struct HeldImu {
+    sample: Sample,
+    index: u64,
+    log_time_ns: u64,
+}
+
+/// How a refusal of the IMU stamps' order names a message (`timeline.rs`).
+const MESSAGE_WORDS: Words = Words {
+    item: "message",
+    time: "stamp",
+};
+
 /// A streaming reader of ROS 2 bags (see the module docs).
 pub struct BagReader<R: Read> {
     messages: mcap::io::MessageReader<R>,
@@ -76,6 +95,10 @@ pub struct BagReader<R: Read> {
     /// Every channel seen: its topic and type, and its part (if any).
     channels: HashMap<u16, (String, String, Option<Role>)>,
     streams: [Stream; 3],
+    /// The IMU stamps' order, the CSV log's rule for `t`.
+    imu_time: Timeline,
+    /// An IMU sample waiting for the next one to confirm its stamp.
+    held_imu: Option<HeldImu>,
     queue: VecDeque<Sample>,
     newest_imu_t: Option<f64>,
     odometer: Odometer,
@@ -272,6 +295,8 @@ impl<R: Read> BagReader<R> {
             limits,
             channels: HashMap::new(),
             streams: [Stream::default(); 3],
+            imu_time: Timeline::new(limits.max_time_step_s),
+            held_imu: None,
             queue: VecDeque::new(),
             newest_imu_t: None,
             fixes: VecDeque::new(),
@@ -342,7 +367,10 @@ impl<R: Read> BagReader<R> {
 
     fn read_one(&mut self, strict: bool) -> Result<(), BagError> {
         match self.messages.next() {
-            None => self.ended = true,
+            None => {
+                self.ended = true;
+                self.judge_held(None, strict)?;
+            }
             Some(Err(mcap::McapError::UnexpectedEof | mcap::McapError::UnexpectedEoc)) => {
                 self.ended = true;
                 let message = format!(
@@ -354,6 +382,7 @@ impl<R: Read> BagReader<R> {
                     return Err(BagError::Truncated(message));
                 }
                 self.truncated = Some(message);
+                self.judge_held(None, strict)?;
             }
             Some(Err(e)) => {
                 return Err(BagError::Format {
@@ -394,7 +423,13 @@ impl<R: Read> BagReader<R> {
         stream.count += 1;
         let index = stream.count;
         let result = match role {
-            Role::Imu => self.imu(&m.data),
+            Role::Imu => match self.imu(&m.data) {
+                Ok(s) => {
+                    self.judge_held(Some((s.t, index)), strict)?;
+                    self.order_imu(s, index, m.log_time)
+                }
+                Err(e) => Err(e),
+            },
             Role::Odometry => self.odometry(&m.data),
             Role::Fix => self.fix(&m.data, index, m.log_time),
         };
@@ -408,11 +443,64 @@ impl<R: Read> BagReader<R> {
             field,
             message,
         };
+        self.refuse(r, strict)
+    }
+
+    /// A refusal: the error under `strict`, else counted and skipped.
+    fn refuse(&mut self, r: Rejection, strict: bool) -> Result<(), BagError> {
         if strict {
             return Err(BagError::Message(r));
         }
         self.reject(r);
         Ok(())
+    }
+
+    /// The held IMU sample's verdict, now that the next IMU message's
+    /// stamp and number are known (`None`: the bag ended).
+    fn judge_held(&mut self, next: Option<(f64, u64)>, strict: bool) -> Result<(), BagError> {
+        let Some(held) = self.held_imu.take() else {
+            return Ok(());
+        };
+        let Err(fault) = self.imu_time.verdict(held.sample.t, next.map(|(t, _)| t)) else {
+            self.accept_imu(held.sample);
+            return Ok(());
+        };
+        let at = format_args!("message {}", next.map_or(0, |(_, n)| n));
+        let r = Rejection {
+            topic: self.config.imu_topic.clone(),
+            index: held.index,
+            log_time_ns: held.log_time_ns,
+            field: Some("header.stamp".into()),
+            message: fault.message(MESSAGE_WORDS, &at),
+        };
+        self.refuse(r, strict)
+    }
+
+    /// An IMU sample that decoded and is plausible, held to the time
+    /// order: accepted, refused, or held for the next one to decide.
+    fn order_imu(&mut self, s: Sample, index: u64, log_time_ns: u64) -> Result<(), Refusal> {
+        match self.imu_time.step(s.t) {
+            Step::Back(last) => Err(not_after(s.t, last)),
+            Step::Within => {
+                self.accept_imu(s);
+                Ok(())
+            }
+            Step::Judge => {
+                self.held_imu = Some(HeldImu {
+                    sample: s,
+                    index,
+                    log_time_ns,
+                });
+                Ok(())
+            }
+        }
+    }
+
+    fn accept_imu(&mut self, s: Sample) {
+        self.imu_time.accept(s.t);
+        self.streams[Role::Imu as usize].last_t = Some(s.t);
+        self.newest_imu_t = Some(s.t);
+        self.queue.push_back(s);
     }
 
     fn reject(&mut self, r: Rejection) {
@@ -429,33 +517,32 @@ impl<R: Read> BagReader<R> {
 
     /// A stamp within the time limit and after the topic's last accepted one.
     fn check_stamp(&self, role: Role, t: f64) -> Result<(), Refusal> {
-        let field = || Some("header.stamp".to_string());
-        if t.abs() > self.limits.time_s {
-            return Err((
-                field(),
-                format!(
-                    "{t} s is past the plausible limit ±{} ([limits] time_s)",
-                    self.limits.time_s
-                ),
-            ));
-        }
+        self.check_time_limit(t)?;
         match self.streams[role as usize].last_t {
-            Some(last) if t == last => Err((
-                field(),
-                format!("stamp {t:.9} s repeats the last accepted one on this topic"),
-            )),
-            Some(last) if t < last => Err((
-                field(),
-                format!("stamp {t:.9} s is before the last accepted one on this topic ({last:.9} s): out of order"),
-            )),
+            Some(last) if t <= last => Err(not_after(t, last)),
             _ => Ok(()),
         }
     }
 
-    fn imu(&mut self, data: &[u8]) -> Result<(), Refusal> {
+    fn check_time_limit(&self, t: f64) -> Result<(), Refusal> {
+        if t.abs() <= self.limits.time_s {
+            return Ok(());
+        }
+        Err((
+            Some("header.stamp".to_string()),
+            format!(
+                "{t} s is past the plausible limit ±{} ([limits] time_s)",
+                self.limits.time_s
+            ),
+        ))
+    }
+
+    /// An IMU message as a sample, if it decodes and its numbers are
+    /// plausible; its stamp's order is `order_imu`'s.
+    fn imu(&self, data: &[u8]) -> Result<Sample, Refusal> {
         let msg: Imu = msgs::decode(data).map_err(|e| (None, e))?;
         let t = msg.header.stamp.seconds();
-        self.check_stamp(Role::Imu, t)?;
+        self.check_time_limit(t)?;
         let gyro = msg.angular_velocity.array();
         let acc = msg.linear_acceleration.array();
         check_vector(
@@ -466,15 +553,12 @@ impl<R: Read> BagReader<R> {
         )?;
         check_vector("linear_acceleration", acc, self.limits.acc_m_s2, "acc_m_s2")?;
         let mount = self.config.imu_mounting;
-        self.streams[Role::Imu as usize].last_t = Some(t);
-        self.newest_imu_t = Some(t);
-        self.queue.push_back(Sample {
+        Ok(Sample {
             t,
             gyro: mount.to_body(gyro),
             acc: mount.to_body(acc).map(Some),
             ..Sample::default()
-        });
-        Ok(())
+        })
     }
 
     fn odometry(&mut self, data: &[u8]) -> Result<(), Refusal> {
@@ -595,6 +679,21 @@ impl<R: Read> BagReader<R> {
         let [east, north] = plane.east_north(f.lat_deg, f.lon_deg);
         Some([east, north, f64::NAN])
     }
+}
+
+/// A stamp at or before its topic's last accepted one.
+fn not_after(t: f64, last: f64) -> Refusal {
+    let field = Some("header.stamp".to_string());
+    if t == last {
+        return (
+            field,
+            format!("stamp {t:.9} s repeats the last accepted one on this topic"),
+        );
+    }
+    (
+        field,
+        format!("stamp {t:.9} s is before the last accepted one on this topic ({last:.9} s): out of order"),
+    )
 }
 
 fn check_value(field: &str, v: f64, max_abs: f64, key: &str) -> Result<(), Refusal> {
