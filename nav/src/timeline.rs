@@ -9,10 +9,16 @@
 //! the next sample decides. A jump stands only if the next one follows it
 //! within (0, `max_time_step_s`], as rows at the sensor's rate follow a
 //! real dropout; otherwise it is the outlier (a corrupt stamp), and the
-//! next sample is judged against the last accepted one instead. A jump with
-//! no sample after it is refused (nothing confirms it). The first sample is
-//! refused only when the next is more than a step behind it. Holding one
-//! sample ahead is all this costs.
+//! next sample is judged against the last accepted one instead. The first
+//! sample is the outlier when the next is more than a step away from it,
+//! ahead (a first stamp of 0 before a clock was set to Unix time) or
+//! behind; within a step it stands, and a next sample at or before it is
+//! the one that does not increase (a repeated stamp costs the repeat). A
+//! jump with no sample after it is refused (nothing confirms it); a lone
+//! first sample stands (nothing contradicts it). Holding one sample ahead is all
+//! this costs; its price is that a second sample which is itself the
+//! outlier (0, 1e6, 0.02, ...) takes the first with it, two rows where a
+//! second look ahead would lose one.
 
 use std::fmt;
 
@@ -65,12 +71,10 @@ impl Fault {
                 next_t,
                 max_step,
             } => {
-                let how = if next_t - t > max_step {
+                let how = if next_t > t {
                     format!("is {} s ahead of it, more than max_time_step_s = {max_step}: a first {time} from another clock", next_t - t)
-                } else if t - next_t > max_step {
-                    format!("is more than max_time_step_s = {max_step} behind it")
                 } else {
-                    "does not follow it".to_string()
+                    format!("is more than max_time_step_s = {max_step} behind it")
                 };
                 format!(
                     "{time} {t} of the first {item} is an outlier: {} {how}",
@@ -133,7 +137,7 @@ impl Timeline {
         let follows = |n: f64| n > t && n - t <= max_step;
         match (self.last, next_t) {
             (_, Some(n)) if follows(n) => Ok(()),
-            (None, Some(next_t)) if t - next_t > max_step => Err(Fault::First {
+            (None, Some(next_t)) if (next_t - t).abs() > max_step => Err(Fault::First {
                 t,
                 next_t,
                 max_step,
@@ -157,6 +161,26 @@ mod tests {
         item: "row",
         time: "time",
     };
+
+    #[test]
+    fn a_first_stamp_far_behind_its_successor_is_the_outlier() {
+        let line = Timeline::new(1.0);
+        assert_eq!(line.step(0.0), Step::Judge);
+        let fault = line.verdict(0.0, Some(1.4e9)).expect_err("an outlier");
+        let text = fault.message(CSV, &"line 3");
+        assert!(
+            text.contains("first row is an outlier") && text.contains("ahead of it"),
+            "{text}"
+        );
+        assert!(line.verdict(1e6, Some(0.01)).is_err());
+        assert_eq!(line.verdict(0.0, Some(0.01)), Ok(()));
+        assert_eq!(
+            line.verdict(0.0, Some(0.0)),
+            Ok(()),
+            "the repeat is refused"
+        );
+        assert_eq!(line.verdict(0.0, None), Ok(()));
+    }
 
     #[test]
     fn a_jump_stands_only_when_the_next_stamp_follows_it() {

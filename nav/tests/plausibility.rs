@@ -182,6 +182,32 @@ fn an_outlier_first_row_or_last_row_is_rejected_alone() {
 }
 
 #[test]
+fn a_first_row_stamped_zero_before_unix_times_is_the_outlier() {
+    // A logger that wrote its first row before its clock was set: the
+    // second row is 45 years ahead of the first, the rest follow the second.
+    let unix = 1_432_235_498.0;
+    let mut rows = drive(50);
+    for r in &mut rows[1..] {
+        let t: f64 = r[0].parse().unwrap();
+        r[0] = (unix + t).to_string();
+    }
+    let (times, errors, _) = read(&log_of(&rows), Limits::default());
+    assert_eq!(times.len(), 49, "{errors:#?}");
+    assert!(times[0] > unix, "{times:?}");
+    assert_eq!(errors.len(), 1, "{errors:#?}");
+    assert_eq!(
+        (errors[0].line, errors[0].column.as_deref()),
+        (2, Some("t"))
+    );
+    assert!(
+        errors[0].message.contains("first row is an outlier")
+            && errors[0].message.contains("ahead of it"),
+        "{}",
+        errors[0]
+    );
+}
+
+#[test]
 fn a_real_dropout_keeps_every_row() {
     let mut rows = drive(60);
     for r in &mut rows[30..] {

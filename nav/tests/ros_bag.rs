@@ -377,6 +377,19 @@ fn a_stamp_in_the_future_costs_its_own_message_not_the_rest_of_the_bag() {
 }
 
 #[test]
+fn a_first_imu_stamp_of_zero_before_unix_times_is_the_outlier() {
+    let bytes = imu_bag(1.4e9, 50, &[(0, 0.0)]);
+    let mut r = reader(bytes, RosConfig::imu_only(IMU));
+    let s = samples(&mut r);
+    assert_eq!(s.len(), 49, "{:#?}", r.rejections);
+    assert!(s[0].t > 1e9);
+    assert_eq!(r.rejections.len(), 1);
+    let a = &r.rejections[0];
+    assert_eq!(a.index, 1);
+    assert!(a.message.contains("first message is an outlier"), "{a}");
+}
+
+#[test]
 fn the_robot_files_max_time_step_holds_for_bags() {
     // Stamps 2 s apart are a jump by the default step and confirmed by
     // none of their successors; a robot whose IMU logs at 0.5 Hz says so.

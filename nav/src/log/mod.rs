@@ -9,12 +9,15 @@
 //!
 //! - Time must increase past the last *accepted* row, so a stamp that jumps
 //!   back costs its own row only.
-//! - A row more than `max_time_step_s` after the last accepted row (or the
-//!   very first row) is accepted only if the next row follows it by
-//!   (0, `max_time_step_s`]: a real dropout is followed by rows at the usual
-//!   rate, a corrupt stamp (`1e6` among seconds) by a row back at the old
-//!   time, which is then accepted. An unconfirmed jump at the end of the log
-//!   is rejected. The reader holds at most that one parsed row ahead.
+//! - A row more than `max_time_step_s` after the last accepted row is
+//!   accepted only if the next row follows it by (0, `max_time_step_s`]: a
+//!   real dropout is followed by rows at the usual rate, a corrupt stamp
+//!   (`1e6` among seconds) by a row back at the old time, which is then
+//!   judged instead. The very first row is the outlier when the next is more
+//!   than a step ahead of it (a first `0` before Unix times) or behind it.
+//!   An unconfirmed jump at the end of the log is rejected. The rule is
+//!   `timeline.rs`'s, which the bag reader's IMU stamps share; the reader
+//!   holds at most that one parsed row ahead.
 //! - `odo_dist` may move by at most `odo_step_m` from the last accepted
 //!   reading or from the previous row's reading: a spike costs its own row,
 //!   and an odometer reset costs one row instead of the rest of the log.

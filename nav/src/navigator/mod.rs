@@ -270,7 +270,8 @@ impl Navigator {
         if self.mode != Mode::Flat2d && self.mode != Mode::Wheel {
             self.level_on(acc, s.acc[2].is_some());
         }
-        self.calib_run.update(s.t, true, s.gyro, acc);
+        let gap = self.robot.limits.max_time_step_s;
+        self.calib_run.update(s.t, true, s.gyro, acc, gap);
         self.prev = Some(Previous::from(s));
     }
 
@@ -322,7 +323,8 @@ impl Navigator {
     /// Section 2.3: average the gyros while still before the mission.
     fn calibrate(&mut self, s: &Sample, acc: [f64; 3], still: bool) {
         let window = self.robot.calibration.still_window_s;
-        if !self.calib_run.update(s.t, still, s.gyro, acc) {
+        let gap = self.robot.limits.max_time_step_s;
+        if !self.calib_run.update(s.t, still, s.gyro, acc, gap) {
             self.calibration = Calibrated::SkippedMoving;
             return;
         }
@@ -399,7 +401,8 @@ impl Navigator {
         if self.calibration == Calibrated::Pending {
             return;
         }
-        let still = self.rule2.update(s.t, still, s.gyro, acc);
+        let gap = self.robot.limits.max_time_step_s;
+        let still = self.rule2.update(s.t, still, s.gyro, acc, gap);
         let uses_rule2 = matches!(self.mode, Mode::Flexnav | Mode::Complementary);
         let skipped_needs_bias =
             self.calibration == Calibrated::SkippedMoving && self.mode != Mode::Wheel;

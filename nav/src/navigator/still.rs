@@ -23,10 +23,24 @@ pub struct StillRun {
 }
 
 impl StillRun {
-    /// Adds a sample if still; otherwise ends the stretch. Returns whether still.
-    pub fn update(&mut self, t: f64, still: bool, gyro: [f64; 3], acc: [f64; 3]) -> bool {
-        if !still {
+    /// Adds a sample if still; otherwise ends the stretch. Returns whether
+    /// still. A gap of more than `max_gap_s` (the log's `max_time_step_s`,
+    /// a dropout the reader let through) starts the stretch again at `t`:
+    /// nothing was measured in it, and the robot may have moved, so it is
+    /// no still time.
+    pub fn update(
+        &mut self,
+        t: f64,
+        still: bool,
+        gyro: [f64; 3],
+        acc: [f64; 3],
+        max_gap_s: f64,
+    ) -> bool {
+        let gap = self.count > 0.0 && t - self.last_t > max_gap_s;
+        if !still || gap {
             *self = StillRun::default();
+        }
+        if !still {
             return false;
         }
         let start = *self.since.get_or_insert(t);
@@ -125,9 +139,24 @@ mod tests {
             let pitch = amplitude * (w * t).sin();
             let rate = amplitude * w * (w * t).cos();
             let acc = [0.0, g * pitch.sin(), g * pitch.cos()];
-            run.update(t, true, [rate + b[0], b[1], b[2]], acc);
+            run.update(t, true, [rate + b[0], b[1], b[2]], acc, 1.0);
         }
         run
+    }
+
+    #[test]
+    fn a_gap_longer_than_a_time_step_is_no_still_time() {
+        let (gyro, acc) = ([0.0; 3], [0.0, 0.0, 9.81]);
+        let mut run = StillRun::default();
+        for t in [0.0, 0.01, 0.02] {
+            run.update(t, true, gyro, acc, 1.0);
+        }
+        assert!((run.duration(0.02) - 0.02).abs() < 1e-12);
+        // A 45-year gap (a first stamp of 0, then Unix time) starts again.
+        let unix = 1.432e9;
+        assert!(run.update(unix, true, gyro, acc, 1.0));
+        run.update(unix + 0.5, true, gyro, acc, 1.0);
+        assert!((run.duration(unix + 0.5) - 0.5).abs() < 1e-6);
     }
 
     #[test]
