@@ -679,3 +679,50 @@ fn a_partial_ir_geometry_names_what_it_lacks() {
     assert_eq!(out.status.code(), Some(1), "{err}");
     assert!(err.contains("[geometry] lacks H_S, R_D, F_D"), "{err}");
 }
+
+/// `csv` with every data row's `t` (the first column) passed through `f`.
+fn map_time(csv: &str, f: impl Fn(f64) -> f64) -> String {
+    let mut lines = csv.lines();
+    let mut out = format!("{}\n", lines.next().expect("header"));
+    for line in lines {
+        let (t, rest) = line.split_once(',').expect("cells");
+        out += &format!("{},{rest}\n", f(t.parse().expect("t")));
+    }
+    out
+}
+
+#[test]
+fn a_log_whose_rows_are_mostly_refused_is_an_error_not_a_summary() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let csv = std::fs::read_to_string(simulated(dir.path(), "carpet")).expect("log");
+    // `t` in milliseconds: every step is 10 "s", past max_time_step_s.
+    let ms = map_time(&csv, |t| t * 1000.0);
+    let out = flexnav_stdin(&["run", "-", "--summary", "json"], &ms);
+    let err = text(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert!(
+        err.contains("more refused than kept") && err.contains("`t` must be in seconds"),
+        "{err}"
+    );
+    assert!(out.stdout.is_empty(), "no summary: {}", text(&out.stdout));
+
+    // Every third row corrupt: fewer refused than kept, a summary as before,
+    // with the refusals counted.
+    let rows = csv.lines().count() - 1;
+    let mut lines = csv.lines();
+    let mut third = format!("{}\n", lines.next().expect("header"));
+    for (k, line) in lines.enumerate() {
+        let (_, rest) = line.split_once(',').expect("cells");
+        let row = if k % 3 == 1 {
+            format!("x,{rest}")
+        } else {
+            line.to_string()
+        };
+        third += &format!("{row}\n");
+    }
+    let out = flexnav_stdin(&["run", "-", "--summary", "json"], &third);
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    let json: serde_json::Value = serde_json::from_slice(&out.stdout).expect("summary");
+    let corrupt = (0..rows).filter(|k| k % 3 == 1).count();
+    assert_eq!(json["rows_rejected"].as_u64(), Some(corrupt as u64));
+}

@@ -29,14 +29,16 @@ fn is_mcap(p: &Path) -> bool {
 
 /// Where the samples come from.
 enum Source {
-    Csv(LogReader<Box<dyn Read + Send>>),
-    Bag(BagReader<BufReader<File>>),
+    // Both boxed (one allocation a run): the readers differ in size by
+    // more than clippy's large_enum_variant allows.
+    Csv(Box<LogReader<Box<dyn Read + Send>>>),
+    Bag(Box<BagReader<BufReader<File>>>),
 }
 
 impl Source {
     fn open(args: &Args, name: &str, robot: &Robot) -> Result<Source, CliError> {
         if !is_mcap(&args.log) {
-            return run::open_log(&args.log, name, robot.limits).map(Source::Csv);
+            return run::open_log(&args.log, name, robot.limits).map(|r| Source::Csv(Box::new(r)));
         }
         let robot_name = args
             .robot
@@ -48,7 +50,7 @@ impl Source {
             )));
         };
         flexnav_nav::ros::open(&args.log, config, robot.limits)
-            .map(Source::Bag)
+            .map(|r| Source::Bag(Box::new(r)))
             .map_err(|e| bag_error(name, e))
     }
 
@@ -212,6 +214,19 @@ fn replay(
     summary.reloads = session.generation() as usize - 1;
     summary.rows_rejected = source.rejected();
     summary.note_calibration(session.navigator());
+    let refused = match &source {
+        Source::Csv(r) => run::Refused {
+            items: "rows",
+            count: r.rejected,
+            time: r.rejected_in("t"),
+        },
+        Source::Bag(r) => run::Refused {
+            items: "IMU messages",
+            count: r.rejected_imu(),
+            time: 0,
+        },
+    };
+    run::refuse_untrusted(args, name, &summary, refused)?;
     let to_stderr = args.output.as_deref().is_some_and(|p| p.as_os_str() == "-");
     run::print_summary(&args.summary, name, &summary, identity, to_stderr)
 }

@@ -252,6 +252,15 @@ impl<R: Read> LogReader<R> {
         )
     }
 
+    /// Rows rejected for `column` (a refusal of the whole row counts as
+    /// `row`), listed or not.
+    pub fn rejected_in(&self, column: &str) -> usize {
+        let listed = self.rejections.iter();
+        let listed = listed.filter(|e| e.column.as_deref().unwrap_or("row") == column);
+        let unlisted = self.unlisted.iter().filter(|(c, _)| c == column);
+        listed.count() + unlisted.map(|(_, n)| n).sum::<usize>()
+    }
+
     /// Forgets the rows rejected after the first `rejected`: the reader was
     /// read ahead of a navigator that stopped before it reached them. The
     /// listed ones are the first; which columns the unlisted rest were

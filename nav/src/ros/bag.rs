@@ -323,6 +323,15 @@ impl<R: Read> BagReader<R> {
         self.messages_read
     }
 
+    /// Messages rejected on the IMU topic (each would have been a sample),
+    /// listed or not.
+    pub fn rejected_imu(&self) -> usize {
+        let imu = &self.config.imu_topic;
+        let listed = self.rejections.iter().filter(|r| &r.topic == imu).count();
+        let unlisted = self.unlisted.iter().filter(|(t, _)| t == imu);
+        listed + unlisted.map(|(_, n)| n).sum::<usize>()
+    }
+
     /// The line closing a report of the listed rejections, when there were
     /// more: `... and N more rejected messages (by topic: /imu/data 3, ...)`.
     pub fn unlisted_summary(&self) -> Option<String> {

@@ -346,17 +346,69 @@ fn replay(
     summary.reloads = session.generation() as usize - 1;
     summary.rows_rejected = reader.rejected;
     summary.note_calibration(session.navigator());
-    if summary.report().samples == 0 {
-        // A refusal, as `lint`, `diff` and `tune` make it: a script must not
-        // take a summary of zeros for a navigated log.
-        return Err(CliError::Invalid(format!(
-            "{name}: error: the log has a header and no usable rows; nothing was navigated"
-        )));
-    }
+    let refused = Refused {
+        items: "rows",
+        count: reader.rejected,
+        time: reader.rejected_in("t"),
+    };
+    refuse_untrusted(args, name, &summary, refused)?;
     // With the trajectory on stdout the summary goes to stderr, so the pipe
     // carries one clean CSV table.
     let to_stderr = args.output.as_deref().is_some_and(|p| p.as_os_str() == "-");
     print_summary(&args.summary, name, &summary, identity, to_stderr)
+}
+
+/// What the reader refused: rows or messages, how many, and how many of
+/// them for their time stamp.
+pub(super) struct Refused {
+    pub(super) items: &'static str,
+    pub(super) count: usize,
+    pub(super) time: usize,
+}
+
+/// Refuses a replay whose summary would not describe the log: nothing
+/// navigated, or more rows refused than navigated. The reader's rules are
+/// made for isolated faults, each costing its own row; when the refusals
+/// outnumber the rows kept, the log is not what the reader takes it for
+/// (another unit, another format) and the rows kept are a remnant, not the
+/// log. A script must not take that summary for the log's: exit 1, no
+/// summary, and a hint when the time steps were the cause (`t` in ms).
+pub(super) fn refuse_untrusted(
+    args: &Args,
+    name: &str,
+    summary: &Summary,
+    refused: Refused,
+) -> Result<(), CliError> {
+    let navigated = summary.samples();
+    if navigated == 0 {
+        // As `lint`, `diff` and `tune` refuse it.
+        return Err(CliError::Invalid(format!(
+            "{name}: error: the log has a header and no usable {}; nothing was navigated",
+            refused.items
+        )));
+    }
+    if refused.count <= navigated {
+        return Ok(());
+    }
+    let Refused { items, count, time } = refused;
+    let mut message = format!(
+        "{name}: error: {count} {items} were refused and {navigated} navigated: with more refused than kept, the result is not the log's, so no summary is given"
+    );
+    if 2 * time > count {
+        message += &format!(
+            "; {time} of them for their time: `t` must be in seconds (a log in milliseconds steps past [limits] max_time_step_s at every row)"
+        );
+    }
+    let e = CliError::Invalid(message);
+    Err(
+        match args.output.as_deref().filter(|p| p.as_os_str() != "-") {
+            Some(out) => e.with_note(&format!(
+                "{} holds the trajectory of the {navigated} samples navigated, not of the log",
+                out.display()
+            )),
+            None => e,
+        },
+    )
 }
 
 /// A replay that stopped early says what its output file holds: the rows
