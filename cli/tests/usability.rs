@@ -726,3 +726,31 @@ fn a_log_whose_rows_are_mostly_refused_is_an_error_not_a_summary() {
     let corrupt = (0..rows).filter(|k| k % 3 == 1).count();
     assert_eq!(json["rows_rejected"].as_u64(), Some(corrupt as u64));
 }
+
+#[test]
+fn an_imu_only_log_gets_no_position_scores() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let csv = std::fs::read_to_string(simulated(dir.path(), "carpet")).expect("log");
+    // The truth positions stay; without `odo_dist` nothing moves the estimate.
+    let imu = support::drop_columns(&csv, |c| c == "odo_dist");
+    let out = flexnav_stdin(&["run", "-", "--summary", "json"], &imu);
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    let json: serde_json::Value = serde_json::from_slice(&out.stdout).expect("summary");
+    for key in [
+        "return_error",
+        "final_error",
+        "error_pct_of_distance",
+        "track_rmse_m",
+        "distance_m",
+    ] {
+        assert!(json.get(key).is_none(), "{key}: {json}");
+        assert!(json["units"].get(key).is_none(), "{key}: {json}");
+    }
+    assert!(json["tilt_rmse_deg"].is_f64(), "{json}");
+    let out = flexnav_stdin(&["run", "-"], &imu);
+    let summary = text(&out.stdout);
+    assert!(summary.contains("tilt RMS error"), "{summary}");
+    for absent in ["return error", "final position error", "track error"] {
+        assert!(!summary.contains(absent), "{absent}: {summary}");
+    }
+}

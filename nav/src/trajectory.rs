@@ -253,7 +253,8 @@ pub struct Report {
     pub calibration: String,
     /// Rule 2 bias re-estimations.
     pub bias_updates: usize,
-    /// Final estimate minus final truth, when the log has truth positions.
+    /// Final estimate minus final truth, when the log has truth positions
+    /// and encoder distances (without them no position is estimated).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub return_error: Option<Xy>,
     /// hypot(return error) / distance, %.
@@ -265,7 +266,8 @@ pub struct Report {
     /// RMS heading error (truth's offset at its first row removed), deg.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub heading_rmse_deg: Option<f64>,
-    /// RMS horizontal track error after the best 2-D rigid alignment, m.
+    /// RMS horizontal track error after the best 2-D rigid alignment, m
+    /// (with encoder distances, as `return_error`).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub track_rmse_m: Option<f64>,
     /// Whether the log had encoder distances (else `distance_m` is no
@@ -339,7 +341,10 @@ impl Summary {
     pub fn report(&self) -> Report {
         let e = &self.last;
         let rms = |sq: f64, n: usize| (n > 0).then(|| (sq / n as f64).sqrt().to_degrees());
-        let return_error = self.last_truth.map(|t| Xy {
+        // Without encoder distance the estimator never moves the position
+        // off the origin: scoring it would score nothing.
+        let positioned = self.encoders;
+        let return_error = self.last_truth.filter(|_| positioned).map(|t| Xy {
             x: e.position[0] - t[0],
             y: e.position[1] - t[1],
         });
@@ -362,7 +367,7 @@ impl Summary {
             return_error,
             tilt_rmse_deg: rms(self.tilt_sq, self.tilt_n),
             heading_rmse_deg: rms(self.heading_sq, self.heading_n),
-            track_rmse_m: self.track.rmse_m(),
+            track_rmse_m: self.track.rmse_m().filter(|_| positioned),
             has_encoders: self.encoders,
             returns: self.returns(),
         }
