@@ -291,7 +291,8 @@ impl Navigator {
         if self.mode != Mode::Flat2d && self.mode != Mode::Wheel {
             self.level_on(acc, s.acc[2].is_some());
         }
-        self.calib_run.update(s.t, true, s.gyro, acc);
+        let gap = self.robot.limits.max_time_step_s;
+        self.calib_run.update(s.t, true, s.gyro, acc, gap);
         self.prev = Some(Previous::from(s));
     }
 
@@ -364,8 +365,9 @@ impl Navigator {
     /// stretch for the bias, and the start's is no worse.
     fn calibrate(&mut self, s: &Sample, acc: [f64; 3], still: bool) {
         let window = self.robot.calibration.still_window_s;
+        let gap = self.robot.limits.max_time_step_s;
         let run = self.calib_run;
-        if !self.calib_run.update(s.t, still, s.gyro, acc) {
+        if !self.calib_run.update(s.t, still, s.gyro, acc, gap) {
             let over = run.length();
             self.calibration = if over > 0.0 && over >= self.robot.calibration.rule2_window_s {
                 self.settle_on(run);
@@ -448,7 +450,8 @@ impl Navigator {
         if self.calibration == Calibrated::Pending {
             return;
         }
-        let still = self.rule2.update(s.t, still, s.gyro, acc);
+        let gap = self.robot.limits.max_time_step_s;
+        let still = self.rule2.update(s.t, still, s.gyro, acc, gap);
         let uses_rule2 = matches!(self.mode, Mode::Flexnav | Mode::Complementary);
         let skipped_needs_bias =
             self.calibration == Calibrated::SkippedMoving && self.mode != Mode::Wheel;
