@@ -178,3 +178,58 @@ fn a_robot_file_with_bad_values_names_each_file_line_and_key() {
         "{err}"
     );
 }
+
+/// The summary's `samples` and `rows_rejected` of a lenient JSON run.
+fn counts(out: &std::process::Output) -> (u64, u64) {
+    let json: serde_json::Value = serde_json::from_slice(&out.stdout).expect("json");
+    let n = |k: &str| json[k].as_u64().expect("a count");
+    (n("samples"), n("rows_rejected"))
+}
+
+/// A stray quote opened a cell the csv crate let run on to the end of the
+/// file: the rows after it vanished into one bad row, and the run said it
+/// rejected one (found by the bad-input campaign, F5). The quote's line is
+/// refused where the quote opened, and every later row is navigated.
+#[test]
+fn a_quote_left_open_costs_its_own_row_only() {
+    let mut rows = rows();
+    let total = rows.len() as u64;
+    rows[300][2] = "\"0".into();
+    let log = log_of(&rows);
+    let line = 302;
+    let at = rows[300][..2].iter().map(|c| c.len() + 1).sum::<usize>() + 1;
+    let out = flexnav_stdin(&["run", "-", "--summary", "json"], &log);
+    let err = text(&out.stderr);
+    assert!(out.status.success(), "{err}");
+    let want = format!("<stdin>:{line}:{at}: warning: column `gyro_y`: a quote opens a cell");
+    assert!(err.contains(&want), "{err}\nwanted {want}");
+    assert_eq!(counts(&out), (total - 1, 1), "{err}");
+
+    let strict = flexnav_stdin(&["run", "-", "--strict"], &log);
+    assert_eq!(strict.status.code(), Some(1));
+    let want = format!("<stdin>:{line}:{at}: error: column `gyro_y`: a quote opens a cell");
+    assert!(
+        text(&strict.stderr).contains(&want),
+        "{}",
+        text(&strict.stderr)
+    );
+}
+
+/// Lines that end in `\r` alone (old Mac software) were counted at `\n`
+/// only, so every refusal in such a log said line 1 (found by the
+/// bad-input campaign, F17). A `\r` ends a line as `\n` does.
+#[test]
+fn a_log_of_carriage_return_lines_names_each_refusals_own_line() {
+    let mut rows = rows();
+    let total = rows.len() as u64;
+    rows[400][1] = "oops".into();
+    let log = log_of(&rows).replace('\n', "\r");
+    assert!(!log.contains('\n'));
+    let out = flexnav_stdin(&["run", "-", "--summary", "json"], &log);
+    let err = text(&out.stderr);
+    assert!(out.status.success(), "{err}");
+    let at = rows[400][0].len() + 2;
+    let want = format!("<stdin>:402:{at}: warning: column `gyro_x`: `oops` is not a number");
+    assert!(err.contains(&want), "{err}\nwanted {want}");
+    assert_eq!(counts(&out), (total - 1, 1), "{err}");
+}

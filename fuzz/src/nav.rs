@@ -10,9 +10,10 @@ use std::sync::OnceLock;
 const RULES: &str = include_str!("../../rulesets/flexnav.fuzz");
 const IMU_RULES: &str = include_str!("../../rulesets/flexnav-imu.fuzz");
 
-/// Arbitrary bytes split into rows by the log reader's splitter and by the
-/// csv crate, whole and a few bytes per read: the same header and cells,
-/// on lines that rise and lie in the file (`log::rows` in the nav crate).
+/// Arbitrary bytes split into rows by the log reader's splitter, whole and
+/// a few bytes per read, and line by line by the csv crate: the same
+/// header, cells and line numbers, and the same lines refused for a quote
+/// left open (`log::rows` in the nav crate).
 pub fn log_rows(data: &[u8]) {
     if let Err(e) = flexnav_nav::log::rows::check::against_csv_crate(data, data.len()) {
         panic!("{:?}: {e}", String::from_utf8_lossy(data));

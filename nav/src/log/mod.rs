@@ -185,7 +185,8 @@ impl<R: Read> LogReader<R> {
         let (rows, header) = Rows::new(input).map_err(|e| {
             let position = match e {
                 HeaderError::NotText { position, .. } => Some(position),
-                _ => None,
+                HeaderError::OpenQuote(open) => Some(open.position),
+                HeaderError::Io(_) => None,
             };
             LogError {
                 position,
@@ -295,7 +296,8 @@ impl<R: Read> LogReader<R> {
                         return Some(Ok((line, s)));
                     }
                     self.rows.split();
-                    self.text_check(line)
+                    self.quote_check(line)
+                        .and_then(|()| self.text_check(line))
                         .and_then(|()| self.parse(line).map(|s| (line, s)))
                 }
                 Err(e) => Err(LogError {
@@ -516,6 +518,21 @@ impl<R: Read> LogReader<R> {
     /// cells, which sensor logs are).
     fn position(&self, col: usize) -> Option<usize> {
         self.rows.position(col)
+    }
+
+    /// A line that ends inside a quoted cell is refused where the quote
+    /// opened (`rows.rs`: a log's cells hold no line breaks, so it is a
+    /// damaged cell), and the next line is read as a row again.
+    fn quote_check(&self, line: usize) -> Result<(), LogError> {
+        match self.rows.open_quote() {
+            None => Ok(()),
+            Some(open) => Err(LogError {
+                line,
+                column: self.names.get(open.cell).cloned(),
+                position: Some(open.position),
+                message: rows::OPEN_QUOTE.into(),
+            }),
+        }
     }
 
     /// A row is text: one whose bytes are not UTF-8 is refused whole, naming
@@ -762,6 +779,7 @@ mod tests {
             "0.13,0.1,-0.2,1e-3,0.5,-0.25,9.81,0.12,0.2,1,2,3,1",
             "0.12,0.1,-0.2,0.003,0.5,-0.25,9.81,0.13,0.2,1,2,3,1",
             "0.14,\"0.1\",-0.2,0.003,0.5,-0.25,9.81,0.14,0.2,1,2,3,1",
+            "0.145,\"0.1,-0.2,0.003,0.5,-0.25,9.81,0.14,0.2,1,2,3,1",
             "0.15,0.1,-0.2,0.003,0.5,-0.25,9.81,0.15,0.2,1,2,3,1\r",
             "0.16,0.1,-0.2,0.003,0.5,-0.25,9.81,0.16,0.2,1,2,3,\u{a0}1",
             "0.17,+.1,-0.2,0.003,0.5,-0.25,9.81,5.,0.2,1,2,3,1",
@@ -792,5 +810,6 @@ mod tests {
             lax.contains("plausible limit") && lax.contains("cells, the header has"),
             "{lax}"
         );
+        assert!(lax.contains(super::rows::OPEN_QUOTE), "{lax}");
     }
 }

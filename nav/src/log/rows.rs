@@ -5,16 +5,19 @@
 //! `memchr`, which costs a fraction of the csv crate's state machine (that
 //! machine exists for quoting, and was a third of a replay's reading).
 //!
-//! A line holding a quote, or a carriage return anywhere but just before
-//! its `\n`, is read by that machine (`csv_core`, as the csv crate
-//! configures it) from its first byte to the end of its record, which may
-//! be lines later (a quoted newline); the lines after it are split here
-//! again. So every file splits into the csv crate's cells, with the same
-//! blank lines skipped and the same byte-order mark taken off the start:
-//! `tests` below and the `log_rows` fuzz target compare the two.
-//!
-//! Line numbers are the file's own, counted at each `\n` (the csv crate's
-//! count a row of a `\r\n` file, or after a blank line, a line early).
+//! A row is one line, always. A line ends at `\n`, `\r\n` or a `\r` alone
+//! (as old Mac software writes them), and lines are numbered so, as an
+//! editor numbers them. A line holding a quote is read by that machine
+//! (`csv_core`, as the csv crate configures it) as the csv crate would read
+//! that line alone, so its cells are the csv crate's. The csv crate lets a
+//! quoted cell run on over line ends; a sensor log's cells are numbers and
+//! never hold one, so a quote still open at the end of its line is a
+//! damaged cell, not a record lines long: that line is refused, naming
+//! where the quote opened ([`OpenQuote`]), and the next line is a row
+//! again. (Read as the csv crate reads it, one stray quote swallowed every
+//! row after it into one record.) Blank lines are skipped and a byte-order
+//! mark is taken off the start of the file, as the csv crate does: `tests`
+//! below and the `log_rows` fuzz target compare the two, line by line.
 
 use memchr::{memchr, memchr2, memchr_iter};
 use std::io::{self, Read};
@@ -33,6 +36,9 @@ pub struct Rows<R: Read> {
     start: usize,
     /// Bytes before it hold no `\n` (so a refill does not scan them again).
     scanned: usize,
+    /// Bytes from `start` to it hold no `\r`, once no `\n` is in sight
+    /// (the same, for lines that end in `\r` alone).
+    scanned_cr: usize,
     end: usize,
     eof: bool,
     /// The line of the byte at `start`.
@@ -52,14 +58,12 @@ pub struct Rows<R: Read> {
     cells_current: bool,
     /// The current row's line.
     line: usize,
-    /// The state machine for the lines the fast split cannot take (boxed:
-    /// its tables are kilobytes, and a reader is moved between threads).
+    /// The state machine for the lines with a quote (boxed: its tables are
+    /// kilobytes, and a reader is moved between threads).
     csv: Box<Quoted>,
     /// An I/O error ends the input: a reader that failed once is not asked
     /// again (the csv crate does the same).
     failed: bool,
-    /// Every record from here on is read by csv_core (see `next_line`).
-    records_only: bool,
 }
 
 impl<R: Read> std::fmt::Debug for Rows<R> {
@@ -76,6 +80,18 @@ impl<R: Read> std::fmt::Debug for Rows<R> {
 enum Row {
     Plain(Range<usize>),
     Quoted,
+    /// A line refused for a quote left open (module docs): no text, no
+    /// cells.
+    OpenQuote(OpenQuote),
+}
+
+/// A quoted cell that its line ends inside: where its quote opened.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct OpenQuote {
+    /// The cell's index in its row, 0-based.
+    pub cell: usize,
+    /// The quote's byte column in its line, 1-based.
+    pub position: usize,
 }
 
 /// A record read by `csv_core`: its cells joined by commas again, so a
@@ -85,11 +101,6 @@ struct Quoted {
     fields: Vec<u8>,
     ends: Vec<usize>,
     text: Vec<u8>,
-}
-
-/// A line the fast split cannot take (module docs).
-fn needs_csv(line: &[u8]) -> bool {
-    memchr2(b'"', b'\r', line).is_some()
 }
 
 impl<R: Read> Rows<R> {
@@ -108,6 +119,7 @@ impl<R: Read> Rows<R> {
             buf: vec![0; bytes.max(1)],
             start: 0,
             scanned: 0,
+            scanned_cr: 0,
             end: 0,
             eof: false,
             next_line: 1,
@@ -123,10 +135,12 @@ impl<R: Read> Rows<R> {
                 text: Vec::new(),
             }),
             failed: false,
-            records_only: false,
         };
         if !rows.next_row().map_err(HeaderError::Io)? {
             return Ok((rows, Vec::new()));
+        }
+        if let Some(open) = rows.open_quote() {
+            return Err(HeaderError::OpenQuote(open));
         }
         rows.split();
         let names = (0..rows.cells.len())
@@ -152,33 +166,42 @@ impl<R: Read> Rows<R> {
     }
 
     fn advance(&mut self) -> io::Result<bool> {
-        if self.records_only {
-            return self.read_quoted();
-        }
         loop {
-            let Some(line) = self.next_line()? else {
-                return if self.records_only {
-                    self.read_quoted()
-                } else {
-                    Ok(false)
-                };
+            let Some(mut line) = self.next_line()? else {
+                return Ok(false);
             };
+            // One scan finds both rare bytes; a plain line has neither.
+            let rare = memchr2(b'"', b'\r', &self.buf[line.clone()]).is_some();
+            if rare {
+                line = self.cut_at_carriage_return(line);
+            }
             if line.is_empty() {
                 continue;
             }
-            if needs_csv(&self.buf[line.clone()]) {
-                // The line is read again from its start, and counted as it
-                // is read.
-                self.start = line.start;
-                self.scanned = line.start;
-                self.next_line -= 1;
-                return self.read_quoted();
-            }
             self.line = self.next_line - 1;
             self.cells.clear();
-            self.cells_current = false;
-            self.row = Row::Plain(line);
+            if rare && memchr(b'"', &self.buf[line.clone()]).is_some() {
+                self.read_quoted(line);
+            } else {
+                self.cells_current = false;
+                self.row = Row::Plain(line);
+            }
             return Ok(true);
+        }
+    }
+
+    /// A `\r` inside a line (its `\r\n`'s is off already) ends it there: it
+    /// is a line end of its own, and the rest is the next line.
+    fn cut_at_carriage_return(&mut self, line: Range<usize>) -> Range<usize> {
+        match memchr(b'\r', &self.buf[line.clone()]) {
+            Some(i) => {
+                let cr = line.start + i;
+                self.start = cr + 1;
+                self.scanned = self.start;
+                self.scanned_cr = self.start;
+                line.start..cr
+            }
+            None => line,
         }
     }
 
@@ -192,24 +215,33 @@ impl<R: Read> Rows<R> {
         self.next_line
     }
 
+    /// Where the current row's quote opened that its line ends inside:
+    /// such a row has no cells, and is refused (module docs).
+    pub fn open_quote(&self) -> Option<OpenQuote> {
+        match self.row {
+            Row::OpenQuote(open) => Some(open),
+            _ => None,
+        }
+    }
+
     /// The current row's text (its cells with the commas between them).
     pub fn text(&self) -> &[u8] {
         match &self.row {
             Row::Plain(range) => &self.buf[range.clone()],
             Row::Quoted => &self.csv.text,
+            Row::OpenQuote(_) => &[],
         }
     }
 
-    /// The current row's text when it is a plain line (no quote, no stray
-    /// carriage return): its cells are exactly the text between its
-    /// commas. `None` for a record read by `csv_core`.
+    /// The current row's text when it is a plain line (no quote): its
+    /// cells are exactly the text between its commas. `None` for a line
+    /// read by `csv_core`.
     pub fn plain_text(&self) -> Option<&[u8]> {
         match &self.row {
             Row::Plain(range) => Some(&self.buf[range.clone()]),
-            Row::Quoted => None,
+            _ => None,
         }
     }
-
     /// Finds the current row's cells, which [`Rows::cell`] and the other
     /// cell methods read (a row read by `csv_core` has them already).
     pub fn split(&mut self) {
@@ -239,7 +271,8 @@ impl<R: Read> Rows<R> {
         self.cells.get(i).map(|r| r.start + 1)
     }
 
-    /// The next line without its `\n` (and one `\r\n` before it), `None` at
+    /// The next line without its line end (`\n`, `\r\n` or `\r`; a `\r`
+    /// inside a line found at its `\n` is cut at by `advance`), `None` at
     /// the end of the input.
     fn next_line(&mut self) -> io::Result<Option<Range<usize>>> {
         loop {
@@ -248,18 +281,24 @@ impl<R: Read> Rows<R> {
                 let line = self.start..newline;
                 self.start = newline + 1;
                 self.scanned = self.start;
+                self.scanned_cr = self.start;
                 return Ok(Some(self.take(line)));
             }
             self.scanned = self.end;
-            if self.start == 0 && self.end == self.buf.len() && memchr(b'\r', &self.buf).is_some() {
-                // A full buffer without a newline but with carriage
-                // returns: lines that end in `\r` alone (as old Mac
-                // software writes them), or a quoted cell that long.
-                // Looking for a `\n` would hold the whole file; csv_core
-                // reads the rest record by record instead.
-                self.records_only = true;
-                self.start = self.past_bom(0);
-                return Ok(None);
+            // No `\n` in what is read: a `\r` ends a line once the byte
+            // after it is known not to be `\n` (a file of `\r` lines is
+            // read line by line, in a buffer that does not grow).
+            let from = self.scanned_cr.max(self.start);
+            self.scanned_cr = self.end;
+            if let Some(i) = memchr(b'\r', &self.buf[from..self.end]) {
+                let cr = from + i;
+                if cr + 1 < self.end || self.eof {
+                    let line = self.start..cr;
+                    self.start = cr + 1;
+                    self.scanned_cr = self.start;
+                    return Ok(Some(self.take(line)));
+                }
+                self.scanned_cr = cr;
             }
             if self.eof {
                 if self.start == self.end {
@@ -302,6 +341,7 @@ impl<R: Read> Rows<R> {
             self.buf.copy_within(self.start..self.end, 0);
             self.end -= self.start;
             self.scanned -= self.start;
+            self.scanned_cr -= self.start;
             self.start = 0;
         }
         if self.end == self.buf.len() {
@@ -318,67 +358,18 @@ impl<R: Read> Rows<R> {
         }
     }
 
-    /// Steps over the line ends before a record (csv_core would skip them
-    /// as empty records, but the record's line is where its first byte
-    /// is); `false` at the end of the input.
-    fn skip_line_ends(&mut self) -> io::Result<bool> {
-        loop {
-            if self.start == self.end {
-                if self.eof {
-                    return Ok(false);
-                }
-                self.fill()?;
-                continue;
+    /// Reads a line holding a quote with `csv_core`; a quoted cell still
+    /// open at its end refuses the line (module docs).
+    fn read_quoted(&mut self, line: Range<usize>) {
+        let text = &self.buf[line];
+        self.row = match self.csv.read_line(text) {
+            Some((out, ends)) => {
+                self.csv.join(out, ends, &mut self.cells);
+                Row::Quoted
             }
-            match self.buf[self.start] {
-                b'\n' => self.next_line += 1,
-                b'\r' => {}
-                _ => return Ok(true),
-            }
-            self.start += 1;
-            self.scanned = self.start;
-        }
-    }
-
-    /// Reads the record starting at `start` with `csv_core`, as far as it
-    /// goes, counting the lines it spans. `false` when the input holds no
-    /// record after all.
-    fn read_quoted(&mut self) -> io::Result<bool> {
-        use csv_core::ReadRecordResult as Read;
-        if !self.skip_line_ends()? {
-            return Ok(false);
-        }
-        self.line = self.next_line;
-        self.csv.start_record();
-        let (mut out, mut ends) = (0, 0);
-        loop {
-            // csv_core takes no input for the end of the file.
-            if self.start == self.end && !self.eof {
-                self.fill()?;
-                continue;
-            }
-            let input = &self.buf[self.start..self.end];
-            let q = &mut self.csv;
-            let (result, nin, nout, nend) =
-                q.core
-                    .read_record(input, &mut q.fields[out..], &mut q.ends[ends..]);
-            self.next_line += memchr_iter(b'\n', &input[..nin]).count();
-            self.start += nin;
-            self.scanned = self.start;
-            out += nout;
-            ends += nend;
-            match result {
-                Read::InputEmpty => {}
-                Read::OutputFull => q.fields.resize(q.fields.len() * 2, 0),
-                Read::OutputEndsFull => q.ends.resize(q.ends.len() * 2, 0),
-                Read::Record => break,
-                Read::End => return Ok(false),
-            }
-        }
-        self.csv.join(out, ends, &mut self.cells);
+            None => Row::OpenQuote(open_quote(text)),
+        };
         self.cells_current = true;
-        self.row = Row::Quoted;
-        Ok(true)
     }
 }
 
@@ -391,6 +382,31 @@ impl Quoted {
         let _ = self
             .core
             .read_record(b"\n", &mut self.fields, &mut self.ends);
+    }
+
+    /// `line` (no line end in it) as one record, then its end: the bytes
+    /// and the field ends written, or `None` when a quoted cell takes the
+    /// line end in (its quote is left open).
+    fn read_line(&mut self, line: &[u8]) -> Option<(usize, usize)> {
+        use csv_core::ReadRecordResult as Read;
+        self.start_record();
+        let (mut input, mut line_end_fed) = (line, false);
+        let (mut out, mut ends) = (0, 0);
+        loop {
+            let (result, nin, nout, nend) =
+                self.core
+                    .read_record(input, &mut self.fields[out..], &mut self.ends[ends..]);
+            input = &input[nin..];
+            out += nout;
+            ends += nend;
+            match result {
+                Read::InputEmpty if !line_end_fed => (input, line_end_fed) = (b"\n", true),
+                Read::InputEmpty | Read::End => return None,
+                Read::OutputFull => self.fields.resize(self.fields.len() * 2, 0),
+                Read::OutputEndsFull => self.ends.resize(self.ends.len() * 2, 0),
+                Read::Record => return Some((out, ends)),
+            }
+        }
     }
 
     /// The fields read (`out` bytes, `ends` of them) as one comma-joined
@@ -410,6 +426,29 @@ impl Quoted {
             field_start = end;
         }
     }
+}
+
+/// Where the quote opened that is still open at the end of `line`, by the
+/// csv crate's rules: a quote opens a cell only as its first byte, `""`
+/// inside is a quote, and the next lone quote closes it (what follows, up
+/// to a comma, is the cell's too).
+fn open_quote(line: &[u8]) -> OpenQuote {
+    let (mut cell, mut at_cell_start, mut open) = (0, true, None);
+    let mut bytes = line.iter().enumerate().peekable();
+    while let Some((i, &b)) = bytes.next() {
+        match (open, b) {
+            (Some(_), b'"') if bytes.next_if(|(_, &n)| n == b'"').is_none() => open = None,
+            (Some(_), _) => {}
+            (None, b'"') if at_cell_start => open = Some(i),
+            (None, b',') => cell += 1,
+            (None, _) => {}
+        }
+        at_cell_start = open.is_none() && b == b',';
+    }
+    // csv_core found the quote open, so the scan does; a line without
+    // one would have no place to name but its start.
+    let position = open.map_or(1, |i| i + 1);
+    OpenQuote { cell, position }
 }
 
 /// Cells at the commas of `line`.
@@ -435,6 +474,8 @@ pub enum HeaderError {
         /// Its first byte that is not UTF-8, 1-based in the line.
         position: usize,
     },
+    /// The header's line ends inside a quoted cell.
+    OpenQuote(OpenQuote),
 }
 
 impl std::fmt::Display for HeaderError {
@@ -444,9 +485,16 @@ impl std::fmt::Display for HeaderError {
             HeaderError::NotText { column, .. } => {
                 write!(f, "header column {column} is not UTF-8 text")
             }
+            HeaderError::OpenQuote(open) => {
+                write!(f, "header column {}: {}", open.cell + 1, OPEN_QUOTE)
+            }
         }
     }
 }
+
+/// Why a line with a quote left open is refused (module docs).
+pub const OPEN_QUOTE: &str =
+    "a quote opens a cell that its line ends inside (a log's cells hold no line breaks)";
 
 /// The splitter held against the csv crate: for this module's tests and
 /// the `log_rows` fuzz target.
@@ -455,21 +503,16 @@ pub mod check {
     use super::Rows;
     use std::io::{self, Read};
 
+    /// A row's cells, or the cell (0-based) whose quote its line ends in.
+    pub type Cells = Result<Vec<Vec<u8>>, usize>;
+
     /// A file's header and its rows, each with its line and cells.
     #[derive(Debug, Clone, PartialEq)]
     pub struct Split {
         /// The header's cells.
         pub header: Vec<String>,
-        /// Each row's line (0 from the csv crate, whose line numbers are
-        /// not the file's) and cells.
-        pub rows: Vec<(usize, Vec<Vec<u8>>)>,
-    }
-
-    impl Split {
-        fn without_lines(mut self) -> Self {
-            self.rows.iter_mut().for_each(|(line, _)| *line = 0);
-            self
-        }
+        /// Each row's line and cells.
+        pub rows: Vec<(usize, Cells)>,
     }
 
     /// A reader handing out one to seven bytes per call, as a pipe may.
@@ -499,30 +542,79 @@ pub mod check {
             rows: Vec::new(),
         };
         while rows.next_row().expect("no I/O error") {
-            rows.split();
-            let cells = (0..rows.cell_count())
-                .map(|i| rows.cell(i).expect("a cell").to_vec())
-                .collect();
+            let cells = match rows.open_quote() {
+                Some(open) => Err(open.cell),
+                None => {
+                    rows.split();
+                    Ok((0..rows.cell_count())
+                        .map(|i| rows.cell(i).expect("a cell").to_vec())
+                        .collect())
+                }
+            };
             split.rows.push((rows.line(), cells));
         }
         Some(split)
     }
 
-    /// `input` split by the csv crate.
-    pub fn theirs(input: &[u8]) -> Option<Split> {
-        let mut reader = csv::ReaderBuilder::new().flexible(true).from_reader(input);
-        let header = reader.headers().ok()?.iter().map(str::to_string).collect();
-        let rows = reader
+    /// The lines of `input` and their numbers, each without its line end
+    /// (`\n`, `\r\n` or `\r`): the plain reading the splitter streams.
+    pub fn lines(input: &[u8]) -> Vec<(usize, &[u8])> {
+        let mut lines = Vec::new();
+        let (mut start, mut i) = (0, 0);
+        while i < input.len() {
+            if matches!(input[i], b'\n' | b'\r') {
+                lines.push((lines.len() + 1, &input[start..i]));
+                if input[i] == b'\r' && input.get(i + 1) == Some(&b'\n') {
+                    i += 1;
+                }
+                start = i + 1;
+            }
+            i += 1;
+        }
+        if start < input.len() {
+            lines.push((lines.len() + 1, &input[start..]));
+        }
+        lines
+    }
+
+    /// One line read alone by the csv crate, its line end after it: a
+    /// cell that takes that line end in is one whose quote is left open.
+    /// A blank line before it is skipped, and keeps a byte-order mark at
+    /// its start (the csv crate takes one off the start of its input).
+    fn their_cells(line: &[u8]) -> Cells {
+        let text = [b"\n", line, b"\n"].concat();
+        let mut reader = csv::ReaderBuilder::new()
+            .has_headers(false)
+            .flexible(true)
+            .from_reader(&text[..]);
+        let record = reader
             .byte_records()
-            .map(|r| {
-                let cells = r
-                    .expect("no I/O error")
-                    .iter()
-                    .map(<[u8]>::to_vec)
-                    .collect();
-                (0, cells)
-            })
-            .collect();
+            .next()
+            .expect("a line that is not blank is a record")
+            .expect("no I/O error");
+        let cells: Vec<Vec<u8>> = record.iter().map(<[u8]>::to_vec).collect();
+        match cells.iter().position(|c| c.contains(&b'\n')) {
+            Some(open) => Err(open),
+            None => Ok(cells),
+        }
+    }
+
+    /// `input` split line by line by the csv crate: a byte-order mark off
+    /// the start, blank lines skipped, the first line the header.
+    pub fn theirs(input: &[u8]) -> Option<Split> {
+        let input = input.strip_prefix(super::BOM).unwrap_or(input);
+        let lines = lines(input);
+        let mut lines = lines.into_iter().filter(|(_, l)| !l.is_empty());
+        let header = match lines.next() {
+            None => Vec::new(),
+            Some((_, line)) => their_cells(line)
+                .ok()?
+                .into_iter()
+                .map(String::from_utf8)
+                .collect::<Result<_, _>>()
+                .ok()?,
+        };
+        let rows = lines.map(|(n, line)| (n, their_cells(line))).collect();
         Some(Split { header, rows })
     }
 
@@ -559,11 +651,10 @@ pub mod check {
 
     /// Whether `input`, read whole and a few bytes at a time, into the
     /// usual buffer and into one of a few bytes (chosen by `seed`), splits
-    /// into the csv crate's header and cells, on lines that rise and lie in
-    /// the file.
+    /// into the csv crate's header and cells line by line, on the same
+    /// lines, with the same lines refused for a quote left open.
     pub fn against_csv_crate(input: &[u8], seed: usize) -> Result<(), String> {
         let expected = theirs(input);
-        let newlines = input.iter().filter(|&&b| b == b'\n').count();
         let small = 1 + seed % 24;
         for split in [
             ours(input),
@@ -571,15 +662,6 @@ pub mod check {
             ours_with_buffer(input, small),
             ours_with_buffer(Trickle(input, seed), small),
         ] {
-            if let Some(split) = &split {
-                let lines: Vec<usize> = split.rows.iter().map(|(line, _)| *line).collect();
-                if lines.windows(2).any(|w| w[0] > w[1])
-                    || lines.iter().any(|&l| l == 0 || l > newlines + 1)
-                {
-                    return Err(format!("lines {lines:?} in {newlines} newlines"));
-                }
-            }
-            let split = split.map(Split::without_lines);
             if split != expected {
                 return Err(first_difference(split.as_ref(), expected.as_ref()));
             }
@@ -590,10 +672,18 @@ pub mod check {
 
 #[cfg(test)]
 mod tests {
-    use super::check::{against_csv_crate, ours, Split, Trickle};
+    use super::check::{against_csv_crate, ours, Cells, Split, Trickle};
 
-    fn rows(split: Option<Split>) -> Vec<(usize, Vec<Vec<u8>>)> {
+    fn rows(split: Option<Split>) -> Vec<(usize, Cells)> {
         split.expect("a header").rows
+    }
+
+    fn lines_of(input: &[u8]) -> Vec<usize> {
+        rows(ours(input)).iter().map(|(line, _)| *line).collect()
+    }
+
+    fn cells(cells: &[&str]) -> Cells {
+        Ok(cells.iter().map(|c| c.as_bytes().to_vec()).collect())
     }
 
     #[test]
@@ -624,20 +714,49 @@ mod tests {
         ] {
             let split = ours(input).expect("a header");
             assert_eq!(split.header, ["t", "x"]);
-            let lines: Vec<usize> = split.rows.iter().map(|(line, _)| *line).collect();
-            assert_eq!(lines, [2, 4], "{:?}", String::from_utf8_lossy(input));
+            assert_eq!(
+                lines_of(input),
+                [2, 4],
+                "{:?}",
+                String::from_utf8_lossy(input)
+            );
         }
     }
 
+    /// A stray quote used to open a cell that ran to the end of the file:
+    /// every row after it was one record, dropped as one bad row.
     #[test]
-    fn after_a_quoted_row_the_csv_crate_splits_and_lines_still_count() {
-        let input = b"t,x\n1,2\n\"3\",\"4\n4\"\n5,6\n";
-        let expected: Vec<(usize, Vec<Vec<u8>>)> = vec![
-            (2, vec![b"1".to_vec(), b"2".to_vec()]),
-            (3, vec![b"3".to_vec(), b"4\n4".to_vec()]),
-            (5, vec![b"5".to_vec(), b"6".to_vec()]),
-        ];
-        assert_eq!(rows(ours(&input[..])), expected);
+    fn a_quote_left_open_refuses_its_line_and_the_next_line_is_a_row_again() {
+        let input = b"t,x\n1,2\n\"3,4\n5,6\n7,\"8\n\"9\",\"1\"\"0\"\n";
+        assert_eq!(
+            rows(ours(&input[..])),
+            [
+                (2, cells(&["1", "2"])),
+                (3, Err(0)),
+                (4, cells(&["5", "6"])),
+                (5, Err(1)),
+                (6, cells(&["9", "1\"0"])),
+            ]
+        );
+        assert_eq!(against_csv_crate(input, 0), Ok(()));
+    }
+
+    #[test]
+    fn an_open_quote_is_named_where_it_opened() {
+        for (line, cell, position) in [
+            ("\"3,4", 0, 1),
+            ("1,\"2", 1, 3),
+            ("\"a\"\"b", 0, 1),
+            ("\"a\"b,\"c", 1, 6),
+            ("a\"b,\"c,d", 1, 5),
+        ] {
+            let input = format!("t,x\n{line}\n");
+            let (mut reader, _) = super::Rows::new(input.as_bytes()).expect("a header");
+            assert!(reader.next_row().expect("no I/O error"));
+            let open = super::OpenQuote { cell, position };
+            assert_eq!(reader.open_quote(), Some(open), "{line}");
+            assert_eq!(reader.text(), b"");
+        }
     }
 
     /// Found by the `log_rows` fuzz target: a row starting with the
@@ -646,21 +765,20 @@ mod tests {
     fn a_quoted_row_that_starts_like_a_byte_order_mark_keeps_the_lines_after_it() {
         let input = b"t,x\r\n\xef\xbb\xbf1\"2,3\r\n4,5\r\n6,7\n";
         let split = ours(&input[..]).expect("a header");
-        let lines: Vec<usize> = split.rows.iter().map(|(line, _)| *line).collect();
-        assert_eq!(lines, [2, 3, 4]);
-        assert_eq!(split.rows[0].1[0], b"\xef\xbb\xbf1\"2");
+        assert_eq!(lines_of(input), [2, 3, 4]);
+        assert_eq!(split.rows[0].1, cells(&["\u{feff}1\"2", "3"]));
         assert_eq!(against_csv_crate(input, 0), Ok(()));
     }
 
+    /// A `\r` alone ends a line as `\n` and `\r\n` do, and is counted so.
     #[test]
     fn lines_of_carriage_returns_are_blank_and_counted() {
-        let split = ours(&b"t,x\n\r\r\n\r\n1,2\r\r3,4\n"[..]).expect("a header");
-        let lines: Vec<usize> = split.rows.iter().map(|(line, _)| *line).collect();
-        assert_eq!(lines, [4, 4]);
+        assert_eq!(lines_of(b"t,x\n\r\r\n\r\n1,2\r\r3,4\n"), [5, 7]);
+        assert_eq!(lines_of(b"t,x\r1,2\r3,\"4\"\r\r5,6"), [2, 3, 5]);
     }
 
-    /// Lines ended by `\r` alone are records to the csv crate; they are
-    /// read one by one, in a buffer that does not grow.
+    /// Lines ended by `\r` alone are read one by one, in a buffer that
+    /// does not grow, each on its own line number.
     #[test]
     fn a_file_of_carriage_return_lines_streams() {
         let count = super::CHUNK / 2;
@@ -673,6 +791,7 @@ mod tests {
         while reader.next_row().expect("no I/O error") {
             reader.split();
             assert_eq!(reader.cell(0), Some(n.to_string().as_bytes()));
+            assert_eq!(reader.line(), n + 2);
             n += 1;
         }
         assert_eq!(n, count);
@@ -689,7 +808,7 @@ mod tests {
         for split in [ours(input.as_bytes()), ours(Trickle(input.as_bytes(), 0))] {
             let rows = rows(split);
             assert_eq!((rows.len(), rows[1].0), (2, 3));
-            assert_eq!(rows[0].1.len(), cells + 1);
+            assert_eq!(rows[0].1.as_ref().map(Vec::len), Ok(cells + 1));
         }
         assert_eq!(against_csv_crate(input.as_bytes(), 0), Ok(()));
     }
