@@ -48,23 +48,29 @@ pub fn check_model_as(model: &Path, reading: FisReading) -> Result<Report, Confo
     let format = Format::of(model).with_fis_reading(reading);
     let table = flexnav_engine::load::load_as(model, format)?.table;
     let path = model.with_extension("fld");
-    let fld =
-        std::fs::read_to_string(&path).map_err(|error| ConformanceError::Io { path, error })?;
-    compare(&table, &fld)
+    let fld = std::fs::read_to_string(&path).map_err(|error| ConformanceError::Io {
+        path: path.clone(),
+        error,
+    })?;
+    compare(&table, &fld, &path)
 }
 
-/// Compares a table with FLD text.
-pub fn compare(table: &Table, fld: &str) -> Result<Report, ConformanceError> {
-    let mut lines = fld.lines().filter(|l| !l.trim().is_empty());
+/// Compares a table with FLD text read from `path` (which errors name).
+pub fn compare(table: &Table, fld: &str, path: &Path) -> Result<Report, ConformanceError> {
+    let mut lines = fld
+        .lines()
+        .enumerate()
+        .map(|(n, line)| (n + 1, line))
+        .filter(|(_, l)| !l.trim().is_empty());
     let header: Vec<&str> = lines
         .next()
         .ok_or(ConformanceError::Empty)?
+        .1
         .split_whitespace()
         .collect();
     let binding = Binding::new(table, &header)?;
     let rows: Vec<Vec<f64>> = lines
-        .enumerate()
-        .map(|(n, line)| row_cells(line, n + 2, &header))
+        .map(|(n, line)| row_cells(line, n, &header, path))
         .collect::<Result<_, _>>()?;
     let (n_in, n_out) = (
         table.signature().inputs.len(),
@@ -158,19 +164,36 @@ fn scalar_difference(
     None
 }
 
-/// One row's numbers; a cell that is not one is an error naming it (it
-/// would otherwise read as NaN and match a NaN output).
-fn row_cells(line: &str, line_no: usize, header: &[&str]) -> Result<Vec<f64>, ConformanceError> {
-    line.split_whitespace()
+/// One row's numbers, one per header column; a cell that is not a number,
+/// or a row of another width, is an error naming it (a missing cell would
+/// otherwise read as NaN and match a NaN output).
+fn row_cells(
+    line: &str,
+    line_no: usize,
+    header: &[&str],
+    path: &Path,
+) -> Result<Vec<f64>, ConformanceError> {
+    let cells: Vec<f64> = line
+        .split_whitespace()
         .enumerate()
         .map(|(col, cell)| {
             cell.parse().map_err(|_| ConformanceError::BadCell {
+                path: path.to_path_buf(),
                 line: line_no,
                 column: header.get(col).unwrap_or(&"?").to_string(),
                 cell: cell.to_string(),
             })
         })
-        .collect()
+        .collect::<Result<_, _>>()?;
+    if cells.len() != header.len() {
+        return Err(ConformanceError::RowWidth {
+            path: path.to_path_buf(),
+            line: line_no,
+            cells: cells.len(),
+            header: header.len(),
+        });
+    }
+    Ok(cells)
 }
 
 /// Which FLD column feeds which input, and which holds which output.
@@ -218,14 +241,36 @@ mod tests {
 
     #[test]
     fn a_cell_that_is_not_a_number_is_an_error_naming_it_not_a_nan() {
-        let err = compare(&table(), "x y\n0.5 0.3\n0.5 abc\n").unwrap_err();
+        let err = compare(&table(), "x y\n0.5 0.3\n\n0.5 abc\n", fld_path()).unwrap_err();
         assert!(
-            matches!(&err, ConformanceError::BadCell { line: 3, column, cell } if column == "y" && cell == "abc"),
+            matches!(&err, ConformanceError::BadCell { line: 4, column, cell, .. } if column == "y" && cell == "abc"),
             "{err:?}"
         );
+        assert_eq!(
+            err.to_string(),
+            "t.fld:4: error: column `y`: `abc` is not a number"
+        );
         // fuzzylite's own spellings of non-finite values are numbers.
-        let report = compare(&table(), "x y\n0.5 nan\n").expect("nan is a number");
+        let report = compare(&table(), "x y\n0.5 nan\n", fld_path()).expect("nan is a number");
         assert_eq!(report.rows, 1);
+    }
+
+    fn fld_path() -> &'static Path {
+        Path::new("t.fld")
+    }
+
+    /// A row short of a cell was read with NaN for it, and matched a NaN
+    /// output (found by the bad-input campaign, F20).
+    #[test]
+    fn a_row_of_another_width_is_an_error_naming_its_line() {
+        for (row, cells) in [("0.5", 1), ("0.5 0.3 0.1", 3)] {
+            let fld_text = format!("x y\n0.5 0.3\n{row}\n");
+            let err = compare(&table(), &fld_text, fld_path()).unwrap_err();
+            assert_eq!(
+                err.to_string(),
+                format!("t.fld:3: error: {cells} cells, the header has 2")
+            );
+        }
     }
 
     #[test]
@@ -256,7 +301,7 @@ mod tests {
             .chain(inputs.iter().zip(&batch).map(|(x, y)| format!("{x} {y}")))
             .collect::<Vec<_>>()
             .join("\n");
-        let report = compare(&table, &fld).expect("compares");
+        let report = compare(&table, &fld, fld_path()).expect("compares");
         assert!(
             report.paths_differ.is_none() && report.rows == 70,
             "{report:?}"

@@ -157,14 +157,29 @@ pub enum ConformanceError {
     #[error("the .fld does not give every input")]
     MissingInputs,
     /// A cell that is not a number (fuzzylite writes `nan`, `inf`, `-inf`).
-    #[error(".fld line {line}: column `{column}`: `{cell}` is not a number")]
+    #[error("{}:{line}: error: column `{column}`: `{cell}` is not a number", .path.display())]
     BadCell {
-        /// 1-based line of the `.fld` (the header is line 1 among the non-empty lines).
+        /// The `.fld` path.
+        path: PathBuf,
+        /// 1-based line of the `.fld`.
         line: usize,
         /// The column's name.
         column: String,
         /// The text.
         cell: String,
+    },
+    /// A row with more or fewer cells than the header: a missing cell
+    /// would be read as NaN, and match a NaN output.
+    #[error("{}:{line}: error: {cells} cells, the header has {header}", .path.display())]
+    RowWidth {
+        /// The `.fld` path.
+        path: PathBuf,
+        /// 1-based line of the `.fld`.
+        line: usize,
+        /// The row's cells.
+        cells: usize,
+        /// The header's columns.
+        header: usize,
     },
     /// The table could not be evaluated.
     #[error(transparent)]
