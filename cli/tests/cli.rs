@@ -148,6 +148,30 @@ fn eval_csv_reports_bad_cells_with_line_and_column() {
     );
 }
 
+/// Only the first of two columns of one name was read, and the other
+/// passed through unread, in silence (found by the bad-input campaign,
+/// F13).
+#[test]
+fn eval_csv_refuses_a_column_named_twice_naming_both_positions() {
+    for header in ["omega_t,dax,day,ae,dax", "omega_t,dax,day,ae,note,note"] {
+        let out = flexnav_stdin(
+            &["eval", "rulesets/flexnav.fuzz", "--csv", "-"],
+            &format!("{header}\n0,0,0,0,0,0\n"),
+        );
+        let err = text(&out.stderr);
+        assert_eq!(out.status.code(), Some(1), "{err}");
+        let names: Vec<&str> = header.split(',').collect();
+        let second = names.len();
+        let name = names[second - 1];
+        let first = names.iter().position(|n| *n == name).expect("named") + 1;
+        let want = format!(
+            "<stdin>:1: error: duplicate column: `{name}` is both column {first} and column {second}"
+        );
+        assert!(err.contains(&want), "{err}\nwanted {want}");
+        assert!(out.stdout.is_empty(), "{}", text(&out.stdout));
+    }
+}
+
 #[test]
 fn nan_outputs_print_as_nan() {
     let out = flexnav(&[

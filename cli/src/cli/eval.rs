@@ -207,6 +207,7 @@ fn prefix(name: &str, line: usize, e: CliError) -> CliError {
 /// the output as they are (a log's other columns stay beside the results),
 /// and named on stderr, so a misspelt input is not silently ignored.
 fn bind_columns(table: &Table, header: &csv::StringRecord) -> Result<Vec<usize>, CliError> {
+    refuse_duplicates(header)?;
     let sig = table.signature();
     let extra: Vec<&str> = header.iter().filter(|h| sig.input(h).is_none()).collect();
     if !extra.is_empty() {
@@ -230,4 +231,30 @@ fn bind_columns(table: &Table, header: &csv::StringRecord) -> Result<Vec<usize>,
             })
         })
         .collect()
+}
+
+/// A column named twice: only the first would be read as the input, and
+/// the other passed through beside it unread, in silence.
+fn refuse_duplicates(header: &csv::StringRecord) -> Result<(), CliError> {
+    let names: Vec<&str> = header.iter().collect();
+    let twice: Vec<String> = names
+        .iter()
+        .enumerate()
+        .filter(|(_, n)| !n.is_empty())
+        .filter_map(|(j, name)| {
+            let i = names[..j].iter().position(|n| n == name)?;
+            Some(format!(
+                "`{name}` is both column {} and column {}",
+                i + 1,
+                j + 1
+            ))
+        })
+        .collect();
+    if twice.is_empty() {
+        return Ok(());
+    }
+    Err(CliError::Invalid(format!(
+        "error: duplicate column: {}",
+        twice.join("; ")
+    )))
 }
