@@ -679,3 +679,51 @@ fn a_partial_ir_geometry_names_what_it_lacks() {
     assert_eq!(out.status.code(), Some(1), "{err}");
     assert!(err.contains("[geometry] lacks H_S, R_D, F_D"), "{err}");
 }
+
+/// An FLL or FCL ruleset carries no units, and the misfit said
+/// "input `omega_t` is in ``", naming the file alone (found by the
+/// bad-input campaign, F11 and F21). Each problem is now a diagnostic at
+/// the variable's own line and name.
+#[test]
+fn a_ruleset_without_units_is_refused_at_each_inputs_declaration() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let log = simulated(dir.path(), "carpet");
+    for (to, declaration) in [("fll", "InputVariable: "), ("fcl", "")] {
+        let rules = dir.path().join(format!("t2.{to}"));
+        let rules = rules.to_str().expect("UTF-8");
+        let export = flexnav(&[
+            "export",
+            "flexnav",
+            "--to",
+            to,
+            "--resolution",
+            "200",
+            "-o",
+            rules,
+        ]);
+        assert_eq!(export.status.code(), Some(0), "{}", text(&export.stderr));
+        let out = flexnav(&["run", &log, "--rules", rules]);
+        let err = text(&out.stderr);
+        assert_eq!(out.status.code(), Some(1), "{err}");
+        assert!(!err.contains("``"), "{err}");
+        let source = std::fs::read_to_string(rules).expect("exported");
+        for input in ["omega_t", "dax", "day", "ae"] {
+            // The declaration's line and the name's column in it.
+            let (line, col) = source
+                .lines()
+                .enumerate()
+                .find_map(|(n, l)| {
+                    let at = l.find(&format!("{declaration}{input}"))?;
+                    let rest = &l[at + declaration.len()..];
+                    let after = rest[input.len()..].chars().next();
+                    after
+                        .is_none_or(|c| !c.is_alphanumeric() && c != '_')
+                        .then_some((n + 1, at + declaration.len() + 1))
+                })
+                .expect("declared");
+            let want = format!("{rules}:{line}:{col}: error: input `{input}` has no unit");
+            assert!(err.contains(&want), "{err}\nwanted {want}");
+        }
+        assert!(err.contains("cannot write a unit"), "{err}");
+    }
+}

@@ -283,6 +283,20 @@ impl Importer {
         }
     }
 
+    /// A `term:` line without a type (or without anything): said at the
+    /// name, or at `term` when there is none.
+    fn untyped_term(&mut self, l: &Line, name: &str, name_span: Span) {
+        let form = "FLL writes `term: NAME TYPE PARAMETERS...`, e.g. `term: low Triangle 0 0.5 1`";
+        if name.is_empty() {
+            self.error(
+                l.key_span,
+                format!("a term needs a name and a type: {form}"),
+            );
+        } else {
+            self.error(name_span, format!("term `{name}` has no type: {form}"));
+        }
+    }
+
     fn term(&mut self, l: &Line) -> Option<TermDecl> {
         let mut words = l.value.splitn(3, ' ');
         let (name, class) = (words.next()?, words.next().unwrap_or(""));
@@ -290,6 +304,12 @@ impl Importer {
         let name_span = sub_span(l.value_span, l.value, name);
         let class_span = Span::new(name_span.end + 1, name_span.end + 1 + class.len());
         let rest_span = Span::new(l.value_span.end - rest.len(), l.value_span.end);
+        if class.is_empty() {
+            // The type's span would lie past the line's end (the error was
+            // shown on the next line, naming the type ``).
+            self.untyped_term(l, name, name_span);
+            return None;
+        }
         if class == "Function" {
             // Names that are `.fuzz` keywords (`input`) are escaped, as in rules.
             let (text, inserted) = escape_keywords(rest);

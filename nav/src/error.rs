@@ -13,10 +13,10 @@ pub enum BindError {
     NoRuleset,
     /// The ruleset's inputs or outputs are not the navigator's: every
     /// problem, each a sentence.
-    #[error("the ruleset does not fit the navigator: {}", .problems.join("; "))]
+    #[error("the ruleset does not fit the navigator: {}", joined(.problems))]
     Misfit {
         /// What is wrong, one entry per input or output.
-        problems: Vec<String>,
+        problems: Vec<Misfit>,
     },
     /// A table offered to a session in a mode that evaluates no ruleset.
     #[error("mode `{mode}` evaluates no ruleset; only `flexnav` does")]
@@ -24,6 +24,30 @@ pub enum BindError {
         /// The session's mode.
         mode: &'static str,
     },
+}
+
+/// One way a ruleset does not fit the navigator, with the variable it is
+/// about, so that a caller holding the rule file can point at its
+/// declaration (or its unit) instead of naming the file alone.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Misfit {
+    /// The input or output the problem is about, when one is.
+    pub variable: Option<String>,
+    /// Whether the problem is that variable's unit (missing or another).
+    pub unit: bool,
+    /// What is wrong, a sentence.
+    pub message: String,
+}
+
+impl std::fmt::Display for Misfit {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.message)
+    }
+}
+
+fn joined(problems: &[Misfit]) -> String {
+    let messages: Vec<&str> = problems.iter().map(|p| p.message.as_str()).collect();
+    messages.join("; ")
 }
 
 /// A robot file that cannot be used.

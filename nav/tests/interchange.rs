@@ -226,6 +226,26 @@ fn disabled_rule_blocks_do_not_run() {
     assert_eq!(out[0], 1.0);
 }
 
+/// A `term:` line without a type was refused on the line after it, as
+/// "unknown FLL term type ``" (found by the bad-input campaign, F11).
+#[test]
+fn a_term_without_a_type_is_refused_at_its_own_name() {
+    for (line, want) in [
+        ("  term: low", "bad.fll:4:9: error: term `low` has no type"),
+        (
+            "  term:",
+            "bad.fll:4:3: error: a term needs a name and a type",
+        ),
+    ] {
+        let fll =
+            format!("Engine: e\nInputVariable: a\n  range: 0 1\n{line}\n  term: high Ramp 0 1\n");
+        let d = parse(Format::Fll, &fll).expect_err("an untyped term");
+        let rendered = flexnav_grammar::render(&d, "bad.fll", &fll);
+        assert!(rendered.starts_with(want), "{rendered}");
+        assert!(!rendered.contains("``"), "{rendered}");
+    }
+}
+
 #[test]
 fn import_errors_name_line_and_column() {
     let fll = "Engine: e\nInputVariable: a\n  range: 0 1\n  term: x Trianglee 0 0.5 1\n";

@@ -126,9 +126,9 @@ fn a_table_that_does_not_fit_is_refused_and_the_old_one_keeps_running() {
         panic!("not a misfit: {err:?}");
     };
     assert!(
-        problems
-            .iter()
-            .any(|p| p.contains("output `speed` is not one the navigator reads")),
+        problems.iter().any(|p| p
+            .message
+            .contains("output `speed` is not one the navigator reads")),
         "{err}"
     );
     assert_eq!(session.generation(), 1);

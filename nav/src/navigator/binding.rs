@@ -8,8 +8,8 @@
 //! never used to index another (see [`Navigator::bound`]).
 
 use super::Navigator;
-use crate::error::BindError;
-use flexnav_engine::{InputId, OutputId, Scratch, Signature, Table};
+use crate::error::{BindError, Misfit};
+use flexnav_engine::{InputId, OutputId, Port, Scratch, Signature, Table};
 
 /// How the rules learn about linear acceleration.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -98,33 +98,14 @@ impl Binding {
     pub fn new(sig: &Signature) -> Result<Binding, BindError> {
         let mut problems = Vec::new();
         for port in &sig.inputs {
-            let Some((name, unit)) = FED.iter().find(|(n, _)| *n == port.name) else {
-                let names: Vec<&str> = FED.iter().map(|(n, _)| *n).collect();
-                problems.push(format!(
-                    "input `{}` is not one the navigator feeds ({})",
-                    port.name,
-                    names.join(", ")
-                ));
-                continue;
-            };
-            let found = port.unit.as_deref().unwrap_or("");
-            if normalise_unit(found) != normalise_unit(unit) {
-                problems.push(format!(
-                    "input `{name}` is in `{found}`, the navigator feeds `{unit}` (also spelt {})",
-                    spellings(unit)
-                ));
-            }
-            // Every input is a magnitude: its range must start at zero.
-            if port.min > 0.0 {
-                problems.push(format!(
-                    "input `{name}` starts at {}, but the navigator feeds magnitudes from 0",
-                    port.min
-                ));
-            }
+            input_misfits(port, &mut problems);
         }
         let accel = match (sig.input("ae"), sig.input("af")) {
             (Some(_), Some(_)) => {
-                problems.push("both `ae` and `af`: a ruleset reads one acceleration input".into());
+                problems.push(misfit(
+                    None,
+                    "both `ae` and `af`: a ruleset reads one acceleration input".into(),
+                ));
                 None
             }
             (Some(i), None) => Some(AccelInput::Encoder(i)),
@@ -135,15 +116,18 @@ impl Binding {
             Some(o) => {
                 let port = &sig.outputs[o.index()];
                 if port.min < 0.0 || port.max > 1.0 {
-                    problems.push(format!(
-                        "output `{name}` ranges over [{}, {}]; a blending gain lies in [0, 1]",
-                        port.min, port.max
+                    problems.push(misfit(
+                        Some(name),
+                        format!(
+                            "output `{name}` ranges over [{}, {}]; a blending gain lies in [0, 1]",
+                            port.min, port.max
+                        ),
                     ));
                 }
                 o
             }
             None => {
-                problems.push(format!("no output `{name}`"));
+                problems.push(misfit(None, format!("no output `{name}`")));
                 OutputId(0)
             }
         };
@@ -151,9 +135,12 @@ impl Binding {
         let bias_tau = sig.output("bias_tau").map(|_| output("bias_tau"));
         for port in &sig.outputs {
             if !["phi_tau", "theta_tau", "bias_tau"].contains(&port.name.as_str()) {
-                problems.push(format!(
-                    "output `{}` is not one the navigator reads (phi_tau, theta_tau, bias_tau)",
-                    port.name
+                problems.push(misfit(
+                    Some(&port.name),
+                    format!(
+                        "output `{}` is not one the navigator reads (phi_tau, theta_tau, bias_tau)",
+                        port.name
+                    ),
                 ));
             }
         }
@@ -178,6 +165,57 @@ impl Binding {
     /// Whether these slots index `table` (one integer compare per sample).
     pub fn fits(&self, table: &Table) -> bool {
         self.stamp == table.signature_stamp()
+    }
+}
+
+/// A problem about `variable` (or the ruleset as a whole), not its unit.
+fn misfit(variable: Option<&str>, message: String) -> Misfit {
+    Misfit {
+        variable: variable.map(str::to_string),
+        unit: false,
+        message,
+    }
+}
+
+/// What does not fit in one input: its name, its unit, where it starts.
+fn input_misfits(port: &Port, problems: &mut Vec<Misfit>) {
+    let Some((name, unit)) = FED.iter().find(|(n, _)| *n == port.name) else {
+        let names: Vec<&str> = FED.iter().map(|(n, _)| *n).collect();
+        problems.push(misfit(
+            Some(&port.name),
+            format!(
+                "input `{}` is not one the navigator feeds ({})",
+                port.name,
+                names.join(", ")
+            ),
+        ));
+        return;
+    };
+    let found = port.unit.as_deref().map(str::trim).unwrap_or("");
+    if normalise_unit(found) != normalise_unit(unit) {
+        // An empty unit was shown as ``: say that there is none.
+        let is = match found {
+            "" => "has no unit".to_string(),
+            _ => format!("is in `{found}`"),
+        };
+        problems.push(Misfit {
+            variable: Some(name.to_string()),
+            unit: true,
+            message: format!(
+                "input `{name}` {is}, the navigator feeds `{unit}` (also spelt {})",
+                spellings(unit)
+            ),
+        });
+    }
+    // Every input is a magnitude: its range must start at zero.
+    if port.min > 0.0 {
+        problems.push(misfit(
+            Some(name),
+            format!(
+                "input `{name}` starts at {}, but the navigator feeds magnitudes from 0",
+                port.min
+            ),
+        ));
     }
 }
 

@@ -15,6 +15,7 @@ use std::io::Read;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
+mod fit;
 mod output;
 mod pace;
 mod summary;
@@ -143,9 +144,8 @@ pub(super) fn session(
     rules_path: &Path,
     has_encoders: bool,
 ) -> Result<(Session, Option<live::Watch>), CliError> {
-    let bind_err = |e: flexnav_nav::error::BindError| {
-        CliError::Invalid(format!("{}: error: {e}", rules_path.display()))
-    };
+    let source = loaded.as_ref().map(|l| l.source.clone());
+    let bind_err = |e| fit::bind_error(rules_path, source.as_deref(), e);
     Ok(match loaded {
         Some(l) if args.watch => {
             let live = Arc::new(LiveTable::new(l.table));
