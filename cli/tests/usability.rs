@@ -727,3 +727,51 @@ fn a_ruleset_without_units_is_refused_at_each_inputs_declaration() {
         assert!(err.contains("cannot write a unit"), "{err}");
     }
 }
+
+/// A rule, robot or snapshot file with a byte that is not UTF-8 exited 2
+/// as if it could not be read, saying not where (found by the bad-input
+/// campaign, F15). It is a wrong file (exit 1), named at that byte.
+#[test]
+fn a_file_that_is_not_text_is_named_at_its_first_byte_that_is_not() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let log = simulated(dir.path(), "carpet");
+    let shipped = |p: &str| std::fs::read(support::root().join(p)).expect("shipped");
+    let snap = dir.path().join("t2.snap");
+    let snap_s = snap.to_str().expect("UTF-8").to_string();
+    let rules = dir.path().join("r.fuzz");
+    std::fs::write(&rules, shipped("rulesets/flexnav.fuzz")).expect("written");
+    let rules = rules.to_str().expect("UTF-8");
+    let made = flexnav(&["snapshot", rules, "-o", &snap_s]);
+    assert_eq!(made.status.code(), Some(0), "{}", text(&made.stderr));
+    let cases = [
+        ("t2.fuzz", shipped("rulesets/flexnav.fuzz"), "SLOW"),
+        ("husky.toml", shipped("robots/husky.toml"), "platform"),
+        ("t2.snap", std::fs::read(&snap).expect("snap"), "phi_tau"),
+    ];
+    for (name, mut bytes, word) in cases {
+        let at = bytes
+            .windows(word.len())
+            .position(|w| w == word.as_bytes())
+            .expect("the word")
+            + 1;
+        bytes[at] = 0xff;
+        let line = 1 + bytes[..at].iter().filter(|&&b| b == b'\n').count();
+        let col = 1 + bytes[..at]
+            .iter()
+            .rev()
+            .take_while(|&&b| b != b'\n')
+            .count();
+        let path = dir.path().join(name);
+        std::fs::write(&path, &bytes).expect("written");
+        let p = path.to_str().expect("UTF-8");
+        let out = match name {
+            "husky.toml" => flexnav(&["run", &log, "--robot", p]),
+            "t2.snap" => flexnav(&["snapshot", "--check", p]),
+            _ => flexnav(&["check", p]),
+        };
+        let err = text(&out.stderr);
+        assert_eq!(out.status.code(), Some(1), "{name}: {err}");
+        let want = format!("{p}:{line}:{col}: error: not UTF-8 text");
+        assert!(err.contains(&want), "{err}\nwanted {want}");
+    }
+}

@@ -198,26 +198,20 @@ fn attempt(path: &Path, last: &Mutex<Option<String>>, live: &LiveTable, policy: 
         Err(_) if !path.exists() => return,
         Err(e) => return reject(path, live, policy, format!("cannot read the edit: {e}")),
     };
-    let (text, unreadable) = match String::from_utf8(bytes) {
+    let (text, unreadable) = match flexnav_grammar::text::utf8(bytes) {
         Ok(text) => (text, None),
-        Err(e) => {
-            let at = e.utf8_error().valid_up_to();
-            let lossy = String::from_utf8_lossy(e.as_bytes()).into_owned();
-            (lossy, Some(at))
-        }
+        Err(e) => (e.lossy.clone(), Some(e)),
     };
     let mut last = last.lock().unwrap_or_else(|p| p.into_inner());
     if last.as_deref() == Some(text.as_str()) {
         return;
     }
     *last = Some(text.clone());
-    if let Some(at) = unreadable {
+    if let Some(e) = unreadable {
         // An edit all the same, said as one, not dropped in silence.
-        let before = &text.as_bytes()[..at];
-        let line = 1 + before.iter().filter(|&&b| b == b'\n').count();
-        let column = 1 + before.iter().rev().take_while(|&&b| b != b'\n').count();
         let why = format!(
-            "{line}:{column}: error: the edit is not UTF-8 text (a byte that is not, here)"
+            "{}:{}: error: the edit is not UTF-8 text (a byte that is not, here)",
+            e.line, e.column
         );
         return reject(path, live, policy, why);
     }

@@ -30,6 +30,13 @@ pub enum LoadError {
         /// What the OS said.
         error: std::io::Error,
     },
+    /// The file is not UTF-8 text.
+    NotText {
+        /// Which file.
+        path: PathBuf,
+        /// Where it stops being text.
+        error: flexnav_grammar::text::NotText,
+    },
     /// The file has errors; `rendered` holds every diagnostic, rustc style.
     Invalid {
         /// Which file.
@@ -46,6 +53,7 @@ impl LoadError {
     pub fn exit_code(&self) -> u8 {
         match self {
             LoadError::Io { .. } => 2,
+            LoadError::NotText { .. } => 1,
             LoadError::Invalid { .. } => 1,
         }
     }
@@ -54,6 +62,7 @@ impl LoadError {
 impl fmt::Display for LoadError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
+            LoadError::NotText { path, error } => write!(f, "{}:{error}", path.display()),
             LoadError::Io { path, error } => {
                 write!(f, "{}: error: cannot read: {error}", path.display())
             }
@@ -66,20 +75,27 @@ impl std::error::Error for LoadError {}
 
 /// Reads and compiles a rule file.
 pub fn load(path: &Path) -> Result<Loaded, LoadError> {
-    let source = std::fs::read_to_string(path).map_err(|error| LoadError::Io {
-        path: path.to_path_buf(),
-        error,
-    })?;
-    compile_text(path, source)
+    compile_text(path, read(path)?)
 }
 
 /// [`load`] in a chosen format (a `.fis` file read as fuzzylite does, say).
 pub fn load_as(path: &Path, format: Format) -> Result<Loaded, LoadError> {
-    let source = std::fs::read_to_string(path).map_err(|error| LoadError::Io {
-        path: path.to_path_buf(),
-        error,
-    })?;
-    compile_text_as(path, source, format)
+    compile_text_as(path, read(path)?, format)
+}
+
+/// A rule file's text; one that is not UTF-8 is a wrong file, named at
+/// its first byte that is not, not one that cannot be read.
+fn read(path: &Path) -> Result<String, LoadError> {
+    flexnav_grammar::text::read(path).map_err(|e| match e {
+        flexnav_grammar::text::ReadError::Io(error) => LoadError::Io {
+            path: path.to_path_buf(),
+            error,
+        },
+        flexnav_grammar::text::ReadError::NotText(error) => LoadError::NotText {
+            path: path.to_path_buf(),
+            error,
+        },
+    })
 }
 
 /// The rule-file formats, chosen by extension.

@@ -34,6 +34,7 @@ mod parser;
 mod render;
 mod shift;
 mod span;
+pub mod text;
 
 pub use depth::{nesting_errors, MAX_NESTING};
 pub use diagnostic::{did_you_mean, has_errors, Diagnostic, Severity};

@@ -62,6 +62,14 @@ pub enum RobotError {
         #[source]
         error: std::io::Error,
     },
+    /// Not UTF-8 text (so not TOML), named at its first byte that is not.
+    #[error("{}:{error}", .path.display())]
+    NotText {
+        /// Which file.
+        path: PathBuf,
+        /// Where it stops being text.
+        error: flexnav_grammar::text::NotText,
+    },
     /// Not TOML, an unknown key, or a value of the wrong type.
     #[error("{}:{line}:{column}: error: {message}{}", .path.display(), if .snippet.is_empty() { String::new() } else { format!("\n{}", .snippet) })]
     Syntax {

@@ -8,6 +8,7 @@ mod ranges;
 
 use crate::error::RobotError;
 use crate::limits::Limits;
+use flexnav_grammar::text::ReadError;
 use serde::Deserialize;
 use std::path::{Path, PathBuf};
 
@@ -199,9 +200,16 @@ impl Robot {
 
     /// Reads a robot file.
     pub fn load(path: &Path) -> Result<Robot, RobotError> {
-        let text = std::fs::read_to_string(path).map_err(|error| RobotError::Io {
-            path: path.to_path_buf(),
-            error,
+        let path_buf = path.to_path_buf();
+        let text = flexnav_grammar::text::read(path).map_err(|e| match e {
+            ReadError::Io(error) => RobotError::Io {
+                path: path_buf,
+                error,
+            },
+            ReadError::NotText(error) => RobotError::NotText {
+                path: path_buf,
+                error,
+            },
         })?;
         let mut robot = Robot::from_toml(&text, path)?;
         if let (Some(rules), Some(dir)) = (&robot.rules, path.parent()) {

@@ -106,9 +106,7 @@ pub fn rule_text(path: &Path) -> Result<(PathBuf, String), CliError> {
         let text = find(RULESETS, &name).ok_or_else(|| unknown("ruleset", &name, RULESETS))?;
         return Ok((shown(&name, "fuzz"), text.to_string()));
     }
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| CliError::Usage(format!("{}: error: cannot read: {e}", path.display())))?;
-    Ok((path.to_path_buf(), text))
+    Ok((path.to_path_buf(), super::read_text(path)?))
 }
 
 /// A rule file or built-in ruleset, compiled; its warnings on stderr.

@@ -48,7 +48,6 @@ fn read(path: &Path, stdin: bool) -> Result<String, CliError> {
             .map_err(|e| CliError::Usage(format!("<stdin>: error: {e}")))?;
         Ok(s)
     } else {
-        std::fs::read_to_string(path)
-            .map_err(|e| CliError::Usage(format!("{}: error: cannot read: {e}", path.display())))
+        super::read_text(path)
     }
 }

@@ -297,6 +297,19 @@ fn same_file(a: &Path, b: &Path) -> bool {
     }
 }
 
+/// A text file the command reads: one that cannot be read is a usage
+/// error (2), one that is not UTF-8 a wrong file (1), named at its first
+/// byte that is not.
+pub(crate) fn read_text(path: &Path) -> Result<String, CliError> {
+    let shown = path.display();
+    flexnav_grammar::text::read(path).map_err(|e| match e {
+        flexnav_grammar::text::ReadError::Io(e) => {
+            CliError::Usage(format!("{shown}: error: cannot read: {e}"))
+        }
+        flexnav_grammar::text::ReadError::NotText(e) => CliError::Invalid(format!("{shown}:{e}")),
+    })
+}
+
 /// A failure that ends the command.
 #[derive(Debug)]
 pub enum CliError {

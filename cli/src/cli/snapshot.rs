@@ -96,8 +96,7 @@ pub fn run(args: &Args) -> Result<u8, CliError> {
 /// `--check`: rebuild what the file names and compare.
 fn check(path: &Path, accept: bool) -> Result<u8, CliError> {
     let name = path.display().to_string();
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| CliError::Usage(format!("{name}: error: cannot read: {e}")))?;
+    let text = super::read_text(path)?;
     let old = snapshot::parse(&text).map_err(|e| {
         CliError::Invalid(format!(
             "{name}:{}: error: expected {}, found {}",
