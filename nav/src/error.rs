@@ -13,10 +13,10 @@ pub enum BindError {
     NoRuleset,
     /// The ruleset's inputs or outputs are not the navigator's: every
     /// problem, each a sentence.
-    #[error("the ruleset does not fit the navigator: {}", .problems.join("; "))]
+    #[error("the ruleset does not fit the navigator: {}", joined(.problems))]
     Misfit {
         /// What is wrong, one entry per input or output.
-        problems: Vec<String>,
+        problems: Vec<Misfit>,
     },
     /// A table offered to a session in a mode that evaluates no ruleset.
     #[error("mode `{mode}` evaluates no ruleset; only `flexnav` does")]
@@ -24,6 +24,30 @@ pub enum BindError {
         /// The session's mode.
         mode: &'static str,
     },
+}
+
+/// One way a ruleset does not fit the navigator, with the variable it is
+/// about, so that a caller holding the rule file can point at its
+/// declaration (or its unit) instead of naming the file alone.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Misfit {
+    /// The input or output the problem is about, when one is.
+    pub variable: Option<String>,
+    /// Whether the problem is that variable's unit (missing or another).
+    pub unit: bool,
+    /// What is wrong, a sentence.
+    pub message: String,
+}
+
+impl std::fmt::Display for Misfit {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.message)
+    }
+}
+
+fn joined(problems: &[Misfit]) -> String {
+    let messages: Vec<&str> = problems.iter().map(|p| p.message.as_str()).collect();
+    messages.join("; ")
 }
 
 /// A robot file that cannot be used.
@@ -37,6 +61,14 @@ pub enum RobotError {
         /// What the OS said.
         #[source]
         error: std::io::Error,
+    },
+    /// Not UTF-8 text (so not TOML), named at its first byte that is not.
+    #[error("{}:{error}", .path.display())]
+    NotText {
+        /// Which file.
+        path: PathBuf,
+        /// Where it stops being text.
+        error: flexnav_grammar::text::NotText,
     },
     /// Not TOML, an unknown key, or a value of the wrong type.
     #[error("{}:{line}:{column}: error: {message}{}", .path.display(), if .snippet.is_empty() { String::new() } else { format!("\n{}", .snippet) })]
@@ -157,14 +189,29 @@ pub enum ConformanceError {
     #[error("the .fld does not give every input")]
     MissingInputs,
     /// A cell that is not a number (fuzzylite writes `nan`, `inf`, `-inf`).
-    #[error(".fld line {line}: column `{column}`: `{cell}` is not a number")]
+    #[error("{}:{line}: error: column `{column}`: `{cell}` is not a number", .path.display())]
     BadCell {
-        /// 1-based line of the `.fld` (the header is line 1 among the non-empty lines).
+        /// The `.fld` path.
+        path: PathBuf,
+        /// 1-based line of the `.fld`.
         line: usize,
         /// The column's name.
         column: String,
         /// The text.
         cell: String,
+    },
+    /// A row with more or fewer cells than the header: a missing cell
+    /// would be read as NaN, and match a NaN output.
+    #[error("{}:{line}: error: {cells} cells, the header has {header}", .path.display())]
+    RowWidth {
+        /// The `.fld` path.
+        path: PathBuf,
+        /// 1-based line of the `.fld`.
+        line: usize,
+        /// The row's cells.
+        cells: usize,
+        /// The header's columns.
+        header: usize,
     },
     /// The table could not be evaluated.
     #[error(transparent)]
