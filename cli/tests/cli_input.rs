@@ -233,3 +233,25 @@ fn a_log_of_carriage_return_lines_names_each_refusals_own_line() {
     assert!(err.contains(&want), "{err}\nwanted {want}");
     assert_eq!(counts(&out), (total - 1, 1), "{err}");
 }
+
+/// A directory opens like a file and fails at its first read, which read
+/// as a bad line 1 with the exit status of a wrong file (found by the
+/// bad-input campaign, F18). It is no file at all: a usage error, named.
+#[test]
+fn a_directory_given_as_a_log_is_refused_as_no_file() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let path = dir.path().to_str().expect("UTF-8");
+    for args in [
+        vec!["run", path],
+        vec!["calibrate-ir", "--robot", "segway-rmp", path],
+        vec!["inspect", path],
+    ] {
+        let out = flexnav(&args);
+        let err = text(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+        assert!(
+            err.contains(&format!("{path}: error: cannot read: it is a directory")),
+            "{args:?}: {err}"
+        );
+    }
+}

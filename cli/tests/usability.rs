@@ -850,3 +850,37 @@ fn a_file_that_is_not_text_is_named_at_its_first_byte_that_is_not() {
         assert!(err.contains(&want), "{err}\nwanted {want}");
     }
 }
+
+/// A byte-order mark (what Windows editors start a UTF-8 file with) made
+/// FLL, FCL and FIS imports fail at 1:1 on a stray character (found by the
+/// bad-input campaign, F16); `.fuzz` files already skipped it.
+#[test]
+fn a_rule_file_that_starts_with_a_byte_order_mark_reads_as_without_it() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    for to in ["fll", "fcl", "fis"] {
+        let plain = dir.path().join(format!("plain.{to}"));
+        let plain_s = plain.to_str().expect("UTF-8");
+        if to == "fis" {
+            let fixture = support::root().join("tests/fixtures/fis/mamdani.fis");
+            std::fs::copy(fixture, &plain).expect("copied");
+        } else {
+            let export = ["export", "flexnav", "--to", to, "--resolution", "200"];
+            let made = flexnav(&[&export[..], &["-o", plain_s]].concat());
+            assert_eq!(made.status.code(), Some(0), "{to}: {}", text(&made.stderr));
+        }
+        let mut bytes = b"\xef\xbb\xbf".to_vec();
+        bytes.extend(std::fs::read(&plain).expect("exported"));
+        let marked = dir.path().join(format!("marked.{to}"));
+        std::fs::write(&marked, bytes).expect("written");
+        let marked_s = marked.to_str().expect("UTF-8");
+        let check = flexnav(&["check", marked_s]);
+        assert_eq!(
+            check.status.code(),
+            Some(0),
+            "{to}: {}",
+            text(&check.stderr)
+        );
+        let import = |p: &str| text(&flexnav(&["import", p]).stdout);
+        assert_eq!(import(marked_s), import(plain_s), "{to}");
+    }
+}

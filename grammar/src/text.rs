@@ -51,9 +51,16 @@ pub enum ReadError {
     NotText(NotText),
 }
 
-/// The file at `path` as text.
+/// The file at `path` as text. A byte-order mark at its start is dropped:
+/// Windows editors write one, it is no part of the text, and every format
+/// read this way (`.fuzz`, FLL, FCL, FIS, TOML, `.snap`) would otherwise
+/// refuse it as a stray character at 1:1.
 pub fn read(path: &Path) -> Result<String, ReadError> {
-    utf8(std::fs::read(path).map_err(ReadError::Io)?).map_err(ReadError::NotText)
+    let mut text = utf8(std::fs::read(path).map_err(ReadError::Io)?).map_err(ReadError::NotText)?;
+    if text.starts_with('\u{feff}') {
+        text.drain(..'\u{feff}'.len_utf8());
+    }
+    Ok(text)
 }
 
 #[cfg(test)]
@@ -64,5 +71,15 @@ mod tests {
         assert_eq!((e.line, e.column), (2, 3));
         assert_eq!(e.lossy, "ab\ncd\u{fffd}e\n\u{fffd}");
         assert_eq!(super::utf8(b"ok\n".to_vec()).as_deref(), Ok("ok\n"));
+    }
+
+    #[test]
+    fn a_byte_order_mark_at_the_start_is_no_part_of_the_text() {
+        let dir = std::env::temp_dir().join(format!("bom-{}", std::process::id()));
+        std::fs::write(&dir, b"\xef\xbb\xbfInputVariable: a\n\xef\xbb\xbf").expect("write");
+        let text = super::read(&dir).expect("text");
+        std::fs::remove_file(&dir).expect("remove");
+        // Only the first: one further on is a character of the text.
+        assert_eq!(text, "InputVariable: a\n\u{feff}");
     }
 }

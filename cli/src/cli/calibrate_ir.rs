@@ -32,8 +32,7 @@ pub fn run(args: &Args) -> Result<u8, CliError> {
         .unwrap_or_else(|| PathBuf::from(super::run::DEFAULT_RULES));
     let table = super::load(&rules)?;
     let name = args.log.display().to_string();
-    let file = std::fs::File::open(&args.log)
-        .map_err(|e| CliError::Usage(format!("{name}: error: cannot read: {e}")))?;
+    let file = crate::cli::open_file(&args.log)?;
     let mut reader = LogReader::with_limits(std::io::BufReader::new(file), robot.limits)
         .map_err(|e| CliError::Invalid(format!("{name}:{e}")))?;
     let prior = robot.geometry;

@@ -100,10 +100,7 @@ fn eval_csv(table: &Table, path: &Path) -> Result<u8, CliError> {
     let reader: Box<dyn Read> = if path.as_os_str() == "-" {
         Box::new(std::io::stdin())
     } else {
-        Box::new(
-            std::fs::File::open(path)
-                .map_err(|e| CliError::Usage(format!("{name}: error: cannot read: {e}")))?,
-        )
+        Box::new(crate::cli::open_file(path)?)
     };
     let mut csv = csv::ReaderBuilder::new()
         .trim(csv::Trim::All)

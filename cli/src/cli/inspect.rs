@@ -8,8 +8,7 @@ use std::path::Path;
 
 pub fn run(path: &Path) -> Result<u8, CliError> {
     let name = path.display().to_string();
-    let file = std::fs::File::open(path)
-        .map_err(|e| CliError::Usage(format!("{name}: error: cannot read: {e}")))?;
+    let file = crate::cli::open_file(path)?;
     let found = inspect(std::io::BufReader::new(file)).map_err(|e| match e {
         BagError::Io(_) => CliError::Usage(format!("{name}: error: {e}")),
         _ => CliError::Invalid(format!("{name}: error: {e}")),

@@ -310,6 +310,21 @@ pub(crate) fn read_text(path: &Path) -> Result<String, CliError> {
     })
 }
 
+/// A file the command reads (a log, a bag, a trajectory): one that cannot
+/// be opened, or a directory (which opens, and then fails at its first
+/// read, as if its line 1 were bad), is a usage error (2).
+pub(crate) fn open_file(path: &Path) -> Result<std::fs::File, CliError> {
+    let cannot = |e: &dyn stdfmt::Display| {
+        CliError::Usage(format!("{}: error: cannot read: {e}", path.display()))
+    };
+    let file = std::fs::File::open(path).map_err(|e| cannot(&e))?;
+    match file.metadata() {
+        Ok(m) if m.is_dir() => Err(cannot(&"it is a directory, not a file")),
+        Ok(_) => Ok(file),
+        Err(e) => Err(cannot(&e)),
+    }
+}
+
 /// A failure that ends the command.
 #[derive(Debug)]
 pub enum CliError {

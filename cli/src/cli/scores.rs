@@ -29,8 +29,7 @@ pub struct Log {
 /// log on the same samples.
 pub fn read_log(path: &Path, robot: &Robot) -> Result<Log, CliError> {
     let name = path.display().to_string();
-    let file = std::fs::File::open(path)
-        .map_err(|e| CliError::Usage(format!("{name}: error: cannot read: {e}")))?;
+    let file = crate::cli::open_file(path)?;
     let mut reader = LogReader::with_limits(std::io::BufReader::new(file), robot.limits)
         .map_err(|e| CliError::Invalid(format!("{name}:{e}")))?;
     let samples: Vec<_> = std::iter::from_fn(|| reader.next_sample(false))

@@ -102,8 +102,7 @@ pub fn draw(trajectory: &Path, log: Option<&Path>) -> Result<String, CliError> {
 
 fn read_trajectory(path: &Path) -> Result<Trajectory, CliError> {
     let name = path.display().to_string();
-    let file = std::fs::File::open(path)
-        .map_err(|e| CliError::Usage(format!("{name}: error: cannot read: {e}")))?;
+    let file = crate::cli::open_file(path)?;
     let mut csv = csv::ReaderBuilder::new()
         .trim(csv::Trim::All)
         .from_reader(std::io::BufReader::new(file));
@@ -190,8 +189,7 @@ impl Trajectory {
 /// (bad rows are skipped as `flexnav run` skips them).
 fn read_truth(path: &Path) -> Result<Truth, CliError> {
     let name = path.display().to_string();
-    let file = std::fs::File::open(path)
-        .map_err(|e| CliError::Usage(format!("{name}: error: cannot read: {e}")))?;
+    let file = crate::cli::open_file(path)?;
     let mut reader = LogReader::new(std::io::BufReader::new(file))
         .map_err(|e| CliError::Invalid(format!("{name}:{e}")))?;
     let mut truth = Truth::default();

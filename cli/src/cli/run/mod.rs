@@ -268,9 +268,7 @@ pub(super) fn open_log(
     let input: Box<dyn Read + Send> = if path.as_os_str() == "-" {
         Box::new(std::io::BufReader::new(std::io::stdin()))
     } else {
-        Box::new(std::io::BufReader::new(std::fs::File::open(path).map_err(
-            |e| CliError::Usage(format!("{name}: error: cannot read: {e}")),
-        )?))
+        Box::new(std::io::BufReader::new(crate::cli::open_file(path)?))
     };
     LogReader::with_limits(input, limits).map_err(|e| in_log(name, e))
 }
