@@ -118,6 +118,13 @@ pub struct Calibration {
     pub still_accel_m_s2: f64,
     /// Stillness: largest encoder speed, m/s.
     pub still_speed_m_s: f64,
+    /// The largest gyro bias the sensor may power up with, deg/s (its
+    /// datasheet's zero-rate offset or turn-on bias). Above
+    /// `still_rate_deg_s`, stillness before any bias estimate is judged by
+    /// how steady the rates are about their own recent mean, which must be
+    /// within this; unset (or not above `still_rate_deg_s`), by the raw
+    /// rates against `still_rate_deg_s`, which a larger bias never passes.
+    pub turn_on_bias_deg_s: Option<f64>,
 }
 
 impl Default for Calibration {
@@ -128,6 +135,7 @@ impl Default for Calibration {
             still_rate_deg_s: 0.5,
             still_accel_m_s2: 0.08,
             still_speed_m_s: 0.005,
+            turn_on_bias_deg_s: None,
         }
     }
 }

@@ -1,7 +1,7 @@
 //! What the navigator does with what a real log can hold and a simulated
 //! one does not: an odometer whose count is reset mid-drive, a still start
 //! too short for the static calibration, a gyro bias that drifts toward the
-//! stillness threshold, a gyro glitch that throws the attitude far off,
+//! stillness threshold or powers up far past it, a gyro glitch that throws the attitude far off,
 //! and (through the library, which no reader guards) a repeated timestamp.
 
 use flexnav_nav::log::{LogReader, Sample};
@@ -165,6 +165,61 @@ fn rule_2_judges_stillness_on_the_rates_without_the_bias_it_knows() {
         (bias_deg_s - after).abs() < 0.005,
         "bias {bias_deg_s} deg/s, drifted to {after}"
     );
+}
+
+/// How the navigator calibrates `samples`, and the z bias it found, deg/s.
+fn calibration_of(robot: Robot, samples: &[Sample]) -> (Calibrated, f64) {
+    let mut session = Session::new(robot, Mode::Complementary, None).expect("bind");
+    for s in samples {
+        session.step(s);
+    }
+    let nav = session.navigator();
+    (nav.calibration(), nav.bias()[2].to_degrees())
+}
+
+#[test]
+fn a_gyro_that_powers_up_far_past_the_rest_threshold_still_calibrates() {
+    // At rest with a zero-rate offset of 3 deg/s (a consumer MEMS part's
+    // is specified to +-3 to +-5), then a turn.
+    let mut robot = Robot::default_for(Platform::Rigid);
+    let offset = 3.0;
+    assert!(offset > robot.calibration.still_rate_deg_s);
+    let mut samples = imu(0.0, 6.0, offset, 0.0);
+    samples.extend(imu(6.0, 4.0, offset, 30.0));
+    // Judged on the raw rates, the rest is never seen.
+    let (calibration, _) = calibration_of(robot.clone(), &samples);
+    assert_eq!(calibration, Calibrated::SkippedMoving);
+    // With the sensor's bound above the offset, the rest is rates steady
+    // about their mean, and the mean is the bias.
+    robot.calibration.turn_on_bias_deg_s = Some(5.0);
+    let (calibration, bias_deg_s) = calibration_of(robot.clone(), &samples);
+    assert!(
+        matches!(calibration, Calibrated::Done(_)),
+        "{calibration:?}"
+    );
+    assert!(
+        (bias_deg_s - offset).abs() < 0.005,
+        "bias {bias_deg_s} deg/s"
+    );
+    // A mean past the bound is a slow turn, not a bias.
+    robot.calibration.turn_on_bias_deg_s = Some(2.0);
+    let (calibration, _) = calibration_of(robot, &samples);
+    assert_eq!(calibration, Calibrated::SkippedMoving);
+}
+
+#[test]
+fn motion_about_a_small_mean_is_no_rest_however_wide_the_bias_bound() {
+    // Swinging back and forth (+-10 deg/s at 0.5 Hz, mean zero) from the
+    // first sample: the mean is well within any bias bound, the rates are
+    // not steady about it.
+    let mut robot = Robot::default_for(Platform::Rigid);
+    robot.calibration.turn_on_bias_deg_s = Some(5.0);
+    let mut samples = imu(0.0, 10.0, 0.0, 0.0);
+    for s in &mut samples {
+        s.gyro[2] = (10.0 * (std::f64::consts::PI * s.t).sin()).to_radians();
+    }
+    let (calibration, _) = calibration_of(robot, &samples);
+    assert_eq!(calibration, Calibrated::SkippedMoving);
 }
 
 /// The worst angle between estimated and true gravity, deg, over the

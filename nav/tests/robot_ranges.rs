@@ -19,7 +19,12 @@ fn cases() -> Vec<(&'static str, &'static str, Vec<&'static str>)> {
     for key in ["still_window_s", "rule2_window_s"] {
         cases.push(("calibration", key, POSITIVE.to_vec()));
     }
-    for key in ["still_rate_deg_s", "still_accel_m_s2", "still_speed_m_s"] {
+    for key in [
+        "still_rate_deg_s",
+        "still_accel_m_s2",
+        "still_speed_m_s",
+        "turn_on_bias_deg_s",
+    ] {
         cases.push(("calibration", key, NON_NEGATIVE.to_vec()));
     }
     cases.push(("site", "latitude_deg", [FINITE, &["90.5", "-91"]].concat()));

@@ -70,6 +70,10 @@ pub struct Navigator {
     f_norm_lp: Option<(f64, f64)>,
     /// Samples the low-passes have seen.
     f_norm_count: f64,
+    /// The rates' recent mean (`RATE_MEAN_S`) and the samples it has seen,
+    /// while stillness needs it (see [`Navigator::rate_mean`]).
+    rate_mean: Option<[f64; 3]>,
+    rate_count: f64,
     /// The measured gravity's lean in nav, over seconds (`tilt_gap_mean`).
     mean_gravity: MeanGravity,
     /// How many times Rule 2 re-estimated the bias.
@@ -104,6 +108,13 @@ const VELOCITY_FILTER_S: f64 = 0.1;
 /// still stretch), the slow one is the level it should stay at.
 const F_NORM_FAST_S: f64 = 0.1;
 const F_NORM_SLOW_S: f64 = 1.0;
+
+/// Time constant of the rates' mean that a gyro at rest with an unknown
+/// bias stays near: long against the noise (a hundred samples or more,
+/// whose mean is the bias to a few hundredths of a deg/s), short against
+/// the calibration window, so that it has settled on the bias in the
+/// window's first seconds. Motion moves the rates off it within a second.
+const RATE_MEAN_S: f64 = 1.0;
 
 impl Navigator {
     /// A navigator for `robot` in `mode`. `signature` is the ruleset's, needed
@@ -149,6 +160,8 @@ impl Navigator {
             g_ref_m_s2: robot_g,
             f_norm_lp: None,
             f_norm_count: 0.0,
+            rate_mean: None,
+            rate_count: 0.0,
             mean_gravity: MeanGravity::default(),
             bias_updates: 0,
             odometer_resets: 0,
@@ -238,7 +251,8 @@ impl Navigator {
         // biases differ by tenths of a deg/s from one power-up to the next)
         // is judged on what it measures.
         let rates = self.corrected_rates(s.gyro);
-        let still = is_still(&self.robot.calibration, rates, f_lp, speed);
+        let rate_mean = self.rate_mean(rates, dt);
+        let still = is_still(&self.robot.calibration, rates, rate_mean, f_lp, speed);
         let w = if self.calibration == Calibrated::Pending {
             self.calibrate(s, acc, still);
             // The calibration may have just found the bias (and the tilt).
@@ -330,6 +344,30 @@ impl Navigator {
         *fast += (dt / F_NORM_FAST_S).max(warm).min(1.0) * (f - *fast);
         *slow += (dt / F_NORM_SLOW_S).max(warm).min(1.0) * (f - *slow);
         Some((*fast, *slow))
+    }
+
+    /// The rates' recent mean, for judging stillness before the bias is
+    /// known (`still::rates_still`); `None` once it is, and for a robot
+    /// whose turn-on bias bound is no wider than its rest threshold (the
+    /// raw rates are judged then). Starts as the running mean, as the ‖f‖
+    /// low-passes do.
+    fn rate_mean(&mut self, rates: [f64; 3], dt: f64) -> Option<[f64; 3]> {
+        let c = &self.robot.calibration;
+        c.turn_on_bias_deg_s
+            .filter(|&bound| bound > c.still_rate_deg_s)?;
+        if matches!(
+            self.calibration,
+            Calibrated::Done(_) | Calibrated::Late { .. }
+        ) {
+            return None;
+        }
+        self.rate_count += 1.0;
+        let gain = (dt / RATE_MEAN_S).max(1.0 / self.rate_count).min(1.0);
+        let mean = self.rate_mean.get_or_insert(rates);
+        for (m, w) in mean.iter_mut().zip(rates) {
+            *m += gain * (w - *m);
+        }
+        Some(*mean)
     }
 
     /// The encoder increment since its last reading and the time it took:

@@ -113,20 +113,39 @@ impl StillRun {
 /// magnitude, no wheel motion. ‖f‖ (low-passed fast, against low-passed
 /// slow) is compared with its own recent level, not with g: a real
 /// accelerometer's scale error (the BROAD IMU reads 9.87 m/s² at rest) is
-/// larger than any sensible threshold.
+/// larger than any sensible threshold. The rates are judged as
+/// [`rates_still`] says.
 pub fn is_still(
     c: &Calibration,
     rate_rad_s: [f64; 3],
+    rate_mean_rad_s: Option<[f64; 3]>,
     f_norm_fast_slow: Option<(f64, f64)>,
     speed_m_s: Option<f64>,
 ) -> bool {
-    let rate_ok = rate_rad_s
-        .iter()
-        .all(|w| w.abs().to_degrees() <= c.still_rate_deg_s);
     let accel_ok =
         f_norm_fast_slow.is_none_or(|(fast, slow)| (fast - slow).abs() <= c.still_accel_m_s2);
     let speed_ok = speed_m_s.is_none_or(|v| v.abs() <= c.still_speed_m_s);
-    rate_ok && accel_ok && speed_ok
+    rates_still(c, rate_rad_s, rate_mean_rad_s) && accel_ok && speed_ok
+}
+
+/// Whether the rates are those of a gyro at rest. With the bias known
+/// (`rate_mean_rad_s` is `None`), a rest rate is noise: each within
+/// `still_rate_deg_s`. Before it, a gyro at rest reads its turn-on bias,
+/// which may be far above that (MEMS datasheets give several deg/s): a
+/// rest rate is then one that stays within `still_rate_deg_s` of its
+/// recent mean (the bias, constant over seconds, plus noise), with that
+/// mean within `turn_on_bias_deg_s`. A rotation that steady and that slow
+/// for seconds is what the bound cannot tell from a bias; motion by hand
+/// or on wheels is neither.
+fn rates_still(c: &Calibration, rate_rad_s: [f64; 3], rate_mean_rad_s: Option<[f64; 3]>) -> bool {
+    let within = |w: f64, bound_deg_s: f64| w.abs().to_degrees() <= bound_deg_s;
+    match (rate_mean_rad_s, c.turn_on_bias_deg_s) {
+        (Some(mean), Some(bound)) => rate_rad_s
+            .iter()
+            .zip(mean)
+            .all(|(&w, m)| within(w - m, c.still_rate_deg_s) && within(m, bound)),
+        _ => rate_rad_s.iter().all(|&w| within(w, c.still_rate_deg_s)),
+    }
 }
 
 #[cfg(test)]

@@ -84,6 +84,9 @@ fn keys(r: &Robot) -> Vec<(&'static str, &'static str, f64, Range)> {
     if let Some(front) = g.H_S_F {
         keys.push(("geometry", "H_S_F", front, Positive));
     }
+    if let Some(bias) = c.turn_on_bias_deg_s {
+        keys.push(("calibration", "turn_on_bias_deg_s", bias, NonNegative));
+    }
     keys.extend(limit_keys(&r.limits));
     if let Some(ros) = &r.ros {
         keys.push(("ros", "odometry_gap_s", ros.odometry_gap_s, Positive));
