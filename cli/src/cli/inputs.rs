@@ -5,28 +5,43 @@ use flexnav_engine::Signature;
 use flexnav_grammar::did_you_mean;
 
 /// Applies `NAME=VALUE` settings to `values` (indexed like the inputs).
-/// Returns which inputs were set.
+/// Returns which inputs were set. An input set twice is refused: the
+/// last value won in silence, so a script that appended an override never
+/// learnt which of its two values was evaluated.
 pub fn apply_sets(
     sig: &Signature,
     sets: &[String],
     values: &mut [f64],
 ) -> Result<Vec<bool>, CliError> {
-    let mut given = vec![false; sig.inputs.len()];
+    let mut given: Vec<Option<&str>> = vec![None; sig.inputs.len()];
     for s in sets {
-        let (name, value) = s.split_once('=').ok_or_else(|| {
-            CliError::Usage(format!("error: --set expects NAME=VALUE, got `{s}`"))
-        })?;
-        let index = sig
-            .input(name.trim())
-            .ok_or_else(|| unknown_input(sig, name.trim()))?
-            .index();
-        let v: f64 = value.trim().parse().map_err(|_| {
-            CliError::Usage(format!("error: --set {name}: `{value}` is not a number"))
-        })?;
+        let (index, v) = parse_set(sig, s)?;
+        if let Some(first) = given[index] {
+            return Err(CliError::Usage(format!(
+                "error: --set gives input `{}` twice, `{first}` and `{s}`; give each input once",
+                sig.inputs[index].name
+            )));
+        }
         values[index] = v;
-        given[index] = true;
+        given[index] = Some(s);
     }
-    Ok(given)
+    Ok(given.iter().map(Option::is_some).collect())
+}
+
+/// One `NAME=VALUE`: the input's index and the value.
+fn parse_set(sig: &Signature, s: &str) -> Result<(usize, f64), CliError> {
+    let (name, value) = s
+        .split_once('=')
+        .ok_or_else(|| CliError::Usage(format!("error: --set expects NAME=VALUE, got `{s}`")))?;
+    let index = sig
+        .input(name.trim())
+        .ok_or_else(|| unknown_input(sig, name.trim()))?
+        .index();
+    let v: f64 = value
+        .trim()
+        .parse()
+        .map_err(|_| CliError::Usage(format!("error: --set {name}: `{value}` is not a number")))?;
+    Ok((index, v))
 }
 
 /// Every input from `--set` (one input vector: `eval --set`, the rule

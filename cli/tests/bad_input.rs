@@ -1,0 +1,55 @@
+//! Bad arguments and bad files given to the commands that are not `run`:
+//! each is refused with what is wrong and where (exit 2 for usage and
+//! unreadable files, 1 for wrong data), and what was good is not lost.
+
+mod support;
+
+use std::process::Output;
+use support::{flexnav, text};
+
+/// The exit code and stderr of a command expected to fail.
+fn refused(out: &Output) -> (Option<i32>, String) {
+    (out.status.code(), text(&out.stderr))
+}
+
+/// `eval`, `surface` and `plot rules` share the `--set` parsing; each
+/// took the last of two values for one input in silence.
+#[test]
+fn an_input_set_twice_is_a_usage_error_naming_both_values() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let svg = dir.path().join("r.svg");
+    let svg = svg.to_str().expect("utf-8 path");
+    let tipper = [
+        "--set",
+        "service=1",
+        "--set",
+        "food=2",
+        "--set",
+        "service= 3",
+    ];
+    let table_ii = ["--set", "day=0.1", "--set", "ae=0", "--set", "day=0.2"];
+    let surface = ["surface", "flexnav", "--x", "omega_t", "--y", "dax"];
+    let cases: [(Vec<&str>, &str); 3] = [
+        (
+            [&["eval", "tipper"][..], &tipper].concat(),
+            "input `service` twice, `service=1` and `service= 3`",
+        ),
+        (
+            [&surface[..], &["--output", "phi_tau"], &table_ii].concat(),
+            "input `day` twice, `day=0.1` and `day=0.2`",
+        ),
+        (
+            [&["plot", "rules", "tipper"][..], &tipper, &["-o", svg]].concat(),
+            "input `service` twice, `service=1` and `service= 3`",
+        ),
+    ];
+    for (args, want) in &cases {
+        let (code, err) = refused(&flexnav(args));
+        assert_eq!(code, Some(2), "{args:?}: {err}");
+        assert!(
+            err.contains(&format!("error: --set gives {want}")),
+            "{args:?}: {err}"
+        );
+    }
+    assert!(!std::path::Path::new(svg).exists(), "plot rules left {svg}");
+}
