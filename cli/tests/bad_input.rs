@@ -53,3 +53,24 @@ fn an_input_set_twice_is_a_usage_error_naming_both_values() {
     }
     assert!(!std::path::Path::new(svg).exists(), "plot rules left {svg}");
 }
+
+/// `--grid N` below 2^inputs wrote the two range ends of every input
+/// anyway (2^inputs points, more than asked for), as if N were 2^inputs.
+#[test]
+fn a_grid_of_fewer_than_two_values_per_input_says_what_n_must_be() {
+    for n in ["0", "1", "3"] {
+        let (code, err) = refused(&flexnav(&[
+            "eval",
+            "rulesets/examples/tipper.fuzz",
+            "--grid",
+            n,
+        ]));
+        assert_eq!(code, Some(2), "--grid {n}: {err}");
+        let want = format!(
+            "error: --grid {n} gives fewer than 2 values per input over 2 input(s): N must be at least 4 (2^2)"
+        );
+        assert!(err.contains(&want), "--grid {n}: {err}");
+    }
+    let least = flexnav(&["eval", "rulesets/examples/tipper.fuzz", "--grid", "4"]);
+    assert_eq!(least.status.code(), Some(0), "{}", text(&least.stderr));
+}

@@ -27,7 +27,7 @@ pub fn run(
             file.display()
         )));
     }
-    let per = per_input(points, inputs);
+    let per = per_input(points, inputs).ok_or_else(|| too_few(points, inputs))?;
     let sink: Box<dyn Write> =
         match output {
             Some(p) => Box::new(std::fs::File::create(p).map_err(|e| {
@@ -48,9 +48,11 @@ pub fn run(
     Ok(0)
 }
 
-/// floor(points^(1/inputs)) values per input (at least the two range
-/// ends), computed in integers so that 1024 over 2 inputs is exactly 32.
-pub(crate) fn per_input(points: usize, inputs: usize) -> usize {
+/// floor(points^(1/inputs)) values per input, computed in integers so
+/// that 1024 over 2 inputs is exactly 32; `None` below two (a grid needs
+/// both range ends of every input: `--grid 0` wrote 2^inputs points, more
+/// than it asked for, as if it were 16).
+pub(crate) fn per_input(points: usize, inputs: usize) -> Option<usize> {
     let fits = |p: usize| {
         (0..inputs)
             .try_fold(1usize, |acc, _| acc.checked_mul(p))
@@ -60,10 +62,20 @@ pub(crate) fn per_input(points: usize, inputs: usize) -> usize {
     while p > 1 && !fits(p) {
         p -= 1;
     }
-    while fits(p + 1) {
+    while p.checked_add(1).is_some_and(fits) {
         p += 1;
     }
-    p.max(2)
+    (p >= 2).then_some(p)
+}
+
+/// What `--grid` must be for `inputs` inputs.
+fn too_few(points: usize, inputs: usize) -> CliError {
+    let least = 1usize
+        .checked_shl(inputs as u32)
+        .map_or("2^inputs".to_string(), |n| n.to_string());
+    CliError::Usage(format!(
+        "error: --grid {points} gives fewer than 2 values per input over {inputs} input(s): N must be at least {least} (2^{inputs}), for floor(N^(1/{inputs})) values per input, both range ends included"
+    ))
 }
 
 /// The header, then one row per grid point in row-major order (the last
@@ -116,11 +128,21 @@ mod tests {
 
     #[test]
     fn points_per_input_is_the_integer_root() {
-        assert_eq!(per_input(1024, 1), 1024);
-        assert_eq!(per_input(1024, 2), 32);
-        assert_eq!(per_input(1024, 3), 10);
-        assert_eq!(per_input(1000, 3), 10);
-        assert_eq!(per_input(999, 3), 9);
-        assert_eq!(per_input(3, 2), 2);
+        assert_eq!(per_input(1024, 1), Some(1024));
+        assert_eq!(per_input(1024, 2), Some(32));
+        assert_eq!(per_input(1024, 3), Some(10));
+        assert_eq!(per_input(1000, 3), Some(10));
+        assert_eq!(per_input(999, 3), Some(9));
+        assert_eq!(per_input(4, 2), Some(2));
+    }
+
+    #[test]
+    fn fewer_than_two_values_per_input_is_no_grid() {
+        assert_eq!(per_input(3, 2), None);
+        assert_eq!(per_input(1, 1), None);
+        assert_eq!(per_input(0, 1), None);
+        assert_eq!(per_input(15, 4), None);
+        assert_eq!(per_input(16, 4), Some(2));
+        assert_eq!(per_input(usize::MAX, 1), Some(usize::MAX));
     }
 }

@@ -92,7 +92,8 @@ enum Command {
         #[arg(long, conflicts_with = "csv")]
         trace: bool,
         /// Write fuzzylite's FLD table over a grid of about N points: floor(N^(1/inputs))
-        /// values per input, range ends included (N = 1024 is the shared suites' grid).
+        /// values per input, range ends included, so N >= 2^inputs (N = 1024 is the
+        /// shared suites' grid).
         #[arg(long, value_name = "N", conflicts_with_all = ["set", "csv", "trace"])]
         grid: Option<usize>,
         /// With --grid: where to write the FLD table (default: stdout).
