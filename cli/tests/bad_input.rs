@@ -74,3 +74,14 @@ fn a_grid_of_fewer_than_two_values_per_input_says_what_n_must_be() {
     let least = flexnav(&["eval", "rulesets/examples/tipper.fuzz", "--grid", "4"]);
     assert_eq!(least.status.code(), Some(0), "{}", text(&least.stderr));
 }
+
+/// A bare name is a built-in wherever a rule file is expected; `--grid`
+/// alone read it as a path (`flexnav: error: cannot read`).
+#[test]
+fn eval_grid_reads_a_built_in_as_every_other_command_does() {
+    let by_name = flexnav(&["eval", "tipper", "--grid", "9"]);
+    assert_eq!(by_name.status.code(), Some(0), "{}", text(&by_name.stderr));
+    let by_path = flexnav(&["eval", "rulesets/examples/tipper.fuzz", "--grid", "9"]);
+    assert_eq!(by_path.status.code(), Some(0), "{}", text(&by_path.stderr));
+    assert_eq!(text(&by_name.stdout), text(&by_path.stdout));
+}

@@ -3,7 +3,7 @@
 //! against fuzzylite directly.
 
 use super::CliError;
-use flexnav_engine::load::{load_as, FisReading, Format};
+use flexnav_engine::load::FisReading;
 use flexnav_engine::{Scratch, Table};
 use std::io::Write;
 use std::path::Path;
@@ -17,8 +17,7 @@ pub fn run(
     output: Option<&Path>,
     reading: FisReading,
 ) -> Result<u8, CliError> {
-    let loaded = load_as(file, Format::of(file).with_fis_reading(reading))?;
-    eprint!("{}", loaded.warnings);
+    let loaded = super::builtin::load_rules_as(file, reading)?;
     let table = &loaded.table;
     let inputs = table.signature().inputs.len();
     if inputs == 0 {
