@@ -85,3 +85,37 @@ fn eval_grid_reads_a_built_in_as_every_other_command_does() {
     assert_eq!(by_path.status.code(), Some(0), "{}", text(&by_path.stderr));
     assert_eq!(text(&by_name.stdout), text(&by_path.stdout));
 }
+
+/// `fmt A B C` stopped at the first file it could not read, leaving C
+/// unformatted (or unchecked) and unmentioned.
+#[test]
+fn fmt_formats_every_file_it_can_read_and_exits_with_the_worst_status() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let messy = std::fs::read(support::root().join("tests/format/messy.fuzz")).expect("messy");
+    let at = |name: &str| dir.path().join(name).to_str().expect("path").to_string();
+    std::fs::create_dir(at("directory.fuzz")).expect("dir");
+    std::fs::write(at("latin1.fuzz"), b"# caf\xe9\n").expect("write");
+    for (b, code, says) in [
+        ("missing.fuzz", 2, "missing.fuzz: error: cannot read"),
+        ("directory.fuzz", 2, "directory.fuzz: error: cannot read"),
+        ("latin1.fuzz", 1, "latin1.fuzz:1:6: error: not UTF-8"),
+    ] {
+        let (a, b, c) = (at("a.fuzz"), at(b), at("c.fuzz"));
+        for p in [&a, &c] {
+            std::fs::write(p, &messy).expect("write");
+        }
+        let checked = flexnav(&["fmt", "--check", &a, &b, &c]);
+        let out = text(&checked.stdout);
+        let (got, err) = refused(&checked);
+        assert_eq!(got, Some(code), "{b}: {err}");
+        assert!(err.contains(says), "{b}: {err}");
+        for p in [&a, &c] {
+            assert!(out.contains(&format!("{p}: not formatted")), "{out}");
+        }
+        let (got, err) = refused(&flexnav(&["fmt", &a, &b, &c]));
+        assert_eq!(got, Some(code), "{b}: {err}");
+        assert!(err.contains(says), "{b}: {err}");
+        let again = flexnav(&["fmt", "--check", &a, &c]);
+        assert_eq!(again.status.code(), Some(0), "{}", text(&again.stdout));
+    }
+}

@@ -4,40 +4,54 @@ use super::CliError;
 use std::io::{Read, Write};
 use std::path::{Path, PathBuf};
 
+/// Every file is formatted (or checked) whatever became of the ones
+/// before it: one that cannot be read or written is reported and the rest
+/// go on, and the status is the worst of them (it stopped at the first,
+/// leaving the files after it as they were).
 pub fn run(files: &[PathBuf], check: bool) -> Result<u8, CliError> {
     let mut status = 0;
     for path in files {
-        let stdin = path.as_os_str() == "-";
-        let source = read(path, stdin)?;
-        let name = if stdin {
-            "<stdin>".to_string()
-        } else {
-            path.display().to_string()
-        };
-        let file = match flexnav_grammar::parse(&source) {
-            Ok(f) => f,
-            Err(diagnostics) => {
-                eprint!("{}", flexnav_grammar::render(&diagnostics, &name, &source));
-                status = status.max(1);
-                continue;
-            }
-        };
-        let formatted = flexnav_grammar::format(&file, &source);
-        if check {
-            if formatted != source {
-                outln!("{name}: not formatted");
-                status = status.max(1);
-            }
-        } else if stdin {
-            std::io::stdout()
-                .write_all(formatted.as_bytes())
-                .map_err(|e| CliError::Usage(format!("<stdout>: error: {e}")))?;
-        } else if formatted != source {
-            std::fs::write(path, formatted)
-                .map_err(|e| CliError::Usage(format!("{name}: error: cannot write: {e}")))?;
-        }
+        let done = format_one(path, check).unwrap_or_else(|e| {
+            eprintln!("{e}");
+            e.exit_code()
+        });
+        status = status.max(done);
     }
     Ok(status)
+}
+
+/// One file: 0 when it is (or now is) formatted, 1 when it does not parse
+/// or, with `check`, is not formatted.
+fn format_one(path: &Path, check: bool) -> Result<u8, CliError> {
+    let stdin = path.as_os_str() == "-";
+    let source = read(path, stdin)?;
+    let name = if stdin {
+        "<stdin>".to_string()
+    } else {
+        path.display().to_string()
+    };
+    let file = match flexnav_grammar::parse(&source) {
+        Ok(f) => f,
+        Err(diagnostics) => {
+            eprint!("{}", flexnav_grammar::render(&diagnostics, &name, &source));
+            return Ok(1);
+        }
+    };
+    let formatted = flexnav_grammar::format(&file, &source);
+    if check {
+        if formatted != source {
+            outln!("{name}: not formatted");
+            return Ok(1);
+        }
+    } else if stdin {
+        std::io::stdout()
+            .write_all(formatted.as_bytes())
+            .map_err(|e| CliError::Usage(format!("<stdout>: error: {e}")))?;
+    } else if formatted != source {
+        std::fs::write(path, formatted)
+            .map_err(|e| CliError::Usage(format!("{name}: error: cannot write: {e}")))?;
+    }
+    Ok(0)
 }
 
 fn read(path: &Path, stdin: bool) -> Result<String, CliError> {
