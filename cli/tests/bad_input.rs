@@ -119,3 +119,37 @@ fn fmt_formats_every_file_it_can_read_and_exits_with_the_worst_status() {
         assert_eq!(again.status.code(), Some(0), "{}", text(&again.stdout));
     }
 }
+
+/// `calibrate-ir --write` with a built-in robot solved and printed, then
+/// wrote into whatever file of the robot's name the current directory
+/// held (here a TOML file that is no robot), or failed to find one.
+#[test]
+fn calibrate_ir_write_refuses_a_built_in_robot_before_any_work() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let simulated = support::flexnav_in(
+        dir.path(),
+        &["simulate", "--scenario", "pitch-in-place", "-o", "rock.csv"],
+    );
+    assert!(simulated.status.success(), "{}", text(&simulated.stderr));
+    let bystander = dir.path().join("segway-rmp");
+    std::fs::write(&bystander, "# not a robot file\n").expect("write");
+    let args = [
+        "calibrate-ir",
+        "rock.csv",
+        "--robot",
+        "segway-rmp",
+        "--write",
+    ];
+    let out = support::flexnav_in(dir.path(), &args);
+    let (code, err) = refused(&out);
+    assert_eq!(code, Some(2), "{err}");
+    assert!(
+        err.contains("error: --write puts the solved geometry into a robot file, and `segway-rmp` is a built-in robot, which has no file; write it out with `flexnav list --print segway-rmp > segway-rmp.toml`"),
+        "{err}"
+    );
+    assert_eq!(text(&out.stdout), "", "it solved before refusing");
+    let kept = std::fs::read_to_string(&bystander).expect("read");
+    assert_eq!(kept, "# not a robot file\n");
+    let without = support::flexnav_in(dir.path(), &args[..4]);
+    assert_eq!(without.status.code(), Some(0), "{}", text(&without.stderr));
+}

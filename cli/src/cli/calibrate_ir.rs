@@ -18,12 +18,14 @@ pub struct Args {
     /// Ruleset for the navigator's pitch (default: the robot's).
     #[arg(long)]
     pub rules: Option<PathBuf>,
-    /// Write the solved values into the robot file's [geometry], keeping its comments.
+    /// Write the solved values into the robot file's [geometry], keeping its
+    /// comments (--robot must then be a file, not a built-in's name).
     #[arg(long)]
     pub write: bool,
 }
 
 pub fn run(args: &Args) -> Result<u8, CliError> {
+    refuse_writing_a_built_in(args)?;
     let robot = super::builtin::load_robot(&args.robot)?;
     let rules = args
         .rules
@@ -57,6 +59,19 @@ pub fn run(args: &Args) -> Result<u8, CliError> {
         eprintln!("wrote [geometry] to {}", args.robot.display());
     }
     Ok(0)
+}
+
+/// A built-in robot has no file to write into: `--write` solved, printed,
+/// and then wrote into whatever file of that name the current directory
+/// held (or failed to find one), after all the work.
+fn refuse_writing_a_built_in(args: &Args) -> Result<(), CliError> {
+    if !(args.write && super::builtin::is_name(&args.robot)) {
+        return Ok(());
+    }
+    let name = args.robot.display();
+    Err(CliError::Usage(format!(
+        "error: --write puts the solved geometry into a robot file, and `{name}` is a built-in robot, which has no file; write it out with `flexnav list --print {name} > {name}.toml` and pass --robot ./{name}.toml"
+    )))
 }
 
 fn report(c: &IrCalibration, prior: &flexnav_nav::robot::Geometry) -> String {
