@@ -312,3 +312,38 @@ fn a_bag_with_a_garbage_record_length_is_refused_not_a_crash() {
         }
     }
 }
+
+/// An empty file, or one that is no MCAP file, given as a bag: `inspect`
+/// listed no topics and exited 0 (the mcap reader took it for a bag cut
+/// short before its first message), and `run` blamed the robot file's topic.
+#[test]
+fn a_file_that_is_no_bag_is_refused_as_not_an_mcap_bag() {
+    let f = Files::new();
+    let robot = f.robot(ROBOT);
+    for (name, bytes, why) in [
+        ("empty.mcap", &b""[..], "the file is empty (0 bytes)"),
+        (
+            "cut.mcap",
+            &b"\x89MC"[..],
+            "the file ends after 3 bytes, inside MCAP's 8-byte magic",
+        ),
+        (
+            "log.mcap",
+            &b"t,gyro_x\n0,0\n"[..],
+            "its first bytes are not MCAP's magic (\\x89MCAP0\\r\\n): bad magic",
+        ),
+    ] {
+        let bag = f.put(name, bytes);
+        for args in [
+            vec!["inspect", s(&bag)],
+            vec!["run", s(&bag), "--robot", s(&robot)],
+        ] {
+            let out = flexnav(&args);
+            let err = text(&out.stderr);
+            assert_eq!(out.status.code(), Some(1), "{args:?}: {err}");
+            let want = format!("{}: error: not an MCAP bag: {why}", s(&bag));
+            assert!(err.contains(&want), "{args:?}: {err}\nwanted {want}");
+            assert_eq!(text(&out.stdout), "", "{args:?}");
+        }
+    }
+}

@@ -641,3 +641,23 @@ fn trajectory_bag_reads_back_with_frames_orientation_and_gains() {
     assert!((forward[0] - north).norm() < 1e-12, "{:?}", forward[0]);
     assert!((forward[1] - west).norm() < 1e-12, "{:?}", forward[1]);
 }
+
+/// Input that is no MCAP file is refused by `inspect` and `open` alike,
+/// and a bag's own first eight bytes are no reason to refuse it.
+#[test]
+fn input_without_mcap_s_magic_is_not_a_bag() {
+    let mut b = BagBuilder::new();
+    b.imu(IMU, 1.0, STILL_GYRO, LEVEL_ACC);
+    let bag = b.finish();
+    assert!(flexnav_nav::ros::inspect::inspect(Cursor::new(&bag)).is_ok());
+    let dir = tempfile::tempdir().unwrap();
+    for bytes in [&b""[..], &bag[..5], b"PK\x03\x04 a zip file"] {
+        let err = flexnav_nav::ros::inspect::inspect(Cursor::new(bytes)).unwrap_err();
+        assert!(matches!(err, BagError::NotMcap(_)), "{err}");
+        let path = dir.path().join("b.mcap");
+        std::fs::write(&path, bytes).unwrap();
+        let err =
+            flexnav_nav::ros::open(&path, RosConfig::imu_only(IMU), Limits::default()).unwrap_err();
+        assert!(matches!(err, BagError::NotMcap(_)), "{err}");
+    }
+}

@@ -139,6 +139,8 @@ pub fn open(
     let io = |e: std::io::Error| BagError::Io(e.to_string());
     let mut file = std::fs::File::open(path).map_err(io)?;
     let size = file.metadata().map_err(io)?.len();
+    check_magic(&read_head(&mut file)?)?;
+    file.seek(SeekFrom::Start(0)).map_err(io)?;
     if let Some(summary) = read_summary_sized(&mut file, Some(size)) {
         check_topics(&config, &summary)?;
     }
@@ -149,6 +151,40 @@ pub fn open(
         config,
         limits,
     ))
+}
+
+/// The eight bytes every MCAP file starts with.
+const MAGIC: &[u8] = b"\x89MCAP0\r\n";
+
+/// The first bytes of `input`, as many as MCAP's magic has (fewer when
+/// the input is shorter).
+pub(crate) fn read_head<R: Read>(input: &mut R) -> Result<Vec<u8>, BagError> {
+    let mut head = Vec::with_capacity(MAGIC.len());
+    input
+        .take(MAGIC.len() as u64)
+        .read_to_end(&mut head)
+        .map_err(|e| BagError::Io(e.to_string()))?;
+    Ok(head)
+}
+
+/// Refuses an input whose first bytes (`head`, from [`read_head`]) are
+/// not MCAP's magic, saying whether it is empty, cut inside the magic or
+/// something else.
+pub(crate) fn check_magic(head: &[u8]) -> Result<(), BagError> {
+    let why = if head == MAGIC {
+        return Ok(());
+    } else if head.is_empty() {
+        "the file is empty (0 bytes)".to_string()
+    } else if MAGIC.starts_with(head) {
+        format!(
+            "the file ends after {} bytes, inside MCAP's {}-byte magic",
+            head.len(),
+            MAGIC.len()
+        )
+    } else {
+        "its first bytes are not MCAP's magic (\\x89MCAP0\\r\\n): bad magic".to_string()
+    };
+    Err(BagError::NotMcap(why))
 }
 
 /// The longest record a reader of a bag of `size` bytes takes (a corrupt

@@ -41,6 +41,11 @@ pub enum BagError {
     /// The file cannot be opened or read.
     #[error("cannot read: {0}")]
     Io(String),
+    /// The file is no MCAP file at all: empty, or its first bytes are not
+    /// MCAP's magic (the mcap reader took an empty file for a bag cut
+    /// short before its first message, and `inspect` listed nothing, exit 0).
+    #[error("not an MCAP bag: {0}")]
+    NotMcap(String),
     /// Not a readable MCAP file (bad magic, a CRC mismatch, a bad record).
     #[error("not a readable MCAP bag ({message}) after {messages} messages")]
     Format {

@@ -42,8 +42,12 @@ pub struct Inspection {
     pub truncated: Option<String>,
 }
 
-/// Reads the whole bag once.
-pub fn inspect<R: Read>(input: R) -> Result<Inspection, BagError> {
+/// Reads the whole bag once; input that is no MCAP file (empty, or
+/// without MCAP's magic) is an error, not a bag of no topics.
+pub fn inspect<R: Read>(mut input: R) -> Result<Inspection, BagError> {
+    let head = super::bag::read_head(&mut input)?;
+    super::bag::check_magic(&head)?;
+    let input = std::io::Cursor::new(head).chain(input);
     let mut topics: BTreeMap<u16, TopicStats> = BTreeMap::new();
     let mut truncated = None;
     for (read, m) in super::bag::message_reader(input, None).enumerate() {
