@@ -153,3 +153,62 @@ fn calibrate_ir_write_refuses_a_built_in_robot_before_any_work() {
     let without = support::flexnav_in(dir.path(), &args[..4]);
     assert_eq!(without.status.code(), Some(0), "{}", text(&without.stderr));
 }
+
+/// The 1-based line and byte column of the first `needle` in `text`.
+fn position(text: &str, needle: &str) -> (usize, usize) {
+    let at = text.find(needle).expect("needle");
+    let line_start = text[..at].rfind('\n').map_or(0, |i| i + 1);
+    (1 + text[..at].matches('\n').count(), at - line_start + 1)
+}
+
+/// `1e400` read as infinity: in an FCL file a shoulder at `inf` (the
+/// FCL reader has no word for infinity, so it can only be a slip), in an
+/// `eval --csv` cell or `--set` an infinite input.
+#[test]
+fn digits_past_the_largest_number_are_refused_where_they_stand() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let shapes = std::fs::read_to_string(support::root().join("tests/fixtures/fcl/shapes.fcl"))
+        .expect("fixture");
+    let fcl = shapes.replace("trian 0 2 4", "trian 0 2 1e400");
+    assert_ne!(fcl, shapes, "the fixture changed");
+    let path = dir.path().join("big.fcl");
+    std::fs::write(&path, &fcl).expect("write");
+    let (line, column) = position(&fcl, "1e400");
+    let want = format!(
+        "{}:{line}:{column}: error: `1e400` is not finite: out of range, past the largest number",
+        path.display()
+    );
+    for command in ["check", "import"] {
+        let (code, err) = refused(&flexnav(&[command, path.to_str().expect("path")]));
+        assert_eq!(code, Some(1), "{command}: {err}");
+        assert!(err.contains(&want), "{command}: {err}\nwanted {want}");
+    }
+    let csv = "service,food\n1,2\n3,1e400\n";
+    let out = support::flexnav_stdin(&["eval", "tipper", "--csv", "-"], csv);
+    let (code, err) = refused(&out);
+    assert_eq!(code, Some(1), "{err}");
+    assert!(
+        err.contains("<stdin>:3: error: column `food`: `1e400` is not finite: out of range"),
+        "{err}"
+    );
+    let good = text(&out.stdout);
+    assert!(
+        good.lines().nth(1).is_some_and(|l| l.starts_with("1,2,")),
+        "{good}"
+    );
+    let (code, err) = refused(&flexnav(&[
+        "eval",
+        "tipper",
+        "--set",
+        "service=1",
+        "--set",
+        "food=-1e400",
+    ]));
+    assert_eq!(code, Some(2), "{err}");
+    assert!(
+        err.contains("error: --set food: `-1e400` is not finite: out of range"),
+        "{err}"
+    );
+    let spelled = flexnav(&["eval", "tipper", "--set", "service=1", "--set", "food=inf"]);
+    assert_eq!(spelled.status.code(), Some(0), "{}", text(&spelled.stderr));
+}

@@ -68,6 +68,9 @@ fn lex(source: &str) -> Result<Vec<Token>, Diagnostic> {
             let value = text.parse().map_err(|_| {
                 Diagnostic::error(Span::new(start, i), format!("`{text}` is not a number"))
             })?;
+            if let Some(why) = crate::number::out_of_range(text) {
+                return Err(Diagnostic::error(Span::new(start, i), why));
+            }
             out.push(Token {
                 tok: Tok::Num(value),
                 span: Span::new(start, i),

@@ -30,6 +30,7 @@ mod fis;
 mod fll;
 mod format;
 mod names;
+pub mod number;
 mod parser;
 mod render;
 mod shift;

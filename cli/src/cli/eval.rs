@@ -165,9 +165,9 @@ fn eval_csv(table: &Table, path: &Path) -> Result<u8, CliError> {
             .and_then(|record| {
                 for (i, &col) in columns.iter().enumerate() {
                     let cell = record.get(col).unwrap_or("");
-                    inputs.push(cell.parse().map_err(|_| {
+                    inputs.push(super::inputs::parse_number(cell).map_err(|why| {
                         CliError::Invalid(format!(
-                            "{name}:{line}: error: column `{}`: `{cell}` is not a number",
+                            "{name}:{line}: error: column `{}`: {why}",
                             sig.inputs[i].name
                         ))
                     })?);

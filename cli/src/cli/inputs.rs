@@ -37,11 +37,21 @@ fn parse_set(sig: &Signature, s: &str) -> Result<(usize, f64), CliError> {
         .input(name.trim())
         .ok_or_else(|| unknown_input(sig, name.trim()))?
         .index();
-    let v: f64 = value
-        .trim()
-        .parse()
-        .map_err(|_| CliError::Usage(format!("error: --set {name}: `{value}` is not a number")))?;
+    let v = parse_number(value)
+        .map_err(|why| CliError::Usage(format!("error: --set {name}: {why}")))?;
     Ok((index, v))
+}
+
+/// An input value as given on the command line or in a CSV cell (`nan`
+/// and `inf` spelled out included), or why it is none: digits past the
+/// largest number are refused, not read as infinity.
+pub fn parse_number(text: &str) -> Result<f64, String> {
+    if let Some(why) = flexnav_grammar::number::out_of_range(text) {
+        return Err(why);
+    }
+    text.trim()
+        .parse()
+        .map_err(|_| format!("`{text}` is not a number"))
 }
 
 /// Every input from `--set` (one input vector: `eval --set`, the rule
