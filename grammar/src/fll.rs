@@ -298,11 +298,14 @@ impl Importer {
     }
 
     fn term(&mut self, l: &Line) -> Option<TermDecl> {
-        let mut words = l.value.splitn(3, ' ');
-        let (name, class) = (words.next()?, words.next().unwrap_or(""));
-        let rest = words.next().unwrap_or("").trim();
-        let name_span = sub_span(l.value_span, l.value, name);
-        let class_span = Span::new(name_span.end + 1, name_span.end + 1 + class.len());
+        let name_at = next_word(l.value, 0);
+        let class_at = next_word(l.value, name_at.end);
+        let (name, class) = (&l.value[name_at.clone()], &l.value[class_at.clone()]);
+        let rest = l.value[class_at.end..].trim();
+        let span = |r: std::ops::Range<usize>| {
+            Span::new(l.value_span.start + r.start, l.value_span.start + r.end)
+        };
+        let (name_span, class_span) = (span(name_at), span(class_at));
         let rest_span = Span::new(l.value_span.end - rest.len(), l.value_span.end);
         if class.is_empty() {
             // The type's span would lie past the line's end (the error was
@@ -616,6 +619,20 @@ fn op_value(name: &str, span: Span, args: Vec<OpArg>) -> OpValue {
         args,
         span,
     }
+}
+
+/// Where the first word of `text` at or after byte `from` lies (empty at
+/// the end when there is none). Words are split at any run of whitespace,
+/// as fuzzylite splits them: `term: LOW  Triangle 0 1 2` has two spaces
+/// before its type, and a split at single spaces took the empty word
+/// between them for the type.
+fn next_word(text: &str, from: usize) -> std::ops::Range<usize> {
+    let rest = &text[from..];
+    let start = from + (rest.len() - rest.trim_start().len());
+    let end = text[start..]
+        .find(char::is_whitespace)
+        .map_or(text.len(), |i| start + i);
+    start..end
 }
 
 fn sub_span(whole: Span, text: &str, part: &str) -> Span {

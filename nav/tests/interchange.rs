@@ -246,6 +246,28 @@ fn a_term_without_a_type_is_refused_at_its_own_name() {
     }
 }
 
+/// fuzzylite splits a term line at any whitespace; the importer split it
+/// at single spaces, so two spaces (or a tab) before the type made the
+/// type the empty word between them: "term `LOW` has no type".
+#[test]
+fn a_term_line_may_space_its_words_as_it_likes() {
+    let fll = |sep: &str| {
+        format!("Engine: e\nInputVariable: a\n  range: 0 2\n  term: LOW{sep}Triangle 0  1\t2\n")
+    };
+    let single = parse(Format::Fll, &fll(" ")).expect("one space");
+    for sep in ["  ", "\t", " \t  "] {
+        let spaced = parse(Format::Fll, &fll(sep)).unwrap_or_else(|d| panic!("{sep:?}: {d:?}"));
+        assert_eq!(spaced, single, "{sep:?}");
+    }
+    let typo = "Engine: e\nInputVariable: a\n  range: 0 1\n  term: x  Trianglee 0 0.5 1\n";
+    let d = parse(Format::Fll, typo).expect_err("bad term type");
+    let rendered = flexnav_grammar::render(&d, "bad.fll", typo);
+    assert!(
+        rendered.starts_with("bad.fll:4:12: error: unknown FLL term type `Trianglee`"),
+        "{rendered}"
+    );
+}
+
 #[test]
 fn import_errors_name_line_and_column() {
     let fll = "Engine: e\nInputVariable: a\n  range: 0 1\n  term: x Trianglee 0 0.5 1\n";
