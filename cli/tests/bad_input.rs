@@ -212,3 +212,47 @@ fn digits_past_the_largest_number_are_refused_where_they_stand() {
     let spelled = flexnav(&["eval", "tipper", "--set", "service=1", "--set", "food=inf"]);
     assert_eq!(spelled.status.code(), Some(0), "{}", text(&spelled.stderr));
 }
+
+/// `eval --csv` numbered rows, not lines: each blank line before a bad
+/// row put its reported line one too early.
+#[test]
+fn eval_csv_names_a_bad_row_by_its_line_in_the_file_after_blank_lines() {
+    for (csv, bad, why) in [
+        (
+            "\nservice,food\n1,2\n\n\n3,x\n",
+            "3,x",
+            "column `food`: `x` is not a number",
+        ),
+        (
+            "service,food\r\n\r\n1,2\r\n\r\n3,y\r\n",
+            "3,y",
+            "column `food`: `y` is not a number",
+        ),
+        (
+            "service,food\n1,2\n\n3\n",
+            "3",
+            "the row has 1 cell(s) and the header 2",
+        ),
+    ] {
+        let out = support::flexnav_stdin(&["eval", "tipper", "--csv", "-"], csv);
+        let (code, err) = refused(&out);
+        assert_eq!(code, Some(1), "{csv:?}: {err}");
+        let (line, _) = position(csv, bad);
+        let want = format!("<stdin>:{line}: error: {why}");
+        assert!(err.contains(&want), "{csv:?}: {err}\nwanted {want}");
+        let good = text(&out.stdout);
+        assert!(
+            good.lines().nth(1).is_some_and(|l| l.starts_with("1,2,")),
+            "{good}"
+        );
+    }
+    let (code, err) = refused(&support::flexnav_stdin(
+        &["eval", "tipper", "--csv", "-"],
+        "\n\nservice,fod\n1,2\n",
+    ));
+    assert_eq!(code, Some(1), "{err}");
+    assert!(
+        err.contains("<stdin>:3: error: the header has no column for input `food`"),
+        "{err}"
+    );
+}

@@ -1,9 +1,11 @@
 //! `flexnav eval`: one input vector from `--set`, or a CSV of them.
 
+use super::csv_lines::{Counted, LineIndex};
 use super::inputs::number;
 use super::CliError;
 use flexnav_engine::load::FisReading;
 use flexnav_engine::{BatchScratch, Scratch, Table};
+use std::cell::RefCell;
 use std::io::{Read, Write};
 use std::path::Path;
 
@@ -92,103 +94,158 @@ fn print_trace(table: &Table, source: &str, inputs: &[f64]) -> Result<(), CliErr
 }
 
 fn eval_csv(table: &Table, path: &Path) -> Result<u8, CliError> {
-    let name = if path.as_os_str() == "-" {
-        "<stdin>".to_string()
-    } else {
-        path.display().to_string()
-    };
-    let reader: Box<dyn Read> = if path.as_os_str() == "-" {
-        Box::new(std::io::stdin())
-    } else {
-        Box::new(crate::cli::open_file(path)?)
-    };
+    let (name, reader) = csv_input(path)?;
+    let (counted, lines) = Counted::new(reader);
     let mut csv = csv::ReaderBuilder::new()
         .trim(csv::Trim::All)
-        .from_reader(reader);
+        .from_reader(counted);
     let header = csv
         .headers()
-        .map_err(|e| CliError::Invalid(format!("{name}:1: error: {e}")))?
+        .map_err(|e| csv_error(&name, &lines, &e))?
         .clone();
-    let sig = table.signature();
-    let columns = bind_columns(table, &header).map_err(|e| prefix(&name, 1, e))?;
-    let out = std::io::stdout();
-    let mut out = std::io::BufWriter::new(out.lock());
-    let write_err = |e: std::io::Error| {
-        if e.kind() == std::io::ErrorKind::BrokenPipe {
-            std::process::exit(0);
-        }
-        CliError::Usage(format!("<stdout>: error: {e}"))
-    };
-    let outputs_header: Vec<&str> = sig.outputs.iter().map(|p| p.name.as_str()).collect();
-    writeln!(
-        out,
-        "{},{}",
-        header.iter().collect::<Vec<_>>().join(","),
-        outputs_header.join(",")
-    )
-    .map_err(write_err)?;
-    // Rows go through `eval_batch` CHUNK at a time (in order, so a `hold`
-    // output still sees the row before): the stream stays a stream, and a
-    // bad row is reported after every good row before it has been written.
-    const CHUNK: usize = 256;
-    let (n_in, n_out) = (sig.inputs.len(), sig.outputs.len());
-    let mut scratch = BatchScratch::new(table);
-    let mut inputs: Vec<f64> = Vec::with_capacity(CHUNK * n_in);
-    let mut outputs = vec![0.0; CHUNK * n_out];
-    let mut records: Vec<csv::StringRecord> = Vec::with_capacity(CHUNK);
-    let mut flush = |inputs: &mut Vec<f64>,
-                     records: &mut Vec<csv::StringRecord>,
-                     out: &mut dyn Write|
-     -> Result<(), CliError> {
-        let rows = records.len();
-        table
-            .eval_batch(inputs, &mut outputs[..rows * n_out], &mut scratch)
-            .map_err(|e| CliError::Usage(format!("error: {e}")))?;
-        for (record, values) in records.iter().zip(outputs.chunks(n_out)) {
-            let values: Vec<String> = values.iter().map(|v| number(*v)).collect();
-            writeln!(
-                out,
-                "{},{}",
-                record.iter().collect::<Vec<_>>().join(","),
-                values.join(",")
-            )
-            .map_err(write_err)?;
-        }
-        inputs.clear();
-        records.clear();
-        Ok(())
-    };
-    for (row, record) in csv.records().enumerate() {
-        let line = row + 2;
-        let parsed = record
-            .map_err(|e| CliError::Invalid(format!("{name}:{line}: error: {e}")))
-            .and_then(|record| {
-                for (i, &col) in columns.iter().enumerate() {
-                    let cell = record.get(col).unwrap_or("");
-                    inputs.push(super::inputs::parse_number(cell).map_err(|why| {
-                        CliError::Invalid(format!(
-                            "{name}:{line}: error: column `{}`: {why}",
-                            sig.inputs[i].name
-                        ))
-                    })?);
-                }
-                Ok(record)
+    let header_line = lines.borrow_mut().line_at(0);
+    let columns = bind_columns(table, &header).map_err(|e| prefix(&name, header_line, e))?;
+    let mut out = std::io::BufWriter::new(std::io::stdout().lock());
+    let outputs: Vec<&str> = table
+        .signature()
+        .outputs
+        .iter()
+        .map(|p| p.name.as_str())
+        .collect();
+    let header = header.iter().collect::<Vec<_>>().join(",");
+    writeln!(out, "{header},{}", outputs.join(",")).map_err(write_err)?;
+    let mut batch = Batch::new(table, columns);
+    for record in csv.records() {
+        let pushed = record
+            .map_err(|e| csv_error(&name, &lines, &e))
+            .and_then(|r| {
+                let at = r.position().map_or(0, csv::Position::byte);
+                let line = lines.borrow_mut().line_at(at);
+                batch
+                    .push(r)
+                    .map_err(|why| CliError::Invalid(format!("{name}:{line}: error: {why}")))
             });
-        match parsed {
-            Ok(record) => records.push(record),
-            Err(e) => {
-                inputs.truncate(records.len() * n_in);
-                flush(&mut inputs, &mut records, &mut out)?;
-                return Err(e);
-            }
+        if let Err(e) = pushed {
+            // Every good row before the bad one is written first.
+            batch.flush(&mut out)?;
+            return Err(e);
         }
-        if records.len() == CHUNK {
-            flush(&mut inputs, &mut records, &mut out)?;
+        if batch.is_full() {
+            batch.flush(&mut out)?;
         }
     }
-    flush(&mut inputs, &mut records, &mut out)?;
+    batch.flush(&mut out)?;
     out.flush().map_err(write_err)?;
     Ok(0)
+}
+
+/// The CSV's name in messages, and its bytes.
+fn csv_input(path: &Path) -> Result<(String, Box<dyn Read>), CliError> {
+    if path.as_os_str() == "-" {
+        return Ok(("<stdin>".to_string(), Box::new(std::io::stdin())));
+    }
+    let file = crate::cli::open_file(path)?;
+    Ok((path.display().to_string(), Box::new(file)))
+}
+
+/// A record the csv crate refused, at its line in the file: its own
+/// message names the line it counted, which skips blank lines.
+fn csv_error(name: &str, lines: &RefCell<LineIndex>, e: &csv::Error) -> CliError {
+    let line = lines
+        .borrow_mut()
+        .line_at(e.position().map_or(0, csv::Position::byte));
+    match e.kind() {
+        csv::ErrorKind::Io(e) => CliError::Usage(format!("{name}: error: cannot read: {e}")),
+        csv::ErrorKind::UnequalLengths {
+            expected_len, len, ..
+        } => CliError::Invalid(format!(
+            "{name}:{line}: error: the row has {len} cell(s) and the header {expected_len}"
+        )),
+        csv::ErrorKind::Utf8 { err, .. } => CliError::Invalid(format!(
+            "{name}:{line}: error: cell {} is not UTF-8 text",
+            err.field() + 1
+        )),
+        _ => CliError::Invalid(format!("{name}:{line}: error: {e}")),
+    }
+}
+
+/// A write to stdout that failed; a reader that has gone away ends the
+/// process quietly, as `out!` does.
+fn write_err(e: std::io::Error) -> CliError {
+    if e.kind() == std::io::ErrorKind::BrokenPipe {
+        std::process::exit(0);
+    }
+    CliError::Usage(format!("<stdout>: error: {e}"))
+}
+
+/// Rows go through `eval_batch` CHUNK at a time (in order, so a `hold`
+/// output still sees the row before): the stream stays a stream, and a
+/// bad row is reported after every good row before it has been written.
+const CHUNK: usize = 256;
+
+/// The rows read and not yet evaluated.
+struct Batch<'a> {
+    table: &'a Table,
+    /// Each input's CSV column.
+    columns: Vec<usize>,
+    scratch: BatchScratch,
+    inputs: Vec<f64>,
+    outputs: Vec<f64>,
+    records: Vec<csv::StringRecord>,
+}
+
+impl<'a> Batch<'a> {
+    fn new(table: &'a Table, columns: Vec<usize>) -> Self {
+        let sig = table.signature();
+        Batch {
+            table,
+            scratch: BatchScratch::new(table),
+            inputs: Vec::with_capacity(CHUNK * columns.len()),
+            outputs: vec![0.0; CHUNK * sig.outputs.len()],
+            records: Vec::with_capacity(CHUNK),
+            columns,
+        }
+    }
+
+    /// Takes a row, or says what is wrong with it (and takes nothing).
+    fn push(&mut self, record: csv::StringRecord) -> Result<(), String> {
+        let sig = self.table.signature();
+        let kept = self.inputs.len();
+        for (port, &col) in sig.inputs.iter().zip(&self.columns) {
+            let cell = record.get(col).unwrap_or("");
+            match super::inputs::parse_number(cell) {
+                Ok(v) => self.inputs.push(v),
+                Err(why) => {
+                    self.inputs.truncate(kept);
+                    return Err(format!("column `{}`: {why}", port.name));
+                }
+            }
+        }
+        self.records.push(record);
+        Ok(())
+    }
+
+    fn is_full(&self) -> bool {
+        self.records.len() == CHUNK
+    }
+
+    /// Evaluates the rows held and writes them with their outputs.
+    fn flush(&mut self, out: &mut impl Write) -> Result<(), CliError> {
+        let n_out = self.table.signature().outputs.len();
+        let outputs = &mut self.outputs[..self.records.len() * n_out];
+        self.table
+            .eval_batch(&self.inputs, outputs, &mut self.scratch)
+            .map_err(|e| CliError::Usage(format!("error: {e}")))?;
+        for (k, record) in self.records.iter().enumerate() {
+            let row = &outputs[k * n_out..(k + 1) * n_out];
+            let values: Vec<String> = row.iter().map(|v| number(*v)).collect();
+            let cells = record.iter().collect::<Vec<_>>().join(",");
+            writeln!(out, "{cells},{}", values.join(",")).map_err(write_err)?;
+        }
+        self.inputs.clear();
+        self.records.clear();
+        Ok(())
+    }
 }
 
 fn prefix(name: &str, line: usize, e: CliError) -> CliError {

@@ -20,6 +20,7 @@ mod builtin;
 mod calibrate_ir;
 mod check;
 mod conformance;
+mod csv_lines;
 mod diff;
 mod eval;
 mod experiments;
