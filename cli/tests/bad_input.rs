@@ -256,3 +256,71 @@ fn eval_csv_names_a_bad_row_by_its_line_in_the_file_after_blank_lines() {
         "{err}"
     );
 }
+
+/// The commands that replay logs to score rules (`lint`, `diff`, `tune`,
+/// `snapshot`) refused nothing `run` refuses: a log without the encoder
+/// distance Table II's `ae` is read from was scored in silence, and so
+/// was a log whose rows were nearly all refused (`t` in milliseconds),
+/// on the one row kept. Each now refuses the log in `run`'s words.
+#[test]
+fn a_log_that_run_refuses_is_refused_by_every_command_that_scores_logs() {
+    // Files, not built-ins: `snapshot` records the paths it read.
+    const RULES: &str = "rulesets/flexnav.fuzz";
+    const ROBOT: &str = "robots/segway-rmp.toml";
+    let dir = tempfile::tempdir().expect("tempdir");
+    let at = |name: &str| dir.path().join(name).to_str().expect("path").to_string();
+    let simulated = flexnav(&[
+        "simulate",
+        "--scenario",
+        "pitch-in-place",
+        "-o",
+        &at("full.csv"),
+    ]);
+    assert!(simulated.status.success(), "{}", text(&simulated.stderr));
+    let csv = std::fs::read_to_string(at("full.csv")).expect("log");
+    std::fs::write(
+        at("no-odo.csv"),
+        support::drop_columns(&csv, |c| c == "odo_dist"),
+    )
+    .expect("write");
+    let mut ms: Vec<String> = vec![csv.lines().next().expect("header").to_string()];
+    for line in csv.lines().skip(1) {
+        let (t, rest) = line.split_once(',').expect("cells");
+        ms.push(format!("{},{rest}", t.parse::<f64>().expect("t") * 1000.0));
+    }
+    std::fs::write(at("ms.csv"), ms.join("\n") + "\n").expect("write");
+    let error_of = |err: &str| {
+        err.lines()
+            .find(|l| l.contains(": error: "))
+            .map(String::from)
+    };
+    for (log, says) in [
+        ("no-odo.csv", ":1: error: the ruleset reads `ae`"),
+        ("ms.csv", "rows were refused and 1 navigated"),
+    ] {
+        let (name, log) = (log, at(log));
+        let (code, err) = refused(&flexnav(&["run", &log, "--rules", RULES, "--robot", ROBOT]));
+        assert_eq!(code, Some(1), "run {log}: {err}");
+        let run_says = error_of(&err).unwrap_or_else(|| panic!("run {log}: {err}"));
+        assert!(
+            run_says.starts_with(&log) && run_says.contains(says),
+            "{run_says}"
+        );
+        let scored = ["--log", log.as_str(), "--robot", ROBOT];
+        let out = at("out.fuzz");
+        for args in [
+            [&["lint", RULES][..], &scored].concat(),
+            [&["diff", RULES, RULES][..], &scored].concat(),
+            [&["snapshot", RULES][..], &scored].concat(),
+            [&["tune", RULES, "--budget", "2", "-o", &out][..], &scored].concat(),
+        ] {
+            let (code, err) = refused(&flexnav(&args));
+            assert_eq!(code, Some(1), "{args:?}: {err}");
+            // `snapshot` names the log relative to the snapshot's directory.
+            let says = error_of(&err).unwrap_or_else(|| panic!("{args:?}: {err}"));
+            let tail = |l: &str| l.split_once(name).map(|(_, t)| t.to_string());
+            assert_eq!(tail(&says), tail(&run_says), "{args:?}: {err}");
+        }
+        assert!(!std::path::Path::new(&out).exists(), "tune wrote {out}");
+    }
+}

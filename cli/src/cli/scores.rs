@@ -5,7 +5,7 @@
 use super::CliError;
 use flexnav_engine::Table;
 use flexnav_nav::log::{LogReader, Sample};
-use flexnav_nav::navigator::Mode;
+use flexnav_nav::navigator::{AccelInput, Binding, Mode};
 use flexnav_nav::replay::replay_watched;
 use flexnav_nav::robot::Robot;
 use flexnav_nav::session::Session;
@@ -21,12 +21,15 @@ pub struct Log {
     pub samples: Vec<Sample>,
     /// Rows the reader rejected.
     pub rejected: usize,
+    /// Whether it has encoder distances (`odo_dist`).
+    pub has_encoders: bool,
 }
 
 /// Reads a whole log; an unreadable file is an I/O error, a bad header or
-/// a log without one usable row a data error naming the file. Bad rows are
-/// reported and skipped, as `flexnav run` does, so every command scores a
-/// log on the same samples.
+/// a log `flexnav run` would not summarize (no usable row, more refused
+/// than kept) a data error naming the file. Bad rows are reported and
+/// skipped, as `flexnav run` does, so every command scores a log on the
+/// same samples, and only a log `run` would summarize.
 pub fn read_log(path: &Path, robot: &Robot) -> Result<Log, CliError> {
     let name = path.display().to_string();
     let file = crate::cli::open_file(path)?;
@@ -36,24 +39,41 @@ pub fn read_log(path: &Path, robot: &Robot) -> Result<Log, CliError> {
         .filter_map(Result::ok)
         .collect();
     super::run::report_rejections(&name, &reader);
-    if samples.is_empty() {
-        return Err(CliError::Invalid(format!("{name}: error: no usable rows")));
-    }
+    let refused = super::run::Refused {
+        items: "rows",
+        count: reader.rejected,
+        time: reader.rejected_in("t"),
+    };
+    super::run::untrusted(&name, samples.len(), refused)?;
     Ok(Log {
         name,
         samples,
         rejected: reader.rejected,
+        has_encoders: reader.has_encoders(),
     })
 }
 
-/// Replays `log` in `flexnav` mode under `table`; `each` sees the session
-/// after every sample.
+/// Refuses a log without what `table` reads from it, in `run`'s words: a
+/// ruleset reading `ae` was replayed on a log without `odo_dist` in
+/// silence, and scored on an `ae` no encoder measured.
+pub fn fits(log: &Log, table: &Table) -> Result<(), CliError> {
+    let reads_ae = Binding::new(table.signature())
+        .is_ok_and(|b| matches!(b.accel, Some(AccelInput::Encoder(_))));
+    if reads_ae && !log.has_encoders {
+        return Err(super::run::encoders_missing(&log.name));
+    }
+    Ok(())
+}
+
+/// Replays `log` in `flexnav` mode under `table` (a log that does not
+/// [`fits`] it is refused); `each` sees the session after every sample.
 pub fn replay(
     log: &Log,
     robot: &Robot,
     table: &Arc<Table>,
     each: impl FnMut(&Session),
 ) -> Result<Report, CliError> {
+    fits(log, table)?;
     let mut each = each;
     replay_watched(
         &log.samples,

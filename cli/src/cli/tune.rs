@@ -70,9 +70,9 @@ pub fn run(args: &Args) -> Result<u8, CliError> {
     let tunable = Tunable::new(&file, &terms)
         .map_err(|e| CliError::Usage(format!("{}: error: {e}", args.rules.display())))?;
     let robot = super::builtin::load_robot(&args.robot)?;
-    let train = read_logs(&args.logs, &robot)?;
-    let validate = read_logs(&args.validate, &robot)?;
     let before = table_of(&source, &args.rules)?;
+    let train = read_logs(&args.logs, &robot, &before)?;
+    let validate = read_logs(&args.validate, &robot, &before)?;
     let before_train = scores(&before, &robot, &train, objective)?;
     let before_validate = scores(&before, &robot, &validate, objective)?;
 
@@ -160,12 +160,15 @@ fn table_of(source: &str, path: &Path) -> Result<Arc<Table>, CliError> {
         })
 }
 
-/// Every log read once (bad rows reported and skipped, as `run` does).
-fn read_logs(paths: &[PathBuf], robot: &Robot) -> Result<Vec<TuneLog>, CliError> {
+/// Every log read once (bad rows reported and skipped, as `run` does),
+/// each refused where `run` would refuse it under `table` (the candidates
+/// change only numbers, so what `table` reads they all read).
+fn read_logs(paths: &[PathBuf], robot: &Robot, table: &Table) -> Result<Vec<TuneLog>, CliError> {
     paths
         .iter()
         .map(|path| {
             let log = super::scores::read_log(path, robot)?;
+            super::scores::fits(&log, table)?;
             Ok(TuneLog {
                 name: log.name,
                 samples: log.samples,

@@ -128,11 +128,18 @@ pub fn run(args: &Args) -> Result<u8, CliError> {
     let identity = Identity::new(args, loaded.as_ref(), &rules_path);
     let (session, _watch) = session(args, robot, mode, loaded, &rules_path, has_encoders)?;
     if session.navigator().needs_encoders() && !reader.has_encoders() {
-        return Err(CliError::Invalid(format!(
-            "{name}: error: the ruleset reads `ae` (encoder acceleration) but the log has no `odo_dist`; use an IMU-only ruleset such as rulesets/flexnav-imu.fuzz"
-        )));
+        return Err(encoders_missing(&name));
     }
     replay(args, &name, reader, session, &identity)
+}
+
+/// The refusal of a ruleset that reads `ae` on a log whose header (line 1)
+/// has no encoder distance to take it from; `lint`, `diff`, `tune` and
+/// `snapshot` refuse such a log in the same words.
+pub(super) fn encoders_missing(name: &str) -> CliError {
+    CliError::Invalid(format!(
+        "{name}:1: error: the ruleset reads `ae` (encoder acceleration) but the log has no `odo_dist` column; use an IMU-only ruleset such as rulesets/flexnav-imu.fuzz"
+    ))
 }
 
 /// The session, on a live table watched on disk with `--watch`.
@@ -378,8 +385,21 @@ pub(super) fn refuse_untrusted(
     refused: Refused,
 ) -> Result<(), CliError> {
     let navigated = summary.samples();
+    let output = args.output.as_deref().filter(|p| p.as_os_str() != "-");
+    untrusted(name, navigated, refused).map_err(|e| match output {
+        Some(out) if navigated > 0 => e.with_note(&format!(
+            "{} holds the trajectory of the {navigated} samples navigated, not of the log",
+            out.display()
+        )),
+        _ => e,
+    })
+}
+
+/// [`refuse_untrusted`]'s judgement of a log of which `navigated` samples
+/// were kept, shared with `lint`, `diff`, `tune` and `snapshot`, which
+/// score a log only where `run` would summarize it.
+pub(super) fn untrusted(name: &str, navigated: usize, refused: Refused) -> Result<(), CliError> {
     if navigated == 0 {
-        // As `lint`, `diff` and `tune` refuse it.
         return Err(CliError::Invalid(format!(
             "{name}: error: the log has a header and no usable {}; nothing was navigated",
             refused.items
@@ -397,16 +417,7 @@ pub(super) fn refuse_untrusted(
             "; {time} of them for their time: `t` must be in seconds (a log in milliseconds steps past [limits] max_time_step_s at every row)"
         );
     }
-    let e = CliError::Invalid(message);
-    Err(
-        match args.output.as_deref().filter(|p| p.as_os_str() != "-") {
-            Some(out) => e.with_note(&format!(
-                "{} holds the trajectory of the {navigated} samples navigated, not of the log",
-                out.display()
-            )),
-            None => e,
-        },
-    )
+    Err(CliError::Invalid(message))
 }
 
 /// A replay that stopped early says what its output file holds: the rows
