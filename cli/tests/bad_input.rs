@@ -324,3 +324,27 @@ fn a_log_that_run_refuses_is_refused_by_every_command_that_scores_logs() {
         assert!(!std::path::Path::new(&out).exists(), "tune wrote {out}");
     }
 }
+
+/// `plot rules` printed a rule file's warnings twice (the loader prints
+/// them, and so did the picture).
+#[test]
+fn plot_rules_prints_each_warning_once() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let svg = dir.path().join("w.svg");
+    let file = "tests/invalid/warnings_only.fuzz";
+    let sets = ["--set", "a=0", "--set", "unused=0"];
+    let args = [
+        &["plot", "rules", file][..],
+        &sets,
+        &["-o", svg.to_str().expect("path")],
+    ]
+    .concat();
+    let out = flexnav(&args);
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    let err = text(&out.stderr);
+    let warnings: Vec<&str> = err.lines().filter(|l| l.contains(": warning: ")).collect();
+    assert!(!warnings.is_empty(), "{err}");
+    for w in &warnings {
+        assert_eq!(err.matches(w).count(), 1, "{w} in {err}");
+    }
+}

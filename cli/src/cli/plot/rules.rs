@@ -34,7 +34,6 @@ struct Viewer<'a> {
 /// The SVG of the rule viewer of `file` at the `--set` values.
 pub fn draw(file: &Path, sets: &[String]) -> Result<String, CliError> {
     let loaded = super::super::builtin::load_rules(file)?;
-    eprint!("{}", loaded.warnings);
     let table = &loaded.table;
     let inputs = super::super::inputs::every_input(table, sets)?;
     let eval_error = |e: flexnav_engine::EvalError| CliError::Usage(format!("error: {e}"));
