@@ -1,0 +1,350 @@
+//! Bad arguments and bad files given to the commands that are not `run`:
+//! each is refused with what is wrong and where (exit 2 for usage and
+//! unreadable files, 1 for wrong data), and what was good is not lost.
+
+mod support;
+
+use std::process::Output;
+use support::{flexnav, text};
+
+/// The exit code and stderr of a command expected to fail.
+fn refused(out: &Output) -> (Option<i32>, String) {
+    (out.status.code(), text(&out.stderr))
+}
+
+/// `eval`, `surface` and `plot rules` share the `--set` parsing; each
+/// took the last of two values for one input in silence.
+#[test]
+fn an_input_set_twice_is_a_usage_error_naming_both_values() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let svg = dir.path().join("r.svg");
+    let svg = svg.to_str().expect("utf-8 path");
+    let tipper = [
+        "--set",
+        "service=1",
+        "--set",
+        "food=2",
+        "--set",
+        "service= 3",
+    ];
+    let table_ii = ["--set", "day=0.1", "--set", "ae=0", "--set", "day=0.2"];
+    let surface = ["surface", "flexnav", "--x", "omega_t", "--y", "dax"];
+    let cases: [(Vec<&str>, &str); 3] = [
+        (
+            [&["eval", "tipper"][..], &tipper].concat(),
+            "input `service` twice, `service=1` and `service= 3`",
+        ),
+        (
+            [&surface[..], &["--output", "phi_tau"], &table_ii].concat(),
+            "input `day` twice, `day=0.1` and `day=0.2`",
+        ),
+        (
+            [&["plot", "rules", "tipper"][..], &tipper, &["-o", svg]].concat(),
+            "input `service` twice, `service=1` and `service= 3`",
+        ),
+    ];
+    for (args, want) in &cases {
+        let (code, err) = refused(&flexnav(args));
+        assert_eq!(code, Some(2), "{args:?}: {err}");
+        assert!(
+            err.contains(&format!("error: --set gives {want}")),
+            "{args:?}: {err}"
+        );
+    }
+    assert!(!std::path::Path::new(svg).exists(), "plot rules left {svg}");
+}
+
+/// `--grid N` below 2^inputs wrote the two range ends of every input
+/// anyway (2^inputs points, more than asked for), as if N were 2^inputs.
+#[test]
+fn a_grid_of_fewer_than_two_values_per_input_says_what_n_must_be() {
+    for n in ["0", "1", "3"] {
+        let (code, err) = refused(&flexnav(&[
+            "eval",
+            "rulesets/examples/tipper.fuzz",
+            "--grid",
+            n,
+        ]));
+        assert_eq!(code, Some(2), "--grid {n}: {err}");
+        let want = format!(
+            "error: --grid {n} gives fewer than 2 values per input over 2 input(s): N must be at least 4 (2^2)"
+        );
+        assert!(err.contains(&want), "--grid {n}: {err}");
+    }
+    let least = flexnav(&["eval", "rulesets/examples/tipper.fuzz", "--grid", "4"]);
+    assert_eq!(least.status.code(), Some(0), "{}", text(&least.stderr));
+}
+
+/// A bare name is a built-in wherever a rule file is expected; `--grid`
+/// alone read it as a path (`flexnav: error: cannot read`).
+#[test]
+fn eval_grid_reads_a_built_in_as_every_other_command_does() {
+    let by_name = flexnav(&["eval", "tipper", "--grid", "9"]);
+    assert_eq!(by_name.status.code(), Some(0), "{}", text(&by_name.stderr));
+    let by_path = flexnav(&["eval", "rulesets/examples/tipper.fuzz", "--grid", "9"]);
+    assert_eq!(by_path.status.code(), Some(0), "{}", text(&by_path.stderr));
+    assert_eq!(text(&by_name.stdout), text(&by_path.stdout));
+}
+
+/// `fmt A B C` stopped at the first file it could not read, leaving C
+/// unformatted (or unchecked) and unmentioned.
+#[test]
+fn fmt_formats_every_file_it_can_read_and_exits_with_the_worst_status() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let messy = std::fs::read(support::root().join("tests/format/messy.fuzz")).expect("messy");
+    let at = |name: &str| dir.path().join(name).to_str().expect("path").to_string();
+    std::fs::create_dir(at("directory.fuzz")).expect("dir");
+    std::fs::write(at("latin1.fuzz"), b"# caf\xe9\n").expect("write");
+    for (b, code, says) in [
+        ("missing.fuzz", 2, "missing.fuzz: error: cannot read"),
+        ("directory.fuzz", 2, "directory.fuzz: error: cannot read"),
+        ("latin1.fuzz", 1, "latin1.fuzz:1:6: error: not UTF-8"),
+    ] {
+        let (a, b, c) = (at("a.fuzz"), at(b), at("c.fuzz"));
+        for p in [&a, &c] {
+            std::fs::write(p, &messy).expect("write");
+        }
+        let checked = flexnav(&["fmt", "--check", &a, &b, &c]);
+        let out = text(&checked.stdout);
+        let (got, err) = refused(&checked);
+        assert_eq!(got, Some(code), "{b}: {err}");
+        assert!(err.contains(says), "{b}: {err}");
+        for p in [&a, &c] {
+            assert!(out.contains(&format!("{p}: not formatted")), "{out}");
+        }
+        let (got, err) = refused(&flexnav(&["fmt", &a, &b, &c]));
+        assert_eq!(got, Some(code), "{b}: {err}");
+        assert!(err.contains(says), "{b}: {err}");
+        let again = flexnav(&["fmt", "--check", &a, &c]);
+        assert_eq!(again.status.code(), Some(0), "{}", text(&again.stdout));
+    }
+}
+
+/// `calibrate-ir --write` with a built-in robot solved and printed, then
+/// wrote into whatever file of the robot's name the current directory
+/// held (here a TOML file that is no robot), or failed to find one.
+#[test]
+fn calibrate_ir_write_refuses_a_built_in_robot_before_any_work() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let simulated = support::flexnav_in(
+        dir.path(),
+        &["simulate", "--scenario", "pitch-in-place", "-o", "rock.csv"],
+    );
+    assert!(simulated.status.success(), "{}", text(&simulated.stderr));
+    let bystander = dir.path().join("segway-rmp");
+    std::fs::write(&bystander, "# not a robot file\n").expect("write");
+    let args = [
+        "calibrate-ir",
+        "rock.csv",
+        "--robot",
+        "segway-rmp",
+        "--write",
+    ];
+    let out = support::flexnav_in(dir.path(), &args);
+    let (code, err) = refused(&out);
+    assert_eq!(code, Some(2), "{err}");
+    assert!(
+        err.contains("error: --write puts the solved geometry into a robot file, and `segway-rmp` is a built-in robot, which has no file; write it out with `flexnav list --print segway-rmp > segway-rmp.toml`"),
+        "{err}"
+    );
+    assert_eq!(text(&out.stdout), "", "it solved before refusing");
+    let kept = std::fs::read_to_string(&bystander).expect("read");
+    assert_eq!(kept, "# not a robot file\n");
+    let without = support::flexnav_in(dir.path(), &args[..4]);
+    assert_eq!(without.status.code(), Some(0), "{}", text(&without.stderr));
+}
+
+/// The 1-based line and byte column of the first `needle` in `text`.
+fn position(text: &str, needle: &str) -> (usize, usize) {
+    let at = text.find(needle).expect("needle");
+    let line_start = text[..at].rfind('\n').map_or(0, |i| i + 1);
+    (1 + text[..at].matches('\n').count(), at - line_start + 1)
+}
+
+/// `1e400` read as infinity: in an FCL file a shoulder at `inf` (the
+/// FCL reader has no word for infinity, so it can only be a slip), in an
+/// `eval --csv` cell or `--set` an infinite input.
+#[test]
+fn digits_past_the_largest_number_are_refused_where_they_stand() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let shapes = std::fs::read_to_string(support::root().join("tests/fixtures/fcl/shapes.fcl"))
+        .expect("fixture");
+    let fcl = shapes.replace("trian 0 2 4", "trian 0 2 1e400");
+    assert_ne!(fcl, shapes, "the fixture changed");
+    let path = dir.path().join("big.fcl");
+    std::fs::write(&path, &fcl).expect("write");
+    let (line, column) = position(&fcl, "1e400");
+    let want = format!(
+        "{}:{line}:{column}: error: `1e400` is not finite: out of range, past the largest number",
+        path.display()
+    );
+    for command in ["check", "import"] {
+        let (code, err) = refused(&flexnav(&[command, path.to_str().expect("path")]));
+        assert_eq!(code, Some(1), "{command}: {err}");
+        assert!(err.contains(&want), "{command}: {err}\nwanted {want}");
+    }
+    let csv = "service,food\n1,2\n3,1e400\n";
+    let out = support::flexnav_stdin(&["eval", "tipper", "--csv", "-"], csv);
+    let (code, err) = refused(&out);
+    assert_eq!(code, Some(1), "{err}");
+    assert!(
+        err.contains("<stdin>:3: error: column `food`: `1e400` is not finite: out of range"),
+        "{err}"
+    );
+    let good = text(&out.stdout);
+    assert!(
+        good.lines().nth(1).is_some_and(|l| l.starts_with("1,2,")),
+        "{good}"
+    );
+    let (code, err) = refused(&flexnav(&[
+        "eval",
+        "tipper",
+        "--set",
+        "service=1",
+        "--set",
+        "food=-1e400",
+    ]));
+    assert_eq!(code, Some(2), "{err}");
+    assert!(
+        err.contains("error: --set food: `-1e400` is not finite: out of range"),
+        "{err}"
+    );
+    let spelled = flexnav(&["eval", "tipper", "--set", "service=1", "--set", "food=inf"]);
+    assert_eq!(spelled.status.code(), Some(0), "{}", text(&spelled.stderr));
+}
+
+/// `eval --csv` numbered rows, not lines: each blank line before a bad
+/// row put its reported line one too early.
+#[test]
+fn eval_csv_names_a_bad_row_by_its_line_in_the_file_after_blank_lines() {
+    for (csv, bad, why) in [
+        (
+            "\nservice,food\n1,2\n\n\n3,x\n",
+            "3,x",
+            "column `food`: `x` is not a number",
+        ),
+        (
+            "service,food\r\n\r\n1,2\r\n\r\n3,y\r\n",
+            "3,y",
+            "column `food`: `y` is not a number",
+        ),
+        (
+            "service,food\n1,2\n\n3\n",
+            "3",
+            "the row has 1 cell(s) and the header 2",
+        ),
+    ] {
+        let out = support::flexnav_stdin(&["eval", "tipper", "--csv", "-"], csv);
+        let (code, err) = refused(&out);
+        assert_eq!(code, Some(1), "{csv:?}: {err}");
+        let (line, _) = position(csv, bad);
+        let want = format!("<stdin>:{line}: error: {why}");
+        assert!(err.contains(&want), "{csv:?}: {err}\nwanted {want}");
+        let good = text(&out.stdout);
+        assert!(
+            good.lines().nth(1).is_some_and(|l| l.starts_with("1,2,")),
+            "{good}"
+        );
+    }
+    let (code, err) = refused(&support::flexnav_stdin(
+        &["eval", "tipper", "--csv", "-"],
+        "\n\nservice,fod\n1,2\n",
+    ));
+    assert_eq!(code, Some(1), "{err}");
+    assert!(
+        err.contains("<stdin>:3: error: the header has no column for input `food`"),
+        "{err}"
+    );
+}
+
+/// The commands that replay logs to score rules (`lint`, `diff`, `tune`,
+/// `snapshot`) refused nothing `run` refuses: a log without the encoder
+/// distance Table II's `ae` is read from was scored in silence, and so
+/// was a log whose rows were nearly all refused (`t` in milliseconds),
+/// on the one row kept. Each now refuses the log in `run`'s words.
+#[test]
+fn a_log_that_run_refuses_is_refused_by_every_command_that_scores_logs() {
+    // Files, not built-ins: `snapshot` records the paths it read.
+    const RULES: &str = "rulesets/flexnav.fuzz";
+    const ROBOT: &str = "robots/segway-rmp.toml";
+    let dir = tempfile::tempdir().expect("tempdir");
+    let at = |name: &str| dir.path().join(name).to_str().expect("path").to_string();
+    let simulated = flexnav(&[
+        "simulate",
+        "--scenario",
+        "pitch-in-place",
+        "-o",
+        &at("full.csv"),
+    ]);
+    assert!(simulated.status.success(), "{}", text(&simulated.stderr));
+    let csv = std::fs::read_to_string(at("full.csv")).expect("log");
+    std::fs::write(
+        at("no-odo.csv"),
+        support::drop_columns(&csv, |c| c == "odo_dist"),
+    )
+    .expect("write");
+    let mut ms: Vec<String> = vec![csv.lines().next().expect("header").to_string()];
+    for line in csv.lines().skip(1) {
+        let (t, rest) = line.split_once(',').expect("cells");
+        ms.push(format!("{},{rest}", t.parse::<f64>().expect("t") * 1000.0));
+    }
+    std::fs::write(at("ms.csv"), ms.join("\n") + "\n").expect("write");
+    let error_of = |err: &str| {
+        err.lines()
+            .find(|l| l.contains(": error: "))
+            .map(String::from)
+    };
+    for (log, says) in [
+        ("no-odo.csv", ":1: error: the ruleset reads `ae`"),
+        ("ms.csv", "rows were refused and 1 navigated"),
+    ] {
+        let (name, log) = (log, at(log));
+        let (code, err) = refused(&flexnav(&["run", &log, "--rules", RULES, "--robot", ROBOT]));
+        assert_eq!(code, Some(1), "run {log}: {err}");
+        let run_says = error_of(&err).unwrap_or_else(|| panic!("run {log}: {err}"));
+        assert!(
+            run_says.starts_with(&log) && run_says.contains(says),
+            "{run_says}"
+        );
+        let scored = ["--log", log.as_str(), "--robot", ROBOT];
+        let out = at("out.fuzz");
+        for args in [
+            [&["lint", RULES][..], &scored].concat(),
+            [&["diff", RULES, RULES][..], &scored].concat(),
+            [&["snapshot", RULES][..], &scored].concat(),
+            [&["tune", RULES, "--budget", "2", "-o", &out][..], &scored].concat(),
+        ] {
+            let (code, err) = refused(&flexnav(&args));
+            assert_eq!(code, Some(1), "{args:?}: {err}");
+            // `snapshot` names the log relative to the snapshot's directory.
+            let says = error_of(&err).unwrap_or_else(|| panic!("{args:?}: {err}"));
+            let tail = |l: &str| l.split_once(name).map(|(_, t)| t.to_string());
+            assert_eq!(tail(&says), tail(&run_says), "{args:?}: {err}");
+        }
+        assert!(!std::path::Path::new(&out).exists(), "tune wrote {out}");
+    }
+}
+
+/// `plot rules` printed a rule file's warnings twice (the loader prints
+/// them, and so did the picture).
+#[test]
+fn plot_rules_prints_each_warning_once() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let svg = dir.path().join("w.svg");
+    let file = "tests/invalid/warnings_only.fuzz";
+    let sets = ["--set", "a=0", "--set", "unused=0"];
+    let args = [
+        &["plot", "rules", file][..],
+        &sets,
+        &["-o", svg.to_str().expect("path")],
+    ]
+    .concat();
+    let out = flexnav(&args);
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    let err = text(&out.stderr);
+    let warnings: Vec<&str> = err.lines().filter(|l| l.contains(": warning: ")).collect();
+    assert!(!warnings.is_empty(), "{err}");
+    for w in &warnings {
+        assert_eq!(err.matches(w).count(), 1, "{w} in {err}");
+    }
+}
