@@ -300,16 +300,24 @@ fn a_bag_with_a_garbage_record_length_is_refused_not_a_crash() {
         ("garbage.mcap", &b"\x00\x01\x02\x03\x04\x05\x06\x07\x08"[..]),
     ] {
         let bag = f.put(name, &[&magic[..], record].concat());
-        for args in [
-            vec!["inspect", s(&bag)],
-            vec!["run", s(&bag), "--robot", s(&robot)],
-        ] {
-            let out = flexnav(&args);
-            let err = text(&out.stderr);
-            assert_eq!(out.status.code(), Some(1), "{args:?}: {err}");
-            assert!(err.contains("not a readable MCAP bag"), "{args:?}: {err}");
+        refused_by_inspect_and_run(&bag, &robot, |err, _| {
+            assert!(err.contains("not a readable MCAP bag"), "{err}");
             assert!(!err.contains("panicked"), "{err}");
-        }
+        });
+    }
+}
+
+/// Runs `inspect BAG` and `run BAG --robot ROBOT`: each must exit 1, and
+/// `check` is asked of its stderr and stdout.
+fn refused_by_inspect_and_run(bag: &Path, robot: &Path, check: impl Fn(&str, &str)) {
+    for args in [
+        vec!["inspect", s(bag)],
+        vec!["run", s(bag), "--robot", s(robot)],
+    ] {
+        let out = flexnav(&args);
+        let err = text(&out.stderr);
+        assert_eq!(out.status.code(), Some(1), "{args:?}: {err}");
+        check(&err, &text(&out.stdout));
     }
 }
 
@@ -334,16 +342,10 @@ fn a_file_that_is_no_bag_is_refused_as_not_an_mcap_bag() {
         ),
     ] {
         let bag = f.put(name, bytes);
-        for args in [
-            vec!["inspect", s(&bag)],
-            vec!["run", s(&bag), "--robot", s(&robot)],
-        ] {
-            let out = flexnav(&args);
-            let err = text(&out.stderr);
-            assert_eq!(out.status.code(), Some(1), "{args:?}: {err}");
-            let want = format!("{}: error: not an MCAP bag: {why}", s(&bag));
-            assert!(err.contains(&want), "{args:?}: {err}\nwanted {want}");
-            assert_eq!(text(&out.stdout), "", "{args:?}");
-        }
+        let want = format!("{}: error: not an MCAP bag: {why}", s(&bag));
+        refused_by_inspect_and_run(&bag, &robot, |err, out| {
+            assert!(err.contains(&want), "{err}\nwanted {want}");
+            assert_eq!(out, "", "nothing on stdout");
+        });
     }
 }
