@@ -161,6 +161,50 @@ fn position(text: &str, needle: &str) -> (usize, usize) {
     (1 + text[..at].matches('\n').count(), at - line_start + 1)
 }
 
+/// `lint A B C` stopped at the first file it could not read (missing, a
+/// directory, not UTF-8), leaving C unlinted and unmentioned; `check`
+/// already went on, and is held to it here too.
+#[test]
+fn lint_and_check_go_through_every_file_and_exit_with_the_worst_status() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let table_ii =
+        std::fs::read_to_string(support::root().join("rulesets/flexnav.fuzz")).expect("rules");
+    // Table II has findings of its own: the gap its comment documents.
+    let (line, column) = position(&table_ii, "phi_tau \"");
+    let at = |name: &str| dir.path().join(name).to_str().expect("path").to_string();
+    let (a, c) = (at("a.fuzz"), at("c.fuzz"));
+    for p in [&a, &c] {
+        std::fs::write(p, &table_ii).expect("write");
+    }
+    std::fs::create_dir(at("directory.fuzz")).expect("dir");
+    std::fs::write(at("latin1.fuzz"), b"# caf\xe9\n").expect("write");
+    for (b, code, says) in [
+        ("missing.fuzz", 2, "missing.fuzz: error: cannot read"),
+        ("directory.fuzz", 2, "directory.fuzz: error: cannot read"),
+        ("latin1.fuzz", 1, "latin1.fuzz:1:6: error: not UTF-8"),
+    ] {
+        let b = at(b);
+        let linted = flexnav(&["lint", &a, &b, &c]);
+        let out = text(&linted.stdout);
+        let (got, err) = refused(&linted);
+        assert_eq!(got, Some(code), "lint {b}: {err}");
+        assert!(err.contains(says), "lint {b}: {err}");
+        for p in [&a, &c] {
+            let gap = format!("{p}:{line}:{column}: warning: no rule concluding `phi_tau`");
+            assert!(out.contains(&gap), "lint {b}: {out}");
+        }
+        assert!(out.contains(" in 3 files"), "{out}");
+        std::fs::write(&c, "input x [0\n").expect("write");
+        let (got, err) = refused(&flexnav(&["check", &a, &b, &c]));
+        assert_eq!(got, Some(code), "check {b}: {err}");
+        assert!(
+            err.contains(says) && err.contains(&format!("{c}:1:")),
+            "check {b}: {err}"
+        );
+        std::fs::write(&c, &table_ii).expect("write");
+    }
+}
+
 /// `1e400` read as infinity: in an FCL file a shoulder at `inf` (the
 /// FCL reader has no word for infinity, so it can only be a slip), in an
 /// `eval --csv` cell or `--set` an infinite input.

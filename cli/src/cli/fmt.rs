@@ -5,19 +5,9 @@ use std::io::{Read, Write};
 use std::path::{Path, PathBuf};
 
 /// Every file is formatted (or checked) whatever became of the ones
-/// before it: one that cannot be read or written is reported and the rest
-/// go on, and the status is the worst of them (it stopped at the first,
-/// leaving the files after it as they were).
+/// before it ([`super::each_file`]).
 pub fn run(files: &[PathBuf], check: bool) -> Result<u8, CliError> {
-    let mut status = 0;
-    for path in files {
-        let done = format_one(path, check).unwrap_or_else(|e| {
-            eprintln!("{e}");
-            e.exit_code()
-        });
-        status = status.max(done);
-    }
-    Ok(status)
+    Ok(super::each_file(files, |path| format_one(path, check)))
 }
 
 /// One file: 0 when it is (or now is) formatted, 1 when it does not parse

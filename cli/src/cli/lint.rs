@@ -39,17 +39,21 @@ pub fn run(
         }),
         None => None,
     };
+    // A file that cannot be read or replayed is reported and the rest are
+    // linted ([`super::each_file`]): the first such file ended the command.
     let mut findings = 0;
-    for path in files {
-        findings += lint_file(path, steps, logs.as_ref())?;
-    }
+    let status = super::each_file(files, |path| {
+        let found = lint_file(path, steps, logs.as_ref())?;
+        findings += found;
+        Ok(u8::from(found > 0))
+    });
     outln!(
         "{findings} finding{} in {} file{}",
         if findings == 1 { "" } else { "s" },
         files.len(),
         if files.len() == 1 { "" } else { "s" }
     );
-    Ok(u8::from(findings > 0))
+    Ok(status)
 }
 
 /// Prints one file's findings; how many.

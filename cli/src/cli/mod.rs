@@ -312,6 +312,26 @@ pub(crate) fn read_text(path: &Path) -> Result<String, CliError> {
     })
 }
 
+/// Runs `one` on every file whatever became of the ones before it: an
+/// error is printed and the rest go on, and the status is the worst of
+/// them. `fmt`, `check` and `lint` take several files, and one that cannot
+/// be read stopped `fmt` and `lint` there, the files after it unmentioned.
+pub(crate) fn each_file(
+    files: &[PathBuf],
+    mut one: impl FnMut(&Path) -> Result<u8, CliError>,
+) -> u8 {
+    files
+        .iter()
+        .map(|path| {
+            one(path).unwrap_or_else(|e| {
+                eprintln!("{e}");
+                e.exit_code()
+            })
+        })
+        .max()
+        .unwrap_or(0)
+}
+
 /// A file the command reads (a log, a bag, a trajectory): one that cannot
 /// be opened, or a directory (which opens, and then fails at its first
 /// read, as if its line 1 were bad), is a usage error (2).
