@@ -392,3 +392,77 @@ fn plot_rules_prints_each_warning_once() {
         assert_eq!(err.matches(w).count(), 1, "{w} in {err}");
     }
 }
+
+/// `snapshot` read a built-in's name (`flexnav`, `segway-rmp`) as a path
+/// and failed with `cannot read`, where every other command takes it.
+/// A built-in is recorded by its name, and a file of such a name as
+/// `./NAME`, so `--check` reads back what was snapshotted.
+#[test]
+fn snapshot_reads_built_in_rulesets_and_robots_by_name() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let at = |name: &str| dir.path().join(name).to_str().expect("path").to_string();
+    let log = at("pip.csv");
+    let sim = flexnav(&["simulate", "--scenario", "pitch-in-place", "-o", &log]);
+    assert!(sim.status.success(), "{}", text(&sim.stderr));
+    let snap = |rules: &str, robot: &str, out: &str| {
+        let made = flexnav(&[
+            "snapshot", rules, "--log", &log, "--robot", robot, "-o", out,
+        ]);
+        assert_eq!(
+            made.status.code(),
+            Some(0),
+            "{rules}: {}",
+            text(&made.stderr)
+        );
+        std::fs::read_to_string(out).expect("written")
+    };
+    let named = snap("flexnav", "segway-rmp", &at("named.snap"));
+    let files = snap(
+        "rulesets/flexnav.fuzz",
+        "robots/segway-rmp.toml",
+        &at("files.snap"),
+    );
+    let line = |body: &str, key: &str| {
+        let l = body.lines().find(|l| l.starts_with(key));
+        l.unwrap_or_else(|| panic!("no {key}: {body}")).to_string()
+    };
+    let hash = |body: &str| line(body, "ruleset ").split(' ').nth(1).map(String::from);
+    assert!(line(&named, "ruleset ").ends_with(" flexnav"), "{named}");
+    assert_eq!(line(&named, "robot "), "robot segway-rmp");
+    assert_eq!(hash(&named), hash(&files));
+    let rest = |body: &str| {
+        let kept = body
+            .lines()
+            .filter(|l| !l.starts_with("ruleset ") && !l.starts_with("robot "));
+        kept.collect::<Vec<_>>().join("\n")
+    };
+    assert_eq!(rest(&named), rest(&files));
+    let checked = flexnav(&["snapshot", "--check", &at("named.snap")]);
+    assert_eq!(checked.status.code(), Some(0), "{}", text(&checked.stdout));
+    // A rule file named like a built-in is written so it reads back as the file.
+    let bare = at("rules");
+    std::fs::copy(support::root().join("rulesets/flexnav-imu.fuzz"), &bare).expect("copy");
+    let out = flexnav(&["snapshot", &bare, "-o", &at("bare.snap")]);
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    let body = std::fs::read_to_string(at("bare.snap")).expect("written");
+    assert!(line(&body, "ruleset ").ends_with(" ./rules"), "{body}");
+    let checked = flexnav(&["snapshot", "--check", &at("bare.snap")]);
+    assert_eq!(checked.status.code(), Some(0), "{}", text(&checked.stdout));
+}
+
+/// `snapshot` read its rule file with every byte that is not UTF-8
+/// replaced, where every other command refuses it at the byte; a comment
+/// of Latin-1 left a ruleset of nothing, and lint's sweep of it panicked.
+#[test]
+fn snapshot_refuses_a_rule_file_that_is_not_utf8_at_its_first_byte() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let latin1 = dir.path().join("latin1.fuzz");
+    std::fs::write(&latin1, b"# caf\xe9\n").expect("write");
+    let latin1 = latin1.to_str().expect("path");
+    let (code, err) = refused(&flexnav(&["snapshot", latin1]));
+    assert_eq!(code, Some(1), "{err}");
+    assert!(
+        err.contains(&format!("{latin1}:1:6: error: not UTF-8 text")),
+        "{err}"
+    );
+}

@@ -7,7 +7,7 @@
 
 use super::inputs::number;
 use super::scores::{read_log, replay, scores};
-use super::{lint, CliError};
+use super::{builtin, lint, CliError};
 use flexnav_engine::lint::Firing;
 use flexnav_engine::snapshot::{
     self, compare, content_hash, Difference, Finding, LogScores, Snapshot, DEFAULT_STEPS,
@@ -15,7 +15,6 @@ use flexnav_engine::snapshot::{
 };
 use flexnav_engine::Table;
 use flexnav_grammar::{Diagnostic, LineIndex, Severity};
-use flexnav_nav::robot::Robot;
 use std::path::{Component, Path, PathBuf};
 use std::sync::Arc;
 
@@ -71,8 +70,8 @@ pub fn run(args: &Args) -> Result<u8, CliError> {
     };
     let plan = Plan {
         dir: dir.clone(),
-        ruleset: relative(&dir, &args.file)?,
-        robot: args.robot.as_ref().map(|r| relative(&dir, r)).transpose()?,
+        ruleset: recorded(&dir, &args.file)?,
+        robot: args.robot.as_ref().map(|r| recorded(&dir, r)).transpose()?,
         logs: args
             .logs
             .iter()
@@ -158,11 +157,8 @@ struct Plan {
 
 impl Plan {
     fn build(&self) -> Result<Snapshot, CliError> {
-        let path = self.dir.join(&self.ruleset);
+        let (path, text) = builtin::rule_text(&resolved(&self.dir, &self.ruleset))?;
         let name = path.display().to_string();
-        let bytes = std::fs::read(&path)
-            .map_err(|e| CliError::Usage(format!("{name}: error: cannot read: {e}")))?;
-        let text = String::from_utf8_lossy(&bytes);
         let (table, mut diagnostics) = lint::findings(&path, &text, None)
             .map_err(|d| CliError::Invalid(flexnav_grammar::render(&d, &name, &text)))?;
         let slices = snapshot::slices(&table, self.steps)
@@ -171,7 +167,7 @@ impl Plan {
         diagnostics.sort_by_key(|d| d.span.start);
         Ok(Snapshot {
             ruleset: self.ruleset.clone(),
-            hash: content_hash(&bytes),
+            hash: content_hash(text.as_bytes()),
             robot: self.robot.clone(),
             tolerance: self.tolerance,
             steps: self.steps,
@@ -190,7 +186,7 @@ impl Plan {
         let Some(robot) = &self.robot else {
             return Ok(Vec::new());
         };
-        let robot = Robot::load(&self.dir.join(robot))?;
+        let robot = builtin::load_robot(&resolved(&self.dir, robot))?;
         let mut out = Vec::new();
         for recorded in &self.logs {
             let log = read_log(&self.dir.join(recorded), &robot)?;
@@ -304,6 +300,30 @@ fn signed(v: f64) -> String {
         format!("+{short}")
     } else {
         short
+    }
+}
+
+/// What a snapshot in `dir` records for a rule file or robot: a built-in
+/// by its name, as given, and a file relative to `dir`, with `./` before
+/// a bare file name, which would read back as a built-in.
+fn recorded(dir: &Path, given: &Path) -> Result<String, CliError> {
+    if builtin::is_name(given) {
+        return Ok(given.to_string_lossy().into_owned());
+    }
+    let path = relative(dir, given)?;
+    Ok(if builtin::is_name(Path::new(&path)) {
+        format!("./{path}")
+    } else {
+        path
+    })
+}
+
+/// Where a [`recorded`] rule file or robot is read from by a snapshot in `dir`.
+fn resolved(dir: &Path, recorded: &str) -> PathBuf {
+    if builtin::is_name(Path::new(recorded)) {
+        PathBuf::from(recorded)
+    } else {
+        dir.join(recorded)
     }
 }
 

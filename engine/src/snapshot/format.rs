@@ -34,7 +34,9 @@ fn nums(values: &[f64]) -> String {
 pub fn write(s: &Snapshot) -> String {
     let mut t = format!("flexnav-snapshot {FORMAT_VERSION}\n");
     t.push_str("# `flexnav snapshot --check THIS.snap` re-evaluates it; `--accept` rewrites it.\n");
-    t.push_str("# Format: engine/src/snapshot/mod.rs. Paths are relative to this file.\n");
+    t.push_str(
+        "# Format: engine/src/snapshot/mod.rs. Paths are relative to this file; a bare name is a built-in.\n",
+    );
     let _ = writeln!(t, "ruleset fnv1a64:{:016x} {}", s.hash, s.ruleset);
     if let Some(robot) = &s.robot {
         let _ = writeln!(t, "robot {robot}");

@@ -41,7 +41,10 @@
 //! UTF-8 text, one record per line, words separated by spaces; blank lines
 //! and lines starting with `#` are ignored. Numbers are written shortest
 //! first (they parse back to the same `f64`; `nan`, `inf`, `-inf`). Paths
-//! run to the end of their line and are relative to the snapshot's folder.
+//! run to the end of their line and are relative to the snapshot's folder;
+//! a bare name (no `/`, no extension) is the CLI's built-in ruleset or
+//! robot of that name, as everywhere a rule file or robot is expected, so
+//! the CLI writes a file of such a name as `./NAME`.
 //! In this order:
 //!
 //! ```text
