@@ -466,3 +466,70 @@ fn snapshot_refuses_a_rule_file_that_is_not_utf8_at_its_first_byte() {
         "{err}"
     );
 }
+
+/// A robot whose terrain pitch comes from the IR ranges (a Segway's
+/// default) on a log without them is refused by `run`; `lint`, `diff`,
+/// `tune` and `snapshot` replayed it on a flat terrain in silence. Each
+/// now refuses it in `run`'s words, with a remedy it takes (none of them
+/// has `--terrain`), and a robot without IR terrain is replayed as before.
+#[test]
+fn a_log_without_ir_ranges_is_refused_for_an_ir_terrain_by_every_command_that_scores_logs() {
+    const RULES: &str = "rulesets/flexnav.fuzz";
+    const ROBOT: &str = "robots/segway-rmp.toml";
+    let dir = tempfile::tempdir().expect("tempdir");
+    let at = |name: &str| dir.path().join(name).to_str().expect("path").to_string();
+    let (full, log) = (at("full.csv"), at("no-ir.csv"));
+    let sim = flexnav(&["simulate", "--scenario", "pitch-in-place", "-o", &full]);
+    assert!(sim.status.success(), "{}", text(&sim.stderr));
+    let csv = std::fs::read_to_string(&full).expect("log");
+    let no_ir = support::drop_columns(&csv, |c| c.starts_with("ir_"));
+    assert_ne!(no_ir, csv, "the simulated log has no IR columns");
+    std::fs::write(&log, no_ir).expect("write");
+    let said = |err: &str| {
+        let line = err
+            .lines()
+            .find(|l| l.contains(": error: "))
+            .map(String::from);
+        line.unwrap_or_else(|| panic!("no error: {err}"))
+    };
+    let what = |line: &str| {
+        let (_, asked) = line.split_once(" asks for ").expect("asks for");
+        asked.split_once(';').expect("a remedy").0.to_string()
+    };
+    let (code, err) = refused(&flexnav(&["run", &log, "--rules", RULES, "--robot", ROBOT]));
+    assert_eq!(code, Some(1), "{err}");
+    let run_says = said(&err);
+    assert!(
+        run_says.starts_with(&format!("{log}:1: error: the robot file {ROBOT} asks for")),
+        "{run_says}"
+    );
+    let out = at("out.fuzz");
+    let commands = |robot: &'static str| {
+        let scored = ["--log", log.as_str(), "--robot", robot];
+        [
+            [&["lint", RULES][..], &scored].concat(),
+            [&["diff", RULES, RULES][..], &scored].concat(),
+            [&["snapshot", RULES][..], &scored].concat(),
+            [&["tune", RULES, "--budget", "2", "-o", &out][..], &scored].concat(),
+        ]
+    };
+    for args in commands(ROBOT) {
+        let (code, err) = refused(&flexnav(&args));
+        assert_eq!(code, Some(1), "{args:?}: {err}");
+        let says = said(&err);
+        assert!(
+            says.contains(":1: error: the robot file "),
+            "{args:?}: {says}"
+        );
+        assert_eq!(what(&says), what(&run_says), "{args:?}: {err}");
+        assert!(says.contains("terrain = \"platform\""), "{args:?}: {says}");
+    }
+    assert!(!std::path::Path::new(&out).exists(), "tune wrote {out}");
+    for args in commands("rigid-4wd") {
+        let ran = flexnav(&args);
+        assert!(!text(&ran.stderr).contains(" asks for "), "{args:?}");
+        assert_ne!(ran.status.code(), Some(2), "{args:?}");
+    }
+    let diffed = flexnav(&commands("rigid-4wd")[1]);
+    assert_eq!(diffed.status.code(), Some(0), "{}", text(&diffed.stderr));
+}

@@ -75,10 +75,10 @@ pub fn run(args: &Args) -> Result<u8, CliError> {
             true
         }
     };
-    if let Some(robot) = robot {
+    if let Some((robot, file)) = robot {
         let (old, new) = (Arc::new(old), Arc::new(new));
         for log in &args.logs {
-            print_scores(log, &robot, &old, &new)?;
+            print_scores(log, (&robot, file), &old, &new)?;
         }
     }
     Ok(u8::from(moved))
@@ -140,11 +140,11 @@ fn print_surfaces(diffs: &[OutputDiff], tolerance: f64) -> bool {
 
 fn print_scores(
     log: &Path,
-    robot: &Robot,
+    (robot, file): (&Robot, &Path),
     old: &Arc<Table>,
     new: &Arc<Table>,
 ) -> Result<(), CliError> {
-    let log = read_log(log, robot)?;
+    let log = read_log(log, robot, file)?;
     let (a, b) = (
         replay(&log, robot, old, |_| {})?,
         replay(&log, robot, new, |_| {})?,

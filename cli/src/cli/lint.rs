@@ -30,10 +30,10 @@ pub fn run(
         return Err(CliError::Usage("error: --steps must be at least 2".into()));
     }
     let logs = match robot_for_logs(robot, logs)? {
-        Some(robot) => Some(Logs {
+        Some((robot, file)) => Some(Logs {
             logs: logs
                 .iter()
-                .map(|p| read_log(p, &robot))
+                .map(|p| read_log(p, &robot, file))
                 .collect::<Result<_, _>>()?,
             robot,
         }),

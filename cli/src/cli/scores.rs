@@ -27,14 +27,21 @@ pub struct Log {
 
 /// Reads a whole log; an unreadable file is an I/O error, a bad header or
 /// a log `flexnav run` would not summarize (no usable row, more refused
-/// than kept) a data error naming the file. Bad rows are reported and
-/// skipped, as `flexnav run` does, so every command scores a log on the
-/// same samples, and only a log `run` would summarize.
-pub fn read_log(path: &Path, robot: &Robot) -> Result<Log, CliError> {
+/// than kept, no IR ranges for a robot whose terrain pitch is read from
+/// them) a data error naming the file. Bad rows are reported and skipped,
+/// as `flexnav run` does, so every command scores a log on the same
+/// samples, and only a log `run` would summarize. `robot_file` is where
+/// `robot` came from, for the refusal.
+pub fn read_log(path: &Path, robot: &Robot, robot_file: &Path) -> Result<Log, CliError> {
     let name = path.display().to_string();
     let file = crate::cli::open_file(path)?;
     let mut reader = LogReader::with_limits(std::io::BufReader::new(file), robot.limits)
         .map_err(|e| CliError::Invalid(format!("{name}:{e}")))?;
+    if super::run::lacks_ir(robot, &reader) {
+        let by = format!("the robot file {}", robot_file.display());
+        let instead = "give a robot file with terrain = \"platform\" (or \"flat\")";
+        return Err(super::run::ir_missing(&name, &by, instead));
+    }
     let samples: Vec<_> = std::iter::from_fn(|| reader.next_sample(false))
         .filter_map(Result::ok)
         .collect();
@@ -108,13 +115,13 @@ pub fn scores(report: &Report) -> Vec<(String, f64)> {
         .collect()
 }
 
-/// The robot `--log` needs, or a usage error saying so.
-pub fn robot_for_logs(
-    robot: Option<&Path>,
+/// The robot `--log` needs and where it came from, or a usage error saying so.
+pub fn robot_for_logs<'a>(
+    robot: Option<&'a Path>,
     logs: &[impl AsRef<Path>],
-) -> Result<Option<Robot>, CliError> {
+) -> Result<Option<(Robot, &'a Path)>, CliError> {
     match (robot, logs.is_empty()) {
-        (Some(p), _) => Ok(Some(super::builtin::load_robot(p)?)),
+        (Some(p), _) => Ok(Some((super::builtin::load_robot(p)?, p))),
         (None, true) => Ok(None),
         (None, false) => Err(CliError::Usage(
             "error: --log needs --robot (the robot the log was recorded on)".into(),

@@ -186,10 +186,11 @@ impl Plan {
         let Some(robot) = &self.robot else {
             return Ok(Vec::new());
         };
-        let robot = builtin::load_robot(&resolved(&self.dir, robot))?;
+        let file = resolved(&self.dir, robot);
+        let robot = builtin::load_robot(&file)?;
         let mut out = Vec::new();
         for recorded in &self.logs {
-            let log = read_log(&self.dir.join(recorded), &robot)?;
+            let log = read_log(&self.dir.join(recorded), &robot, &file)?;
             let mut firing = Firing::new(table);
             let report = replay(&log, &robot, table, |session| {
                 if let Some(inputs) = session.table_inputs() {

@@ -71,8 +71,8 @@ pub fn run(args: &Args) -> Result<u8, CliError> {
         .map_err(|e| CliError::Usage(format!("{}: error: {e}", args.rules.display())))?;
     let robot = super::builtin::load_robot(&args.robot)?;
     let before = table_of(&source, &args.rules)?;
-    let train = read_logs(&args.logs, &robot, &before)?;
-    let validate = read_logs(&args.validate, &robot, &before)?;
+    let train = read_logs(&args.logs, (&robot, &args.robot), &before)?;
+    let validate = read_logs(&args.validate, (&robot, &args.robot), &before)?;
     let before_train = scores(&before, &robot, &train, objective)?;
     let before_validate = scores(&before, &robot, &validate, objective)?;
 
@@ -163,11 +163,15 @@ fn table_of(source: &str, path: &Path) -> Result<Arc<Table>, CliError> {
 /// Every log read once (bad rows reported and skipped, as `run` does),
 /// each refused where `run` would refuse it under `table` (the candidates
 /// change only numbers, so what `table` reads they all read).
-fn read_logs(paths: &[PathBuf], robot: &Robot, table: &Table) -> Result<Vec<TuneLog>, CliError> {
+fn read_logs(
+    paths: &[PathBuf],
+    (robot, file): (&Robot, &Path),
+    table: &Table,
+) -> Result<Vec<TuneLog>, CliError> {
     paths
         .iter()
         .map(|path| {
-            let log = super::scores::read_log(path, robot)?;
+            let log = super::scores::read_log(path, robot, file)?;
             super::scores::fits(&log, table)?;
             Ok(TuneLog {
                 name: log.name,

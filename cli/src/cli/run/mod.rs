@@ -241,23 +241,14 @@ fn fit_to_log<R: Read>(
             "{name}: error: --mode wheel integrates the wheels' yaw rate, and the log has no `wheel_yaw_rate` column"
         )));
     }
-    let ir = robot.terrain.unwrap_or(match robot.platform {
-        Platform::Segway => Terrain::Ir,
-        Platform::Rigid => Terrain::Platform,
-    }) == Terrain::Ir;
-    let has_ir = reader.has_column("ir_front") || reader.has_column("ir_rear");
-    if ir && !has_ir {
+    if lacks_ir(&robot, reader) {
         let asked = match (&args.terrain, &args.robot) {
             (Some(_), _) => Some("--terrain ir".to_string()),
             (None, Some(p)) => Some(format!("the robot file {}", p.display())),
             (None, None) => None,
         };
         match asked {
-            Some(by) => {
-                return Err(CliError::Invalid(format!(
-                    "{name}: error: {by} asks for the IR terrain pitch, and the log has no `ir_front` or `ir_rear` column; use --terrain platform (or flat)"
-                )))
-            }
+            Some(by) => return Err(ir_missing(name, &by, "use --terrain platform (or flat)")),
             None => {
                 eprintln!("{name}: note: no IR ranges in the log, so the terrain pitch is the platform's (--terrain platform)");
                 robot.terrain = Some(Terrain::Platform);
@@ -265,6 +256,27 @@ fn fit_to_log<R: Read>(
         }
     }
     Ok(robot)
+}
+
+/// Whether `robot` takes its terrain pitch from the IR ranges (its own
+/// `terrain`, or a Segway's default) and the log has none: the navigator
+/// takes the terrain as flat until an IR sensor first reads, which in such
+/// a log is never, so the position it reports is not the one asked for.
+pub(super) fn lacks_ir<R: Read>(robot: &Robot, reader: &LogReader<R>) -> bool {
+    let ir = robot.terrain.unwrap_or(match robot.platform {
+        Platform::Segway => Terrain::Ir,
+        Platform::Rigid => Terrain::Platform,
+    }) == Terrain::Ir;
+    ir && !(reader.has_column("ir_front") || reader.has_column("ir_rear"))
+}
+
+/// The refusal of a log that [`lacks_ir`], at its header (line 1): `by`
+/// says who asked for the IR terrain pitch, `instead` what to do (`lint`,
+/// `diff`, `tune` and `snapshot`, which take no `--terrain`, say their own).
+pub(super) fn ir_missing(name: &str, by: &str, instead: &str) -> CliError {
+    CliError::Invalid(format!(
+        "{name}:1: error: {by} asks for the IR terrain pitch, and the log has no `ir_front` or `ir_rear` column; {instead}"
+    ))
 }
 
 pub(super) fn open_log(
