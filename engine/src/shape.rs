@@ -470,13 +470,24 @@ impl Shape {
     }
 }
 
+/// A vertex at infinity is a shoulder, as in fuzzylite (and as the
+/// trapezoid `[a, b, b, c]` the compiled table evaluates for an input):
+/// the quotient there is `inf / inf`, a NaN, which made such a term of an
+/// output NaN under sampling and its exact centroid wrong, and the trace
+/// print NaN for a degree the rules read as 1.
 fn triangle(x: f64, a: f64, b: f64, c: f64) -> f64 {
     if x < a || x > c {
         0.0
     } else if x == b {
         1.0
     } else if x < b {
-        (x - a) / (b - a)
+        if a == f64::NEG_INFINITY {
+            1.0
+        } else {
+            (x - a) / (b - a)
+        }
+    } else if c == f64::INFINITY {
+        1.0
     } else {
         (c - x) / (c - b)
     }
@@ -698,6 +709,28 @@ mod tests {
 
     fn m(kind: ShapeKind, x: f64) -> f64 {
         kind.membership(x, &[])
+    }
+
+    /// A triangle's infinite vertex is a shoulder (fuzzylite's reading),
+    /// and the shape evaluates as the trapezoid the table compiles it to;
+    /// the quotient gave NaN on the shoulder.
+    #[test]
+    fn a_triangle_vertex_at_infinity_is_a_shoulder() {
+        let inf = f64::INFINITY;
+        let xs = [-inf, -7.0, 2.0, 3.5, 5.0, 6.0, 9.0, inf, f64::NAN];
+        for (a, b, c) in [(-inf, 2.0, 5.0), (2.0, 5.0, inf), (-inf, 3.5, inf)] {
+            let tri = ShapeKind::Triangle { a, b, c };
+            let [p, q, r, s] = tri.as_trapezoid().expect("a trapezoid");
+            for x in xs {
+                let (got, want) = (m(tri.clone(), x), trapezoid(x, p, q, r, s));
+                assert!(
+                    got == want || got.is_nan() && want.is_nan(),
+                    "{tri:?} at {x}: {got} vs {want}"
+                );
+            }
+            let shoulder = if a == -inf { -7.0 } else { 9.0 };
+            assert_eq!(m(tri, shoulder), 1.0, "({a}, {b}, {c})");
+        }
     }
 
     #[test]
