@@ -391,3 +391,71 @@ fn fcl_refuses_an_implication_its_act_cannot_say() {
         1
     );
 }
+
+/// An infinite shoulder was written as `inf` (`TRAPE -inf -inf 2 5`),
+/// which FCL has no word for and the FCL reader refused. It is written as
+/// the ramp it equals, a point pair, and reads back equal, at the
+/// infinities and NaN too.
+#[test]
+fn infinite_shoulders_export_to_fcl_as_the_ramps_they_equal() {
+    let inputs = [
+        "trapezoid(-inf, -inf, 2, 5)",
+        "trapezoid(-inf, 1, 3, 4)",
+        "triangle(-inf, 3, 6)",
+        "triangle(4, 7, inf)",
+        "trapezoid(5, 8, inf, inf)",
+        "trapezoid(6, 7, 9, inf)",
+    ];
+    let mut src = String::from("input a [0, 10]\n");
+    for (i, shape) in inputs.iter().enumerate() {
+        src += &format!("  T{i} = {shape}\n");
+    }
+    src += "\noutput y [0, 1]\n  LO = trapezoid(-inf, -inf, 0.2, 0.6)\n  \
+            HI = triangle(0.4, 0.9, inf)\n  defuzzify centroid(SCHEME)\n  aggregation max\n\nrules\n";
+    for i in 0..inputs.len() {
+        src += &format!("  if a is T{i} then y is {}\n", ["LO", "HI"][i % 2]);
+    }
+    for (scheme, exports) in [("exact", 1), ("midpoint, 100", 2)] {
+        let src = src.replace("SCHEME", scheme);
+        let fcl = to_fcl(
+            &model(Lang::Fuzz, &src).expect("checks"),
+            ExportOptions::default(),
+        )
+        .expect("exports");
+        assert!(!fcl.contains("inf"), "{fcl}");
+        assert_eq!(round_trip(Lang::Fuzz, &src, scheme), exports, "{scheme}");
+        let at = |t: &Table| {
+            let mut scratch = Scratch::new(t);
+            [f64::NEG_INFINITY, f64::INFINITY, f64::NAN].map(|x| {
+                let mut out = [0.0];
+                t.eval(&[x], &mut out, &mut scratch).expect("eval");
+                out[0]
+            })
+        };
+        let (original, back) = (table(Lang::Fuzz, &src), table(Lang::Fcl, &fcl));
+        same(&at(&original), &at(&back)).unwrap_or_else(|e| panic!("{scheme}: {e}\n{fcl}"));
+    }
+}
+
+/// A corner at infinity a point list cannot say (a shoulder on both sides,
+/// or beside a vertical edge) is refused by name, not written as `inf`.
+#[test]
+fn fcl_refuses_an_infinite_corner_no_point_list_can_say() {
+    for shape in [
+        "trapezoid(-inf, 2, 5, inf)",
+        "trapezoid(-inf, -inf, 5, 5)",
+        "trapezoid(2, 2, inf, inf)",
+    ] {
+        let src = format!(
+            "input a [0, 10]\n  ODD = {shape}\n\noutput y [0, 1]\n  HI = ramp(0, 1)\n  \
+             defuzzify centroid(midpoint, 100)\n  aggregation max\n\nrules\n  if a is ODD then y is HI\n"
+        );
+        let err = to_fcl(
+            &model(Lang::Fuzz, &src).expect("checks"),
+            ExportOptions::default(),
+        )
+        .expect_err("no spelling");
+        let want = format!("term `ODD` of `a` is `{shape}`: FCL has no word for infinity");
+        assert!(err.message.contains(&want), "{shape}: {err}");
+    }
+}

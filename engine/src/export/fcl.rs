@@ -179,12 +179,13 @@ fn term(s: &Shape, var: &str, name: &str) -> Result<String, ExportError> {
             "term `{name}` of `{var}` has a height, which FCL cannot say"
         )));
     }
-    let points = |p: &[(f64, f64)]| {
-        p.iter()
-            .map(|(x, y)| format!("({}, {})", n(*x), n(*y)))
-            .collect::<Vec<_>>()
-            .join(" ")
-    };
+    if let Some(corners) = s
+        .kind
+        .as_trapezoid()
+        .filter(|p| p.iter().any(|v| v.is_infinite()))
+    {
+        return shoulder(&s.kind, corners, var, name);
+    }
     Ok(match &s.kind {
         S::Triangle { a, b, c } => format!("TRIAN {} {} {}", n(*a), n(*b), n(*c)),
         S::Trapezoid { a, b, c, d } => format!("TRAPE {} {} {} {}", n(*a), n(*b), n(*c), n(*d)),
@@ -238,6 +239,42 @@ fn term(s: &Shape, var: &str, name: &str) -> Result<String, ExportError> {
             )))
         }
     })
+}
+
+/// An FCL point list, in ascending x.
+fn points(p: &[(f64, f64)]) -> String {
+    p.iter()
+        .map(|(x, y)| format!("({}, {})", n(*x), n(*y)))
+        .collect::<Vec<_>>()
+        .join(" ")
+}
+
+/// A triangle or trapezoid that reaches infinity, as the ramp it equals:
+/// FCL has no word for infinity (`inf` was written, and did not read
+/// back), and a point list keeps its end values beyond its ends, so two
+/// points say one sloped edge with a shoulder out to infinity. Read back as
+/// a ramp it compiles to the same trapezoid corners but for the shoulder's
+/// unused ones, which evaluates identically. Any other infinite corner (a
+/// shoulder on both sides, a vertical edge beside one) has no spelling.
+fn shoulder(
+    kind: &ShapeKind,
+    [a, b, c, d]: [f64; 4],
+    var: &str,
+    name: &str,
+) -> Result<String, ExportError> {
+    let finite = |lo: f64, hi: f64| lo.is_finite() && hi.is_finite() && lo < hi;
+    if a == f64::NEG_INFINITY && b <= c && finite(c, d) {
+        return Ok(points(&[(c, 1.0), (d, 0.0)]));
+    }
+    if d == f64::INFINITY && b <= c && finite(a, b) {
+        return Ok(points(&[(a, 0.0), (b, 1.0)]));
+    }
+    let corners: Vec<String> = kind.knots().into_iter().map(n).collect();
+    Err(unsupported(format!(
+        "term `{name}` of `{var}` is `{}({})`: FCL has no word for infinity, and its point lists say a shoulder out to infinity only beside one sloped edge",
+        kind.name(),
+        corners.join(", ")
+    )))
 }
 
 fn accu(s: SNorm, var: &str) -> Result<&'static str, ExportError> {
