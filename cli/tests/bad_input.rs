@@ -303,70 +303,112 @@ fn eval_csv_names_a_bad_row_by_its_line_in_the_file_after_blank_lines() {
 
 /// The commands that replay logs to score rules (`lint`, `diff`, `tune`,
 /// `snapshot`) refused nothing `run` refuses: a log without the encoder
-/// distance Table II's `ae` is read from was scored in silence, and so
-/// was a log whose rows were nearly all refused (`t` in milliseconds),
-/// on the one row kept. Each now refuses the log in `run`'s words.
+/// distance Table II's `ae` is read from was scored in silence. Each now
+/// refuses the log in `run`'s words. (A log whose rows were nearly all
+/// refused is refused too, in words of each command's own:
+/// `a_mostly_refused_log_is_refused_in_words_that_fit_the_command`.)
 #[test]
 fn a_log_that_run_refuses_is_refused_by_every_command_that_scores_logs() {
-    // Files, not built-ins: `snapshot` records the paths it read.
-    const RULES: &str = "rulesets/flexnav.fuzz";
-    const ROBOT: &str = "robots/segway-rmp.toml";
     let dir = tempfile::tempdir().expect("tempdir");
     let at = |name: &str| dir.path().join(name).to_str().expect("path").to_string();
-    let simulated = flexnav(&[
-        "simulate",
-        "--scenario",
-        "pitch-in-place",
-        "-o",
-        &at("full.csv"),
-    ]);
+    let csv = pitch_in_place(&at("full.csv"));
+    let log = at("no-odo.csv");
+    std::fs::write(&log, support::drop_columns(&csv, |c| c == "odo_dist")).expect("write");
+    let (code, err) = refused(&flexnav(&["run", &log, "--rules", RULES, "--robot", ROBOT]));
+    assert_eq!(code, Some(1), "run {log}: {err}");
+    let run_says = error_of(&err);
+    assert!(
+        run_says.starts_with(&log) && run_says.contains(":1: error: the ruleset reads `ae`"),
+        "{run_says}"
+    );
+    let out = at("out.fuzz");
+    for args in scoring_commands(&log, ROBOT, &out) {
+        let (code, err) = refused(&flexnav(&args));
+        assert_eq!(code, Some(1), "{args:?}: {err}");
+        // `snapshot` names the log relative to the snapshot's directory.
+        let tail = |l: &str| l.split_once("no-odo.csv").map(|(_, t)| t.to_string());
+        assert_eq!(tail(&error_of(&err)), tail(&run_says), "{args:?}: {err}");
+    }
+    assert!(!std::path::Path::new(&out).exists(), "tune wrote {out}");
+}
+
+// Files, not built-ins, for the commands that score logs: `snapshot`
+// records the paths it read.
+const RULES: &str = "rulesets/flexnav.fuzz";
+const ROBOT: &str = "robots/segway-rmp.toml";
+
+/// A simulated pitch-in-place log at `path`, and its text.
+fn pitch_in_place(path: &str) -> String {
+    let simulated = flexnav(&["simulate", "--scenario", "pitch-in-place", "-o", path]);
     assert!(simulated.status.success(), "{}", text(&simulated.stderr));
-    let csv = std::fs::read_to_string(at("full.csv")).expect("log");
-    std::fs::write(
-        at("no-odo.csv"),
-        support::drop_columns(&csv, |c| c == "odo_dist"),
-    )
-    .expect("write");
+    std::fs::read_to_string(path).expect("log")
+}
+
+/// The first error line of `err`.
+fn error_of(err: &str) -> String {
+    let line = err.lines().find(|l| l.contains(": error: "));
+    line.unwrap_or_else(|| panic!("no error: {err}"))
+        .to_string()
+}
+
+/// `lint`, `diff`, `snapshot` and `tune` (writing `out`) over `log`
+/// recorded on `robot`.
+fn scoring_commands<'a>(log: &'a str, robot: &'a str, out: &'a str) -> [Vec<&'a str>; 4] {
+    let scored = ["--log", log, "--robot", robot];
+    [
+        [&["lint", RULES][..], &scored].concat(),
+        [&["diff", RULES, RULES][..], &scored].concat(),
+        [&["snapshot", RULES][..], &scored].concat(),
+        [&["tune", RULES, "--budget", "2", "-o", out][..], &scored].concat(),
+    ]
+}
+
+/// The commands that score logs refused a mostly refused log (`t` in
+/// milliseconds) or one with no usable row in `run`'s words, "so no
+/// summary is given", a summary they never give; they have only read the
+/// log, and say that they do not replay it. The counts and the hint about
+/// `t` are `run`'s.
+#[test]
+fn a_mostly_refused_log_is_refused_in_words_that_fit_the_command() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let at = |name: &str| dir.path().join(name).to_str().expect("path").to_string();
+    let csv = pitch_in_place(&at("full.csv"));
     let mut ms: Vec<String> = vec![csv.lines().next().expect("header").to_string()];
     for line in csv.lines().skip(1) {
         let (t, rest) = line.split_once(',').expect("cells");
         ms.push(format!("{},{rest}", t.parse::<f64>().expect("t") * 1000.0));
     }
     std::fs::write(at("ms.csv"), ms.join("\n") + "\n").expect("write");
-    let error_of = |err: &str| {
-        err.lines()
-            .find(|l| l.contains(": error: "))
-            .map(String::from)
-    };
-    for (log, says) in [
-        ("no-odo.csv", ":1: error: the ruleset reads `ae`"),
-        ("ms.csv", "rows were refused and 1 navigated"),
+    std::fs::write(at("header.csv"), format!("{}\n", ms[0])).expect("write");
+    let out = at("out.fuzz");
+    for (name, run_words, words) in [
+        (
+            "ms.csv",
+            "navigated: with more refused than kept, the result is not the log's, so no summary is given",
+            "kept: with more refused than kept, the rows kept are not the log, so it is not replayed",
+        ),
+        (
+            "header.csv",
+            "no usable rows; nothing was navigated",
+            "no usable rows; there is nothing to replay",
+        ),
     ] {
-        let (name, log) = (log, at(log));
+        let log = at(name);
         let (code, err) = refused(&flexnav(&["run", &log, "--rules", RULES, "--robot", ROBOT]));
         assert_eq!(code, Some(1), "run {log}: {err}");
-        let run_says = error_of(&err).unwrap_or_else(|| panic!("run {log}: {err}"));
-        assert!(
-            run_says.starts_with(&log) && run_says.contains(says),
-            "{run_says}"
-        );
-        let scored = ["--log", log.as_str(), "--robot", ROBOT];
-        let out = at("out.fuzz");
-        for args in [
-            [&["lint", RULES][..], &scored].concat(),
-            [&["diff", RULES, RULES][..], &scored].concat(),
-            [&["snapshot", RULES][..], &scored].concat(),
-            [&["tune", RULES, "--budget", "2", "-o", &out][..], &scored].concat(),
-        ] {
+        let run_says = error_of(&err);
+        let (before, after) = run_says.split_once(run_words).unwrap_or_else(|| panic!("{run_says}"));
+        let before = before.split_once(name).expect("the log").1;
+        for args in scoring_commands(&log, ROBOT, &out) {
             let (code, err) = refused(&flexnav(&args));
             assert_eq!(code, Some(1), "{args:?}: {err}");
-            // `snapshot` names the log relative to the snapshot's directory.
-            let says = error_of(&err).unwrap_or_else(|| panic!("{args:?}: {err}"));
-            let tail = |l: &str| l.split_once(name).map(|(_, t)| t.to_string());
-            assert_eq!(tail(&says), tail(&run_says), "{args:?}: {err}");
+            let says = error_of(&err);
+            assert!(!says.contains("summary"), "{args:?}: {says}");
+            let tail = says.split_once(name).expect("the log").1;
+            assert_eq!(tail, format!("{before}{words}{after}"), "{args:?}");
         }
-        assert!(!std::path::Path::new(&out).exists(), "tune wrote {out}");
     }
+    assert!(!std::path::Path::new(&out).exists(), "tune wrote {out}");
 }
 
 /// `plot rules` printed a rule file's warnings twice (the loader prints
@@ -474,49 +516,29 @@ fn snapshot_refuses_a_rule_file_that_is_not_utf8_at_its_first_byte() {
 /// has `--terrain`), and a robot without IR terrain is replayed as before.
 #[test]
 fn a_log_without_ir_ranges_is_refused_for_an_ir_terrain_by_every_command_that_scores_logs() {
-    const RULES: &str = "rulesets/flexnav.fuzz";
-    const ROBOT: &str = "robots/segway-rmp.toml";
     let dir = tempfile::tempdir().expect("tempdir");
     let at = |name: &str| dir.path().join(name).to_str().expect("path").to_string();
-    let (full, log) = (at("full.csv"), at("no-ir.csv"));
-    let sim = flexnav(&["simulate", "--scenario", "pitch-in-place", "-o", &full]);
-    assert!(sim.status.success(), "{}", text(&sim.stderr));
-    let csv = std::fs::read_to_string(&full).expect("log");
+    let csv = pitch_in_place(&at("full.csv"));
     let no_ir = support::drop_columns(&csv, |c| c.starts_with("ir_"));
     assert_ne!(no_ir, csv, "the simulated log has no IR columns");
+    let log = at("no-ir.csv");
     std::fs::write(&log, no_ir).expect("write");
-    let said = |err: &str| {
-        let line = err
-            .lines()
-            .find(|l| l.contains(": error: "))
-            .map(String::from);
-        line.unwrap_or_else(|| panic!("no error: {err}"))
-    };
     let what = |line: &str| {
         let (_, asked) = line.split_once(" asks for ").expect("asks for");
         asked.split_once(';').expect("a remedy").0.to_string()
     };
     let (code, err) = refused(&flexnav(&["run", &log, "--rules", RULES, "--robot", ROBOT]));
     assert_eq!(code, Some(1), "{err}");
-    let run_says = said(&err);
+    let run_says = error_of(&err);
     assert!(
         run_says.starts_with(&format!("{log}:1: error: the robot file {ROBOT} asks for")),
         "{run_says}"
     );
     let out = at("out.fuzz");
-    let commands = |robot: &'static str| {
-        let scored = ["--log", log.as_str(), "--robot", robot];
-        [
-            [&["lint", RULES][..], &scored].concat(),
-            [&["diff", RULES, RULES][..], &scored].concat(),
-            [&["snapshot", RULES][..], &scored].concat(),
-            [&["tune", RULES, "--budget", "2", "-o", &out][..], &scored].concat(),
-        ]
-    };
-    for args in commands(ROBOT) {
+    for args in scoring_commands(&log, ROBOT, &out) {
         let (code, err) = refused(&flexnav(&args));
         assert_eq!(code, Some(1), "{args:?}: {err}");
-        let says = said(&err);
+        let says = error_of(&err);
         assert!(
             says.contains(":1: error: the robot file "),
             "{args:?}: {says}"
@@ -525,11 +547,12 @@ fn a_log_without_ir_ranges_is_refused_for_an_ir_terrain_by_every_command_that_sc
         assert!(says.contains("terrain = \"platform\""), "{args:?}: {says}");
     }
     assert!(!std::path::Path::new(&out).exists(), "tune wrote {out}");
-    for args in commands("rigid-4wd") {
-        let ran = flexnav(&args);
+    let rigid = scoring_commands(&log, "rigid-4wd", &out);
+    for args in &rigid {
+        let ran = flexnav(args);
         assert!(!text(&ran.stderr).contains(" asks for "), "{args:?}");
         assert_ne!(ran.status.code(), Some(2), "{args:?}");
     }
-    let diffed = flexnav(&commands("rigid-4wd")[1]);
+    let diffed = flexnav(&rigid[1]);
     assert_eq!(diffed.status.code(), Some(0), "{}", text(&diffed.stderr));
 }

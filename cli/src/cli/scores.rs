@@ -51,7 +51,7 @@ pub fn read_log(path: &Path, robot: &Robot, robot_file: &Path) -> Result<Log, Cl
         count: reader.rejected,
         time: reader.rejected_in("t"),
     };
-    super::run::untrusted(&name, samples.len(), refused)?;
+    super::run::untrusted(&name, samples.len(), refused, super::run::Withheld::Replay)?;
     Ok(Log {
         name,
         samples,

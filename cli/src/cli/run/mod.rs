@@ -398,7 +398,7 @@ pub(super) fn refuse_untrusted(
 ) -> Result<(), CliError> {
     let navigated = summary.samples();
     let output = args.output.as_deref().filter(|p| p.as_os_str() != "-");
-    untrusted(name, navigated, refused).map_err(|e| match output {
+    untrusted(name, navigated, refused, Withheld::Summary).map_err(|e| match output {
         Some(out) if navigated > 0 => e.with_note(&format!(
             "{} holds the trajectory of the {navigated} samples navigated, not of the log",
             out.display()
@@ -407,13 +407,51 @@ pub(super) fn refuse_untrusted(
     })
 }
 
+/// What a command withholds from a log it finds [`untrusted`], for the
+/// refusal's words: `run` has navigated the log and gives no summary;
+/// `lint`, `diff`, `tune` and `snapshot` have only read it, and do not
+/// replay it (their refusal said "so no summary is given", which they
+/// never give).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(super) enum Withheld {
+    /// `run`'s summary.
+    Summary,
+    /// The scoring commands' replay.
+    Replay,
+}
+
+impl Withheld {
+    /// What the samples kept were, what became of a log without any, and
+    /// what is not done with a remnant.
+    fn words(self) -> [&'static str; 3] {
+        match self {
+            Withheld::Summary => [
+                "navigated",
+                "nothing was navigated",
+                "the result is not the log's, so no summary is given",
+            ],
+            Withheld::Replay => [
+                "kept",
+                "there is nothing to replay",
+                "the rows kept are not the log, so it is not replayed",
+            ],
+        }
+    }
+}
+
 /// [`refuse_untrusted`]'s judgement of a log of which `navigated` samples
 /// were kept, shared with `lint`, `diff`, `tune` and `snapshot`, which
 /// score a log only where `run` would summarize it.
-pub(super) fn untrusted(name: &str, navigated: usize, refused: Refused) -> Result<(), CliError> {
+pub(super) fn untrusted(
+    name: &str,
+    navigated: usize,
+    refused: Refused,
+    withheld: Withheld,
+) -> Result<(), CliError> {
+    let [kept, nothing, remnant] = withheld.words();
     if navigated == 0 {
         return Err(CliError::Invalid(format!(
-            "{name}: error: the log has a header and no usable {}; nothing was navigated",
+            "{name}: error: the log has a header and no usable {}; {nothing}",
             refused.items
         )));
     }
@@ -422,7 +460,7 @@ pub(super) fn untrusted(name: &str, navigated: usize, refused: Refused) -> Resul
     }
     let Refused { items, count, time } = refused;
     let mut message = format!(
-        "{name}: error: {count} {items} were refused and {navigated} navigated: with more refused than kept, the result is not the log's, so no summary is given"
+        "{name}: error: {count} {items} were refused and {navigated} {kept}: with more refused than kept, {remnant}"
     );
     if 2 * time > count {
         message += &format!(
