@@ -100,6 +100,12 @@ fn grid_findings(
     out: &mut Vec<Diagnostic>,
 ) {
     let n_in = table.signature().inputs.len();
+    if n_in == 0 {
+        // No input, no grid: the outputs are constants, and an output no
+        // rule writes is the checker's warning. The sweep cut its rows
+        // into chunks of zero inputs, and panicked.
+        return;
+    }
     let Some(points) = crate::diff::grid_points(steps, n_in) else {
         out.push(Diagnostic::warning(
             flexnav_grammar::Span { start: 0, end: 0 },
@@ -350,6 +356,18 @@ mod tests {
                            output y [0, 1]\n  A = triangle(0, 0, 1)\n  B = triangle(0, 1, 1)\n  \
                            defuzzify centroid\n  no rule fired => 0.5\nrules (aggregation: max)\n  \
                            R1: if x is LOW then y is A\n  R2: if x is HIGH then y is B\n";
+
+    /// A ruleset without inputs (an empty file, or outputs alone) checks;
+    /// lint panicked on its grid of no inputs. It has no grid findings
+    /// (an output no rule writes is the checker's warning).
+    #[test]
+    fn a_ruleset_without_inputs_is_linted_without_a_grid() {
+        let constant = "output y [0, 1]\n  A = constant(0.5)\n  defuzzify weighted_average\n  \
+                        no rule fired => 0.2\n";
+        for source in ["# nothing yet\n", constant] {
+            assert_eq!(findings(source), Vec::<String>::new(), "{source}");
+        }
+    }
 
     #[test]
     fn a_covered_rule_base_has_no_findings() {
