@@ -161,6 +161,50 @@ fn position(text: &str, needle: &str) -> (usize, usize) {
     (1 + text[..at].matches('\n').count(), at - line_start + 1)
 }
 
+/// `lint A B C` stopped at the first file it could not read (missing, a
+/// directory, not UTF-8), leaving C unlinted and unmentioned; `check`
+/// already went on, and is held to it here too.
+#[test]
+fn lint_and_check_go_through_every_file_and_exit_with_the_worst_status() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let table_ii =
+        std::fs::read_to_string(support::root().join("rulesets/flexnav.fuzz")).expect("rules");
+    // Table II has findings of its own: the gap its comment documents.
+    let (line, column) = position(&table_ii, "phi_tau \"");
+    let at = |name: &str| dir.path().join(name).to_str().expect("path").to_string();
+    let (a, c) = (at("a.fuzz"), at("c.fuzz"));
+    for p in [&a, &c] {
+        std::fs::write(p, &table_ii).expect("write");
+    }
+    std::fs::create_dir(at("directory.fuzz")).expect("dir");
+    std::fs::write(at("latin1.fuzz"), b"# caf\xe9\n").expect("write");
+    for (b, code, says) in [
+        ("missing.fuzz", 2, "missing.fuzz: error: cannot read"),
+        ("directory.fuzz", 2, "directory.fuzz: error: cannot read"),
+        ("latin1.fuzz", 1, "latin1.fuzz:1:6: error: not UTF-8"),
+    ] {
+        let b = at(b);
+        let linted = flexnav(&["lint", &a, &b, &c]);
+        let out = text(&linted.stdout);
+        let (got, err) = refused(&linted);
+        assert_eq!(got, Some(code), "lint {b}: {err}");
+        assert!(err.contains(says), "lint {b}: {err}");
+        for p in [&a, &c] {
+            let gap = format!("{p}:{line}:{column}: warning: no rule concluding `phi_tau`");
+            assert!(out.contains(&gap), "lint {b}: {out}");
+        }
+        assert!(out.contains(" in 3 files"), "{out}");
+        std::fs::write(&c, "input x [0\n").expect("write");
+        let (got, err) = refused(&flexnav(&["check", &a, &b, &c]));
+        assert_eq!(got, Some(code), "check {b}: {err}");
+        assert!(
+            err.contains(says) && err.contains(&format!("{c}:1:")),
+            "check {b}: {err}"
+        );
+        std::fs::write(&c, &table_ii).expect("write");
+    }
+}
+
 /// `1e400` read as infinity: in an FCL file a shoulder at `inf` (the
 /// FCL reader has no word for infinity, so it can only be a slip), in an
 /// `eval --csv` cell or `--set` an infinite input.
@@ -259,70 +303,112 @@ fn eval_csv_names_a_bad_row_by_its_line_in_the_file_after_blank_lines() {
 
 /// The commands that replay logs to score rules (`lint`, `diff`, `tune`,
 /// `snapshot`) refused nothing `run` refuses: a log without the encoder
-/// distance Table II's `ae` is read from was scored in silence, and so
-/// was a log whose rows were nearly all refused (`t` in milliseconds),
-/// on the one row kept. Each now refuses the log in `run`'s words.
+/// distance Table II's `ae` is read from was scored in silence. Each now
+/// refuses the log in `run`'s words. (A log whose rows were nearly all
+/// refused is refused too, in words of each command's own:
+/// `a_mostly_refused_log_is_refused_in_words_that_fit_the_command`.)
 #[test]
 fn a_log_that_run_refuses_is_refused_by_every_command_that_scores_logs() {
-    // Files, not built-ins: `snapshot` records the paths it read.
-    const RULES: &str = "rulesets/flexnav.fuzz";
-    const ROBOT: &str = "robots/segway-rmp.toml";
     let dir = tempfile::tempdir().expect("tempdir");
     let at = |name: &str| dir.path().join(name).to_str().expect("path").to_string();
-    let simulated = flexnav(&[
-        "simulate",
-        "--scenario",
-        "pitch-in-place",
-        "-o",
-        &at("full.csv"),
-    ]);
+    let csv = pitch_in_place(&at("full.csv"));
+    let log = at("no-odo.csv");
+    std::fs::write(&log, support::drop_columns(&csv, |c| c == "odo_dist")).expect("write");
+    let (code, err) = refused(&flexnav(&["run", &log, "--rules", RULES, "--robot", ROBOT]));
+    assert_eq!(code, Some(1), "run {log}: {err}");
+    let run_says = error_of(&err);
+    assert!(
+        run_says.starts_with(&log) && run_says.contains(":1: error: the ruleset reads `ae`"),
+        "{run_says}"
+    );
+    let out = at("out.fuzz");
+    for args in scoring_commands(&log, ROBOT, &out) {
+        let (code, err) = refused(&flexnav(&args));
+        assert_eq!(code, Some(1), "{args:?}: {err}");
+        // `snapshot` names the log relative to the snapshot's directory.
+        let tail = |l: &str| l.split_once("no-odo.csv").map(|(_, t)| t.to_string());
+        assert_eq!(tail(&error_of(&err)), tail(&run_says), "{args:?}: {err}");
+    }
+    assert!(!std::path::Path::new(&out).exists(), "tune wrote {out}");
+}
+
+// Files, not built-ins, for the commands that score logs: `snapshot`
+// records the paths it read.
+const RULES: &str = "rulesets/flexnav.fuzz";
+const ROBOT: &str = "robots/segway-rmp.toml";
+
+/// A simulated pitch-in-place log at `path`, and its text.
+fn pitch_in_place(path: &str) -> String {
+    let simulated = flexnav(&["simulate", "--scenario", "pitch-in-place", "-o", path]);
     assert!(simulated.status.success(), "{}", text(&simulated.stderr));
-    let csv = std::fs::read_to_string(at("full.csv")).expect("log");
-    std::fs::write(
-        at("no-odo.csv"),
-        support::drop_columns(&csv, |c| c == "odo_dist"),
-    )
-    .expect("write");
+    std::fs::read_to_string(path).expect("log")
+}
+
+/// The first error line of `err`.
+fn error_of(err: &str) -> String {
+    let line = err.lines().find(|l| l.contains(": error: "));
+    line.unwrap_or_else(|| panic!("no error: {err}"))
+        .to_string()
+}
+
+/// `lint`, `diff`, `snapshot` and `tune` (writing `out`) over `log`
+/// recorded on `robot`.
+fn scoring_commands<'a>(log: &'a str, robot: &'a str, out: &'a str) -> [Vec<&'a str>; 4] {
+    let scored = ["--log", log, "--robot", robot];
+    [
+        [&["lint", RULES][..], &scored].concat(),
+        [&["diff", RULES, RULES][..], &scored].concat(),
+        [&["snapshot", RULES][..], &scored].concat(),
+        [&["tune", RULES, "--budget", "2", "-o", out][..], &scored].concat(),
+    ]
+}
+
+/// The commands that score logs refused a mostly refused log (`t` in
+/// milliseconds) or one with no usable row in `run`'s words, "so no
+/// summary is given", a summary they never give; they have only read the
+/// log, and say that they do not replay it. The counts and the hint about
+/// `t` are `run`'s.
+#[test]
+fn a_mostly_refused_log_is_refused_in_words_that_fit_the_command() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let at = |name: &str| dir.path().join(name).to_str().expect("path").to_string();
+    let csv = pitch_in_place(&at("full.csv"));
     let mut ms: Vec<String> = vec![csv.lines().next().expect("header").to_string()];
     for line in csv.lines().skip(1) {
         let (t, rest) = line.split_once(',').expect("cells");
         ms.push(format!("{},{rest}", t.parse::<f64>().expect("t") * 1000.0));
     }
     std::fs::write(at("ms.csv"), ms.join("\n") + "\n").expect("write");
-    let error_of = |err: &str| {
-        err.lines()
-            .find(|l| l.contains(": error: "))
-            .map(String::from)
-    };
-    for (log, says) in [
-        ("no-odo.csv", ":1: error: the ruleset reads `ae`"),
-        ("ms.csv", "rows were refused and 1 navigated"),
+    std::fs::write(at("header.csv"), format!("{}\n", ms[0])).expect("write");
+    let out = at("out.fuzz");
+    for (name, run_words, words) in [
+        (
+            "ms.csv",
+            "navigated: with more refused than kept, the result is not the log's, so no summary is given",
+            "kept: with more refused than kept, the rows kept are not the log, so it is not replayed",
+        ),
+        (
+            "header.csv",
+            "no usable rows; nothing was navigated",
+            "no usable rows; there is nothing to replay",
+        ),
     ] {
-        let (name, log) = (log, at(log));
+        let log = at(name);
         let (code, err) = refused(&flexnav(&["run", &log, "--rules", RULES, "--robot", ROBOT]));
         assert_eq!(code, Some(1), "run {log}: {err}");
-        let run_says = error_of(&err).unwrap_or_else(|| panic!("run {log}: {err}"));
-        assert!(
-            run_says.starts_with(&log) && run_says.contains(says),
-            "{run_says}"
-        );
-        let scored = ["--log", log.as_str(), "--robot", ROBOT];
-        let out = at("out.fuzz");
-        for args in [
-            [&["lint", RULES][..], &scored].concat(),
-            [&["diff", RULES, RULES][..], &scored].concat(),
-            [&["snapshot", RULES][..], &scored].concat(),
-            [&["tune", RULES, "--budget", "2", "-o", &out][..], &scored].concat(),
-        ] {
+        let run_says = error_of(&err);
+        let (before, after) = run_says.split_once(run_words).unwrap_or_else(|| panic!("{run_says}"));
+        let before = before.split_once(name).expect("the log").1;
+        for args in scoring_commands(&log, ROBOT, &out) {
             let (code, err) = refused(&flexnav(&args));
             assert_eq!(code, Some(1), "{args:?}: {err}");
-            // `snapshot` names the log relative to the snapshot's directory.
-            let says = error_of(&err).unwrap_or_else(|| panic!("{args:?}: {err}"));
-            let tail = |l: &str| l.split_once(name).map(|(_, t)| t.to_string());
-            assert_eq!(tail(&says), tail(&run_says), "{args:?}: {err}");
+            let says = error_of(&err);
+            assert!(!says.contains("summary"), "{args:?}: {says}");
+            let tail = says.split_once(name).expect("the log").1;
+            assert_eq!(tail, format!("{before}{words}{after}"), "{args:?}");
         }
-        assert!(!std::path::Path::new(&out).exists(), "tune wrote {out}");
     }
+    assert!(!std::path::Path::new(&out).exists(), "tune wrote {out}");
 }
 
 /// `plot rules` printed a rule file's warnings twice (the loader prints
@@ -347,4 +433,126 @@ fn plot_rules_prints_each_warning_once() {
     for w in &warnings {
         assert_eq!(err.matches(w).count(), 1, "{w} in {err}");
     }
+}
+
+/// `snapshot` read a built-in's name (`flexnav`, `segway-rmp`) as a path
+/// and failed with `cannot read`, where every other command takes it.
+/// A built-in is recorded by its name, and a file of such a name as
+/// `./NAME`, so `--check` reads back what was snapshotted.
+#[test]
+fn snapshot_reads_built_in_rulesets_and_robots_by_name() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let at = |name: &str| dir.path().join(name).to_str().expect("path").to_string();
+    let log = at("pip.csv");
+    let sim = flexnav(&["simulate", "--scenario", "pitch-in-place", "-o", &log]);
+    assert!(sim.status.success(), "{}", text(&sim.stderr));
+    let snap = |rules: &str, robot: &str, out: &str| {
+        let made = flexnav(&[
+            "snapshot", rules, "--log", &log, "--robot", robot, "-o", out,
+        ]);
+        assert_eq!(
+            made.status.code(),
+            Some(0),
+            "{rules}: {}",
+            text(&made.stderr)
+        );
+        std::fs::read_to_string(out).expect("written")
+    };
+    let named = snap("flexnav", "segway-rmp", &at("named.snap"));
+    let files = snap(
+        "rulesets/flexnav.fuzz",
+        "robots/segway-rmp.toml",
+        &at("files.snap"),
+    );
+    let line = |body: &str, key: &str| {
+        let l = body.lines().find(|l| l.starts_with(key));
+        l.unwrap_or_else(|| panic!("no {key}: {body}")).to_string()
+    };
+    let hash = |body: &str| line(body, "ruleset ").split(' ').nth(1).map(String::from);
+    assert!(line(&named, "ruleset ").ends_with(" flexnav"), "{named}");
+    assert_eq!(line(&named, "robot "), "robot segway-rmp");
+    assert_eq!(hash(&named), hash(&files));
+    let rest = |body: &str| {
+        let kept = body
+            .lines()
+            .filter(|l| !l.starts_with("ruleset ") && !l.starts_with("robot "));
+        kept.collect::<Vec<_>>().join("\n")
+    };
+    assert_eq!(rest(&named), rest(&files));
+    let checked = flexnav(&["snapshot", "--check", &at("named.snap")]);
+    assert_eq!(checked.status.code(), Some(0), "{}", text(&checked.stdout));
+    // A rule file named like a built-in is written so it reads back as the file.
+    let bare = at("rules");
+    std::fs::copy(support::root().join("rulesets/flexnav-imu.fuzz"), &bare).expect("copy");
+    let out = flexnav(&["snapshot", &bare, "-o", &at("bare.snap")]);
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    let body = std::fs::read_to_string(at("bare.snap")).expect("written");
+    assert!(line(&body, "ruleset ").ends_with(" ./rules"), "{body}");
+    let checked = flexnav(&["snapshot", "--check", &at("bare.snap")]);
+    assert_eq!(checked.status.code(), Some(0), "{}", text(&checked.stdout));
+}
+
+/// `snapshot` read its rule file with every byte that is not UTF-8
+/// replaced, where every other command refuses it at the byte; a comment
+/// of Latin-1 left a ruleset of nothing, and lint's sweep of it panicked.
+#[test]
+fn snapshot_refuses_a_rule_file_that_is_not_utf8_at_its_first_byte() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let latin1 = dir.path().join("latin1.fuzz");
+    std::fs::write(&latin1, b"# caf\xe9\n").expect("write");
+    let latin1 = latin1.to_str().expect("path");
+    let (code, err) = refused(&flexnav(&["snapshot", latin1]));
+    assert_eq!(code, Some(1), "{err}");
+    assert!(
+        err.contains(&format!("{latin1}:1:6: error: not UTF-8 text")),
+        "{err}"
+    );
+}
+
+/// A robot whose terrain pitch comes from the IR ranges (a Segway's
+/// default) on a log without them is refused by `run`; `lint`, `diff`,
+/// `tune` and `snapshot` replayed it on a flat terrain in silence. Each
+/// now refuses it in `run`'s words, with a remedy it takes (none of them
+/// has `--terrain`), and a robot without IR terrain is replayed as before.
+#[test]
+fn a_log_without_ir_ranges_is_refused_for_an_ir_terrain_by_every_command_that_scores_logs() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let at = |name: &str| dir.path().join(name).to_str().expect("path").to_string();
+    let csv = pitch_in_place(&at("full.csv"));
+    let no_ir = support::drop_columns(&csv, |c| c.starts_with("ir_"));
+    assert_ne!(no_ir, csv, "the simulated log has no IR columns");
+    let log = at("no-ir.csv");
+    std::fs::write(&log, no_ir).expect("write");
+    let what = |line: &str| {
+        let (_, asked) = line.split_once(" asks for ").expect("asks for");
+        asked.split_once(';').expect("a remedy").0.to_string()
+    };
+    let (code, err) = refused(&flexnav(&["run", &log, "--rules", RULES, "--robot", ROBOT]));
+    assert_eq!(code, Some(1), "{err}");
+    let run_says = error_of(&err);
+    assert!(
+        run_says.starts_with(&format!("{log}:1: error: the robot file {ROBOT} asks for")),
+        "{run_says}"
+    );
+    let out = at("out.fuzz");
+    for args in scoring_commands(&log, ROBOT, &out) {
+        let (code, err) = refused(&flexnav(&args));
+        assert_eq!(code, Some(1), "{args:?}: {err}");
+        let says = error_of(&err);
+        assert!(
+            says.contains(":1: error: the robot file "),
+            "{args:?}: {says}"
+        );
+        assert_eq!(what(&says), what(&run_says), "{args:?}: {err}");
+        assert!(says.contains("terrain = \"platform\""), "{args:?}: {says}");
+    }
+    assert!(!std::path::Path::new(&out).exists(), "tune wrote {out}");
+    let rigid = scoring_commands(&log, "rigid-4wd", &out);
+    for args in &rigid {
+        let ran = flexnav(args);
+        assert!(!text(&ran.stderr).contains(" asks for "), "{args:?}");
+        assert_ne!(ran.status.code(), Some(2), "{args:?}");
+    }
+    let diffed = flexnav(&rigid[1]);
+    assert_eq!(diffed.status.code(), Some(0), "{}", text(&diffed.stderr));
 }

@@ -241,23 +241,14 @@ fn fit_to_log<R: Read>(
             "{name}: error: --mode wheel integrates the wheels' yaw rate, and the log has no `wheel_yaw_rate` column"
         )));
     }
-    let ir = robot.terrain.unwrap_or(match robot.platform {
-        Platform::Segway => Terrain::Ir,
-        Platform::Rigid => Terrain::Platform,
-    }) == Terrain::Ir;
-    let has_ir = reader.has_column("ir_front") || reader.has_column("ir_rear");
-    if ir && !has_ir {
+    if lacks_ir(&robot, reader) {
         let asked = match (&args.terrain, &args.robot) {
             (Some(_), _) => Some("--terrain ir".to_string()),
             (None, Some(p)) => Some(format!("the robot file {}", p.display())),
             (None, None) => None,
         };
         match asked {
-            Some(by) => {
-                return Err(CliError::Invalid(format!(
-                    "{name}: error: {by} asks for the IR terrain pitch, and the log has no `ir_front` or `ir_rear` column; use --terrain platform (or flat)"
-                )))
-            }
+            Some(by) => return Err(ir_missing(name, &by, "use --terrain platform (or flat)")),
             None => {
                 eprintln!("{name}: note: no IR ranges in the log, so the terrain pitch is the platform's (--terrain platform)");
                 robot.terrain = Some(Terrain::Platform);
@@ -265,6 +256,27 @@ fn fit_to_log<R: Read>(
         }
     }
     Ok(robot)
+}
+
+/// Whether `robot` takes its terrain pitch from the IR ranges (its own
+/// `terrain`, or a Segway's default) and the log has none: the navigator
+/// takes the terrain as flat until an IR sensor first reads, which in such
+/// a log is never, so the position it reports is not the one asked for.
+pub(super) fn lacks_ir<R: Read>(robot: &Robot, reader: &LogReader<R>) -> bool {
+    let ir = robot.terrain.unwrap_or(match robot.platform {
+        Platform::Segway => Terrain::Ir,
+        Platform::Rigid => Terrain::Platform,
+    }) == Terrain::Ir;
+    ir && !(reader.has_column("ir_front") || reader.has_column("ir_rear"))
+}
+
+/// The refusal of a log that [`lacks_ir`], at its header (line 1): `by`
+/// says who asked for the IR terrain pitch, `instead` what to do (`lint`,
+/// `diff`, `tune` and `snapshot`, which take no `--terrain`, say their own).
+pub(super) fn ir_missing(name: &str, by: &str, instead: &str) -> CliError {
+    CliError::Invalid(format!(
+        "{name}:1: error: {by} asks for the IR terrain pitch, and the log has no `ir_front` or `ir_rear` column; {instead}"
+    ))
 }
 
 pub(super) fn open_log(
@@ -386,7 +398,7 @@ pub(super) fn refuse_untrusted(
 ) -> Result<(), CliError> {
     let navigated = summary.samples();
     let output = args.output.as_deref().filter(|p| p.as_os_str() != "-");
-    untrusted(name, navigated, refused).map_err(|e| match output {
+    untrusted(name, navigated, refused, Withheld::Summary).map_err(|e| match output {
         Some(out) if navigated > 0 => e.with_note(&format!(
             "{} holds the trajectory of the {navigated} samples navigated, not of the log",
             out.display()
@@ -395,13 +407,51 @@ pub(super) fn refuse_untrusted(
     })
 }
 
+/// What a command withholds from a log it finds [`untrusted`], for the
+/// refusal's words: `run` has navigated the log and gives no summary;
+/// `lint`, `diff`, `tune` and `snapshot` have only read it, and do not
+/// replay it (their refusal said "so no summary is given", which they
+/// never give).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(super) enum Withheld {
+    /// `run`'s summary.
+    Summary,
+    /// The scoring commands' replay.
+    Replay,
+}
+
+impl Withheld {
+    /// What the samples kept were, what became of a log without any, and
+    /// what is not done with a remnant.
+    fn words(self) -> [&'static str; 3] {
+        match self {
+            Withheld::Summary => [
+                "navigated",
+                "nothing was navigated",
+                "the result is not the log's, so no summary is given",
+            ],
+            Withheld::Replay => [
+                "kept",
+                "there is nothing to replay",
+                "the rows kept are not the log, so it is not replayed",
+            ],
+        }
+    }
+}
+
 /// [`refuse_untrusted`]'s judgement of a log of which `navigated` samples
 /// were kept, shared with `lint`, `diff`, `tune` and `snapshot`, which
 /// score a log only where `run` would summarize it.
-pub(super) fn untrusted(name: &str, navigated: usize, refused: Refused) -> Result<(), CliError> {
+pub(super) fn untrusted(
+    name: &str,
+    navigated: usize,
+    refused: Refused,
+    withheld: Withheld,
+) -> Result<(), CliError> {
+    let [kept, nothing, remnant] = withheld.words();
     if navigated == 0 {
         return Err(CliError::Invalid(format!(
-            "{name}: error: the log has a header and no usable {}; nothing was navigated",
+            "{name}: error: the log has a header and no usable {}; {nothing}",
             refused.items
         )));
     }
@@ -410,7 +460,7 @@ pub(super) fn untrusted(name: &str, navigated: usize, refused: Refused) -> Resul
     }
     let Refused { items, count, time } = refused;
     let mut message = format!(
-        "{name}: error: {count} {items} were refused and {navigated} navigated: with more refused than kept, the result is not the log's, so no summary is given"
+        "{name}: error: {count} {items} were refused and {navigated} {kept}: with more refused than kept, {remnant}"
     );
     if 2 * time > count {
         message += &format!(
