@@ -495,6 +495,8 @@ fn snapshot_reads_built_in_rulesets_and_robots_by_name() {
 /// `snapshot` read its rule file with every byte that is not UTF-8
 /// replaced, where every other command refuses it at the byte; a comment
 /// of Latin-1 left a ruleset of nothing, and lint's sweep of it panicked.
+/// The error names the file as typed (it named it relative to the
+/// snapshot's folder, `../../tmp/...`).
 #[test]
 fn snapshot_refuses_a_rule_file_that_is_not_utf8_at_its_first_byte() {
     let dir = tempfile::tempdir().expect("tempdir");
@@ -503,8 +505,10 @@ fn snapshot_refuses_a_rule_file_that_is_not_utf8_at_its_first_byte() {
     let latin1 = latin1.to_str().expect("path");
     let (code, err) = refused(&flexnav(&["snapshot", latin1]));
     assert_eq!(code, Some(1), "{err}");
+    // Named as typed: not as the snapshot would record it (relative to its
+    // folder), which only a path near the current directory resembles.
     assert!(
-        err.contains(&format!("{latin1}:1:6: error: not UTF-8 text")),
+        error_of(&err).starts_with(&format!("{latin1}:1:6: error: not UTF-8 text")),
         "{err}"
     );
 }

@@ -68,15 +68,23 @@ pub fn run(args: &Args) -> Result<u8, CliError> {
         Some(out) => out.parent().map(Path::to_path_buf).unwrap_or_default(),
         None => PathBuf::new(),
     };
+    // Read from the paths as given (an error names the file the user
+    // typed); recorded relative to the snapshot's folder.
+    let given = |p: &Path, recorded: String| Source {
+        recorded,
+        path: p.to_path_buf(),
+    };
     let plan = Plan {
-        dir: dir.clone(),
-        ruleset: recorded(&dir, &args.file)?,
-        robot: args.robot.as_ref().map(|r| recorded(&dir, r)).transpose()?,
+        ruleset: given(&args.file, recorded(&dir, &args.file)?),
+        robot: match &args.robot {
+            Some(r) => Some(given(r, recorded(&dir, r)?)),
+            None => None,
+        },
         logs: args
             .logs
             .iter()
-            .map(|l| relative(&dir, l))
-            .collect::<Result<_, _>>()?,
+            .map(|l| Ok(given(l, relative(&dir, l)?)))
+            .collect::<Result<_, CliError>>()?,
         tolerance,
         steps,
     };
@@ -102,11 +110,18 @@ fn check(path: &Path, accept: bool) -> Result<u8, CliError> {
             e.line, e.expected, e.found
         ))
     })?;
+    let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
     let plan = Plan {
-        dir: path.parent().map(Path::to_path_buf).unwrap_or_default(),
-        ruleset: old.ruleset.clone(),
-        robot: old.robot.clone(),
-        logs: old.logs.iter().map(|l| l.path.clone()).collect(),
+        ruleset: Source::resolved(&dir, &old.ruleset),
+        robot: old.robot.as_ref().map(|r| Source::resolved(&dir, r)),
+        logs: old
+            .logs
+            .iter()
+            .map(|l| Source {
+                recorded: l.path.clone(),
+                path: dir.join(&l.path),
+            })
+            .collect(),
         tolerance: old.tolerance,
         steps: old.steps,
     };
@@ -144,20 +159,41 @@ fn check(path: &Path, accept: bool) -> Result<u8, CliError> {
     Ok(u8::from(!differences.is_empty()))
 }
 
-/// What a snapshot is built from: paths as recorded (relative to `dir`,
-/// the snapshot's folder) and the grid and tolerance settings.
+/// What a snapshot is built from: its files and the grid and tolerance
+/// settings.
 struct Plan {
-    dir: PathBuf,
-    ruleset: String,
-    robot: Option<String>,
-    logs: Vec<String>,
+    ruleset: Source,
+    robot: Option<Source>,
+    logs: Vec<Source>,
     tolerance: f64,
     steps: usize,
 }
 
+/// A file a snapshot is built from: as the snapshot records it (relative
+/// to its folder, or a built-in's name) and where it is read from now.
+struct Source {
+    recorded: String,
+    path: PathBuf,
+}
+
+impl Source {
+    /// A file as a snapshot in `dir` recorded it ([`recorded`]).
+    fn resolved(dir: &Path, recorded: &str) -> Source {
+        let path = if builtin::is_name(Path::new(recorded)) {
+            PathBuf::from(recorded)
+        } else {
+            dir.join(recorded)
+        };
+        Source {
+            recorded: recorded.to_string(),
+            path,
+        }
+    }
+}
+
 impl Plan {
     fn build(&self) -> Result<Snapshot, CliError> {
-        let (path, text) = builtin::rule_text(&resolved(&self.dir, &self.ruleset))?;
+        let (path, text) = builtin::rule_text(&self.ruleset.path)?;
         let name = path.display().to_string();
         let (table, mut diagnostics) = lint::findings(&path, &text, None)
             .map_err(|d| CliError::Invalid(flexnav_grammar::render(&d, &name, &text)))?;
@@ -166,9 +202,9 @@ impl Plan {
         let logs = self.logs(&Arc::new(table), &mut diagnostics)?;
         diagnostics.sort_by_key(|d| d.span.start);
         Ok(Snapshot {
-            ruleset: self.ruleset.clone(),
+            ruleset: self.ruleset.recorded.clone(),
             hash: content_hash(text.as_bytes()),
-            robot: self.robot.clone(),
+            robot: self.robot.as_ref().map(|r| r.recorded.clone()),
             tolerance: self.tolerance,
             steps: self.steps,
             logs,
@@ -186,11 +222,11 @@ impl Plan {
         let Some(robot) = &self.robot else {
             return Ok(Vec::new());
         };
-        let file = resolved(&self.dir, robot);
-        let robot = builtin::load_robot(&file)?;
+        let file = &robot.path;
+        let robot = builtin::load_robot(file)?;
         let mut out = Vec::new();
-        for recorded in &self.logs {
-            let log = read_log(&self.dir.join(recorded), &robot, &file)?;
+        for Source { recorded, path } in &self.logs {
+            let log = read_log(path, &robot, file)?;
             let mut firing = Firing::new(table);
             let report = replay(&log, &robot, table, |session| {
                 if let Some(inputs) = session.table_inputs() {
@@ -317,15 +353,6 @@ fn recorded(dir: &Path, given: &Path) -> Result<String, CliError> {
     } else {
         path
     })
-}
-
-/// Where a [`recorded`] rule file or robot is read from by a snapshot in `dir`.
-fn resolved(dir: &Path, recorded: &str) -> PathBuf {
-    if builtin::is_name(Path::new(recorded)) {
-        PathBuf::from(recorded)
-    } else {
-        dir.join(recorded)
-    }
 }
 
 /// `to` relative to the folder `dir` (both taken from the current
