@@ -193,7 +193,8 @@ fn lint_and_check_go_through_every_file_and_exit_with_the_worst_status() {
             let gap = format!("{p}:{line}:{column}: warning: no rule concluding `phi_tau`");
             assert!(out.contains(&gap), "lint {b}: {out}");
         }
-        assert!(out.contains(" in 3 files"), "{out}");
+        // The count is of the files linted, the one that was not apart.
+        assert!(out.contains(" in 2 files (1 not linted"), "{out}");
         std::fs::write(&c, "input x [0\n").expect("write");
         let (got, err) = refused(&flexnav(&["check", &a, &b, &c]));
         assert_eq!(got, Some(code), "check {b}: {err}");

@@ -41,17 +41,23 @@ pub fn run(
     };
     // A file that cannot be read or replayed is reported and the rest are
     // linted ([`super::each_file`]): the first such file ended the command.
-    let mut findings = 0;
+    let (mut findings, mut linted) = (0, 0);
     let status = super::each_file(files, |path| {
         let found = lint_file(path, steps, logs.as_ref())?;
         findings += found;
+        linted += 1;
         Ok(u8::from(found > 0))
     });
+    let plural = |n: usize, what: &str| format!("{n} {what}{}", if n == 1 { "" } else { "s" });
+    // The files it could not lint are no files without findings.
+    let not_linted = match files.len() - linted {
+        0 => String::new(),
+        n => format!(" ({n} not linted: see the errors above)"),
+    };
     outln!(
-        "{findings} finding{} in {} file{}",
-        if findings == 1 { "" } else { "s" },
-        files.len(),
-        if files.len() == 1 { "" } else { "s" }
+        "{} in {}{not_linted}",
+        plural(findings, "finding"),
+        plural(linted, "file")
     );
     Ok(status)
 }
