@@ -128,8 +128,9 @@ pub fn is_still(
     rates_still(c, rate_rad_s, rate_mean_rad_s) && accel_ok && speed_ok
 }
 
-/// Whether the rates are those of a gyro at rest. With the bias known
-/// (`rate_mean_rad_s` is `None`), a rest rate is noise: each within
+/// Whether the rates are those of a gyro at rest. Without their mean (the
+/// bias known, or no `turn_on_bias_deg_s` wider than the threshold: see
+/// `Navigator::rate_mean`), a rest rate is noise: each within
 /// `still_rate_deg_s`. Before it, a gyro at rest reads its turn-on bias,
 /// which may be far above that (MEMS datasheets give several deg/s): a
 /// rest rate is then one that stays within `still_rate_deg_s` of its
