@@ -4,6 +4,7 @@
 
 mod support;
 
+use std::path::Path;
 use std::process::Output;
 use support::{flexnav, text};
 
@@ -311,24 +312,21 @@ fn eval_csv_names_a_bad_row_by_its_line_in_the_file_after_blank_lines() {
 #[test]
 fn a_log_that_run_refuses_is_refused_by_every_command_that_scores_logs() {
     let dir = tempfile::tempdir().expect("tempdir");
-    let at = |name: &str| dir.path().join(name).to_str().expect("path").to_string();
-    let csv = pitch_in_place(&at("full.csv"));
-    let log = at("no-odo.csv");
-    std::fs::write(&log, support::drop_columns(&csv, |c| c == "odo_dist")).expect("write");
-    let (code, err) = refused(&flexnav(&["run", &log, "--rules", RULES, "--robot", ROBOT]));
-    assert_eq!(code, Some(1), "run {log}: {err}");
-    let run_says = error_of(&err);
+    let (log, run_says) = refused_by_run(dir.path(), "no-odo.csv", |c| c == "odo_dist");
     assert!(
-        run_says.starts_with(&log) && run_says.contains(":1: error: the ruleset reads `ae`"),
+        run_says.starts_with(&format!("{log}:1: error: the ruleset reads `ae`")),
         "{run_says}"
     );
-    let out = at("out.fuzz");
+    let out = dir
+        .path()
+        .join("out.fuzz")
+        .to_str()
+        .expect("path")
+        .to_string();
     for args in scoring_commands(&log, ROBOT, &out) {
         let (code, err) = refused(&flexnav(&args));
         assert_eq!(code, Some(1), "{args:?}: {err}");
-        // `snapshot` names the log relative to the snapshot's directory.
-        let tail = |l: &str| l.split_once("no-odo.csv").map(|(_, t)| t.to_string());
-        assert_eq!(tail(&error_of(&err)), tail(&run_says), "{args:?}: {err}");
+        assert_eq!(error_of(&err), run_says, "{args:?}: {err}");
     }
     assert!(!std::path::Path::new(&out).exists(), "tune wrote {out}");
 }
@@ -337,6 +335,23 @@ fn a_log_that_run_refuses_is_refused_by_every_command_that_scores_logs() {
 // records the paths it read.
 const RULES: &str = "rulesets/flexnav.fuzz";
 const ROBOT: &str = "robots/segway-rmp.toml";
+
+/// A pitch-in-place log in `dir` without the columns `drop` names, saved
+/// as `name`, and the first error line of `run`'s refusal of it (exit 1).
+fn refused_by_run(dir: &Path, name: &str, drop: impl Fn(&str) -> bool) -> (String, String) {
+    let at = |n: &str| dir.join(n).to_str().expect("path").to_string();
+    let csv = pitch_in_place(&at("full.csv"));
+    let cut = support::drop_columns(&csv, drop);
+    assert_ne!(
+        cut, csv,
+        "the simulated log has none of the columns dropped"
+    );
+    let log = at(name);
+    std::fs::write(&log, cut).expect("write");
+    let (code, err) = refused(&flexnav(&["run", &log, "--rules", RULES, "--robot", ROBOT]));
+    assert_eq!(code, Some(1), "run {log}: {err}");
+    (log, error_of(&err))
+}
 
 /// A simulated pitch-in-place log at `path`, and its text.
 fn pitch_in_place(path: &str) -> String {
@@ -522,24 +537,21 @@ fn snapshot_refuses_a_rule_file_that_is_not_utf8_at_its_first_byte() {
 #[test]
 fn a_log_without_ir_ranges_is_refused_for_an_ir_terrain_by_every_command_that_scores_logs() {
     let dir = tempfile::tempdir().expect("tempdir");
-    let at = |name: &str| dir.path().join(name).to_str().expect("path").to_string();
-    let csv = pitch_in_place(&at("full.csv"));
-    let no_ir = support::drop_columns(&csv, |c| c.starts_with("ir_"));
-    assert_ne!(no_ir, csv, "the simulated log has no IR columns");
-    let log = at("no-ir.csv");
-    std::fs::write(&log, no_ir).expect("write");
+    let (log, run_says) = refused_by_run(dir.path(), "no-ir.csv", |c| c.starts_with("ir_"));
     let what = |line: &str| {
         let (_, asked) = line.split_once(" asks for ").expect("asks for");
         asked.split_once(';').expect("a remedy").0.to_string()
     };
-    let (code, err) = refused(&flexnav(&["run", &log, "--rules", RULES, "--robot", ROBOT]));
-    assert_eq!(code, Some(1), "{err}");
-    let run_says = error_of(&err);
     assert!(
         run_says.starts_with(&format!("{log}:1: error: the robot file {ROBOT} asks for")),
         "{run_says}"
     );
-    let out = at("out.fuzz");
+    let out = dir
+        .path()
+        .join("out.fuzz")
+        .to_str()
+        .expect("path")
+        .to_string();
     for args in scoring_commands(&log, ROBOT, &out) {
         let (code, err) = refused(&flexnav(&args));
         assert_eq!(code, Some(1), "{args:?}: {err}");
