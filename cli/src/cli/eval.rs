@@ -141,11 +141,11 @@ fn eval_csv(table: &Table, path: &Path) -> Result<u8, CliError> {
 
 /// The CSV's name in messages, and its bytes.
 fn csv_input(path: &Path) -> Result<(String, Box<dyn Read>), CliError> {
+    let name = crate::cli::shown_input(path);
     if path.as_os_str() == "-" {
-        return Ok(("<stdin>".to_string(), Box::new(std::io::stdin())));
+        return Ok((name, Box::new(std::io::stdin())));
     }
-    let file = crate::cli::open_file(path)?;
-    Ok((path.display().to_string(), Box::new(file)))
+    Ok((name, Box::new(crate::cli::open_file(path)?)))
 }
 
 /// A record the csv crate refused, at its line in the file: its own
@@ -169,13 +169,9 @@ fn csv_error(name: &str, lines: &RefCell<LineIndex>, e: &csv::Error) -> CliError
     }
 }
 
-/// A write to stdout that failed; a reader that has gone away ends the
-/// process quietly, as `out!` does.
+/// A write to stdout that failed ([`crate::cli::write_error`]).
 fn write_err(e: std::io::Error) -> CliError {
-    if e.kind() == std::io::ErrorKind::BrokenPipe {
-        std::process::exit(0);
-    }
-    CliError::Usage(format!("<stdout>: error: {e}"))
+    crate::cli::write_error("<stdout>", e)
 }
 
 /// Rows go through `eval_batch` CHUNK at a time (in order, so a `hold`

@@ -38,12 +38,7 @@ pub fn run(
     let mut out = std::io::BufWriter::new(sink);
     write_table(table, per, &mut out)
         .and_then(|()| out.flush())
-        .map_err(|e| {
-            if e.kind() == std::io::ErrorKind::BrokenPipe {
-                std::process::exit(0);
-            }
-            CliError::Usage(format!("{name}: error: {e}"))
-        })?;
+        .map_err(|e| super::write_error(&name, e))?;
     Ok(0)
 }
 

@@ -15,11 +15,7 @@ pub fn run(files: &[PathBuf], check: bool) -> Result<u8, CliError> {
 fn format_one(path: &Path, check: bool) -> Result<u8, CliError> {
     let stdin = path.as_os_str() == "-";
     let source = read(path, stdin)?;
-    let name = if stdin {
-        "<stdin>".to_string()
-    } else {
-        path.display().to_string()
-    };
+    let name = super::shown_input(path);
     let file = match flexnav_grammar::parse(&source) {
         Ok(f) => f,
         Err(diagnostics) => {

@@ -499,6 +499,25 @@ pub fn run(cli: Cli) -> Result<u8, CliError> {
     }
 }
 
+/// How a message names an input path: `-` is `<stdin>`.
+pub(crate) fn shown_input(path: &Path) -> String {
+    if path.as_os_str() == "-" {
+        "<stdin>".to_string()
+    } else {
+        path.display().to_string()
+    }
+}
+
+/// A failed write to the output `shown` names: a reader that has gone away
+/// (a closed pipe) ends the process with status 0, as a Unix tool does;
+/// anything else is an I/O error (2).
+pub(crate) fn write_error(shown: &str, e: std::io::Error) -> CliError {
+    if e.kind() == std::io::ErrorKind::BrokenPipe {
+        std::process::exit(0);
+    }
+    CliError::Usage(format!("{shown}: error: {e}"))
+}
+
 /// Writes to stdout; a closed pipe ends the process with status 0.
 pub(crate) fn write_stdout(text: &str) {
     use std::io::Write;

@@ -215,11 +215,7 @@ fn replay(
     summary.rows_rejected = source.rejected();
     summary.note_calibration(session.navigator());
     let refused = match &source {
-        Source::Csv(r) => run::Refused {
-            items: "rows",
-            count: r.rejected,
-            time: r.rejected_in("t"),
-        },
+        Source::Csv(r) => run::Refused::rows(r),
         Source::Bag(r) => run::Refused {
             items: "IMU messages",
             count: r.rejected_imu(),

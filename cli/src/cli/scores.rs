@@ -46,11 +46,7 @@ pub fn read_log(path: &Path, robot: &Robot, robot_file: &Path) -> Result<Log, Cl
         .filter_map(Result::ok)
         .collect();
     super::run::report_rejections(&name, &reader);
-    let refused = super::run::Refused {
-        items: "rows",
-        count: reader.rejected,
-        time: reader.rejected_in("t"),
-    };
+    let refused = super::run::Refused::rows(&reader);
     super::run::untrusted(&name, samples.len(), refused, super::run::Withheld::Replay)?;
     Ok(Log {
         name,

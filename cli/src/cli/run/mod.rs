@@ -218,12 +218,7 @@ pub(super) fn mode_and_name(args: &Args) -> Result<(Mode, String), CliError> {
             "error: --watch reloads the rules, which only --mode flexnav uses".into(),
         ));
     }
-    let name = if args.log.as_os_str() == "-" {
-        "<stdin>".to_string()
-    } else {
-        args.log.display().to_string()
-    };
-    Ok((mode, name))
+    Ok((mode, crate::cli::shown_input(&args.log)))
 }
 
 /// Refuses a mode or terrain the log has no columns for, when the user or
@@ -363,12 +358,7 @@ fn replay(
     summary.reloads = session.generation() as usize - 1;
     summary.rows_rejected = reader.rejected;
     summary.note_calibration(session.navigator());
-    let refused = Refused {
-        items: "rows",
-        count: reader.rejected,
-        time: reader.rejected_in("t"),
-    };
-    refuse_untrusted(args, name, &summary, refused)?;
+    refuse_untrusted(args, name, &summary, Refused::rows(&reader))?;
     // With the trajectory on stdout the summary goes to stderr, so the pipe
     // carries one clean CSV table.
     let to_stderr = args.output.as_deref().is_some_and(|p| p.as_os_str() == "-");
@@ -381,6 +371,17 @@ pub(super) struct Refused {
     pub(super) items: &'static str,
     pub(super) count: usize,
     pub(super) time: usize,
+}
+
+impl Refused {
+    /// The rows a CSV log's reader refused.
+    pub(super) fn rows<R: Read>(reader: &LogReader<R>) -> Refused {
+        Refused {
+            items: "rows",
+            count: reader.rejected,
+            time: reader.rejected_in("t"),
+        }
+    }
 }
 
 /// Refuses a replay whose summary would not describe the log: nothing

@@ -2,6 +2,7 @@
 //! directly (live use) or through the writer thread (a file replay).
 
 use super::{cores, reads_ahead, Args, Rows};
+use crate::cli::write_error as write_err;
 use crate::cli::CliError;
 use flexnav_nav::io_thread::spawn_pair;
 use flexnav_nav::log::{LogReader, Sample};
@@ -152,13 +153,6 @@ impl Trajectory {
             Trajectory::Direct { shown, .. } | Trajectory::Behind(_, shown) => shown,
         }
     }
-}
-
-fn write_err(shown: &str, e: std::io::Error) -> CliError {
-    if e.kind() == std::io::ErrorKind::BrokenPipe {
-        std::process::exit(0);
-    }
-    CliError::Usage(format!("{shown}: error: {e}"))
 }
 
 fn open_output(
