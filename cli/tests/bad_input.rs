@@ -317,18 +317,23 @@ fn a_log_that_run_refuses_is_refused_by_every_command_that_scores_logs() {
         run_says.starts_with(&format!("{log}:1: error: the ruleset reads `ae`")),
         "{run_says}"
     );
-    let out = dir
-        .path()
-        .join("out.fuzz")
-        .to_str()
-        .expect("path")
-        .to_string();
-    for args in scoring_commands(&log, ROBOT, &out) {
+    each_scoring_command_refuses(dir.path(), &log, |args, says| {
+        assert_eq!(says, run_says, "{args:?}");
+    });
+}
+
+/// Runs each of [`scoring_commands`] on `log` (with the robot file
+/// [`ROBOT`], `tune` writing into `dir`): each must exit 1, `check` is
+/// asked of its first error line, and `tune` must write nothing.
+fn each_scoring_command_refuses(dir: &Path, log: &str, check: impl Fn(&[&str], &str)) -> String {
+    let out = dir.join("out.fuzz").to_str().expect("path").to_string();
+    for args in scoring_commands(log, ROBOT, &out) {
         let (code, err) = refused(&flexnav(&args));
         assert_eq!(code, Some(1), "{args:?}: {err}");
-        assert_eq!(error_of(&err), run_says, "{args:?}: {err}");
+        check(&args, &error_of(&err));
     }
-    assert!(!std::path::Path::new(&out).exists(), "tune wrote {out}");
+    assert!(!Path::new(&out).exists(), "tune wrote {out}");
+    out
 }
 
 // Files, not built-ins, for the commands that score logs: `snapshot`
@@ -546,24 +551,14 @@ fn a_log_without_ir_ranges_is_refused_for_an_ir_terrain_by_every_command_that_sc
         run_says.starts_with(&format!("{log}:1: error: the robot file {ROBOT} asks for")),
         "{run_says}"
     );
-    let out = dir
-        .path()
-        .join("out.fuzz")
-        .to_str()
-        .expect("path")
-        .to_string();
-    for args in scoring_commands(&log, ROBOT, &out) {
-        let (code, err) = refused(&flexnav(&args));
-        assert_eq!(code, Some(1), "{args:?}: {err}");
-        let says = error_of(&err);
+    let out = each_scoring_command_refuses(dir.path(), &log, |args, says| {
         assert!(
             says.contains(":1: error: the robot file "),
             "{args:?}: {says}"
         );
-        assert_eq!(what(&says), what(&run_says), "{args:?}: {err}");
+        assert_eq!(what(says), what(&run_says), "{args:?}: {says}");
         assert!(says.contains("terrain = \"platform\""), "{args:?}: {says}");
-    }
-    assert!(!std::path::Path::new(&out).exists(), "tune wrote {out}");
+    });
     let rigid = scoring_commands(&log, "rigid-4wd", &out);
     for args in &rigid {
         let ran = flexnav(args);
