@@ -286,19 +286,23 @@ pub fn turn_toward(
     keep_heading(q, &correct(q, &c))
 }
 
-/// Angle between the estimated and the true gravity directions (inclination error), rad.
-pub fn inclination_error(estimate: Euler, truth: Euler) -> f64 {
-    up(estimate).dot(&up(truth)).clamp(-1.0, 1.0).acos()
-}
-
-/// The nav frame's up axis in body coordinates, `rotation(a)ᵀ · z`: the
-/// third row of `Rz(ψ)·Rx(θ)·Ry(φ)`, which yaw does not enter, written out
-/// (the summary takes it twice per sample; the matrices cost three sine
-/// pairs and two products each).
-fn up([roll, pitch, _]: Euler) -> Vector3<f64> {
-    let (sr, cr) = roll.sin_cos();
-    let (sp, cp) = pitch.sin_cos();
-    Vector3::new(-cp * sr, sp, cp * cr)
+/// How far an estimated attitude is from the true one, split as the BROAD
+/// benchmark splits it: the error rotation in the nav frame,
+/// `q_est · q_true⁻¹`, is a turn about the vertical (the heading error)
+/// and a turn about a horizontal axis (the inclination error: the angle
+/// between the true and estimated up directions). Both are properties of
+/// the two rotations, not of their Euler angles, so they mean the same
+/// however the IMU is mounted, at pitch ±90° too, where the difference of
+/// Euler yaws means nothing. Returns `(inclination, heading)`, rad; the
+/// heading error is estimate minus truth, in (-π, π].
+pub fn attitude_error(estimate: Euler, truth: Euler) -> (f64, f64) {
+    let e = (orientation(estimate) * orientation(truth).inverse()).into_inner();
+    let (w, x, y, z) = (e.w, e.i, e.j, e.k);
+    // q = twist(z) · swing: the twist is (w, 0, 0, z) normalised, the
+    // swing's half-angle has cosine |(w, z)| and sine |(x, y)|.
+    let inclination = 2.0 * (x.hypot(y)).atan2(w.hypot(z));
+    let heading = angle_difference(2.0 * z.atan2(w), 0.0);
+    (inclination, heading)
 }
 
 /// `a - b` wrapped into (-π, π].
@@ -616,13 +620,46 @@ mod tests {
         assert!((r[2] - 1.0 / (3f64.sqrt() / 2.0)).abs() < 1e-12);
         assert!((r[0] + (1.0 / 3f64.sqrt())).abs() < 1e-12);
         assert_eq!(blend(1.0, 3.0, 0.25), 1.5);
-        assert!((inclination_error([0.0, 0.1, 0.0], [0.0, 0.0, 2.0]) - 0.1).abs() < 1e-12);
-        // The written-out up axis is the rotation's, to the last bit.
-        for a in [ATT, [-2.9, 1.4, -3.0], [0.0, -0.0, 0.0], [3.1, -1.5, 1.0]] {
-            let by_matrix = rotation(a).transpose() * Vector3::z();
-            assert_eq!(up(a), by_matrix, "{a:?}");
-        }
         assert!((angle_difference(3.1, -3.1) - (6.2 - std::f64::consts::TAU)).abs() < 1e-12);
+    }
+
+    /// The split of the error rotation: inclination is the angle between
+    /// the up directions, a turn about nav z is all heading, and neither
+    /// changes when the body frame is turned (a mounting), pitch 90° too.
+    #[test]
+    fn attitude_error_splits_the_error_rotation() {
+        let h = std::f64::consts::FRAC_PI_2;
+        let mount = UnitQuaternion::from_axis_angle(&Vector3::x_axis(), 1.1)
+            * UnitQuaternion::from_axis_angle(&Vector3::z_axis(), -0.4);
+        for (truth, est) in [
+            (ATT, [0.31, -0.18, 1.1]),
+            ([0.3, h, 1.0], [0.25, h - 0.02, 1.3]),
+            ([3.0, -1.2, -2.5], [-3.1, -1.25, -2.2]),
+        ] {
+            let (inc, head) = attitude_error(est, truth);
+            let (qe, qt) = (orientation(est), orientation(truth));
+            let between = body_up(&qe).angle(&body_up(&qt));
+            assert!((inc - between).abs() < 1e-12, "{inc} {between}");
+            // The same two attitudes of a body frame turned by `mount`.
+            let turned = |q: Orientation| euler_of_orientation(&(q * mount.inverse()));
+            let (inc2, head2) = attitude_error(turned(qe), turned(qt));
+            assert!((inc2 - inc).abs() < 1e-9 && (head2 - head).abs() < 1e-9);
+            // A pure turn about the vertical is heading error only.
+            for d in [0.3, -2.0] {
+                let yawed = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), d) * qt;
+                let (inc, head) = attitude_error(euler_of_orientation(&yawed), truth);
+                assert!(
+                    inc < 1e-12 && (head - d).abs() < 1e-12,
+                    "{truth:?} {d}: {inc} {head}"
+                );
+            }
+        }
+        // Level, the heading error is the difference of the yaws.
+        let (inc, head) = attitude_error([0.0, 0.1, 0.5], [0.0, 0.0, 0.2]);
+        assert!(
+            (inc - 0.1).abs() < 1e-12 && (head - 0.3).abs() < 1e-12,
+            "{inc} {head}"
+        );
     }
 
     /// The remainder as `rem_euclid` defines it, wrapped into (-π, π].

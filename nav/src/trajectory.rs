@@ -1,6 +1,6 @@
 //! The trajectory CSV and the run summary (their columns and fields are in README.md).
 
-use crate::attitude::{angle_difference, inclination_error};
+use crate::attitude::{angle_difference, attitude_error};
 use crate::log::Sample;
 use crate::navigator::Estimate;
 use crate::number::{Line, LINE};
@@ -267,7 +267,8 @@ pub struct Report {
     /// RMS inclination error over rows with truth attitude, deg.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub tilt_rmse_deg: Option<f64>,
-    /// RMS heading error (truth's offset at its first row removed), deg.
+    /// RMS heading error (the error rotation's turn about the vertical,
+    /// its value at the first scored row removed), deg.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub heading_rmse_deg: Option<f64>,
     /// RMS horizontal track error after the best 2-D rigid alignment, m
@@ -318,13 +319,11 @@ impl Summary {
             self.track.add([e.position[0], e.position[1]], [p[0], p[1]]);
         }
         if let (Some(a), true) = (s.true_att, scored) {
-            let err = inclination_error(e.attitude, a);
-            self.tilt_sq += err * err;
+            let (tilt, heading) = attitude_error(e.attitude, a);
+            self.tilt_sq += tilt * tilt;
             self.tilt_n += 1;
-            let offset = *self
-                .heading_offset
-                .get_or_insert(angle_difference(a[2], e.attitude[2]));
-            let h = angle_difference(e.attitude[2] + offset, a[2]);
+            let offset = *self.heading_offset.get_or_insert(heading);
+            let h = angle_difference(heading, offset);
             self.heading_sq += h * h;
             self.heading_n += 1;
         }
