@@ -190,26 +190,29 @@ pub fn tilt_correction(
     -(c - up * c.dot(up))
 }
 
-/// `after` turned about nav up so that its heading (the direction of the
-/// body y axis's horizontal projection, the Euler yaw) is `before`'s.
+/// `after` turned about nav up so that the horizontal direction of the
+/// body axis `held` is `before`'s.
 ///
 /// A tilt correction is a rotation about a horizontal axis, which leaves
 /// the heading alone only to first order: a sequence of them about varying
-/// axes turns the body about the vertical by their commutators, about
-/// (correction × tilt) per sample. Sample after sample of accelerometer
-/// noise, that is a random walk in heading the accelerometers have no
-/// right to cause. Near pitch ±90° the heading is undefined (body y is
-/// vertical) and `after` is returned as it is; the step this makes at the
-/// threshold is only that second-order amount.
-pub fn keep_heading(before: &Orientation, after: &Orientation) -> Orientation {
-    // The forward axis's horizontal direction, as a unit 2-vector.
-    // The forward axis's horizontal direction and its squared length.
-    let heading = |q: &Orientation| {
-        let y = q * Vector3::y();
-        let n2 = y.x * y.x + y.y * y.y;
-        (n2 >= MIN_HORIZONTAL_FORWARD * MIN_HORIZONTAL_FORWARD).then_some((y.x, y.y, n2))
+/// axes turns the body about the vertical by the solid angle the up
+/// direction's path encloses. Sample after sample of accelerometer noise,
+/// that is a random walk in heading the accelerometers have no right to
+/// cause (on the Husky drive at a fixed gain of 1 it cost 31 m of track
+/// against 2.8 m with the heading kept). Holding one body axis's
+/// horizontal direction makes the heading a function of the current tilt,
+/// so noise cannot wind it up. Which axis is held, see [`HeldAxis`].
+pub fn keep_heading(before: &Orientation, after: &Orientation, held: HeldAxis) -> Orientation {
+    let axis = held.vector();
+    // The held direction's horizontal direction and its squared length.
+    let horizontal = |q: &Orientation| {
+        let a = q * axis;
+        let n2 = a.x * a.x + a.y * a.y;
+        (n2 >= MIN_HORIZONTAL * MIN_HORIZONTAL).then_some((a.x, a.y, n2))
     };
-    let (Some(h0), Some(h1)) = (heading(before), heading(after)) else {
+    // Near vertical (a turn faster than the levelling follows), it points
+    // nowhere to hold: this one sample goes as it is.
+    let (Some(h0), Some(h1)) = (horizontal(before), horizontal(after)) else {
         return *after;
     };
     // The turn about z from h1 to h0, as a quaternion built from its cosine
@@ -227,9 +230,95 @@ pub fn keep_heading(before: &Orientation, after: &Orientation) -> Orientation {
     UnitQuaternion::new_normalize(turn) * after
 }
 
-/// The horizontal length of the unit body y axis (cos θ) below which
-/// heading is not kept: |θ| above about 84°.
-const MIN_HORIZONTAL_FORWARD: f64 = 0.1;
+/// The horizontal length of the held unit vector (the cosine of its tilt)
+/// below which a sample's heading is not held: a tilt above about 84°.
+const MIN_HORIZONTAL: f64 = 0.1;
+
+/// The body direction whose horizontal direction the tilt corrections
+/// hold: a level one, kept level as the body turns.
+///
+/// Which direction is held matters at first order: a correction by ε
+/// about a horizontal axis turns the horizontal direction of a vector
+/// tilted by α by up to ε·tan α, and holding that vector turns the whole
+/// body back by as much, into heading error. Body y alone (the Euler yaw)
+/// is right for a robot, whose forward axis stays level, but an IMU held
+/// at 45° turned its heading by a part of every correction, and one on its
+/// side (body y vertical) had no heading kept at all.
+///
+/// So the held direction starts as body y made level, and is made level
+/// again at every sample (projected onto the horizontal plane, which keeps
+/// where it points): the coupling is then only what the estimate's up
+/// jitters by against that plane, second order. Levelling moves nothing;
+/// it only changes what the corrections hold. But it must not follow the
+/// jitter itself: levelling against every jump of the estimate (at a gain
+/// of 1, the `accel` mode, the estimate is the raw specific force) lets the
+/// solid angle of each circle it makes into the heading, as no hold does.
+/// So the plane is that of a reference up direction carried along by each
+/// sample's gyro step, which is how the body really turns, and pulled
+/// toward the estimate's up over [`HELD_UP_MEAN_S`], which only has to
+/// follow the slow corrections of the gyros' drift: the swing of a hand or
+/// of a robot's bumps and starts, back and forth within a second or two,
+/// averages out of it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HeldAxis {
+    /// Unit body vector, perpendicular to `up_ref`.
+    body: Vector3<f64>,
+    /// The reference up direction, body coordinates; NaN before the first sample.
+    up_ref: Vector3<f64>,
+}
+
+impl Default for HeldAxis {
+    fn default() -> Self {
+        HeldAxis {
+            body: Vector3::y(),
+            up_ref: Vector3::repeat(f64::NAN),
+        }
+    }
+}
+
+/// Time constant over which the held direction's reference up follows the
+/// estimate's, s: several periods of a hand's or a robot's sway, as the
+/// mean gravity of the rules' `tilt_gap_mean` is.
+pub const HELD_UP_MEAN_S: f64 = 5.0;
+
+impl HeldAxis {
+    /// The direction to hold after a sample `dt` seconds after the last,
+    /// whose gyro step (the body's turn since the last sample) is `step`,
+    /// where the estimated nav up direction is `up` (body coordinates).
+    pub fn follow(self, step: &Orientation, up: &Vector3<f64>, dt: f64) -> HeldAxis {
+        let up_ref = if self.up_ref.x.is_nan() {
+            *up
+        } else {
+            let carried = step.inverse_transform_vector(&self.up_ref);
+            (carried + (up - carried) * (dt / HELD_UP_MEAN_S).clamp(0.0, 1.0)).normalize()
+        };
+        HeldAxis {
+            body: level(self.body, &up_ref),
+            up_ref,
+        }
+    }
+
+    /// The held direction, a unit body vector.
+    pub fn vector(self) -> Vector3<f64> {
+        self.body
+    }
+}
+
+/// `v` projected onto the plane perpendicular to `up` and normalised; for
+/// a `v` too near `up` (body y at the first sample of an IMU on its side),
+/// the most level body axis.
+fn level(v: Vector3<f64>, up: &Vector3<f64>) -> Vector3<f64> {
+    let flat = |v: Vector3<f64>| v - up * v.dot(up);
+    let projected = flat(v);
+    if projected.norm() > 0.1 {
+        return projected.normalize();
+    }
+    let axis = [Vector3::x(), Vector3::y(), Vector3::z()]
+        .into_iter()
+        .min_by(|a, b| a.dot(up).abs().total_cmp(&b.dot(up).abs()))
+        .unwrap_or_else(Vector3::y);
+    flat(axis).normalize()
+}
 
 /// Applies a correction from [`tilt_correction`].
 pub fn correct(q: &Orientation, c: &Vector3<f64>) -> Orientation {
@@ -270,20 +359,22 @@ pub fn earth_rate_in_body(q: &Orientation, earth_nav: &Vector3<f64>) -> [f64; 3]
 
 /// The accelerometer correction applied: `q` turned so that its up
 /// direction `up` moves toward the measured `f` by the gains (see
-/// [`tilt_correction`]), its heading kept (see [`keep_heading`]).
+/// [`tilt_correction`]), the horizontal direction of `held` kept (see
+/// [`keep_heading`]).
 pub fn turn_toward(
     q: &Orientation,
     up: &Vector3<f64>,
     f: &Vector3<f64>,
     gain_x: f64,
     gain_y: f64,
+    held: HeldAxis,
 ) -> Orientation {
     let c = tilt_correction(up, f, gain_x, gain_y);
     if c == Vector3::zeros() {
         // Gains of 0 (the gyro modes, and every GYRO sample): nothing to turn.
         return *q;
     }
-    keep_heading(q, &correct(q, &c))
+    keep_heading(q, &correct(q, &c), held)
 }
 
 /// How far an estimated attitude is from the true one, split as the BROAD
@@ -498,18 +589,141 @@ mod tests {
         }
     }
 
+    /// A held direction along `v`, its reference up `up`.
+    fn held(v: Vector3<f64>, up: Vector3<f64>) -> HeldAxis {
+        HeldAxis {
+            body: v.normalize(),
+            up_ref: up,
+        }
+    }
+
     #[test]
     fn keeping_the_heading_keeps_the_tilt() {
-        let before = orientation([0.05, -0.08, 1.0]);
-        let after = orientation([0.3, 0.2, 1.02]);
-        let kept = keep_heading(&before, &after);
-        let e = euler_of_orientation(&kept);
-        assert!((e[2] - 1.0).abs() < 1e-12, "{e:?}");
-        assert!(gravity_gap(&body_up(&kept), &body_up(&after)) < 1e-12);
-        // At pitch 90 there is no heading to keep.
         let h = std::f64::consts::FRAC_PI_2;
-        let locked = orientation([0.0, h, 0.0]);
-        assert_eq!(keep_heading(&before, &locked), locked);
+        for (before, after, axis) in [
+            ([0.05, -0.08, 1.0], [0.3, 0.2, 1.02], Vector3::y()),
+            ([0.0, h, 0.4], [0.1, h - 0.05, 0.3], Vector3::x()),
+        ] {
+            let (before, after) = (orientation(before), orientation(after));
+            let kept = keep_heading(&before, &after, held(axis, body_up(&before)));
+            assert!(gravity_gap(&body_up(&kept), &body_up(&after)) < 1e-12);
+            let (a, b) = (before * axis, kept * axis);
+            assert!((a.y.atan2(a.x) - b.y.atan2(b.x)).abs() < 1e-12, "{a} {b}");
+        }
+    }
+
+    /// The held direction stays level through turns of the body, pointing
+    /// the way it did; a jump of the up estimate without the gyros turning
+    /// (accelerometer jitter at a high gain) moves it by only dt/5 s of it.
+    #[test]
+    fn the_held_direction_follows_the_gyros_not_the_jitter() {
+        let turn = |deg: f64| UnitQuaternion::from_axis_angle(&Vector3::x_axis(), deg.to_radians());
+        let dt = 0.01;
+        let start = HeldAxis::default().follow(&turn(0.0), &Vector3::z(), dt);
+        assert_eq!(start.vector(), Vector3::y());
+        // Pitched up by 25° and then 50° more, body y tilts; the held
+        // direction is level at each step, still forward in the body's y-z plane.
+        let (mut up, mut h) = (Vector3::z(), start);
+        for deg in [25.0, 50.0] {
+            up = turn(deg).inverse_transform_vector(&up);
+            h = h.follow(&turn(deg), &up, dt);
+            assert!(
+                h.vector().dot(&up).abs() < 1e-12,
+                "after {deg}°: {}",
+                h.vector()
+            );
+            assert!(h.vector().x.abs() < 1e-12 && h.vector().y > 0.0);
+        }
+        // A jump of the estimate alone by 40°, held for one sample.
+        let jumped = turn(40.0).inverse_transform_vector(&Vector3::z());
+        let moved = start
+            .follow(&turn(0.0), &jumped, dt)
+            .vector()
+            .angle(&start.vector());
+        assert!(
+            moved < 40f64.to_radians() * dt / HELD_UP_MEAN_S * 1.01,
+            "{moved}"
+        );
+        // Starting on its side (body y up), the held direction is level at once.
+        let side = HeldAxis::default().follow(&turn(0.0), &Vector3::y(), dt);
+        assert!(
+            side.vector().dot(&Vector3::y()).abs() < 1e-12,
+            "{}",
+            side.vector()
+        );
+    }
+
+    /// A correction of ε about a horizontal axis is turned by the heading
+    /// hold by only ε² at any attitude, once the held direction is level
+    /// (an IMU on its side, pitch 90°, where body y, the Euler yaw's axis,
+    /// is vertical, too), and by ε·tan α for one tilted by α: what body y
+    /// alone did, pitched.
+    #[test]
+    fn the_heading_hold_turns_a_small_correction_by_the_held_tilt_only() {
+        let h = std::f64::consts::FRAC_PI_2;
+        let n = Vector3::new(0.6, 0.8, 0.0);
+        let mut pitched = 0.0f64;
+        for att in [
+            [0.0, 0.0, 0.3],
+            [0.0, 0.8, 0.3],
+            [0.6, 0.7, 2.0],
+            [0.2, h, 0.0],
+            [-2.4, -0.9, 1.0],
+        ] {
+            let q = orientation(att);
+            let up = body_up(&q);
+            let levelled = HeldAxis::default().follow(&Orientation::identity(), &up, 0.01);
+            let body_y = held(Vector3::y(), up);
+            let alpha = Vector3::y().dot(&up).abs().asin();
+            for eps in [1e-3, 1e-4] {
+                let minimal = correct(&q, &q.inverse_transform_vector(&(n * eps)));
+                let turned = keep_heading(&q, &minimal, levelled).angle_to(&minimal);
+                assert!(turned <= eps * eps, "{att:?} {eps}: {turned}");
+                if alpha < 1.4 {
+                    let turned = keep_heading(&q, &minimal, body_y).angle_to(&minimal);
+                    assert!(
+                        turned <= eps * alpha.tan() + eps * eps,
+                        "{att:?} {eps}: {turned}"
+                    );
+                    pitched = pitched.max(turned / eps);
+                }
+            }
+        }
+        // Body y pitched does turn the heading at first order.
+        assert!(pitched > 0.3, "{pitched}");
+    }
+
+    /// Gravity measured circling the true up direction (a vibration whose
+    /// axes are out of phase) encloses a solid angle per turn, which
+    /// minimal corrections at full gain turn into heading, turn after
+    /// turn. Held, the heading stays within the circle's size, here on an
+    /// IMU on its side, whose Euler yaw is undefined.
+    #[test]
+    fn circling_gravity_does_not_wind_up_the_heading() {
+        let truth = orientation([0.3, std::f64::consts::FRAC_PI_2, 1.0]);
+        let up = body_up(&truth);
+        let u = up.cross(&Vector3::x()).normalize();
+        let v = up.cross(&u);
+        let radius = 0.05;
+        let gravity = |k: usize| {
+            let phase = k as f64 * std::f64::consts::TAU / 20.0;
+            (up + (u * phase.cos() + v * phase.sin()) * radius) * 9.81
+        };
+        let (mut held_q, mut held, mut minimal) = (truth, HeldAxis::default(), truth);
+        for k in 0..20_000 {
+            let up = body_up(&held_q);
+            held = held.follow(&Orientation::identity(), &up, 0.01);
+            held_q = turn_toward(&held_q, &up, &gravity(k), 1.0, 1.0, held);
+            let c = tilt_correction(&body_up(&minimal), &gravity(k), 1.0, 1.0);
+            minimal = correct(&minimal, &c);
+        }
+        assert!(
+            held_q.angle_to(&truth) < 2.0 * radius,
+            "{}",
+            held_q.angle_to(&truth)
+        );
+        let unheld = minimal.angle_to(&truth);
+        assert!(unheld > 1.0, "the unheld walk: {unheld}");
     }
 
     /// Full gains put the up direction exactly on the measured one, at any

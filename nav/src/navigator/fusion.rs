@@ -185,8 +185,10 @@ impl Navigator {
         f: &Vector3<f64>,
         tau_roll: f64,
         tau_pitch: f64,
+        dt: f64,
     ) {
-        self.q = attitude::turn_toward(&predicted, up, f, tau_pitch, tau_roll);
+        self.held = self.held.follow(&(self.q.inverse() * predicted), up, dt);
+        self.q = attitude::turn_toward(&predicted, up, f, tau_pitch, tau_roll, self.held);
         // Products of unit quaternions drift off the unit sphere by
         // rounding, a little every sample; millions of samples would add up.
         self.q.renormalize_fast();

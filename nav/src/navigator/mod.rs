@@ -41,6 +41,8 @@ pub struct Navigator {
     est: Estimate,
     /// The attitude itself; `est.attitude` is read off it after each sample.
     q: Orientation,
+    /// The body direction whose horizontal direction tilt corrections keep.
+    held: attitude::HeldAxis,
     bias: [f64; 3],
     /// What the bias estimate is worth, when the robot says how to learn it while driving.
     bias_filter: Option<BiasFilter>,
@@ -142,6 +144,7 @@ impl Navigator {
                 ..Estimate::default()
             },
             q: attitude::orientation([0.0, 0.0, heading]),
+            held: attitude::HeldAxis::default(),
             bias: [0.0; 3],
             bias_filter,
             calibration: Calibrated::Pending,
@@ -289,7 +292,7 @@ impl Navigator {
         let gains = self.gains(&cues, rules);
         self.learn_bias(&cues, gains.bias);
         if let Some(q) = predicted {
-            self.fuse(q, &up, &f, gains.roll, gains.pitch);
+            self.fuse(q, &up, &f, gains.roll, gains.pitch, dt);
         }
         self.rule2(s, acc, still);
         self.update_ir(s);
