@@ -677,7 +677,7 @@ pub(crate) fn weighted(
         }
         let z = match kind {
             WeightedKind::TakagiSugeno => shape.kind.membership(w, inputs),
-            WeightedKind::Tsukamoto => shape.kind.tsukamoto(w),
+            WeightedKind::Tsukamoto => shape.tsukamoto(w),
         };
         if w <= 0.0 {
             if !z.is_finite() {

@@ -301,6 +301,7 @@ impl ShapeKind {
                 | S::SShape { .. }
                 | S::ZShape { .. }
                 | S::Concave { .. }
+                | S::Arc { .. }
         )
     }
 
@@ -436,26 +437,39 @@ impl ShapeKind {
         }
     }
 
-    /// The x at which a monotonic shape reaches membership `y` (Tsukamoto).
-    pub fn tsukamoto(&self, y: f64) -> f64 {
+    /// The x at which a monotonic shape of height `h` reaches membership `y`
+    /// (Tsukamoto), by pyfuzzylite's formulas: `y` is read against the
+    /// height (a ramp of height 0.5 reaches 0.25 half way), and nothing is
+    /// clamped, so a degree above the height (an aggregated sum) reaches
+    /// past the shape as the formula extends it, or is NaN where it has no
+    /// root.
+    pub fn tsukamoto(&self, y: f64, h: f64) -> f64 {
         use ShapeKind as S;
         match *self {
-            S::Ramp { start, end } => start + (end - start) * y,
-            S::Sigmoid { inflection, slope } => inflection + ((1.0 / y - 1.0).ln() / -slope),
+            S::Ramp { start, end } => start + (end - start) * y / h,
+            S::Sigmoid { inflection, slope } => inflection + (h / y - 1.0).ln() / -slope,
             S::SShape { start, end } => {
-                if y <= 0.5 {
-                    start + (0.5 * y).sqrt() * (end - start)
+                if y <= h / 2.0 {
+                    start + (end - start) * (y / (2.0 * h)).sqrt()
                 } else {
-                    end - (0.5 * (1.0 - y)).sqrt() * (end - start)
+                    end - (end - start) * ((h - y) / (2.0 * h)).sqrt()
                 }
             }
-            S::ZShape { start, end } => S::SShape { start, end }.tsukamoto(1.0 - y),
-            S::Concave { inflection, end } => {
-                if inflection <= end {
-                    2.0 * end - inflection - (end - inflection) / y
+            S::ZShape { start, end } => {
+                if y <= h / 2.0 {
+                    end - (end - start) * (y / (2.0 * h)).sqrt()
                 } else {
-                    (inflection - end) / y - inflection + 2.0 * end
+                    start + (end - start) * ((h - y) / (2.0 * h)).sqrt()
                 }
+            }
+            // One equation for rising and falling concaves.
+            S::Concave { inflection, end } => h * (inflection - end) / y + 2.0 * end - inflection,
+            // A quarter circle centred on `end`: the root on the arc's side.
+            S::Arc { start, end } => {
+                let r = end - start;
+                let sign = if start < end { -1.0 } else { 1.0 };
+                let t = y * r / h;
+                end + sign * (r * r - t * t).sqrt()
             }
             _ => f64::NAN,
         }
@@ -463,6 +477,12 @@ impl ShapeKind {
 }
 
 impl Shape {
+    /// The x at which this shape (its height included) reaches `y`.
+    #[inline]
+    pub fn tsukamoto(&self, y: f64) -> f64 {
+        self.kind.tsukamoto(y, self.height)
+    }
+
     /// Membership of `x` including height.
     #[inline]
     pub fn membership(&self, x: f64, values: &[f64]) -> f64 {
@@ -911,7 +931,7 @@ mod tests {
             },
         ] {
             for y in [0.1, 0.3, 0.7, 0.9] {
-                let x = kind.tsukamoto(y);
+                let x = kind.tsukamoto(y, 1.0);
                 assert!(
                     (kind.membership(x, &[]) - y).abs() < 1e-12,
                     "{kind:?} at {y}"

@@ -184,7 +184,7 @@ impl Table {
             Defuzz::WeightedAverage(k) | Defuzz::WeightedSum(k) => {
                 let z = match k {
                     WeightedKind::TakagiSugeno => shape.kind.membership(degree, values),
-                    WeightedKind::Tsukamoto => shape.kind.tsukamoto(degree),
+                    WeightedKind::Tsukamoto => shape.tsukamoto(degree),
                 };
                 (Vec::new(), z)
             }

@@ -826,7 +826,7 @@ fn check_defuzz_fits(
                     let need = match kind {
                         WeightedKind::TakagiSugeno => "a constant or linear term",
                         WeightedKind::Tsukamoto => {
-                            "a monotonic term (ramp, sigmoid, s, z, concave)"
+                            "a monotonic term (ramp, sigmoid, s, z, concave, arc)"
                         }
                     };
                     cx.push(Diagnostic::error(
