@@ -269,9 +269,39 @@ fn binary(op: BinaryOp, a: f64, b: f64) -> f64 {
         BinaryOp::Sub => a - b,
         BinaryOp::Mul => a * b,
         BinaryOp::Div => a / b,
-        BinaryOp::Mod => a % b,
+        BinaryOp::Mod => remainder(a, b),
         BinaryOp::Pow => a.powf(b),
     }
+}
+
+/// pyfuzzylite's `%` (numpy's `remainder`, Python's `%`): the remainder
+/// with the divisor's sign, `-1 % 3` is 2 (`fmod` keeps the dividend's,
+/// -1). A zero remainder takes the divisor's sign too, as numpy's does.
+fn remainder(a: f64, b: f64) -> f64 {
+    let r = a % b;
+    if r == 0.0 {
+        0.0f64.copysign(b)
+    } else if (r < 0.0) != (b < 0.0) {
+        r + b
+    } else {
+        r
+    }
+}
+
+/// pyfuzzylite's `min` and `max` are Python's builtins: the first argument
+/// unless the second is strictly smaller (larger), so a NaN first argument
+/// is kept and a NaN second one dropped.
+fn first_unless(a: f64, b: f64, replaces: bool) -> f64 {
+    if replaces {
+        b
+    } else {
+        a
+    }
+}
+
+/// pyfuzzylite's `eq`: equal, or both NaN (`ge`, `le` and `neq` follow it).
+fn same(a: f64, b: f64) -> bool {
+    a == b || (a.is_nan() && b.is_nan())
 }
 
 fn call1(f: Fn1, a: f64) -> f64 {
@@ -292,7 +322,8 @@ fn call1(f: Fn1, a: f64) -> f64 {
         Fn1::Abs => a.abs(),
         Fn1::Floor => a.floor(),
         Fn1::Ceil => a.ceil(),
-        Fn1::Round => a.round(),
+        // numpy's round: halves to even (2.5 -> 2).
+        Fn1::Round => a.round_ties_even(),
     }
 }
 
@@ -302,14 +333,14 @@ fn call2(f: Fn2, a: f64, b: f64) -> f64 {
         Fn2::Pow => a.powf(b),
         Fn2::Atan2 => a.atan2(b),
         Fn2::Fmod => a % b,
-        Fn2::Min => a.min(b),
-        Fn2::Max => a.max(b),
+        Fn2::Min => first_unless(a, b, b < a),
+        Fn2::Max => first_unless(a, b, b > a),
         Fn2::Lt => truth(a < b),
-        Fn2::Le => truth(a <= b),
+        Fn2::Le => truth(a <= b || same(a, b)),
         Fn2::Gt => truth(a > b),
-        Fn2::Ge => truth(a >= b),
-        Fn2::Eq => truth(a == b),
-        Fn2::Neq => truth(a != b),
+        Fn2::Ge => truth(a >= b || same(a, b)),
+        Fn2::Eq => truth(same(a, b)),
+        Fn2::Neq => truth(!same(a, b)),
     }
 }
 
