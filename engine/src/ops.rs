@@ -64,7 +64,7 @@ impl TNorm {
     #[inline]
     pub fn apply(self, a: f64, b: f64) -> f64 {
         if a.is_nan() || b.is_nan() {
-            return f64::NAN;
+            return self.of_nan();
         }
         match self {
             TNorm::Minimum => a.min(b),
@@ -95,6 +95,18 @@ impl TNorm {
         }
     }
 
+    /// The norm with a NaN operand, as pyfuzzylite's numpy formulas give it:
+    /// NaN, except where a comparison with NaN (false) picks the constant
+    /// branch: `drastic` (max(a, b) = 1 fails) and `nilpotent` (a + b > 1
+    /// fails) give 0.
+    #[inline]
+    fn of_nan(self) -> f64 {
+        match self {
+            TNorm::Drastic | TNorm::Nilpotent => 0.0,
+            _ => f64::NAN,
+        }
+    }
+
     /// The `.fuzz` name.
     pub fn name(self) -> &'static str {
         TNORM_NAMES
@@ -109,7 +121,7 @@ impl SNorm {
     #[inline]
     pub fn apply(self, a: f64, b: f64) -> f64 {
         if a.is_nan() || b.is_nan() {
-            return f64::NAN;
+            return self.of_nan();
         }
         match self {
             SNorm::Maximum => a.max(b),
@@ -139,6 +151,17 @@ impl SNorm {
                 }
             }
             SNorm::Sum => a + b,
+        }
+    }
+
+    /// The s-norm with a NaN operand, as pyfuzzylite's numpy formulas give
+    /// it: NaN, except `drastic` (min(a, b) = 0 fails) and `nilpotent`
+    /// (a + b < 1 fails), which take their constant branch, 1.
+    #[inline]
+    fn of_nan(self) -> f64 {
+        match self {
+            SNorm::Drastic | SNorm::Nilpotent => 1.0,
+            _ => f64::NAN,
         }
     }
 

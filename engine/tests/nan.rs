@@ -85,16 +85,27 @@ fn a_disjunction_with_a_nan_operand_does_not_fire() {
     }
 }
 
+/// As pyfuzzylite's numpy formulas: NaN, except the norms that pick a
+/// branch by a comparison, which fails for NaN (drastic and nilpotent take
+/// their constant branch: 0 as t-norms, 1 as s-norms).
 #[test]
-fn every_norm_keeps_a_nan_operand() {
+fn every_norm_keeps_a_nan_operand_but_drastic_and_nilpotent() {
     for (name, t) in TNORM_NAMES {
         for (a, b) in [(f64::NAN, 1.0), (1.0, f64::NAN), (f64::NAN, 0.0)] {
-            assert!(TNorm::apply(*t, a, b).is_nan(), "t-norm {name}({a}, {b})");
+            let v = TNorm::apply(*t, a, b);
+            match t {
+                TNorm::Drastic | TNorm::Nilpotent => assert_eq!(v, 0.0, "t-norm {name}({a}, {b})"),
+                _ => assert!(v.is_nan(), "t-norm {name}({a}, {b})"),
+            }
         }
     }
     for (name, s) in SNORM_NAMES {
         for (a, b) in [(f64::NAN, 1.0), (0.0, f64::NAN), (f64::NAN, 0.0)] {
-            assert!(SNorm::apply(*s, a, b).is_nan(), "s-norm {name}({a}, {b})");
+            let v = SNorm::apply(*s, a, b);
+            match s {
+                SNorm::Drastic | SNorm::Nilpotent => assert_eq!(v, 1.0, "s-norm {name}({a}, {b})"),
+                _ => assert!(v.is_nan(), "s-norm {name}({a}, {b})"),
+            }
         }
     }
 }
