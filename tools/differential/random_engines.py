@@ -22,6 +22,7 @@ import itertools
 import math
 import pathlib
 import random
+import re
 import sys
 import warnings
 
@@ -76,6 +77,11 @@ SHAPES = [
 MONOTONIC = ["Ramp", "Sigmoid", "SShape", "ZShape", "Concave"]
 UNARY = ["sin", "cos", "exp", "fabs", "abs", "sqrt", "floor", "ceil", "round", "tanh", "atan", "log1p"]
 BINARY_FN = ["min", "max", "pow", "atan2", "fmod", "gt", "ge", "lt", "le", "eq", "neq"]
+
+
+# pyfuzzylite's formula syntax beyond the common one: unary `~`, `.-`,
+# `!`, `**`, logical `and`, and the constant `pi`.
+EXOTIC = re.compile(r"~|\.-|!|\*\*| and |\bpi\b")
 
 
 def num(x):
@@ -227,6 +233,8 @@ class Gen:
         ]
         if not var_names:
             forms = [f for f in forms if "min(" not in f and "max(" not in f]
+        if self.chance(0.7):
+            forms = [f for f in forms if not EXOTIC.search(f)]
         others = [n for n in var_names if n != own]
         if others and self.chance(0.15):
             o = r.choice(others)
@@ -269,6 +277,8 @@ class Gen:
             f"2 ^ .-1 * {a}",
             f"{a} ** 2 / 4",
         ]
+        if self.chance(0.7):
+            forms = [f for f in forms if not EXOTIC.search(f)]
         if outputs_before and self.chance(0.2):
             forms.append(f"{r.choice(outputs_before)} + 1")
         return "Function", r.choice(forms)
@@ -294,13 +304,13 @@ class Gen:
         k = self.r.randint(1, 5)
         terms = []
         for t in self.term_names(k):
-            if self.chance(0.03):
+            if self.chance(0.01):
                 terms.append((t, "Constant", num(self.r.choice([0, 0.3, 1]))))
                 continue
             kind = self.r.choice(SHAPES)
             terms.append((t, kind, self.shape(kind, lo, hi, var_names, name)))
         lines = [f"InputVariable: {name}"]
-        if self.chance(0.03):
+        if self.chance(0.01):
             lines.append("  enabled: false")
         else:
             lines.append("  enabled: true")
@@ -342,7 +352,7 @@ class Gen:
                 defuzz += " " + str(r.choice([1, 2, 3]))
             aggregation = r.choice(SNORMS + ["Maximum", "Maximum"])
         lines = [f"OutputVariable: {name}"]
-        lines.append("  enabled: " + ("false" if self.chance(0.02) else "true"))
+        lines.append("  enabled: " + ("false" if self.chance(0.01) else "true"))
         lines.append(f"  range: {num(lo)} {num(hi)}")
         lines.append(f"  lock-range: {'true' if self.chance(0.25) else 'false'}")
         lines.append(f"  aggregation: {aggregation}")
@@ -409,12 +419,13 @@ class Gen:
         r = self.r
         lines = []
         concluded = []
+        shared_implication = r.choice(TNORMS)
         for b in range(r.randint(1, 3)):
             lines.append(f"RuleBlock: block{b}")
             lines.append("  enabled: " + ("false" if self.chance(0.05) else "true"))
             lines.append(f"  conjunction: {r.choice(TNORMS)}")
             lines.append(f"  disjunction: {r.choice(SNORMS)}")
-            implication = r.choice(TNORMS)
+            implication = shared_implication if self.chance(0.9) else r.choice(TNORMS)
             if weighted_only and self.chance(0.5):
                 implication = "none"
             lines.append(f"  implication: {implication}")
