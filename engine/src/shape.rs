@@ -291,6 +291,15 @@ impl ShapeKind {
         )
     }
 
+    /// Whether the membership of NaN is the formula's own value, not NaN
+    /// (fuzzylite's constants, linear terms and functions).
+    fn reads_x_as_written(&self) -> bool {
+        matches!(
+            self,
+            ShapeKind::Constant { .. } | ShapeKind::Linear { .. } | ShapeKind::Function { .. }
+        )
+    }
+
     /// Whether the membership is monotonic (a Tsukamoto consequent).
     pub fn is_monotonic(&self) -> bool {
         use ShapeKind as S;
@@ -361,7 +370,10 @@ impl ShapeKind {
     /// values (inputs, then outputs): `linear` and `function` terms read them.
     pub fn membership(&self, x: f64, values: &[f64]) -> f64 {
         use ShapeKind as S;
-        if x.is_nan() {
+        // Every shape of NaN is NaN (pyfuzzylite's terms test for it),
+        // but a constant, a linear term and a formula are computed as
+        // written there: `ge(x, 1)` of NaN is 0, and `not` of that fires.
+        if x.is_nan() && !self.reads_x_as_written() {
             return f64::NAN;
         }
         match *self {
