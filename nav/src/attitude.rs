@@ -104,9 +104,23 @@ pub fn euler_of(r: &Matrix3<f64>) -> Euler {
 /// The orientation with Euler angles `att` (R = Rz(ψ)·Rx(θ)·Ry(φ)).
 pub fn orientation(att: Euler) -> Orientation {
     let [roll, pitch, yaw] = att;
-    UnitQuaternion::from_axis_angle(&Vector3::z_axis(), yaw)
-        * UnitQuaternion::from_axis_angle(&Vector3::x_axis(), pitch)
-        * UnitQuaternion::from_axis_angle(&Vector3::y_axis(), roll)
+    let (sz, cz) = (0.5 * yaw).sin_cos();
+    let t = tilt_quaternion(roll, pitch);
+    // qz = (cz, 0, 0, sz) times the tilt, written out.
+    UnitQuaternion::new_unchecked(nalgebra::Quaternion::new(
+        cz * t.w - sz * t.k,
+        cz * t.i - sz * t.j,
+        cz * t.j + sz * t.i,
+        cz * t.k + sz * t.w,
+    ))
+}
+
+/// The quaternion of Rx(θ)·Ry(φ), the attitude without its yaw:
+/// (cx·cy, sx·cy, cx·sy, sx·sy) with the half-angles' sines and cosines.
+fn tilt_quaternion(roll: f64, pitch: f64) -> nalgebra::Quaternion<f64> {
+    let (sy, cy) = (0.5 * roll).sin_cos();
+    let (sx, cx) = (0.5 * pitch).sin_cos();
+    nalgebra::Quaternion::new(cx * cy, sx * cy, cx * sy, sx * sy)
 }
 
 /// Euler angles of an orientation, for output and for the rules.
@@ -387,12 +401,17 @@ pub fn turn_toward(
 /// Euler yaws means nothing. Returns `(inclination, heading)`, rad; the
 /// heading error is estimate minus truth, in (-π, π].
 pub fn attitude_error(estimate: Euler, truth: Euler) -> (f64, f64) {
-    let e = (orientation(estimate) * orientation(truth).inverse()).into_inner();
+    // q_est·q_true⁻¹ = Rz(ψe)·(Te·Ttᵀ)·Rz(-ψt) with T the tilts: the turns
+    // about z on either side change neither the swing's angle nor, but by
+    // ψe - ψt, the twist's. So four half-angle sines a sample, not six.
+    let e =
+        tilt_quaternion(estimate[0], estimate[1]) * tilt_quaternion(truth[0], truth[1]).conjugate();
     let (w, x, y, z) = (e.w, e.i, e.j, e.k);
-    // q = twist(z) · swing: the twist is (w, 0, 0, z) normalised, the
-    // swing's half-angle has cosine |(w, z)| and sine |(x, y)|.
-    let inclination = 2.0 * (x.hypot(y)).atan2(w.hypot(z));
-    let heading = angle_difference(2.0 * z.atan2(w), 0.0);
+    // e = twist(z) · swing: the twist is (w, 0, 0, z) normalised, the
+    // swing's half-angle has sine |(x, y)| (a unit quaternion's parts, so
+    // no hypot is needed; asin is exact where it matters, at small angles).
+    let inclination = 2.0 * (x * x + y * y).sqrt().min(1.0).asin();
+    let heading = angle_difference(2.0 * z.atan2(w) + estimate[2], truth[2]);
     (inclination, heading)
 }
 
