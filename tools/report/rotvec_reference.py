@@ -64,5 +64,6 @@ def trial(path):
     return math.degrees(math.sqrt(sq / n))
 
 
-for p in sys.argv[1:]:
-    print("%-40s rotation-vector %6.3f" % (p.split("/")[-1].rsplit(".", 1)[0], trial(p)))
+if __name__ == "__main__":
+    for p in sys.argv[1:]:
+        print("%-40s rotation-vector %6.3f" % (p.split("/")[-1].rsplit(".", 1)[0], trial(p)))

@@ -15,7 +15,11 @@ the body frame leaves alone); mount.sh scores them.
 """
 import csv
 import math
+import pathlib
 import sys
+
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent.parent / "report"))
+from rotvec_reference import mat_mul as mul, rotation as euler_to_matrix  # noqa: E402
 
 
 def axis_angle(axis, deg):
@@ -33,22 +37,8 @@ def axis_angle(axis, deg):
     return [[rot[j][i] for j in range(3)] for i in range(3)]
 
 
-def mul(a, b):
-    return [[sum(a[i][k] * b[k][j] for k in range(3)) for j in range(3)] for i in range(3)]
-
-
 def apply(m, v):
     return [sum(m[i][k] * v[k] for k in range(3)) for i in range(3)]
-
-
-def euler_to_matrix(roll, pitch, yaw):
-    cr, sr = math.cos(roll), math.sin(roll)
-    cp, sp = math.cos(pitch), math.sin(pitch)
-    cy, sy = math.cos(yaw), math.sin(yaw)
-    rz = [[cy, -sy, 0.0], [sy, cy, 0.0], [0.0, 0.0, 1.0]]
-    rx = [[1.0, 0.0, 0.0], [0.0, cp, -sp], [0.0, sp, cp]]
-    ry = [[cr, 0.0, sr], [0.0, 1.0, 0.0], [-sr, 0.0, cr]]
-    return mul(rz, mul(rx, ry))
 
 
 def matrix_to_euler(r):
