@@ -672,6 +672,31 @@ mod tests {
         );
     }
 
+    /// Whatever the steps and the estimate do (a flip of the up direction
+    /// half-way followed, a gap of seconds, a NaN), the held direction is a
+    /// unit vector again by the next sample, and keep_heading never makes
+    /// a NaN of a finite attitude.
+    #[test]
+    fn the_held_direction_survives_any_sample() {
+        let z = Vector3::z();
+        let flip = UnitQuaternion::from_axis_angle(&Vector3::x_axis(), std::f64::consts::PI);
+        let start = HeldAxis::default().follow(&Orientation::identity(), &z, 0.01);
+        let cases: [(Orientation, Vector3<f64>, f64); 4] = [
+            (Orientation::identity(), -z, 2.5),
+            (flip, z, 0.01),
+            (Orientation::identity(), Vector3::repeat(f64::NAN), 0.01),
+            (Orientation::identity(), z, f64::INFINITY),
+        ];
+        let q = orientation([0.3, 0.2, 1.0]);
+        for (step, up, dt) in cases {
+            let odd = start.follow(&step, &up, dt);
+            let kept = keep_heading(&q, &orientation([0.31, 0.21, 1.0]), odd);
+            assert!(kept.coords.iter().all(|c| c.is_finite()), "{odd:?}");
+            let next = odd.follow(&Orientation::identity(), &z, 0.01).vector();
+            assert!((next.norm() - 1.0).abs() < 1e-12, "{odd:?} -> {next}");
+        }
+    }
+
     /// A correction of ε about a horizontal axis is turned by the heading
     /// hold by only ε² at any attitude, once the held direction is level
     /// (an IMU on its side, pitch 90°, where body y, the Euler yaw's axis,
