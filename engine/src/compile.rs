@@ -59,6 +59,7 @@ impl<'a> Compiler<'a> {
             blocks: Vec::new(),
             outputs,
             output_conclusions: vec![Vec::new(); model.outputs.len()],
+            degree_init: Vec::new(),
             sizes: Sizes::default(),
             facts: Facts::default(),
             info: SideTables {
@@ -104,7 +105,6 @@ impl<'a> Compiler<'a> {
             for c in &rule.conclusions {
                 let hedges_start = self.table.hedges.len() as u32;
                 self.table.hedges.extend(c.hedges.iter().rev());
-                self.table.outputs[c.output].concluded[c.term] = true;
                 let plan = &self.table.outputs[c.output];
                 let id = self.table.conclusions.len() as u32;
                 self.table.output_conclusions[c.output].push(id);
@@ -131,9 +131,14 @@ impl<'a> Compiler<'a> {
             self.table.info.rule_blocks.push(index as u32);
         }
         let literal_rules = self.literal_rules(block.and, rules_start as usize);
-        let plain_max = self.table.conclusions[conclusions_start as usize..]
-            .iter()
-            .all(|c| c.hedges.is_empty() && c.combine == SNorm::Maximum);
+        let plain_max = block.activation == crate::ops::Activation::General
+            && self.table.conclusions[conclusions_start as usize..]
+                .iter()
+                .all(|c| {
+                    c.hedges.is_empty()
+                        && c.combine == SNorm::Maximum
+                        && !self.table.outputs[c.output as usize].presence
+                });
         let sequential = block.activation == crate::ops::Activation::General
             && self.table.program[self.table.rules[rules_start as usize..]
                 .first()
@@ -291,6 +296,14 @@ impl<'a> Compiler<'a> {
     fn finish(mut self) -> Table {
         let t = &mut self.table;
 
+        t.degree_init = t
+            .outputs
+            .iter()
+            .flat_map(|o| {
+                let init = if o.presence { f64::NAN } else { 0.0 };
+                std::iter::repeat_n(init, o.terms.len())
+            })
+            .collect();
         t.sizes = Sizes {
             stack: self.max_depth.max(1),
             degrees: t.outputs.iter().map(|o| o.terms.len()).sum(),
@@ -323,6 +336,7 @@ impl<'a> Compiler<'a> {
                 .memberships
                 .iter()
                 .any(|m| matches!(m, MembershipSlot::Shape { .. })),
+            presence: t.outputs.iter().any(|o| o.presence),
         };
         self.table
     }
@@ -383,7 +397,7 @@ fn output_plan(o: &OutputModel, degree_offset: u32, implication: TNorm) -> Outpu
         _ => o.aggregation.unwrap_or(SNorm::Sum),
     };
     OutputPlan {
-        concluded: vec![false; terms.len()],
+        presence: !matches!(o.defuzz, Defuzz::Integral { .. }) || combine != SNorm::Maximum,
         defuzz: infer_weighted(o.defuzz, &terms),
         combine,
         implication,

@@ -659,7 +659,10 @@ fn exact_maximum(method: IntegralMethod, segments: &[Segment]) -> f64 {
     }
 }
 
-/// Weighted average or sum over terms with a positive degree.
+/// Weighted average or sum over the terms some rule activated (a degree
+/// slot not NaN: `OutputPlan::presence`), as fuzzylite's over its list of
+/// activated terms: every one takes part, at any degree (at 0 a Tsukamoto
+/// term's infinite `z` makes the sum NaN, as there); with none, NaN.
 pub(crate) fn weighted(
     plan: &OutputPlan,
     kind: WeightedKind,
@@ -667,28 +670,20 @@ pub(crate) fn weighted(
     inputs: &[f64],
     average: bool,
 ) -> f64 {
-    let (mut sum_wz, mut sum_w) = (0.0, 0.0);
-    for ((shape, &w), &concluded) in plan.terms.iter().zip(degrees).zip(&plan.concluded) {
-        // A term some rule concludes takes part even at degree 0, as in
-        // fuzzylite: 0 * z adds nothing, unless z is not finite (a Tsukamoto
-        // term read at 0), which then makes the sum NaN just as there.
-        if w <= 0.0 && !concluded {
+    let (mut sum_wz, mut sum_w, mut any) = (0.0, 0.0, false);
+    for (shape, &w) in plan.terms.iter().zip(degrees) {
+        if w.is_nan() {
             continue;
         }
+        any = true;
         let z = match kind {
             WeightedKind::TakagiSugeno => shape.kind.membership(w, inputs),
             WeightedKind::Tsukamoto => shape.tsukamoto(w),
         };
-        if w <= 0.0 {
-            if !z.is_finite() {
-                sum_wz = f64::NAN;
-            }
-            continue;
-        }
         sum_wz += w * z;
         sum_w += w;
     }
-    if sum_w == 0.0 {
+    if !any || sum_w == 0.0 {
         f64::NAN
     } else if average {
         sum_wz / sum_w

@@ -6,7 +6,7 @@
 
 use crate::defuzz;
 use crate::model::Defuzz;
-use crate::ops::{apply_hedge, fired, Activation, SNorm, TNorm};
+use crate::ops::{activated, apply_hedge, fired, Activation, SNorm, TNorm};
 use crate::table::{BlockEntry, Instr, MembershipId, MembershipSlot, OutputPlan, Table};
 use std::fmt;
 
@@ -174,7 +174,11 @@ impl Table {
         // previous value (as fuzzylite's do).
         let (values, previous) = (&mut scratch.values, &scratch.previous);
         values[n_in..].copy_from_slice(previous);
-        scratch.term_degrees.fill(0.0);
+        if self.facts.presence {
+            scratch.term_degrees.copy_from_slice(&self.degree_init);
+        } else {
+            scratch.term_degrees.fill(0.0);
+        }
         // Trapezoids of inputs without NaN are finite, and then the rules
         // need no NaN-aware minimum (as in the batch evaluator).
         let finite = !self.facts.shape_slots && scratch.values[..n_in].iter().all(|v| !v.is_nan());
@@ -205,8 +209,10 @@ impl Table {
                 let degrees = &mut s.rule_degrees[rules.clone()];
                 if finite {
                     fire_literal_rules::<false>(literals, lr, &s.memberships, degrees)
-                } else {
+                } else if block.plain_max {
                     fire_literal_rules::<true>(literals, lr, &s.memberships, degrees)
+                } else {
+                    raw_literal_rules(literals, lr, &s.memberships, degrees)
                 }
             }
             None => fire_rules(
@@ -219,11 +225,6 @@ impl Table {
                 rules.start,
             ),
         }
-        activate(
-            block.activation,
-            &mut s.rule_degrees[rules.clone()],
-            &mut s.selected[rules],
-        );
         let (c0, c1) = (
             block.conclusions.start as usize,
             block.conclusions.end as usize,
@@ -236,13 +237,27 @@ impl Table {
             );
             return;
         }
+        // The degrees are raw here (NaN kept): the activation and the
+        // conclusions' hedges see them as fuzzylite's do.
+        let general = block.activation == Activation::General;
+        if !general {
+            activate(
+                block.activation,
+                &mut s.rule_degrees[rules.clone()],
+                &mut s.selected[rules.clone()],
+            );
+        }
         record_conclusions(
             &self.conclusions[c0..c1],
             &self.hedges,
             &s.rule_degrees,
+            (!general).then_some(&s.selected[..]),
             &mut s.conclusion_degrees[c0..c1],
             &mut s.term_degrees,
         );
+        for d in &mut s.rule_degrees[rules] {
+            *d = fired(*d);
+        }
     }
 
     /// Fires a general block's rules one by one, recording each rule's
@@ -256,16 +271,14 @@ impl Table {
         for r in block.rules.start as usize..block.rules.end as usize {
             let rule = &self.rules[r];
             let program = &self.program[rule.program.start as usize..rule.program.end as usize];
-            s.rule_degrees[r] = fired(
-                rule.weight
-                    * run_program(
-                        program,
-                        block,
-                        &s.memberships,
-                        &s.term_degrees,
-                        &mut s.stack,
-                    ),
-            );
+            s.rule_degrees[r] = rule.weight
+                * run_program(
+                    program,
+                    block,
+                    &s.memberships,
+                    &s.term_degrees,
+                    &mut s.stack,
+                );
             let (c0, c1) = (
                 rule.conclusions.start as usize,
                 rule.conclusions.end as usize,
@@ -274,9 +287,11 @@ impl Table {
                 &self.conclusions[c0..c1],
                 &self.hedges,
                 &s.rule_degrees,
+                None,
                 &mut s.conclusion_degrees[c0..c1],
                 &mut s.term_degrees,
             );
+            s.rule_degrees[r] = fired(s.rule_degrees[r]);
         }
     }
 
@@ -385,6 +400,29 @@ fn fire_literal_rules<const NAN: bool>(
     }
 }
 
+/// [`fire_literal_rules`] with NaN memberships possible and the degrees
+/// left raw (a NaN antecedent stays NaN), for a block that is not
+/// `plain_max`: its activation and hedges read them before they are
+/// cleared.
+fn raw_literal_rules(
+    literals: &[MembershipId],
+    rules: &crate::table::LiteralRules,
+    memberships: &[f64],
+    degrees: &mut [f64],
+) {
+    let mut start = 0;
+    for ((degree, &end), &weight) in degrees.iter_mut().zip(&rules.ends).zip(&rules.weights) {
+        let mut acc = 1.0;
+        for m in &literals[start..end as usize] {
+            acc = nan_min(acc, memberships[m.0 as usize]);
+        }
+        *degree = weight * acc;
+        start = end as usize;
+    }
+}
+
+/// Fires the rules of a block; the degrees are cleared of NaN ([`fired`])
+/// in a `plain_max` block, raw otherwise (see `run_block`).
 fn fire_rules(
     table: &Table,
     block: &BlockEntry,
@@ -410,7 +448,11 @@ fn fire_rules(
                 stack,
             ),
         };
-        *degree = fired(rule.weight * d);
+        *degree = if block.plain_max {
+            fired(rule.weight * d)
+        } else {
+            rule.weight * d
+        };
     }
 }
 
@@ -441,33 +483,55 @@ fn record_plain_max(
     }
 }
 
-fn record_conclusions(
+/// Records the conclusions of the rules fuzzylite triggers (all, or with
+/// `selected` those the activation picked; an other rule's conclusions
+/// record nothing, and their degree is 0). A conclusion's degree is its
+/// rule's raw degree through the hedges, then [`activated`]; a term's
+/// degree is its first activation as it is (its slot NaN until then, for
+/// an output with presence), then each later one aggregated into it.
+pub(crate) fn record_conclusions(
     conclusions: &[crate::table::ConclusionEntry],
     hedges: &[flexnav_grammar::ast::Hedge],
     rule_degrees: &[f64],
+    selected: Option<&[bool]>,
     conclusion_degrees: &mut [f64],
     term_degrees: &mut [f64],
 ) {
     for (entry, out) in conclusions.iter().zip(conclusion_degrees.iter_mut()) {
+        if selected.is_some_and(|s| !s[entry.rule as usize]) {
+            *out = 0.0;
+            continue;
+        }
         let mut d = rule_degrees[entry.rule as usize];
         if !entry.hedges.is_empty() {
             d = hedges[entry.hedges.start as usize..entry.hedges.end as usize]
                 .iter()
                 .fold(d, |d, h| apply_hedge(*h, d));
         }
+        let d = activated(d);
         *out = d;
         let slot = &mut term_degrees[entry.degree_slot as usize];
-        *slot = match entry.combine {
-            // Degrees are never NaN here, so a plain comparison will do.
+        *slot = aggregate(entry.combine, *slot, d);
+    }
+}
+
+/// A term's degree after one more activation `d` (both never NaN but
+/// for a slot not activated yet, which takes `d` as it is).
+#[inline(always)]
+pub(crate) fn aggregate(combine: SNorm, slot: f64, d: f64) -> f64 {
+    if slot.is_nan() {
+        d
+    } else {
+        match combine {
             SNorm::Maximum => {
-                if d > *slot {
+                if d > slot {
                     d
                 } else {
-                    *slot
+                    slot
                 }
             }
-            other => other.apply(*slot, d),
-        };
+            other => activated(other.apply(slot, d)),
+        }
     }
 }
 
@@ -524,7 +588,8 @@ pub(crate) fn run_program_with(
     for instr in program {
         match *instr {
             Instr::Load(m) => stack.push(membership(m.0 as usize)),
-            Instr::LoadDegree(slot) => stack.push(degree(slot as usize)),
+            // A term no rule activated yet (NaN) reads 0.
+            Instr::LoadDegree(slot) => stack.push(fired(degree(slot as usize))),
             Instr::One => stack.push(1.0),
             Instr::Hedge(h) => {
                 if let Some(top) = stack.last_mut() {
@@ -548,40 +613,60 @@ fn fold(stack: &mut Vec<f64>, n: usize, op: impl Fn(f64, f64) -> f64) {
     stack.push(folded);
 }
 
-/// Applies a block's activation method to its rules' degrees in place.
+/// Applies a block's activation method to its rules' raw degrees (NaN
+/// kept) in place: `selected` says which rules fuzzylite triggers, and the
+/// others' degrees become 0. Every rule is triggered under `General`.
 pub(crate) fn activate(activation: Activation, degrees: &mut [f64], selected: &mut [bool]) {
     match activation {
-        Activation::General => {}
+        Activation::General => selected.fill(true),
         Activation::Proportional => {
-            let sum: f64 = degrees.iter().sum();
-            if sum > 0.0 {
-                degrees.iter_mut().for_each(|d| *d /= sum);
+            // The rules above 0 (not NaN), each divided by their sum.
+            let sum: f64 = degrees.iter().filter(|d| **d > 0.0).sum();
+            for (d, s) in degrees.iter_mut().zip(selected.iter_mut()) {
+                *s = *d > 0.0;
+                *d = if *s { *d / sum } else { 0.0 };
             }
         }
-        Activation::Threshold(cmp, value) => degrees
-            .iter_mut()
-            .filter(|d| !cmp.holds(**d, value))
-            .for_each(|d| *d = 0.0),
-        Activation::First { count, threshold } => keep_in_order(degrees, count, threshold, false),
-        Activation::Last { count, threshold } => keep_in_order(degrees, count, threshold, true),
+        Activation::Threshold(cmp, value) => {
+            for (d, s) in degrees.iter_mut().zip(selected.iter_mut()) {
+                *s = cmp.holds(*d, value);
+                if !*s {
+                    *d = 0.0;
+                }
+            }
+        }
+        Activation::First { count, threshold } => {
+            keep_in_order(degrees, selected, count, threshold, false)
+        }
+        Activation::Last { count, threshold } => {
+            keep_in_order(degrees, selected, count, threshold, true)
+        }
         Activation::Highest(count) => keep_extreme(degrees, selected, count, true),
         Activation::Lowest(count) => keep_extreme(degrees, selected, count, false),
     }
 }
 
-fn keep_in_order(degrees: &mut [f64], count: usize, threshold: f64, from_end: bool) {
+fn keep_in_order(
+    degrees: &mut [f64],
+    selected: &mut [bool],
+    count: usize,
+    threshold: f64,
+    from_end: bool,
+) {
     let mut kept = 0;
-    let mut visit = |d: &mut f64| {
-        if kept < count && *d > 0.0 && *d >= threshold {
+    let mut visit = |(d, s): (&mut f64, &mut bool)| {
+        *s = kept < count && *d > 0.0 && *d >= threshold;
+        if *s {
             kept += 1;
         } else {
             *d = 0.0;
         }
     };
+    let pairs = degrees.iter_mut().zip(selected.iter_mut());
     if from_end {
-        degrees.iter_mut().rev().for_each(&mut visit);
+        pairs.rev().for_each(&mut visit);
     } else {
-        degrees.iter_mut().for_each(&mut visit);
+        pairs.for_each(&mut visit);
     }
 }
 
@@ -591,7 +676,8 @@ fn keep_extreme(degrees: &mut [f64], selected: &mut [bool], count: usize, highes
     for _ in 0..count {
         let mut best: Option<usize> = None;
         for (i, &d) in degrees.iter().enumerate() {
-            if selected[i] || d <= 0.0 {
+            // Above 0, so not NaN either.
+            if selected[i] || !(d > 0.0) {
                 continue;
             }
             let better = best.is_none_or(|b| {

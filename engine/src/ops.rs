@@ -176,11 +176,27 @@ impl SNorm {
 
 /// A rule's firing degree from its antecedent's value: a NaN antecedent
 /// (one of its inputs is NaN) does not fire, as fuzzylite turns a NaN
-/// activation degree into 0. Every later stage therefore sees numbers only.
+/// activation degree into 0. What a rule's degree shows after an
+/// evaluation; its conclusions record [`activated`] of their hedged degree.
 #[inline]
 pub fn fired(degree: f64) -> f64 {
     if degree.is_nan() {
         0.0
+    } else {
+        degree
+    }
+}
+
+/// The degree an activated term gets (pyfuzzylite's `Activated.degree`,
+/// numpy's `nan_to_num`): NaN and -inf are 0, +inf is 1. Applied after a
+/// conclusion's hedges (the hedges of a NaN degree are NaN, so 0) and
+/// after each aggregation of a term's degrees.
+#[inline]
+pub fn activated(degree: f64) -> f64 {
+    if degree.is_nan() || degree == f64::NEG_INFINITY {
+        0.0
+    } else if degree == f64::INFINITY {
+        1.0
     } else {
         degree
     }

@@ -149,8 +149,11 @@ pub struct BlockEntry {
     /// Every rule is a plain `min` conjunction: the block's literals are then
     /// `literals` and rule `r` ends at `literal_ends[r]` (relative to its start).
     pub literal_rules: Option<LiteralRules>,
-    /// Every conclusion is hedge-free and combines by max, so recording one is
-    /// a single comparison (the per-conclusion degrees are then not kept).
+    /// Every conclusion is hedge-free, combines by max into an output
+    /// without presence (`OutputPlan::presence`), and the activation is
+    /// general, so recording one is a single comparison (the per-conclusion
+    /// degrees are then not kept) and a rule's degree is cleared of NaN
+    /// when it is fired.
     pub plain_max: bool,
     /// Memberships first needed by this block, computed before it runs.
     pub memberships: Range<u32>,
@@ -181,8 +184,14 @@ pub struct OutputPlan {
     pub implication: TNorm,
     /// The output's terms.
     pub terms: Vec<Shape>,
-    /// Per term, whether any rule concludes it.
-    pub concluded: Vec<bool>,
+    /// Whether a term's degree slot tells a term no rule activated (NaN)
+    /// from one activated at some degree, as fuzzylite's list of activated
+    /// terms does: a weighted output defuzzifies the activated terms only,
+    /// and a term's first activation is its degree as it is, not combined
+    /// with 0. Not for an integral output aggregated by `max`, where an
+    /// absent term and one at 0 give the same set (and its degrees are read
+    /// as they are by the grid and the exact centroid).
+    pub presence: bool,
     /// Offset of its terms in the per-term degree array.
     pub degree_offset: u32,
     /// Range.
@@ -383,6 +392,9 @@ pub struct Table {
     pub(crate) outputs: Vec<OutputPlan>,
     /// For each output, the conclusions that write it (for non-max aggregation).
     pub(crate) output_conclusions: Vec<Vec<u32>>,
+    /// Each term degree slot's value before any rule ran: 0, or NaN (no
+    /// activation yet) for the terms of an output with presence.
+    pub(crate) degree_init: Vec<f64>,
     pub(crate) sizes: Sizes,
     pub(crate) facts: Facts,
     pub(crate) info: SideTables,
@@ -401,6 +413,9 @@ pub(crate) struct Facts {
     /// Some membership is a general shape (not a trapezoid or a negation),
     /// which may read the whole input row and need not be finite.
     pub(crate) shape_slots: bool,
+    /// Some output has presence (`OutputPlan::presence`): its term degree
+    /// slots start NaN (`Table::degree_init`), not all 0.
+    pub(crate) presence: bool,
 }
 
 /// Buffer sizes a [`crate::Scratch`] needs for this table.

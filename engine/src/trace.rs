@@ -103,7 +103,8 @@ impl Table {
         let term_degrees = self.info.term_names[o]
             .iter()
             .cloned()
-            .zip(degrees.iter().copied())
+            // A term no rule activated (NaN: `OutputPlan::presence`) shows 0.
+            .zip(degrees.iter().map(|&d| crate::ops::fired(d)))
             .collect();
         let set = match plan.defuzz {
             Defuzz::Integral { .. } => (0..SET_POINTS)

@@ -20,10 +20,10 @@
 mod defuzz;
 mod kernel;
 
-use crate::eval::{activate, key, nan_min, EvalError, Scratch, ScratchKey};
+use crate::eval::{activate, aggregate, key, nan_min, EvalError, Scratch, ScratchKey};
 use crate::formula::FormulaOp;
 use crate::model::{Defuzz, IntegralMethod};
-use crate::ops::{apply_hedge, fired, Activation, SNorm, TNorm};
+use crate::ops::{activated, apply_hedge, fired, Activation, SNorm, TNorm};
 use crate::shape::{at_most_one, ShapeKind};
 use crate::table::{BlockEntry, Instr, MembershipSlot, Table};
 use defuzz::{Sub, W};
@@ -54,6 +54,9 @@ pub struct BatchScratch {
     rule_degrees: Vec<f64>,
     conclusion_degrees: Vec<f64>,
     term_degrees: Vec<f64>,
+    /// Per rule and lane, whether the block's activation (other than
+    /// general) triggered it.
+    selected: Vec<bool>,
     /// The sampled aggregate of a grid output, one sub-group of lanes per
     /// sample.
     curve: Vec<f64>,
@@ -85,6 +88,7 @@ impl BatchScratch {
             rule_degrees: vec![0.0; table.rules.len() * LANES],
             conclusion_degrees: vec![0.0; table.conclusions.len() * LANES],
             term_degrees: vec![0.0; table.sizes.degrees * LANES],
+            selected: vec![false; table.rules.len() * LANES],
             curve: vec![0.0; samples * W],
             column: vec![0.0; samples],
             stack: Vec::with_capacity(table.sizes.stack),
@@ -293,7 +297,13 @@ impl Table {
         // needs its NaN test, nor the rules their NaN-aware minimum.
         let finite = !self.facts.shape_slots && all_finite(&s.values[..n_in * LANES]);
         s.values[n_in * LANES..].fill(f64::NAN);
-        s.term_degrees.fill(0.0);
+        if self.facts.presence {
+            for (slot, &init) in self.degree_init.iter().enumerate() {
+                group_mut(&mut s.term_degrees, slot).fill(init);
+            }
+        } else {
+            s.term_degrees.fill(0.0);
+        }
         for block in &self.blocks {
             if finite {
                 self.run_block_lanes::<true>(block, s);
@@ -335,15 +345,22 @@ impl Table {
                 // A literal may read any slot computed so far (a negation's
                 // source can be in an earlier block).
                 let seen = &s.memberships[..block.memberships.end as usize * LANES];
-                if !FINITE && !all_finite(seen) {
-                    fire_literal_rules::<true>(rules.clone(), lr, literals, s);
+                if FINITE || all_finite(seen) {
+                    fire_literal_rules::<false, true>(rules.clone(), lr, literals, s);
+                } else if block.plain_max {
+                    fire_literal_rules::<true, true>(rules.clone(), lr, literals, s);
                 } else {
-                    fire_literal_rules::<false>(rules.clone(), lr, literals, s);
+                    fire_literal_rules::<true, false>(rules.clone(), lr, literals, s);
+                }
+            }
+            None if block.plain_max => {
+                for r in rules.clone() {
+                    self.fire_rule_lanes::<true>(block, r, s);
                 }
             }
             None => {
                 for r in rules.clone() {
-                    self.fire_rule_lanes(block, r, s);
+                    self.fire_rule_lanes::<false>(block, r, s);
                 }
             }
         }
@@ -360,10 +377,19 @@ impl Table {
                 );
                 for r in rules.clone() {
                     s.rule_degrees[r * LANES + l] = lane.rule_degrees[r];
+                    s.selected[r * LANES + l] = lane.selected[r];
                 }
             }
         }
         self.record_lanes(block, s);
+        if !block.plain_max {
+            // As the scalar evaluator: the degrees shown are cleared of NaN.
+            for r in rules {
+                for d in group_mut(&mut s.rule_degrees, r) {
+                    *d = fired(*d);
+                }
+            }
+        }
     }
 
     #[inline(always)]
@@ -401,7 +427,14 @@ impl Table {
 
     /// A rule of a block that is not all plain conjunctions.
     #[inline(always)]
-    fn fire_rule_lanes(&self, block: &BlockEntry, r: usize, s: &mut BatchScratch) {
+    /// `CLEAN`: the block is `plain_max`, and the degrees are cleared of
+    /// NaN here; otherwise they stay raw, as the scalar `fire_rules`.
+    fn fire_rule_lanes<const CLEAN: bool>(
+        &self,
+        block: &BlockEntry,
+        r: usize,
+        s: &mut BatchScratch,
+    ) {
         let rule = &self.rules[r];
         let mut acc = [1.0; LANES];
         match &rule.literals {
@@ -425,7 +458,11 @@ impl Table {
         }
         let d = group_mut(&mut s.rule_degrees, r);
         for l in 0..LANES {
-            d[l] = fired(rule.weight * acc[l]);
+            d[l] = if CLEAN {
+                fired(rule.weight * acc[l])
+            } else {
+                rule.weight * acc[l]
+            };
         }
     }
 
@@ -441,24 +478,26 @@ impl Table {
                 *slot = lane_max(slot, group(&s.rule_degrees, entry.rule as usize));
                 continue;
             }
+            // As the scalar `record_conclusions`: the triggered rules only,
+            // hedges on the raw degree, then `activated`.
             let mut d = *group(&s.rule_degrees, entry.rule as usize);
-            if !entry.hedges.is_empty() {
-                let hedges = &self.hedges[entry.hedges.start as usize..entry.hedges.end as usize];
-                for v in &mut d {
-                    *v = hedges.iter().fold(*v, |v, h| apply_hedge(*h, v));
-                }
+            let hedges = &self.hedges[entry.hedges.start as usize..entry.hedges.end as usize];
+            for v in &mut d {
+                *v = activated(hedges.iter().fold(*v, |v, h| apply_hedge(*h, v)));
             }
-            for l in 0..LANES {
-                slot[l] = match entry.combine {
-                    SNorm::Maximum => {
-                        if d[l] > slot[l] {
-                            d[l]
-                        } else {
-                            slot[l]
-                        }
+            if block.activation == Activation::General {
+                for l in 0..LANES {
+                    slot[l] = aggregate(entry.combine, slot[l], d[l]);
+                }
+            } else {
+                let selected = &s.selected[entry.rule as usize * LANES..][..LANES];
+                for l in 0..LANES {
+                    if selected[l] {
+                        slot[l] = aggregate(entry.combine, slot[l], d[l]);
+                    } else {
+                        d[l] = 0.0;
                     }
-                    other => other.apply(slot[l], d[l]),
-                };
+                }
             }
             *group_mut(&mut s.conclusion_degrees, c) = d;
         }
@@ -564,7 +603,7 @@ fn all_finite(values: &[f64]) -> bool {
 /// finite weight times a finite number, needs no NaN test: the same numbers
 /// as the NaN-aware form, which runs otherwise.
 #[inline(always)]
-fn fire_literal_rules<const NAN: bool>(
+fn fire_literal_rules<const NAN: bool, const CLEAN: bool>(
     rules: std::ops::Range<usize>,
     lr: &crate::table::LiteralRules,
     literals: &[crate::table::MembershipId],
@@ -587,7 +626,7 @@ fn fire_literal_rules<const NAN: bool>(
         }
         let d = group_mut(&mut s.rule_degrees, r);
         for l in 0..LANES {
-            d[l] = if NAN {
+            d[l] = if NAN && CLEAN {
                 fired(weight * acc[l])
             } else {
                 weight * acc[l]
