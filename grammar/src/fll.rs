@@ -94,6 +94,7 @@ pub fn import_fll(source: &str) -> Result<File, Vec<Diagnostic>> {
         },
         errors: Vec::new(),
         section: Section::None,
+        disabled: Vec::new(),
     };
     let mut offset = 0;
     for raw in source.split_inclusive('\n') {
@@ -103,6 +104,7 @@ pub fn import_fll(source: &str) -> Result<File, Vec<Diagnostic>> {
         offset += raw.len();
     }
     cx.close_section();
+    cx.disable_variables();
     if cx.errors.is_empty() {
         Ok(cx.file)
     } else {
@@ -146,6 +148,8 @@ struct Importer {
     file: File,
     errors: Vec<Diagnostic>,
     section: Section,
+    /// Variables with `enabled: false`: name, kind, and the value's span.
+    disabled: Vec<(String, VarKind, Span)>,
 }
 
 impl Importer {
@@ -195,8 +199,8 @@ impl Importer {
         }
     }
 
-    /// A disabled rule block becomes `enabled: false`; a disabled variable has
-    /// no `.fuzz` counterpart.
+    /// A disabled rule block becomes `enabled: false`; a disabled variable
+    /// is written out after the whole file is read (`disable_variables`).
     fn enabled(&mut self, l: &Line) {
         match (&mut self.section, l.value) {
             (_, "true") => {}
@@ -204,10 +208,114 @@ impl Importer {
                 key: ident("enabled", l.key_span),
                 value: op_value("false", l.value_span, Vec::new()),
             }),
+            (Section::Variable(v), "false") => {
+                self.disabled
+                    .push((v.name.name.clone(), v.kind, l.value_span))
+            }
             _ => self.error(
                 l.value_span,
                 format!("`enabled: {}` cannot be represented in .fuzz here", l.value),
             ),
+        }
+    }
+
+    /// fuzzylite's disabled variables (pyfuzzylite 8.0.6), written out in
+    /// `.fuzz`: a condition on a disabled variable is 0 whatever its hedges
+    /// (`any` too), a conclusion on a disabled output records nothing, and
+    /// a disabled output is never defuzzified, so its value stays NaN.
+    ///
+    /// A disabled input gets a term of its own, `function(0)` (0 even at
+    /// NaN), which each condition on it reads without hedges. A disabled
+    /// output loses every conclusion on it and always gives NaN; a rule
+    /// left without conclusions is dropped where that changes nothing (a
+    /// general activation); what cannot be written so is refused at its
+    /// line.
+    fn disable_variables(&mut self) {
+        let disabled = std::mem::take(&mut self.disabled);
+        for (name, kind, span) in &disabled {
+            let Some(v) = self.file.items.iter_mut().find_map(|i| match i {
+                Item::Variable(v) if v.name.name == *name && v.kind == *kind => Some(v),
+                _ => None,
+            }) else {
+                continue;
+            };
+            match kind {
+                VarKind::Input => {
+                    let mut zero = "disabled".to_string();
+                    while v.terms.iter().any(|t| t.name.name == zero) {
+                        zero.push('_');
+                    }
+                    let start = span.start;
+                    let map = |p: usize| start + p.min(span.end - span.start);
+                    let formula = match crate::parser::parse_formula_mapped("0", &map) {
+                        Ok(f) => f,
+                        Err(d) => {
+                            self.errors.push(d);
+                            continue;
+                        }
+                    };
+                    v.terms.push(TermDecl {
+                        name: ident(&zero, *span),
+                        shape: ident("function", *span),
+                        args: Vec::new(),
+                        args_span: *span,
+                        formula: Some(formula),
+                        height: None,
+                        span: *span,
+                    });
+                    for item in &mut self.file.items {
+                        if let Item::Rules(b) = item {
+                            for rule in &mut b.rules {
+                                visit_propositions(&mut rule.antecedent, &mut |p| {
+                                    if p.var.name == *name {
+                                        p.hedges.clear();
+                                        p.term = Some(ident(&zero, p.span));
+                                    }
+                                });
+                            }
+                        }
+                    }
+                }
+                VarKind::Output => {
+                    v.properties
+                        .retain(|p| !matches!(p, Property::NoFire { .. }));
+                    v.properties.push(Property::NoFire {
+                        first: Fallback::Nan(*span),
+                        second: None,
+                        span: *span,
+                    });
+                    let mut errors = Vec::new();
+                    for item in &mut self.file.items {
+                        let Item::Rules(b) = item else { continue };
+                        let general = b.ops.iter().all(|op| {
+                            op.key.name != "activation" || op.value.name.name == "general"
+                        });
+                        b.rules.retain_mut(|rule| {
+                            visit_propositions(&mut rule.antecedent, &mut |p| {
+                                if p.var.name == *name {
+                                    errors.push(Diagnostic::error(
+                                        p.span,
+                                        format!("a condition on the disabled output `{name}` is not supported (fuzzylite reads it as 0; write `enabled: true` or remove the condition)"),
+                                    ));
+                                }
+                            });
+                            let before = rule.conclusions.len();
+                            rule.conclusions.retain(|c| c.var.name != *name);
+                            if !rule.conclusions.is_empty() || before == 0 {
+                                return true;
+                            }
+                            if !general {
+                                errors.push(Diagnostic::error(
+                                    rule.span,
+                                    format!("this rule concludes only the disabled output `{name}`, but its block's activation counts it among the rules: not supported (write `enabled: true`, or use the General activation)"),
+                                ));
+                            }
+                            false
+                        });
+                    }
+                    self.errors.extend(errors);
+                }
+            }
         }
     }
 
@@ -314,6 +422,17 @@ impl Importer {
             return None;
         }
         if class == "Function" {
+            if let Some((at, what)) = pyfuzzylite_only(rest) {
+                let start = rest_span.start + at;
+                self.error(
+                    Span::new(start, start + what.0.len()),
+                    format!(
+                        "pyfuzzylite's formula syntax `{}` ({}) is not supported in a Function term; {}",
+                        what.0, what.1, what.2
+                    ),
+                );
+                return None;
+            }
             // Names that are `.fuzz` keywords (`input`) are escaped, as in rules.
             let (text, inserted) = escape_keywords(rest);
             let offset = rest_span.start;
@@ -604,6 +723,57 @@ fn cumulative_hedges(mut rule: crate::ast::Rule) -> crate::ast::Rule {
         before = next;
     }
     rule
+}
+
+/// The first piece of pyfuzzylite's formula syntax that `.fuzz` formulas
+/// do not have (its unary `~`, `.-`, `.+` and `!`, `**`, the words `and`
+/// and `or`, the constant `pi`), with its byte offset, what it is and what
+/// to write instead. Their precedences are pyfuzzylite's own (`~x ^ 2` is
+/// `(-x) ^ 2`, `.-x ^ 2` is `-(x ^ 2)`, `and`/`or` give 1 or 0 with NaN
+/// true), so they are refused by name rather than read approximately.
+fn pyfuzzylite_only(text: &str) -> Option<(usize, (&'static str, &'static str, &'static str))> {
+    const SYMBOLS: &[(&str, &str, &str)] = &[
+        ("**", "power", "write `^`"),
+        (".-", "unary minus", "write `(0 - x)`"),
+        (".+", "unary plus", "leave it out"),
+        ("~", "negation", "write `(0 - x)`"),
+        ("!", "logical not", "write `eq(x, 0)`"),
+    ];
+    const WORDS: &[(&str, &str, &str)] = &[
+        ("and", "logical and", "write `neq(a, 0) * neq(b, 0)`"),
+        ("or", "logical or", "write `max(neq(a, 0), neq(b, 0))`"),
+        ("pi", "the constant", "write 3.141592653589793"),
+    ];
+    let bytes = text.as_bytes();
+    for (i, _) in text.char_indices() {
+        if let Some(s) = SYMBOLS.iter().find(|(s, ..)| text[i..].starts_with(s)) {
+            // `1.-2` is a number then a minus, not pyfuzzylite's `.-`.
+            let after_digit = i > 0 && bytes[i - 1].is_ascii_digit();
+            if !(s.0.starts_with('.') && after_digit) {
+                return Some((i, *s));
+            }
+        }
+        let word_start = i == 0 || !(bytes[i - 1].is_ascii_alphanumeric() || bytes[i - 1] == b'_');
+        if word_start {
+            let end = text[i..]
+                .find(|c: char| !(c.is_ascii_alphanumeric() || c == '_'))
+                .map_or(text.len(), |e| i + e);
+            if let Some(w) = WORDS.iter().find(|(w, ..)| *w == &text[i..end]) {
+                return Some((i, *w));
+            }
+        }
+    }
+    None
+}
+
+/// Calls `f` on every proposition of an antecedent.
+fn visit_propositions(e: &mut crate::ast::Expr, f: &mut impl FnMut(&mut crate::ast::Proposition)) {
+    match e {
+        crate::ast::Expr::And(ops) | crate::ast::Expr::Or(ops) => {
+            ops.iter_mut().for_each(|o| visit_propositions(o, f))
+        }
+        crate::ast::Expr::Prop(p) => f(p),
+    }
 }
 
 fn ident(name: &str, span: Span) -> Ident {

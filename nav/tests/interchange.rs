@@ -277,10 +277,26 @@ fn import_errors_name_line_and_column() {
         rendered.starts_with("bad.fll:4:11: error: unknown FLL term type `Trianglee`"),
         "{rendered}"
     );
-    let disabled = "Engine: e\nInputVariable: a\n  enabled: false\n";
-    let d = parse(Format::Fll, disabled).expect_err("disabled variable");
-    assert!(flexnav_grammar::render(&d, "d.fll", disabled)
-        .contains("d.fll:3:12: error: `enabled: false` cannot be represented"));
+    // A disabled input is read (tests/fixtures/fll/disabled-variables); a
+    // condition on a disabled output is refused at the condition.
+    let disabled = "Engine: e\nOutputVariable: y\n  enabled: false\n  range: 0 1\n  term: t Ramp 0 1\nRuleBlock: r\n  rule: if y is t then y is t\n";
+    let d = parse(Format::Fll, disabled).expect_err("condition on a disabled output");
+    let rendered = flexnav_grammar::render(&d, "d.fll", disabled);
+    assert!(
+        rendered
+            .contains("d.fll:7:12: error: a condition on the disabled output `y` is not supported"),
+        "{rendered}"
+    );
+    // pyfuzzylite's own formula syntax is refused by name at its column.
+    let formula = "Engine: e\nInputVariable: a\n  range: 0 1\n  term: f Function 1 - ~x\n";
+    let d = parse(Format::Fll, formula).expect_err("pyfuzzylite formula syntax");
+    let rendered = flexnav_grammar::render(&d, "f.fll", formula);
+    assert!(
+        rendered.starts_with(
+            "f.fll:4:24: error: pyfuzzylite's formula syntax `~` (negation) is not supported"
+        ),
+        "{rendered}"
+    );
     let fcl = "FUNCTION_BLOCK f\nVAR_INPUT a : REAL; END_VAR\nFUZZIFY a\n  TERM t := SQUIGGLE 1 2;\nEND_FUZZIFY\nEND_FUNCTION_BLOCK\n";
     let d = parse(Format::Fcl, fcl).expect_err("unknown shape");
     assert!(flexnav_grammar::render(&d, "f.fcl", fcl)
