@@ -676,8 +676,8 @@ fn keep_extreme(degrees: &mut [f64], selected: &mut [bool], count: usize, highes
     for _ in 0..count {
         let mut best: Option<usize> = None;
         for (i, &d) in degrees.iter().enumerate() {
-            // Above 0, so not NaN either.
-            if selected[i] || !(d > 0.0) {
+            // Only degrees above 0 (a NaN is not).
+            if selected[i] || d <= 0.0 || d.is_nan() {
                 continue;
             }
             let better = best.is_none_or(|b| {
