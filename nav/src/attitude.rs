@@ -224,8 +224,9 @@ pub fn keep_heading(before: &Orientation, after: &Orientation, held: HeldAxis) -
         let n2 = a.x * a.x + a.y * a.y;
         (n2 >= MIN_HORIZONTAL * MIN_HORIZONTAL).then_some((a.x, a.y, n2))
     };
-    // Near vertical (a turn faster than the levelling follows), it points
-    // nowhere to hold: this one sample goes as it is.
+    // Near vertical (the estimate's up some 84° off the reference the held
+    // direction is level against: a jolt at full gain), it points nowhere
+    // to hold: this one sample goes as it is.
     let (Some(h0), Some(h1)) = (horizontal(before), horizontal(after)) else {
         return *after;
     };
