@@ -208,11 +208,11 @@ impl Table {
                 let literals = &self.literals[lr.literals.start as usize..lr.literals.end as usize];
                 let degrees = &mut s.rule_degrees[rules.clone()];
                 if finite {
-                    fire_literal_rules::<false>(literals, lr, &s.memberships, degrees)
+                    fire_literal_rules::<false, true>(literals, lr, &s.memberships, degrees)
                 } else if block.plain_max {
-                    fire_literal_rules::<true>(literals, lr, &s.memberships, degrees)
+                    fire_literal_rules::<true, true>(literals, lr, &s.memberships, degrees)
                 } else {
-                    raw_literal_rules(literals, lr, &s.memberships, degrees)
+                    fire_literal_rules::<true, false>(literals, lr, &s.memberships, degrees)
                 }
             }
             None => fire_rules(
@@ -371,8 +371,10 @@ fn compute_memberships(
 /// Rules that are all plain `min` conjunctions, in one pass over their
 /// literals. `NAN` false (as in the batch evaluator's twin): every
 /// membership is finite, so a plain minimum and product give the NaN-aware
-/// ones' numbers.
-fn fire_literal_rules<const NAN: bool>(
+/// ones' numbers. `CLEAN` false leaves the degrees raw (a NaN antecedent
+/// stays NaN), for a block that is not `plain_max`: its activation and
+/// hedges read them before they are cleared.
+fn fire_literal_rules<const NAN: bool, const CLEAN: bool>(
     literals: &[MembershipId],
     rules: &crate::table::LiteralRules,
     memberships: &[f64],
@@ -391,32 +393,11 @@ fn fire_literal_rules<const NAN: bool>(
                 acc
             };
         }
-        *degree = if NAN {
+        *degree = if NAN && CLEAN {
             fired(weight * acc)
         } else {
             weight * acc
         };
-        start = end as usize;
-    }
-}
-
-/// [`fire_literal_rules`] with NaN memberships possible and the degrees
-/// left raw (a NaN antecedent stays NaN), for a block that is not
-/// `plain_max`: its activation and hedges read them before they are
-/// cleared.
-fn raw_literal_rules(
-    literals: &[MembershipId],
-    rules: &crate::table::LiteralRules,
-    memberships: &[f64],
-    degrees: &mut [f64],
-) {
-    let mut start = 0;
-    for ((degree, &end), &weight) in degrees.iter_mut().zip(&rules.ends).zip(&rules.weights) {
-        let mut acc = 1.0;
-        for m in &literals[start..end as usize] {
-            acc = nan_min(acc, memberships[m.0 as usize]);
-        }
-        *degree = weight * acc;
         start = end as usize;
     }
 }
