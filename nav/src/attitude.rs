@@ -205,7 +205,7 @@ pub fn tilt_correction(
 }
 
 /// `after` turned about nav up so that the horizontal direction of the
-/// body axis `held` is `before`'s.
+/// body direction `held` is `before`'s.
 ///
 /// A tilt correction is a rotation about a horizontal axis, which leaves
 /// the heading alone only to first order: a sequence of them about varying
@@ -215,8 +215,8 @@ pub fn tilt_correction(
 /// cause (on the Husky drive at a fixed gain of 1 it cost 31 m of track
 /// against 2.8 m with the heading kept). Holding one body axis's
 /// horizontal direction makes the heading a function of the current tilt,
-/// so noise cannot wind it up. Which axis is held, see [`HeldAxis`].
-pub fn keep_heading(before: &Orientation, after: &Orientation, held: HeldAxis) -> Orientation {
+/// so noise cannot wind it up. Which direction is held, see [`HeldDirection`].
+pub fn keep_heading(before: &Orientation, after: &Orientation, held: HeldDirection) -> Orientation {
     let axis = held.vector();
     // The held direction's horizontal direction and its squared length.
     let horizontal = |q: &Orientation| {
@@ -275,16 +275,16 @@ const MIN_HORIZONTAL: f64 = 0.1;
 /// of a robot's bumps and starts, back and forth within a second or two,
 /// averages out of it.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct HeldAxis {
+pub struct HeldDirection {
     /// Unit body vector, perpendicular to `up_ref`.
     body: Vector3<f64>,
     /// The reference up direction, body coordinates; NaN before the first sample.
     up_ref: Vector3<f64>,
 }
 
-impl Default for HeldAxis {
+impl Default for HeldDirection {
     fn default() -> Self {
-        HeldAxis {
+        HeldDirection {
             body: Vector3::y(),
             up_ref: Vector3::repeat(f64::NAN),
         }
@@ -296,18 +296,18 @@ impl Default for HeldAxis {
 /// mean gravity of the rules' `tilt_gap_mean` is.
 pub const HELD_UP_MEAN_S: f64 = 5.0;
 
-impl HeldAxis {
+impl HeldDirection {
     /// The direction to hold after a sample `dt` seconds after the last,
     /// whose gyro step (the body's turn since the last sample) is `step`,
     /// where the estimated nav up direction is `up` (body coordinates).
-    pub fn follow(self, step: &Orientation, up: &Vector3<f64>, dt: f64) -> HeldAxis {
+    pub fn follow(self, step: &Orientation, up: &Vector3<f64>, dt: f64) -> HeldDirection {
         let up_ref = if self.up_ref.x.is_nan() {
             *up
         } else {
             let carried = step.inverse_transform_vector(&self.up_ref);
             (carried + (up - carried) * (dt / HELD_UP_MEAN_S).clamp(0.0, 1.0)).normalize()
         };
-        HeldAxis {
+        HeldDirection {
             body: level(self.body, &up_ref),
             up_ref,
         }
@@ -382,7 +382,7 @@ pub fn turn_toward(
     f: &Vector3<f64>,
     gain_x: f64,
     gain_y: f64,
-    held: HeldAxis,
+    held: HeldDirection,
 ) -> Orientation {
     let c = tilt_correction(up, f, gain_x, gain_y);
     if c == Vector3::zeros() {
@@ -610,8 +610,8 @@ mod tests {
     }
 
     /// A held direction along `v`, its reference up `up`.
-    fn held(v: Vector3<f64>, up: Vector3<f64>) -> HeldAxis {
-        HeldAxis {
+    fn held(v: Vector3<f64>, up: Vector3<f64>) -> HeldDirection {
+        HeldDirection {
             body: v.normalize(),
             up_ref: up,
         }
@@ -639,7 +639,7 @@ mod tests {
     fn the_held_direction_follows_the_gyros_not_the_jitter() {
         let turn = |deg: f64| UnitQuaternion::from_axis_angle(&Vector3::x_axis(), deg.to_radians());
         let dt = 0.01;
-        let start = HeldAxis::default().follow(&turn(0.0), &Vector3::z(), dt);
+        let start = HeldDirection::default().follow(&turn(0.0), &Vector3::z(), dt);
         assert_eq!(start.vector(), Vector3::y());
         // Pitched up by 25° and then 50° more, body y tilts; the held
         // direction is level at each step, still forward in the body's y-z plane.
@@ -665,7 +665,7 @@ mod tests {
             "{moved}"
         );
         // Starting on its side (body y up), the held direction is level at once.
-        let side = HeldAxis::default().follow(&turn(0.0), &Vector3::y(), dt);
+        let side = HeldDirection::default().follow(&turn(0.0), &Vector3::y(), dt);
         assert!(
             side.vector().dot(&Vector3::y()).abs() < 1e-12,
             "{}",
@@ -681,7 +681,7 @@ mod tests {
     fn the_held_direction_survives_any_sample() {
         let z = Vector3::z();
         let flip = UnitQuaternion::from_axis_angle(&Vector3::x_axis(), std::f64::consts::PI);
-        let start = HeldAxis::default().follow(&Orientation::identity(), &z, 0.01);
+        let start = HeldDirection::default().follow(&Orientation::identity(), &z, 0.01);
         let cases: [(Orientation, Vector3<f64>, f64); 4] = [
             (Orientation::identity(), -z, 2.5),
             (flip, z, 0.01),
@@ -717,7 +717,7 @@ mod tests {
         ] {
             let q = orientation(att);
             let up = body_up(&q);
-            let levelled = HeldAxis::default().follow(&Orientation::identity(), &up, 0.01);
+            let levelled = HeldDirection::default().follow(&Orientation::identity(), &up, 0.01);
             let body_y = held(Vector3::y(), up);
             let alpha = Vector3::y().dot(&up).abs().asin();
             for eps in [1e-3, 1e-4] {
@@ -754,7 +754,7 @@ mod tests {
             let phase = k as f64 * std::f64::consts::TAU / 20.0;
             (up + (u * phase.cos() + v * phase.sin()) * radius) * 9.81
         };
-        let (mut held_q, mut held, mut minimal) = (truth, HeldAxis::default(), truth);
+        let (mut held_q, mut held, mut minimal) = (truth, HeldDirection::default(), truth);
         for k in 0..20_000 {
             let up = body_up(&held_q);
             held = held.follow(&Orientation::identity(), &up, 0.01);

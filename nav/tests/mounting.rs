@@ -12,6 +12,7 @@ use flexnav_nav::log::Sample;
 use flexnav_nav::navigator::Mode;
 use flexnav_nav::robot::{Platform, Robot};
 use flexnav_nav::session::Session;
+use flexnav_nav::sim::Rng;
 use flexnav_nav::trajectory::Summary;
 use nalgebra::{UnitQuaternion, Vector3};
 use std::path::Path;
@@ -40,20 +41,10 @@ fn truth_rate(t: f64) -> Vector3<f64> {
     axis.normalize() * 40f64.to_radians()
 }
 
-/// A deterministic noise in [-1, 1] (xorshift), the same on every run.
-struct Noise(u64);
-
-impl Noise {
-    fn next(&mut self) -> f64 {
-        self.0 ^= self.0 << 13;
-        self.0 ^= self.0 >> 7;
-        self.0 ^= self.0 << 17;
-        (self.0 >> 11) as f64 / (1u64 << 52) as f64 - 1.0
-    }
-
-    fn vector(&mut self, scale: f64) -> Vector3<f64> {
-        Vector3::new(self.next(), self.next(), self.next()) * scale
-    }
+/// Uniform noise in [-scale, scale] per axis, from the simulator's seeded
+/// generator (the same on every run and platform).
+fn noise(rng: &mut Rng, scale: f64) -> Vector3<f64> {
+    Vector3::from_fn(|_, _| 2.0 * rng.uniform() - 1.0) * scale
 }
 
 /// The motion's samples, in the body frame of an IMU turned by `mount`
@@ -65,7 +56,7 @@ fn samples(mount: &Orientation, latitude_deg: f64) -> Vec<Sample> {
     let earth = attitude::earth_rate_nav(latitude_deg.to_radians());
     let dt = 1.0 / RATE_HZ;
     let bias = Vector3::new(0.1, -0.07, 0.05).map(f64::to_radians);
-    let mut noise = Noise(0x9E37_79B9_7F4A_7C15);
+    let mut rng = Rng::new(7);
     let mut q = Orientation::identity();
     let n = ((STILL_S + MOVING_S) * RATE_HZ) as usize;
     (0..n)
@@ -77,8 +68,8 @@ fn samples(mount: &Orientation, latitude_deg: f64) -> Vec<Sample> {
             let sway = if t < STILL_S { Vector3::zeros() } else { sway };
             let f = q.inverse_transform_vector(&(Vector3::z() * G + sway));
             let earth_body = q.inverse_transform_vector(&earth);
-            let gyro = w + earth_body + bias + noise.vector(0.3f64.to_radians());
-            let acc = f + noise.vector(0.1);
+            let gyro = w + earth_body + bias + noise(&mut rng, 0.3f64.to_radians());
+            let acc = f + noise(&mut rng, 0.1);
             let (gyro, acc) = (
                 mount.inverse_transform_vector(&gyro),
                 mount.inverse_transform_vector(&acc),

@@ -42,7 +42,7 @@ pub struct Navigator {
     /// The attitude itself; `est.attitude` is read off it after each sample.
     q: Orientation,
     /// The body direction whose horizontal direction tilt corrections keep.
-    held: attitude::HeldAxis,
+    held: attitude::HeldDirection,
     bias: [f64; 3],
     /// What the bias estimate is worth, when the robot says how to learn it while driving.
     bias_filter: Option<BiasFilter>,
@@ -144,7 +144,7 @@ impl Navigator {
                 ..Estimate::default()
             },
             q: attitude::orientation([0.0, 0.0, heading]),
-            held: attitude::HeldAxis::default(),
+            held: attitude::HeldDirection::default(),
             bias: [0.0; 3],
             bias_filter,
             calibration: Calibrated::Pending,

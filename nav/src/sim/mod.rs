@@ -23,7 +23,7 @@ use crate::attitude::{self, Euler};
 use crate::error::SimError;
 use crate::robot::Platform;
 use nalgebra::Vector3;
-use rng::Rng;
+pub use rng::Rng;
 use sensors::{Accelerometer, Encoder, Gyro, WheelYawRate};
 use std::io::Write;
 
