@@ -356,14 +356,26 @@ pub fn forward(yaw: f64, terrain_pitch: f64) -> [f64; 3] {
 
 /// Earth's rotation as body rates at attitude `q` and `latitude` (rad).
 pub fn earth_rate_body(q: &Orientation, latitude: f64) -> [f64; 3] {
-    earth_rate_in_body(q, &earth_rate_nav(latitude))
+    earth_rate_in_body(q, &earth_rate_nav(latitude, true))
 }
 
 /// Earth's rotation in the nav frame (east, north, up) at `latitude` (rad),
 /// rad/s: a constant of the site, computed once by the navigator.
-pub fn earth_rate_nav(latitude: f64) -> Vector3<f64> {
+///
+/// Its horizontal part, Ω·cos(latitude) toward north, can only be placed
+/// where the nav frame's north is known (`north_known`: the robot file
+/// gives the start heading). Without it, only the vertical part Ω·sin(lat)
+/// is returned: it is the same whatever the heading. Removing the
+/// horizontal part along a guessed north errs by 2·sin(Δψ/2) of it for a
+/// guess Δψ off, up to twice the part itself and 4/π of it on average over
+/// headings; leaving it in errs by the part itself at most. The static
+/// calibration takes what is left in into the bias at the start attitude,
+/// so it shows only as the body turns: some 0.003 deg/s at mid-latitudes,
+/// which the accelerometers correct in tilt.
+pub fn earth_rate_nav(latitude: f64, north_known: bool) -> Vector3<f64> {
     let (s, c) = latitude.sin_cos();
-    Vector3::new(0.0, c, s) * EARTH_RATE_RAD_S
+    let north = if north_known { c } else { 0.0 };
+    Vector3::new(0.0, north, s) * EARTH_RATE_RAD_S
 }
 
 /// The nav-frame Earth rate `earth_nav` seen in the body at attitude `q`.

@@ -148,8 +148,12 @@ pub struct Site {
     pub latitude_deg: f64,
     /// Local gravity, m/s².
     pub gravity_m_s2: f64,
-    /// Heading at the start (nav frame: 0 = facing north), deg.
-    pub initial_heading_deg: f64,
+    /// Heading at the start (nav frame: 0 = facing north), deg, when it is
+    /// known. Unknown (the key left out of a robot file), the yaw starts at
+    /// 0 and only the vertical part of Earth's rotation is taken off the
+    /// gyros, as [`crate::attitude::earth_rate_nav`] explains.
+    #[serde(default)]
+    pub initial_heading_deg: Option<f64>,
     /// The sample rate the ruleset's per-sample gains were tuned for, Hz;
     /// gains are rescaled to keep their time constants at other rates.
     pub gain_rate_hz: f64,
@@ -163,7 +167,8 @@ impl Default for Site {
         Site {
             latitude_deg: 42.29,
             gravity_m_s2: 9.80338,
-            initial_heading_deg: 0.0,
+            // The simulator's robots start facing north.
+            initial_heading_deg: Some(0.0),
             gain_rate_hz: 100.0,
             complementary_gain: 0.01,
         }

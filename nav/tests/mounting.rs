@@ -53,7 +53,7 @@ fn noise(rng: &mut Rng, scale: f64) -> Vector3<f64> {
 /// `latitude_deg`, accelerometer noise 0.1 m/s² and a hand's sway of
 /// 0.3 m/s².
 fn samples(mount: &Orientation, latitude_deg: f64) -> Vec<Sample> {
-    let earth = attitude::earth_rate_nav(latitude_deg.to_radians());
+    let earth = attitude::earth_rate_nav(latitude_deg.to_radians(), true);
     let dt = 1.0 / RATE_HZ;
     let bias = Vector3::new(0.1, -0.07, 0.05).map(f64::to_radians);
     let mut rng = Rng::new(7);

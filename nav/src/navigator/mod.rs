@@ -131,10 +131,13 @@ impl Navigator {
             (Mode::Flexnav, None) => return Err(BindError::NoRuleset),
             _ => None,
         };
-        let heading = robot.site.initial_heading_deg.to_radians();
+        let heading = robot.site.initial_heading_deg.unwrap_or(0.0).to_radians();
         let robot_g = robot.site.gravity_m_s2;
         let bias_filter = robot.bias.map(BiasFilter::new);
-        let earth_nav = attitude::earth_rate_nav(robot.site.latitude_deg.to_radians());
+        let earth_nav = attitude::earth_rate_nav(
+            robot.site.latitude_deg.to_radians(),
+            robot.site.initial_heading_deg.is_some(),
+        );
         Ok(Navigator {
             robot,
             mode,

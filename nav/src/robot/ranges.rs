@@ -72,7 +72,6 @@ fn keys(r: &Robot) -> Vec<(&'static str, &'static str, f64, Range)> {
         ),
         ("site", "latitude_deg", s.latitude_deg, Within(-90.0, 90.0)),
         ("site", "gravity_m_s2", s.gravity_m_s2, Positive),
-        ("site", "initial_heading_deg", s.initial_heading_deg, Finite),
         ("site", "gain_rate_hz", s.gain_rate_hz, Positive),
         (
             "site",
@@ -83,6 +82,9 @@ fn keys(r: &Robot) -> Vec<(&'static str, &'static str, f64, Range)> {
     ];
     if let Some(front) = g.H_S_F {
         keys.push(("geometry", "H_S_F", front, Positive));
+    }
+    if let Some(heading) = s.initial_heading_deg {
+        keys.push(("site", "initial_heading_deg", heading, Finite));
     }
     if let Some(bias) = c.turn_on_bias_deg_s {
         keys.push(("calibration", "turn_on_bias_deg_s", bias, NonNegative));
