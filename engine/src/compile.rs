@@ -10,9 +10,9 @@ use crate::model::{Condition, Defuzz, Model, OutputModel, Scheme, VarRef, Weight
 use crate::ops::{SNorm, TNorm};
 use crate::shape::Shape;
 use crate::table::{
-    BlockEntry, ConclusionEntry, Facts, Grid, Instr, LiteralRules, MembershipId, MembershipSlot,
-    OutputPlan, Pieces, Port, RuleEntry, SampleLine, SampleRun, SideTables, Signature, Sizes,
-    Table, ValueId,
+    BlockEntry, ConclusionEntry, Facts, Grid, Instr, LiteralRule, LiteralRules, MembershipId,
+    MembershipSlot, OutputPlan, Pieces, Port, RuleEntry, SampleLine, SampleRun, SideTables,
+    Signature, Sizes, Table, ValueId, PADDED_WIDTH,
 };
 use std::collections::HashMap;
 
@@ -206,15 +206,32 @@ impl<'a> Compiler<'a> {
             return None;
         }
         let start = rules[0].literals.as_ref()?.start;
-        let ends = rules
+        let first_conclusion = rules[0].conclusions.start;
+        let records: Vec<LiteralRule> = rules
             .iter()
-            .filter_map(|r| r.literals.as_ref().map(|l| l.end - start))
+            .filter_map(|r| {
+                let literals = r.literals.as_ref()?;
+                Some(LiteralRule {
+                    start: literals.start - start,
+                    end: literals.end - start,
+                    slots_end: r.conclusions.end - first_conclusion,
+                    weight: r.weight,
+                })
+            })
             .collect();
         let end = rules.last()?.literals.as_ref()?.end;
+        let conclusions = first_conclusion as usize..rules.last()?.conclusions.end as usize;
+        let all = &self.table.literals[start as usize..end as usize];
+        let (width, padded) = padded_literals(all, &records);
         Some(LiteralRules {
             literals: start..end,
-            ends,
-            weights: rules.iter().map(|r| r.weight).collect(),
+            rules: records,
+            slots: self.table.conclusions[conclusions]
+                .iter()
+                .map(|c| c.degree_slot)
+                .collect(),
+            width,
+            padded,
         })
     }
 
@@ -340,6 +357,27 @@ impl<'a> Compiler<'a> {
         };
         self.table
     }
+}
+
+/// [`LiteralRules::width`] and [`LiteralRules::padded`] of a block's rules.
+fn padded_literals(literals: &[MembershipId], rules: &[LiteralRule]) -> (usize, Vec<MembershipId>) {
+    let rule_literals = |r: &LiteralRule| &literals[r.start as usize..r.end as usize];
+    let width = rules
+        .iter()
+        .map(|r| rule_literals(r).len())
+        .max()
+        .unwrap_or(0);
+    if width > PADDED_WIDTH {
+        return (0, Vec::new());
+    }
+    let padded = rules
+        .iter()
+        .flat_map(|r| {
+            let own = rule_literals(r);
+            (0..width).map(move |k| own[k.min(own.len() - 1)])
+        })
+        .collect();
+    (width, padded)
 }
 
 fn signature(model: &Model) -> Signature {

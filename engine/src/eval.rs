@@ -7,7 +7,9 @@
 use crate::defuzz;
 use crate::model::Defuzz;
 use crate::ops::{activated, apply_hedge, fired, Activation, SNorm, TNorm};
-use crate::table::{BlockEntry, Instr, MembershipId, MembershipSlot, OutputPlan, Table};
+use crate::table::{
+    BlockEntry, Instr, LiteralRules, MembershipId, MembershipSlot, OutputPlan, Table,
+};
 use std::fmt;
 
 /// Working memory for evaluating one table. Reuse it across evaluations.
@@ -207,12 +209,32 @@ impl Table {
             Some(lr) => {
                 let literals = &self.literals[lr.literals.start as usize..lr.literals.end as usize];
                 let degrees = &mut s.rule_degrees[rules.clone()];
-                if finite {
-                    fire_literal_rules::<false, true>(literals, lr, &s.memberships, degrees)
-                } else if block.plain_max {
-                    fire_literal_rules::<true, true>(literals, lr, &s.memberships, degrees)
-                } else {
-                    fire_literal_rules::<true, false>(literals, lr, &s.memberships, degrees)
+                let (memberships, term_degrees) = (&s.memberships, &mut s.term_degrees);
+                match (finite, block.plain_max) {
+                    (true, true) => {
+                        return fire_and_record::<false>(
+                            literals,
+                            lr,
+                            memberships,
+                            degrees,
+                            term_degrees,
+                        )
+                    }
+                    (false, true) => {
+                        return fire_and_record::<true>(
+                            literals,
+                            lr,
+                            memberships,
+                            degrees,
+                            term_degrees,
+                        )
+                    }
+                    (true, false) => {
+                        fire_literal_rules::<false, true>(literals, lr, memberships, degrees)
+                    }
+                    (false, false) => {
+                        fire_literal_rules::<true, false>(literals, lr, memberships, degrees)
+                    }
                 }
             }
             None => fire_rules(
@@ -376,29 +398,105 @@ fn compute_memberships(
 /// hedges read them before they are cleared.
 fn fire_literal_rules<const NAN: bool, const CLEAN: bool>(
     literals: &[MembershipId],
-    rules: &crate::table::LiteralRules,
+    rules: &LiteralRules,
     memberships: &[f64],
     degrees: &mut [f64],
 ) {
     let mut start = 0;
-    for ((degree, &end), &weight) in degrees.iter_mut().zip(&rules.ends).zip(&rules.weights) {
-        let mut acc = 1.0;
-        for m in &literals[start..end as usize] {
-            let v = memberships[m.0 as usize];
-            acc = if NAN {
-                nan_min(acc, v)
-            } else if v < acc {
-                v
-            } else {
-                acc
-            };
+    for (degree, rule) in degrees.iter_mut().zip(&rules.rules) {
+        let acc = literal_min::<NAN>(&literals[start..rule.end as usize], memberships);
+        *degree = literal_degree::<NAN, CLEAN>(rule.weight, acc);
+        start = rule.end as usize;
+    }
+}
+
+/// [`fire_literal_rules`] for a `plain_max` block, each rule's conclusions
+/// recorded as soon as its degree is known: the slots see the degrees in
+/// the order [`record_plain_max`] gives them, without a second pass over
+/// the rules and their conclusion entries. The literals are read padded
+/// to the block's width where it has one ([`LiteralRules::padded`]).
+fn fire_and_record<const NAN: bool>(
+    literals: &[MembershipId],
+    rules: &LiteralRules,
+    memberships: &[f64],
+    degrees: &mut [f64],
+    term_degrees: &mut [f64],
+) {
+    let out = (degrees, term_degrees);
+    match rules.width {
+        1 => fire_padded::<NAN, 1>(rules, memberships, out),
+        2 => fire_padded::<NAN, 2>(rules, memberships, out),
+        3 => fire_padded::<NAN, 3>(rules, memberships, out),
+        4 => fire_padded::<NAN, 4>(rules, memberships, out),
+        _ => fire_and_record_by::<NAN>(rules, out, |r| {
+            let rule = &rules.rules[r];
+            literal_min::<NAN>(
+                &literals[rule.start as usize..rule.end as usize],
+                memberships,
+            )
+        }),
+    }
+}
+
+/// [`fire_and_record`] over [`LiteralRules::padded`] of width `K`.
+#[inline(always)]
+fn fire_padded<const NAN: bool, const K: usize>(
+    rules: &LiteralRules,
+    memberships: &[f64],
+    out: (&mut [f64], &mut [f64]),
+) {
+    let (padded, _) = rules.padded.as_chunks::<K>();
+    fire_and_record_by::<NAN>(rules, out, |r| literal_min::<NAN>(&padded[r], memberships));
+}
+
+/// The loop of [`fire_and_record`], rule `r`'s antecedent from
+/// `antecedent(r)`. A slot is never below +0 (it starts at 0 and only ever
+/// takes a larger degree), so a rule that did not fire records nothing and
+/// is skipped.
+#[inline(always)]
+fn fire_and_record_by<const NAN: bool>(
+    rules: &LiteralRules,
+    (degrees, term_degrees): (&mut [f64], &mut [f64]),
+    antecedent: impl Fn(usize) -> f64,
+) {
+    let mut slots_start = 0;
+    for (r, (degree, rule)) in degrees.iter_mut().zip(&rules.rules).enumerate() {
+        let d = literal_degree::<NAN, true>(rule.weight, antecedent(r));
+        *degree = d;
+        if d > 0.0 {
+            for &slot in &rules.slots[slots_start..rule.slots_end as usize] {
+                raise(&mut term_degrees[slot as usize], d);
+            }
         }
-        *degree = if NAN && CLEAN {
-            fired(weight * acc)
+        slots_start = rule.slots_end as usize;
+    }
+}
+
+/// The minimum of a rule's literals, from 1 (see [`fire_literal_rules`] for `NAN`).
+#[inline(always)]
+fn literal_min<const NAN: bool>(literals: &[MembershipId], memberships: &[f64]) -> f64 {
+    let mut acc = 1.0;
+    for m in literals {
+        let v = memberships[m.0 as usize];
+        acc = if NAN {
+            nan_min(acc, v)
+        } else if v < acc {
+            v
         } else {
-            weight * acc
+            acc
         };
-        start = end as usize;
+    }
+    acc
+}
+
+/// A literal rule's degree from its weight and antecedent (see
+/// [`fire_literal_rules`] for `NAN` and `CLEAN`).
+#[inline(always)]
+fn literal_degree<const NAN: bool, const CLEAN: bool>(weight: f64, acc: f64) -> f64 {
+    if NAN && CLEAN {
+        fired(weight * acc)
+    } else {
+        weight * acc
     }
 }
 
@@ -456,11 +554,18 @@ fn record_plain_max(
     term_degrees: &mut [f64],
 ) {
     for entry in conclusions {
-        let d = rule_degrees[entry.rule as usize];
-        let slot = &mut term_degrees[entry.degree_slot as usize];
-        if d > *slot {
-            *slot = d;
-        }
+        raise(
+            &mut term_degrees[entry.degree_slot as usize],
+            rule_degrees[entry.rule as usize],
+        );
+    }
+}
+
+/// Max aggregation of one more degree into a term's slot (neither NaN).
+#[inline(always)]
+fn raise(slot: &mut f64, d: f64) {
+    if d > *slot {
+        *slot = d;
     }
 }
 

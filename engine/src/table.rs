@@ -167,10 +167,37 @@ pub struct BlockEntry {
 pub struct LiteralRules {
     /// The block's literals in [`Table::literals`].
     pub literals: Range<u32>,
-    /// Per rule, where its literals end, relative to `literals.start`.
-    pub ends: Vec<u32>,
-    /// Per rule, its weight.
-    pub weights: Vec<f64>,
+    /// The rules in order: one record each, so the loop walks one array.
+    pub rules: Vec<LiteralRule>,
+    /// The degree slot of each of the block's conclusions, in order: what
+    /// a `plain_max` block records into, without the conclusion entries.
+    pub slots: Vec<u32>,
+    /// When no rule has more than [`PADDED_WIDTH`] literals: the most any
+    /// has, and every rule's literals padded to it by repeating its last
+    /// (a minimum with a value already in it is that minimum, to the bit,
+    /// NaN included), `width` per rule. A fixed count is a loop the
+    /// compiler unrolls, without the per-rule bounds and the loop control
+    /// the varying counts cost; 0 and empty otherwise.
+    pub width: usize,
+    /// The padded literals.
+    pub padded: Vec<MembershipId>,
+}
+
+/// The most literals a rule of [`LiteralRules::padded`] may have: Table
+/// II's rules have 1 to 3.
+pub const PADDED_WIDTH: usize = 4;
+
+/// One rule of [`LiteralRules`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LiteralRule {
+    /// Where its literals start, relative to `LiteralRules::literals.start`.
+    pub start: u32,
+    /// Where its literals end, relative to `LiteralRules::literals.start`.
+    pub end: u32,
+    /// Where its conclusions' slots end in `LiteralRules::slots`.
+    pub slots_end: u32,
+    /// Its weight.
+    pub weight: f64,
 }
 
 /// How an output turns its term degrees into a value.

@@ -610,7 +610,8 @@ fn fire_literal_rules<const NAN: bool, const CLEAN: bool>(
     s: &mut BatchScratch,
 ) {
     let mut start = 0;
-    for (r, (&end, &weight)) in rules.zip(lr.ends.iter().zip(&lr.weights)) {
+    for (r, rule) in rules.zip(&lr.rules) {
+        let (end, weight) = (rule.end, rule.weight);
         let mut acc = [1.0; LANES];
         for m in &literals[start..end as usize] {
             let g = group(&s.memberships, m.0 as usize);
