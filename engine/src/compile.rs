@@ -10,9 +10,9 @@ use crate::model::{Condition, Defuzz, Model, OutputModel, Scheme, VarRef, Weight
 use crate::ops::{SNorm, TNorm};
 use crate::shape::Shape;
 use crate::table::{
-    BlockEntry, ConclusionEntry, Facts, Grid, Instr, LiteralRule, LiteralRules, MembershipId,
-    MembershipSlot, OutputPlan, Pieces, Port, RuleEntry, SampleLine, SampleRun, SideTables,
-    Signature, Sizes, Table, ValueId, PADDED_WIDTH,
+    BlockEntry, ConclusionEntry, Facts, Grid, Instr, LiteralRule, LiteralRules, LonePiece,
+    MembershipId, MembershipSlot, OutputPlan, Pieces, Port, RuleEntry, SampleLine, SampleRun,
+    SideTables, Signature, Sizes, Table, ValueId, PADDED_WIDTH,
 };
 use std::collections::HashMap;
 
@@ -665,7 +665,7 @@ fn pieces(terms: &[Shape], min: f64, max: f64) -> Pieces {
         let (l, r) = lines[j * terms.len() + t];
         l > 0.0 || r > 0.0
     };
-    let spans = (0..terms.len())
+    let spans: Vec<(u32, u32)> = (0..terms.len())
         .map(|t| {
             let j0 = (0..intervals).find(|&j| nonzero(j, t)).unwrap_or(0);
             let j1 = (0..intervals)
@@ -681,7 +681,7 @@ fn pieces(terms: &[Shape], min: f64, max: f64) -> Pieces {
     let shared_list = (0..intervals as u32)
         .filter(|&j| shared[j as usize])
         .collect();
-    let runs = lines
+    let runs: Vec<f64> = lines
         .iter()
         .enumerate()
         .map(|(k, &(l, r))| {
@@ -689,6 +689,7 @@ fn pieces(terms: &[Shape], min: f64, max: f64) -> Pieces {
             crate::defuzz::run_per_rise(knots[j], knots[j + 1], l, r)
         })
         .collect();
+    let (lone, lone_spans) = lone_pieces(&knots, &lines, &runs, &spans, &shared);
     Pieces {
         knots,
         lines,
@@ -696,7 +697,35 @@ fn pieces(terms: &[Shape], min: f64, max: f64) -> Pieces {
         spans,
         shared,
         shared_list,
+        lone,
+        lone_spans,
     }
+}
+
+/// [`Pieces::lone`] and [`Pieces::lone_spans`]: each term's unshared
+/// intervals of its span, in order.
+fn lone_pieces(
+    knots: &[f64],
+    lines: &[(f64, f64)],
+    runs: &[f64],
+    spans: &[(u32, u32)],
+    shared: &[bool],
+) -> (Vec<LonePiece>, Vec<(u32, u32)>) {
+    let terms = spans.len();
+    let (mut lone, mut lone_spans) = (Vec::new(), Vec::with_capacity(terms));
+    for (t, &(j0, j1)) in spans.iter().enumerate() {
+        let start = lone.len() as u32;
+        for j in (j0 as usize..j1 as usize).filter(|&j| !shared[j]) {
+            lone.push(LonePiece {
+                xa: knots[j],
+                xb: knots[j + 1],
+                line: lines[j * terms + t],
+                run: runs[j * terms + t],
+            });
+        }
+        lone_spans.push((start, lone.len() as u32));
+    }
+    (lone, lone_spans)
 }
 
 /// Most break points one interval can need: a clip crossing per active term

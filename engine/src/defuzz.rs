@@ -361,28 +361,28 @@ fn exact_centroid(plan: &OutputPlan, pieces: &Pieces, work: &mut Work) -> f64 {
 /// sample). The terms and intervals are visited in the order the entries
 /// would visit them, so the sums are the same to the bit; the entries are
 /// only built when an interval is shared.
-fn exact_centroid_of_degrees(
+pub(crate) fn exact_centroid_of_degrees(
     plan: &OutputPlan,
     pieces: &Pieces,
     degrees: &[f64],
     work: &mut Work,
 ) -> f64 {
-    let positive = || {
-        let degrees = degrees.iter().copied().enumerate();
-        degrees.filter(|&(_, d)| is_positive(d))
-    };
     let mut fired = false;
     let mut sums = (0.0, 0.0);
-    for entry in positive() {
-        fired = true;
-        sums = add_lone_intervals(plan, pieces, entry, sums);
+    for (t, &d) in degrees.iter().enumerate() {
+        if is_positive(d) {
+            fired = true;
+            sums = add_lone_intervals(plan, pieces, (t, d), sums);
+        }
     }
     if !fired {
         return f64::NAN;
     }
     if !pieces.shared_list.is_empty() {
         work.entries.clear();
-        work.entries.extend(positive());
+        let positive = degrees.iter().copied().enumerate();
+        work.entries
+            .extend(positive.filter(|&(_, d)| is_positive(d)));
         sums = shared_moments(plan, pieces, work, sums);
     }
     centroid_of(sums.0, sums.1)
@@ -397,18 +397,14 @@ fn add_lone_intervals(
     (t, degree): (usize, f64),
     (mut area, mut moment): (f64, f64),
 ) -> (f64, f64) {
-    let terms = plan.terms.len();
-    let (j0, j1) = pieces.spans[t];
-    for j in (j0 as usize..j1 as usize).filter(|&j| !pieces.shared[j]) {
-        let (left, right) = pieces.lines[j * terms + t];
+    for piece in pieces.lone_of(t) {
+        let (left, right) = piece.line;
         let a = Activated {
             degree,
             left,
             right,
         };
-        let (xa, xb) = (pieces.knots[j], pieces.knots[j + 1]);
-        let run = pieces.runs[j * terms + t];
-        let (da, dm) = single_term_moments(&a, plan.implication, xa, xb, run);
+        let (da, dm) = single_term_moments(&a, plan.implication, piece.xa, piece.xb, piece.run);
         area += da;
         moment += dm;
     }

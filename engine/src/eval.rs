@@ -338,6 +338,9 @@ impl Table {
     pub(crate) fn defuzzify(&self, o: usize, plan: &OutputPlan, s: &mut Scratch) -> f64 {
         let offset = plan.degree_offset as usize;
         let degrees = &s.term_degrees[offset..offset + plan.terms.len()];
+        if let Some(pieces) = plan.exact_centroid_by_degrees() {
+            return defuzz::exact_centroid_of_degrees(plan, pieces, degrees, &mut s.work);
+        }
         match plan.defuzz {
             Defuzz::Integral { method, .. } if plan.combine == SNorm::Maximum => {
                 let activations = degrees.iter().copied().enumerate();
@@ -788,3 +791,6 @@ fn keep_extreme(degrees: &mut [f64], selected: &mut [bool], count: usize, highes
         .filter(|(_, s)| !**s)
         .for_each(|(d, _)| *d = 0.0);
 }
+
+#[cfg(test)]
+mod tests;

@@ -235,6 +235,23 @@ pub struct OutputPlan {
     pub pieces: Option<Pieces>,
 }
 
+impl OutputPlan {
+    /// The pieces of an exact centroid under max aggregation, which
+    /// `defuzz::integral` integrates from the term degrees
+    /// (`defuzz::exact_centroid_of_degrees`): the evaluator calls it
+    /// directly, without that dispatch (Table II's outputs, twice a sample).
+    #[inline]
+    pub(crate) fn exact_centroid_by_degrees(&self) -> Option<&Pieces> {
+        match self.defuzz {
+            Defuzz::Integral {
+                method: IntegralMethod::Centroid,
+                ..
+            } if self.combine == SNorm::Maximum && self.grid.is_none() => self.pieces.as_ref(),
+            _ => None,
+        }
+    }
+}
+
 /// A sampled output range: sample positions and each term's membership there.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Grid {
@@ -320,6 +337,37 @@ pub struct Pieces {
     pub shared: Vec<bool>,
     /// The shared intervals, ascending.
     pub shared_list: Vec<u32>,
+    /// Every term's intervals that no other term shares, term after term,
+    /// each ascending, with what the exact centroid reads of them: term `t`'s
+    /// are `lone[lone_spans[t].0..lone_spans[t].1]` ([`Pieces::lone_of`]).
+    /// The centroid then walks a term's own pieces instead of testing and
+    /// indexing every interval of its span.
+    pub lone: Vec<LonePiece>,
+    /// Per term, its range in [`Pieces::lone`].
+    pub lone_spans: Vec<(u32, u32)>,
+}
+
+/// One term alone on one interval: the interval, the term's line on it
+/// and its run per rise ([`Pieces::runs`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LonePiece {
+    /// The interval's left knot.
+    pub xa: f64,
+    /// The interval's right knot.
+    pub xb: f64,
+    /// The term's (left, right) limit on it.
+    pub line: (f64, f64),
+    /// Its run per rise.
+    pub run: f64,
+}
+
+impl Pieces {
+    /// Term `t`'s lone pieces, ascending.
+    #[inline]
+    pub fn lone_of(&self, t: usize) -> &[LonePiece] {
+        let (a, b) = self.lone_spans[t];
+        &self.lone[a as usize..b as usize]
+    }
 }
 
 /// Names, order, units and ranges of a table's inputs and outputs: what a

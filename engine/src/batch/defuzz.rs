@@ -182,11 +182,9 @@ pub(super) fn exact_centroid(
         if !any {
             continue;
         }
-        let (j0, j1) = pieces.spans[t];
-        for j in (j0 as usize..j1 as usize).filter(|&j| !pieces.shared[j]) {
-            let (left, right) = pieces.lines[j * terms + t];
-            let run = pieces.runs[j * terms + t];
-            let (xa, xb) = (pieces.knots[j], pieces.knots[j + 1]);
+        for piece in pieces.lone_of(t) {
+            let ((left, right), run) = (piece.line, piece.run);
+            let (xa, xb) = (piece.xa, piece.xb);
             for l in 0..LANES {
                 let (da, dm) = single_term(d[l], left, right, plan.implication, xa, xb, run);
                 // The sums are never -0, so adding +0 leaves them as they are.
