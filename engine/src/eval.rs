@@ -163,27 +163,32 @@ impl Table {
         if scratch.shape_key != key(self) {
             *scratch = Scratch::new(self);
         }
-        scratch.values[..n_in].copy_from_slice(inputs);
-        for (v, port) in scratch.values[..n_in]
-            .iter_mut()
-            .zip(&self.signature.inputs)
-        {
-            if port.clamp {
-                *v = v.clamp(port.min, port.max);
-            }
+        // Trapezoids of inputs without NaN are finite, and then the rules
+        // need no NaN-aware minimum (as in the batch evaluator). Copied,
+        // clamped and tested in one pass.
+        let mut finite = !self.facts.shape_slots;
+        let ports = &self.signature.inputs;
+        for ((v, &x), port) in scratch.values[..n_in].iter_mut().zip(inputs).zip(ports) {
+            *v = if port.clamp {
+                x.clamp(port.min, port.max)
+            } else {
+                x
+            };
+            finite &= !v.is_nan();
         }
         // Until an output is defuzzified below, formulas that read it see its
-        // previous value (as fuzzylite's do).
-        let (values, previous) = (&mut scratch.values, &scratch.previous);
-        values[n_in..].copy_from_slice(previous);
+        // previous value (as fuzzylite's do). A table that does not carry
+        // state has none that reads an output (`batch::carries_state`), and
+        // every output's value is written before it is read.
+        if self.facts.carries_state {
+            let (values, previous) = (&mut scratch.values, &scratch.previous);
+            values[n_in..].copy_from_slice(previous);
+        }
         if self.facts.presence {
             scratch.term_degrees.copy_from_slice(&self.degree_init);
         } else {
             scratch.term_degrees.fill(0.0);
         }
-        // Trapezoids of inputs without NaN are finite, and then the rules
-        // need no NaN-aware minimum (as in the batch evaluator).
-        let finite = !self.facts.shape_slots && scratch.values[..n_in].iter().all(|v| !v.is_nan());
         for block in &self.blocks {
             if block.sequential {
                 self.run_block_sequentially(block, scratch);

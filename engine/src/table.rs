@@ -242,11 +242,13 @@ impl OutputPlan {
     /// directly, without that dispatch (Table II's outputs, twice a sample).
     #[inline]
     pub(crate) fn exact_centroid_by_degrees(&self) -> Option<&Pieces> {
+        // Pieces first: a sampled output (no pieces) pays one test.
+        let pieces = self.pieces.as_ref()?;
         match self.defuzz {
             Defuzz::Integral {
                 method: IntegralMethod::Centroid,
                 ..
-            } if self.combine == SNorm::Maximum && self.grid.is_none() => self.pieces.as_ref(),
+            } if self.combine == SNorm::Maximum && self.grid.is_none() => Some(pieces),
             _ => None,
         }
     }
