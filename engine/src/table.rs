@@ -167,10 +167,37 @@ pub struct BlockEntry {
 pub struct LiteralRules {
     /// The block's literals in [`Table::literals`].
     pub literals: Range<u32>,
-    /// Per rule, where its literals end, relative to `literals.start`.
-    pub ends: Vec<u32>,
-    /// Per rule, its weight.
-    pub weights: Vec<f64>,
+    /// The rules in order: one record each, so the loop walks one array.
+    pub rules: Vec<LiteralRule>,
+    /// The degree slot of each of the block's conclusions, in order: what
+    /// a `plain_max` block records into, without the conclusion entries.
+    pub slots: Vec<u32>,
+    /// When no rule has more than [`PADDED_WIDTH`] literals: the most any
+    /// has, and every rule's literals padded to it by repeating its last
+    /// (a minimum with a value already in it is that minimum, to the bit,
+    /// NaN included), `width` per rule. A fixed count is a loop the
+    /// compiler unrolls, without the per-rule bounds and the loop control
+    /// the varying counts cost; 0 and empty otherwise.
+    pub width: usize,
+    /// The padded literals.
+    pub padded: Vec<MembershipId>,
+}
+
+/// The most literals a rule of [`LiteralRules::padded`] may have: Table
+/// II's rules have 1 to 3.
+pub const PADDED_WIDTH: usize = 4;
+
+/// One rule of [`LiteralRules`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LiteralRule {
+    /// Where its literals start, relative to `LiteralRules::literals.start`.
+    pub start: u32,
+    /// Where its literals end, relative to `LiteralRules::literals.start`.
+    pub end: u32,
+    /// Where its conclusions' slots end in `LiteralRules::slots`.
+    pub slots_end: u32,
+    /// Its weight.
+    pub weight: f64,
 }
 
 /// How an output turns its term degrees into a value.
@@ -206,6 +233,25 @@ pub struct OutputPlan {
     pub grid: Option<Grid>,
     /// Precomputed pieces for the exact scheme.
     pub pieces: Option<Pieces>,
+}
+
+impl OutputPlan {
+    /// The pieces of an exact centroid under max aggregation, which
+    /// `defuzz::integral` integrates from the term degrees
+    /// (`defuzz::exact_centroid_of_degrees`): the evaluator calls it
+    /// directly, without that dispatch (Table II's outputs, twice a sample).
+    #[inline]
+    pub(crate) fn exact_centroid_by_degrees(&self) -> Option<&Pieces> {
+        // Pieces first: a sampled output (no pieces) pays one test.
+        let pieces = self.pieces.as_ref()?;
+        match self.defuzz {
+            Defuzz::Integral {
+                method: IntegralMethod::Centroid,
+                ..
+            } if self.combine == SNorm::Maximum && self.grid.is_none() => Some(pieces),
+            _ => None,
+        }
+    }
 }
 
 /// A sampled output range: sample positions and each term's membership there.
@@ -293,6 +339,37 @@ pub struct Pieces {
     pub shared: Vec<bool>,
     /// The shared intervals, ascending.
     pub shared_list: Vec<u32>,
+    /// Every term's intervals that no other term shares, term after term,
+    /// each ascending, with what the exact centroid reads of them: term `t`'s
+    /// are `lone[lone_spans[t].0..lone_spans[t].1]` ([`Pieces::lone_of`]).
+    /// The centroid then walks a term's own pieces instead of testing and
+    /// indexing every interval of its span.
+    pub lone: Vec<LonePiece>,
+    /// Per term, its range in [`Pieces::lone`].
+    pub lone_spans: Vec<(u32, u32)>,
+}
+
+/// One term alone on one interval: the interval, the term's line on it
+/// and its run per rise ([`Pieces::runs`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LonePiece {
+    /// The interval's left knot.
+    pub xa: f64,
+    /// The interval's right knot.
+    pub xb: f64,
+    /// The term's (left, right) limit on it.
+    pub line: (f64, f64),
+    /// Its run per rise.
+    pub run: f64,
+}
+
+impl Pieces {
+    /// Term `t`'s lone pieces, ascending.
+    #[inline]
+    pub fn lone_of(&self, t: usize) -> &[LonePiece] {
+        let (a, b) = self.lone_spans[t];
+        &self.lone[a as usize..b as usize]
+    }
 }
 
 /// Names, order, units and ranges of a table's inputs and outputs: what a
