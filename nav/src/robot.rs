@@ -149,10 +149,10 @@ pub struct Site {
     /// Local gravity, m/s².
     pub gravity_m_s2: f64,
     /// Heading at the start (nav frame: 0 = facing north), deg, when it is
-    /// known. Unknown (the key left out of a robot file), the yaw starts at
-    /// 0 and only the vertical part of Earth's rotation is taken off the
-    /// gyros, as [`crate::attitude::earth_rate_nav`] explains.
-    #[serde(default)]
+    /// known. Unknown (the key left out of a robot file, or no `[site]`),
+    /// the yaw starts at 0 and only the vertical part of Earth's rotation
+    /// is taken off the gyros, as [`crate::attitude::earth_rate_nav`]
+    /// explains.
     pub initial_heading_deg: Option<f64>,
     /// The sample rate the ruleset's per-sample gains were tuned for, Hz;
     /// gains are rescaled to keep their time constants at other rates.
@@ -167,8 +167,7 @@ impl Default for Site {
         Site {
             latitude_deg: 42.29,
             gravity_m_s2: 9.80338,
-            // The simulator's robots start facing north.
-            initial_heading_deg: Some(0.0),
+            initial_heading_deg: None,
             gain_rate_hz: 100.0,
             complementary_gain: 0.01,
         }
@@ -231,7 +230,8 @@ impl Robot {
         Ok(robot)
     }
 
-    /// A default robot of the given platform.
+    /// A default robot of the given platform, facing north at the start as
+    /// the simulator's robots do.
     pub fn default_for(platform: Platform) -> Robot {
         let mut calibration = Calibration::default();
         if platform == Platform::Segway {
@@ -246,7 +246,11 @@ impl Robot {
             rules: None,
             geometry: Geometry::default(),
             calibration,
-            site: Site::default(),
+            site: Site {
+                // The simulator's robots start facing north.
+                initial_heading_deg: Some(0.0),
+                ..Site::default()
+            },
             bias: None,
             limits: Limits::default(),
             ros: None,

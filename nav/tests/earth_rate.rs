@@ -89,3 +89,27 @@ fn an_unknown_start_heading_removes_only_the_vertical_earth_rate() {
         "guessed north: {guessed_north} deg, unknown: {unknown} deg"
     );
 }
+
+#[test]
+fn a_robot_file_says_whether_the_start_heading_is_known() {
+    let heading = |text: &str| {
+        Robot::from_toml(text, std::path::Path::new("robot.toml"))
+            .expect("robot file")
+            .site
+            .initial_heading_deg
+    };
+    assert_eq!(heading("platform = \"rigid\"\n"), None);
+    assert_eq!(
+        heading("platform = \"rigid\"\n[site]\nlatitude_deg = 10\n"),
+        None
+    );
+    assert_eq!(
+        heading("platform = \"rigid\"\n[site]\ninitial_heading_deg = 90\n"),
+        Some(90.0)
+    );
+    // The built-in robots are the simulator's, which start facing north.
+    assert_eq!(
+        Robot::default_for(Platform::Rigid).site.initial_heading_deg,
+        Some(0.0)
+    );
+}
