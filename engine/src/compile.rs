@@ -397,7 +397,8 @@ fn output_plan(o: &OutputModel, degree_offset: u32, implication: TNorm) -> Outpu
         _ => o.aggregation.unwrap_or(SNorm::Sum),
     };
     OutputPlan {
-        presence: !matches!(o.defuzz, Defuzz::Integral { .. }) || combine != SNorm::Maximum,
+        presence: !matches!(o.defuzz, Defuzz::Integral { .. })
+            || !crate::ops::by_term(combine, implication),
         defuzz: infer_weighted(o.defuzz, &terms),
         combine,
         implication,

@@ -173,7 +173,14 @@ fn sample_curve(
         if d == 0.0 {
             continue;
         }
-        let (lo, hi) = (grid.support[t].0 as usize, grid.support[t].1 as usize);
+        // Beyond the term's support its membership is 0, and so is the
+        // implied set, unless `T(d, 0)` is not (`bounded_difference` above
+        // 1, `einstein`'s 0/0 at 2): fuzzylite implies over the whole range.
+        let (lo, hi) = if implication.apply(d, 0.0) == 0.0 {
+            (grid.support[t].0 as usize, grid.support[t].1 as usize)
+        } else {
+            (0, n)
+        };
         lo_all = lo_all.min(lo);
         hi_all = hi_all.max(hi);
         let m = &grid.memberships[t * n + lo..t * n + hi];

@@ -317,7 +317,7 @@ impl Table {
         let offset = plan.degree_offset as usize;
         let degrees = &s.term_degrees[offset..offset + plan.terms.len()];
         match plan.defuzz {
-            Defuzz::Integral { method, .. } if plan.combine == SNorm::Maximum => {
+            Defuzz::Integral { method, .. } if plan.by_term() => {
                 let activations = degrees.iter().copied().enumerate();
                 defuzz::integral(plan, method, (activations, Some(degrees)), &mut s.work)
             }

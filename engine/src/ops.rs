@@ -174,6 +174,27 @@ impl SNorm {
     }
 }
 
+/// Whether an integral output's aggregated set is read from one degree per
+/// term, the largest of the term's activations, over the term's support.
+/// fuzzylite aggregates every activation's implied set `T(d, m)` over the
+/// whole range; under `max` that is `T` of the largest `d`, zero where the
+/// term is, when `T(d, m)` grows with `d` and `T(d, 0)` is 0 for every
+/// degree a rule reaches (above 1 under an unbounded sum, below 0 under
+/// `not` of such a degree). `min`, `product` and `nilpotent` do; `drastic`
+/// and `einstein` fall above 1 (`drastic(1.0004, 1)` is 0 where
+/// `drastic(0.04, 1)` is 0.04), `hamacher` below 0 (`hamacher(-0.5, 0.2)`
+/// is 0.5), and `bounded_difference(d, 0)` is `d - 1` above 1. Otherwise
+/// the output reads its list of activations, as under any other
+/// aggregation.
+#[inline]
+pub fn by_term(aggregation: SNorm, implication: TNorm) -> bool {
+    aggregation == SNorm::Maximum
+        && matches!(
+            implication,
+            TNorm::Minimum | TNorm::Product | TNorm::Nilpotent
+        )
+}
+
 /// A rule's firing degree from its antecedent's value: a NaN antecedent
 /// (one of its inputs is NaN) does not fire, as fuzzylite turns a NaN
 /// activation degree into 0. What a rule's degree shows after an

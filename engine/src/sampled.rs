@@ -20,7 +20,7 @@
 
 use crate::defuzz::{max, min, total, PARTIALS};
 use crate::model::IntegralMethod;
-use crate::ops::{SNorm, TNorm};
+use crate::ops::TNorm;
 use crate::table::{Grid, OutputPlan, SampleLine};
 
 /// At most this many terms of an output are aggregated sample by sample in
@@ -122,7 +122,7 @@ pub(crate) fn try_centroid<const N: usize>(
     degrees: Degrees<'_>,
     raw: &mut [f64; N],
 ) -> bool {
-    if !grid.plain || method != IntegralMethod::Centroid || plan.combine != SNorm::Maximum {
+    if !grid.plain || method != IntegralMethod::Centroid || !plan.by_term() {
         return false;
     }
     let terms = plan.terms.len();

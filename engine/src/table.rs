@@ -188,9 +188,10 @@ pub struct OutputPlan {
     /// from one activated at some degree, as fuzzylite's list of activated
     /// terms does: a weighted output defuzzifies the activated terms only,
     /// and a term's first activation is its degree as it is, not combined
-    /// with 0. Not for an integral output aggregated by `max`, where an
-    /// absent term and one at 0 give the same set (and its degrees are read
-    /// as they are by the grid and the exact centroid).
+    /// with 0. Not for an integral output read by term
+    /// ([`OutputPlan::by_term`]), where an absent term and one at 0 give the
+    /// same set (and its degrees are read as they are by the grid and the
+    /// exact centroid).
     pub presence: bool,
     /// Offset of its terms in the per-term degree array.
     pub degree_offset: u32,
@@ -206,6 +207,15 @@ pub struct OutputPlan {
     pub grid: Option<Grid>,
     /// Precomputed pieces for the exact scheme.
     pub pieces: Option<Pieces>,
+}
+
+impl OutputPlan {
+    /// An integral output's set is read from one degree per term
+    /// ([`crate::ops::by_term`]), not from its list of activations.
+    #[inline]
+    pub(crate) fn by_term(&self) -> bool {
+        crate::ops::by_term(self.combine, self.implication)
+    }
 }
 
 /// A sampled output range: sample positions and each term's membership there.

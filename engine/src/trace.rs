@@ -4,7 +4,6 @@
 use crate::defuzz::aggregated_membership;
 use crate::eval::{EvalError, Scratch};
 use crate::model::Defuzz;
-use crate::ops::SNorm;
 use crate::table::{RuleId, Table};
 
 /// How one evaluation came about.
@@ -110,7 +109,7 @@ impl Table {
             Defuzz::Integral { .. } => (0..SET_POINTS)
                 .map(|i| {
                     let x = plan.min + (plan.max - plan.min) * i as f64 / (SET_POINTS - 1) as f64;
-                    let y = if plan.combine == SNorm::Maximum {
+                    let y = if plan.by_term() {
                         aggregated_membership(plan, x, degrees.iter().copied().enumerate())
                     } else {
                         let list = self.output_conclusions[o].iter().map(|&c| {

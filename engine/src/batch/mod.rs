@@ -23,7 +23,7 @@ mod kernel;
 use crate::eval::{activate, aggregate, key, nan_min, EvalError, Scratch, ScratchKey};
 use crate::formula::FormulaOp;
 use crate::model::{Defuzz, IntegralMethod};
-use crate::ops::{activated, apply_hedge, fired, Activation, SNorm, TNorm};
+use crate::ops::{activated, apply_hedge, fired, Activation, TNorm};
 use crate::shape::{at_most_one, ShapeKind};
 use crate::table::{BlockEntry, Instr, MembershipSlot, Table};
 use defuzz::{Sub, W};
@@ -509,7 +509,7 @@ impl Table {
         let mut raw = [f64::NAN; LANES];
         let degrees = &s.term_degrees;
         match (plan.defuzz, &plan.grid, &plan.pieces) {
-            (Defuzz::Integral { method, .. }, Some(grid), _) if plan.combine == SNorm::Maximum => {
+            (Defuzz::Integral { method, .. }, Some(grid), _) if plan.by_term() => {
                 for k in 0..LANES / W {
                     let buffers = (&mut s.curve[..], &mut s.column[..]);
                     let raw: &mut Sub = at_mut(&mut raw, k * W);
@@ -517,7 +517,7 @@ impl Table {
                 }
             }
             (Defuzz::Integral { method, .. }, None, Some(pieces))
-                if plan.combine == SNorm::Maximum && method == IntegralMethod::Centroid =>
+                if plan.by_term() && method == IntegralMethod::Centroid =>
             {
                 defuzz::exact_centroid(plan, pieces, degrees, &mut s.lane.work, &mut raw)
             }
