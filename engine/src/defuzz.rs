@@ -235,16 +235,21 @@ pub(crate) fn grid_statistic(method: IntegralMethod, xs: &[f64], ys: &[f64]) -> 
 }
 
 /// The sample(s) where the cumulative area is closest to half, averaged.
+/// A NaN sample (an implication's 0/0) adds no area, as pyfuzzylite's
+/// `nancumsum` counts it, and ties with the sample before it. The area may
+/// be negative (an implication below 0); a NaN share (a total of 0 or
+/// infinity) makes the value NaN, as numpy's `min` over the shares does.
 fn grid_bisector(xs: &[f64], ys: &[f64]) -> f64 {
-    let total: f64 = ys.iter().sum();
-    if !is_positive(total) {
-        return f64::NAN;
-    }
+    let area = |y: f64| if y.is_nan() { 0.0 } else { y };
+    let total: f64 = ys.iter().map(|&y| area(y)).sum();
     let mut best = f64::INFINITY;
     let (mut sum_x, mut count, mut cumulative) = (0.0, 0.0, 0.0);
     for (&x, &y) in xs.iter().zip(ys) {
-        cumulative += y;
+        cumulative += area(y);
         let gap = (cumulative / total - 0.5).abs();
+        if gap.is_nan() {
+            return f64::NAN;
+        }
         if gap < best {
             best = gap;
             sum_x = x;
@@ -257,9 +262,12 @@ fn grid_bisector(xs: &[f64], ys: &[f64]) -> f64 {
     sum_x / count
 }
 
+/// The smallest, largest or mean sample at the set's top. A NaN sample
+/// makes the top NaN, as numpy's `max` does in pyfuzzylite, and then no
+/// sample is at it: the value is NaN.
 fn grid_maximum(method: IntegralMethod, xs: &[f64], ys: &[f64]) -> f64 {
     let top = ys.iter().copied().fold(0.0, max);
-    if !is_positive(top) {
+    if !is_positive(top) || ys.iter().any(|y| y.is_nan()) {
         return f64::NAN;
     }
     let mut at_top = xs
