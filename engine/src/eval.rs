@@ -347,7 +347,7 @@ impl Table {
             return defuzz::exact_centroid_of_degrees(plan, pieces, degrees, &mut s.work);
         }
         match plan.defuzz {
-            Defuzz::Integral { method, .. } if plan.combine == SNorm::Maximum => {
+            Defuzz::Integral { method, .. } if plan.by_term() => {
                 let activations = degrees.iter().copied().enumerate();
                 defuzz::integral(plan, method, (activations, Some(degrees)), &mut s.work)
             }

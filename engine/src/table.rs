@@ -215,9 +215,10 @@ pub struct OutputPlan {
     /// from one activated at some degree, as fuzzylite's list of activated
     /// terms does: a weighted output defuzzifies the activated terms only,
     /// and a term's first activation is its degree as it is, not combined
-    /// with 0. Not for an integral output aggregated by `max`, where an
-    /// absent term and one at 0 give the same set (and its degrees are read
-    /// as they are by the grid and the exact centroid).
+    /// with 0. Not for an integral output read by term
+    /// ([`OutputPlan::by_term`]), where an absent term and one at 0 give the
+    /// same set (and its degrees are read as they are by the grid and the
+    /// exact centroid).
     pub presence: bool,
     /// Offset of its terms in the per-term degree array.
     pub degree_offset: u32,
@@ -236,7 +237,8 @@ pub struct OutputPlan {
 }
 
 impl OutputPlan {
-    /// The pieces of an exact centroid under max aggregation, which
+    /// The pieces of an exact centroid read from one degree per term
+    /// ([`OutputPlan::by_term`]), which
     /// `defuzz::integral` integrates from the term degrees
     /// (`defuzz::exact_centroid_of_degrees`): the evaluator calls it
     /// directly, without that dispatch (Table II's outputs, twice a sample).
@@ -248,9 +250,16 @@ impl OutputPlan {
             Defuzz::Integral {
                 method: IntegralMethod::Centroid,
                 ..
-            } if self.combine == SNorm::Maximum && self.grid.is_none() => Some(pieces),
+            } if self.by_term() && self.grid.is_none() => Some(pieces),
             _ => None,
         }
+    }
+
+    /// An integral output's set is read from one degree per term
+    /// ([`crate::ops::by_term`]), not from its list of activations.
+    #[inline]
+    pub(crate) fn by_term(&self) -> bool {
+        crate::ops::by_term(self.combine, self.implication)
     }
 }
 
