@@ -215,31 +215,19 @@ impl Table {
                 let literals = &self.literals[lr.literals.start as usize..lr.literals.end as usize];
                 let degrees = &mut s.rule_degrees[rules.clone()];
                 let (memberships, term_degrees) = (&s.memberships, &mut s.term_degrees);
-                match (finite, block.plain_max) {
-                    (true, true) => {
-                        return fire_and_record::<false>(
-                            literals,
-                            lr,
-                            memberships,
-                            degrees,
-                            term_degrees,
-                        )
-                    }
-                    (false, true) => {
-                        return fire_and_record::<true>(
-                            literals,
-                            lr,
-                            memberships,
-                            degrees,
-                            term_degrees,
-                        )
-                    }
-                    (true, false) => {
-                        fire_literal_rules::<false, true>(literals, lr, memberships, degrees)
-                    }
-                    (false, false) => {
-                        fire_literal_rules::<true, false>(literals, lr, memberships, degrees)
-                    }
+                if block.plain_max {
+                    // NaN-aware minimums only where an input may be NaN.
+                    let fire = if finite {
+                        fire_and_record::<false>
+                    } else {
+                        fire_and_record::<true>
+                    };
+                    return fire(literals, lr, memberships, degrees, term_degrees);
+                }
+                if finite {
+                    fire_literal_rules::<false, true>(literals, lr, memberships, degrees)
+                } else {
+                    fire_literal_rules::<true, false>(literals, lr, memberships, degrees)
                 }
             }
             None => fire_rules(
