@@ -53,8 +53,8 @@ pub(crate) struct Activated {
 }
 
 /// Defuzzifies an integral output from its (term, degree) activations and,
-/// under max aggregation, the same as one degree per term (which the
-/// sampled centroid by runs reads).
+/// where one degree per term is read ([`OutputPlan::by_term`]), the same
+/// as one degree per term (which the sampled centroid by runs reads).
 pub(crate) fn integral(
     plan: &OutputPlan,
     method: IntegralMethod,
@@ -81,12 +81,9 @@ pub(crate) fn integral(
                 grid_statistic(method, &grid.xs, curve)
             }
         }
-        (None, Some(pieces)) => match degrees {
-            Some(degrees) if method == IntegralMethod::Centroid => {
-                exact_centroid_of_degrees(plan, pieces, degrees, work)
-            }
-            _ => exact(plan, pieces, method, activations, work),
-        },
+        // The exact centroid from one degree per term is the evaluator's
+        // own call (`OutputPlan::exact_centroid_by_degrees`), before this.
+        (None, Some(pieces)) => exact(plan, pieces, method, activations, work),
         (None, None) => f64::NAN,
     }
 }

@@ -75,6 +75,8 @@ mod smoke;
 pub mod snapshot;
 mod surface;
 mod table;
+#[cfg(test)]
+mod test_rng;
 mod trace;
 pub mod view;
 

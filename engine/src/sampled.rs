@@ -445,21 +445,7 @@ mod tests {
     use crate::model::{IntegralMethod, Scheme};
     use crate::shape::{Shape, ShapeKind};
 
-    /// A small xorshift: the same cases on every run.
-    struct Rng(u64);
-
-    impl Rng {
-        fn next(&mut self) -> f64 {
-            self.0 ^= self.0 << 13;
-            self.0 ^= self.0 >> 7;
-            self.0 ^= self.0 << 17;
-            (self.0 >> 11) as f64 / (1u64 << 53) as f64
-        }
-
-        fn below(&mut self, n: usize) -> usize {
-            (self.next() * n as f64) as usize
-        }
-    }
+    use crate::test_rng::Rng;
 
     /// A line's area and moment under min and product implication are its
     /// samples' sums added one by one, to rounding: for rising, falling and

@@ -6,6 +6,7 @@
 //! inside, outside and NaN.
 
 use crate::table::Table;
+use crate::test_rng::Rng;
 use crate::Scratch;
 
 const TABLE_II: &str = include_str!("../../../rulesets/flexnav.fuzz");
@@ -41,13 +42,8 @@ fn unpadded(table: &Table) -> Table {
 /// Input rows over and past every input's range (a fifth of a range on
 /// each side), one value in 25 NaN, from a fixed seed.
 fn rows(table: &Table, count: usize) -> Vec<Vec<f64>> {
-    let mut state: u64 = 0x5EED_F1E8;
-    let mut next = move || {
-        state ^= state << 13;
-        state ^= state >> 7;
-        state ^= state << 17;
-        (state >> 11) as f64 / (1u64 << 53) as f64
-    };
+    let mut rng = Rng(0x5EED_F1E8);
+    let mut next = move || rng.next();
     (0..count)
         .map(|_| {
             let ports = &table.signature.inputs;
